@@ -1,0 +1,155 @@
+//! The paper's coaxial coupling, eqs. 17-19, in the reference form of SPEC §6.
+
+use crate::error::InputError;
+use crate::models::geometry::finite;
+use crate::traits::{
+    CoaxialCoupling, LowerStationInput, Real, StationCoefficients, UpperStationInput,
+};
+use serde::{Deserialize, Serialize};
+
+/// The prefactor of the upper rotor's square root (SPEC §6, ambiguity 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum UpperPrefactor {
+    /// P_u = K_t², as eqs. 12-14 derive it (the reference).
+    #[default]
+    Kt2,
+    /// P_u = K_l², as eqs. 13-15 and 18 print it.
+    Kl2,
+}
+
+/// The paper's iterative coupling (eqs. 17-19):
+///
+/// upper: λ_u = P_u √(λ_c² + T_u/F + T_l) + (1 − P_u) λ_c − K_u² λ_il + A λ_il
+///
+/// lower, inside the upper wake: λ_l = K_l² √(λ_c² + T_u' + T_l/F)
+/// + (1 − K_l²) λ_c − B λ_iu; outside: λ_l = K_l² √(λ_c² + T_l/F) + (1 − K_l²) λ_c.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperCoupling<T> {
+    /// The empirical lower-on-upper constant of eq. 18 (the paper's first A; 0.5).
+    pub lower_on_upper: T,
+    /// The empirical upper-on-lower constant of eq. 19 (the paper's B; 0.12).
+    pub upper_on_lower: T,
+    /// Which prefactor the upper rotor's square root carries.
+    pub upper_prefactor: UpperPrefactor,
+}
+
+impl<T: Real> Default for PaperCoupling<T> {
+    fn default() -> Self {
+        Self {
+            lower_on_upper: T::from_f64(0.5),
+            upper_on_lower: T::from_f64(0.12),
+            upper_prefactor: UpperPrefactor::Kt2,
+        }
+    }
+}
+
+impl<T: Real> PaperCoupling<T> {
+    /// Checks that the constants are finite.
+    pub fn validate(&self) -> Result<(), InputError> {
+        finite("coupling.a", self.lower_on_upper)?;
+        finite("coupling.b", self.upper_on_lower)?;
+        Ok(())
+    }
+}
+
+/// K_l = K_t / K_u, the lower-to-far-wake contraction (so that K_t = K_u K_l).
+pub fn lower_contraction<T: Real>(contraction: T, far_wake_contraction: T) -> T {
+    far_wake_contraction / contraction
+}
+
+/// λ_il at the lower rotor inside the upper wake (eq. 17):
+/// λ_il = λ_l − λ_c − λ_iu / K_u².
+pub fn lower_induced_inside_wake<T: Real>(lower_inflow: T, climb: T, upper_induced: T, contraction: T) -> T {
+    lower_inflow - climb - upper_induced / (contraction * contraction)
+}
+
+impl<T: Real> CoaxialCoupling<T> for PaperCoupling<T> {
+    /// Eq. 18 (SPEC §6). Every upper station maps inside the upper wake, so
+    /// λ_il takes the inside branch of eq. 17.
+    fn upper_station(&self, s: &UpperStationInput<T>) -> StationCoefficients<T> {
+        let ku2 = s.contraction * s.contraction;
+        let prefactor = match self.upper_prefactor {
+            UpperPrefactor::Kt2 => s.far_wake_contraction * s.far_wake_contraction,
+            UpperPrefactor::Kl2 => {
+                let kl = lower_contraction(s.contraction, s.far_wake_contraction);
+                kl * kl
+            }
+        };
+        let lower_induced = lower_induced_inside_wake(s.lower_inflow, s.climb, s.own_induced_previous, s.contraction);
+        StationCoefficients {
+            prefactor,
+            offset: (T::one() - prefactor) * s.climb - (ku2 - self.lower_on_upper) * lower_induced,
+            radicand: s.climb * s.climb + s.lower_loading,
+        }
+    }
+
+    /// Eq. 19 (SPEC §6), both branches.
+    fn lower_station(&self, s: &LowerStationInput<T>) -> StationCoefficients<T> {
+        let kl = lower_contraction(s.contraction, s.far_wake_contraction);
+        let kl2 = kl * kl;
+        let still_air = (T::one() - kl2) * s.climb;
+        if s.inside_upper_wake {
+            StationCoefficients {
+                prefactor: kl2,
+                offset: still_air - self.upper_on_lower * s.upper_induced,
+                radicand: s.climb * s.climb + s.upper_loading,
+            }
+        } else {
+            StationCoefficients {
+                prefactor: kl2,
+                offset: still_air,
+                radicand: s.climb * s.climb,
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn upper_station_by_hand() {
+        let c = PaperCoupling::<f64>::default();
+        let s = UpperStationInput {
+            climb: 0.01,
+            contraction: 0.9,
+            far_wake_contraction: 0.78,
+            own_induced_previous: 0.05,
+            lower_loading: 0.003,
+            lower_inflow: 0.09,
+        };
+        let k = c.upper_station(&s);
+        let lil = 0.09 - 0.01 - 0.05 / 0.81;
+        assert!((k.prefactor - 0.6084).abs() < 1e-15);
+        assert!((k.offset - ((1.0 - 0.6084) * 0.01 - (0.81 - 0.5) * lil)).abs() < 1e-15);
+        assert!((k.radicand - (1e-4 + 0.003)).abs() < 1e-15);
+        let literal = PaperCoupling { upper_prefactor: UpperPrefactor::Kl2, ..c };
+        let kl = 0.78 / 0.9;
+        assert!((literal.upper_station(&s).prefactor - kl * kl).abs() < 1e-15);
+    }
+
+    #[test]
+    fn lower_station_by_hand_both_branches() {
+        let c = PaperCoupling::<f64>::default();
+        let mut s = LowerStationInput {
+            climb: 0.02,
+            contraction: 0.8,
+            far_wake_contraction: 0.78,
+            inside_upper_wake: true,
+            upper_loading: 0.004,
+            upper_induced: 0.06,
+        };
+        let kl2 = (0.78_f64 / 0.8).powi(2);
+        let k = c.lower_station(&s);
+        assert!((k.prefactor - kl2).abs() < 1e-15);
+        assert!((k.offset - ((1.0 - kl2) * 0.02 - 0.12 * 0.06)).abs() < 1e-15);
+        assert!((k.radicand - (4e-4 + 0.004)).abs() < 1e-15);
+        s.inside_upper_wake = false;
+        let k = c.lower_station(&s);
+        assert!((k.offset - (1.0 - kl2) * 0.02).abs() < 1e-15);
+        assert!((k.radicand - 4e-4).abs() < 1e-15);
+    }
+}

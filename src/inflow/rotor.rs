@@ -1,0 +1,125 @@
+//! One rotor's stations solved for given coefficients, and the integrated
+//! thrust and power (SPEC §3).
+
+use super::station::{StationSetup, StationTolerance, angle_of_attack, solve_station};
+use crate::models::geometry::StationGrid;
+use crate::traits::{Polar, Real, StationCoefficients, TipLoss};
+
+/// The state of one rotor's stations: inflow, tip loss, loading, and the
+/// integrated coefficients.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RotorInflow<T> {
+    /// Total inflow λ at each station.
+    pub inflow: Vec<T>,
+    /// Tip-loss factor F at each station.
+    pub tip_loss: Vec<T>,
+    /// Loading density q = dC_T/dr at each station.
+    pub loading: Vec<T>,
+    /// Angle of attack α at each station, radians.
+    pub alpha: Vec<T>,
+    /// Whether each station's momentum equation had an admissible root.
+    pub has_root: Vec<bool>,
+    /// Thrust coefficient C_T = Σ dC_T.
+    pub ct: T,
+    /// Induced power λ dC_T summed (climb included).
+    pub cp_induced: T,
+    /// Profile power ½ σ c_d r³ dr summed.
+    pub cp_profile: T,
+    /// Stations without an admissible root (λ = D taken).
+    pub stations_without_root: usize,
+    /// Stations whose λ-F fixed point hit its cap.
+    pub stations_unconverged: usize,
+}
+
+impl<T: Real> RotorInflow<T> {
+    /// Zero loading and zero induced inflow (λ = λ_c) at `n` stations: the
+    /// start of the coupling iteration for a rotor not yet solved (SPEC §8).
+    pub fn unloaded(n: usize, climb: T) -> Self {
+        Self {
+            inflow: vec![climb; n],
+            tip_loss: vec![T::one(); n],
+            loading: vec![T::zero(); n],
+            alpha: vec![T::zero(); n],
+            has_root: vec![true; n],
+            ct: T::zero(),
+            cp_induced: T::zero(),
+            cp_profile: T::zero(),
+            stations_without_root: 0,
+            stations_unconverged: 0,
+        }
+    }
+
+    /// Total power C_P = induced + profile.
+    pub fn cp(&self) -> T {
+        self.cp_induced + self.cp_profile
+    }
+
+    /// Copies another state of the same size into this one (no allocation).
+    pub fn copy_from(&mut self, other: &Self) {
+        self.inflow.copy_from_slice(&other.inflow);
+        self.tip_loss.copy_from_slice(&other.tip_loss);
+        self.loading.copy_from_slice(&other.loading);
+        self.alpha.copy_from_slice(&other.alpha);
+        self.has_root.copy_from_slice(&other.has_root);
+        self.ct = other.ct;
+        self.cp_induced = other.cp_induced;
+        self.cp_profile = other.cp_profile;
+        self.stations_without_root = other.stations_without_root;
+        self.stations_unconverged = other.stations_unconverged;
+    }
+}
+
+/// Solves every station of one rotor at collective θ_0, with the momentum
+/// coefficients that `coefficients(i, λ_i,previous)` gives, and integrates
+/// dC_T = ½ σ c_l r² dr and dC_P = λ dC_T + ½ σ c_d r³ dr (SPEC §3).
+/// Stations are warm-started from the inflow already in `state`.
+pub fn solve_rotor_stations<T, P, L, C>(
+    grid: &StationGrid<T>,
+    polar: &P,
+    tip: &L,
+    collective: T,
+    tol: &StationTolerance<T>,
+    state: &mut RotorInflow<T>,
+    mut coefficients: C,
+) where
+    T: Real,
+    P: Polar<T>,
+    L: TipLoss<T>,
+    C: FnMut(usize, T) -> StationCoefficients<T>,
+{
+    let half = T::from_f64(0.5);
+    let (mut ct, mut cpi, mut cp0) = (T::zero(), T::zero(), T::zero());
+    let (mut no_root, mut unconverged) = (0, 0);
+    for i in 0..grid.len() {
+        let r = grid.r[i];
+        let setup = StationSetup {
+            r,
+            solidity: grid.solidity[i],
+            pitch: grid.pitch(i, collective),
+            blades: grid.blades,
+            root_radius: grid.root_radius,
+            tip_radius: grid.tip_radius,
+        };
+        let previous = state.inflow[i];
+        let coeffs = coefficients(i, previous);
+        let sol = solve_station(polar, tip, &setup, &coeffs, previous, tol);
+        let alpha = angle_of_attack(setup.pitch, sol.inflow, r);
+        let q = half * setup.solidity * polar.cl(alpha) * r * r;
+        let dct = q * grid.dr;
+        ct += dct;
+        cpi += sol.inflow * dct;
+        cp0 += half * setup.solidity * polar.cd(alpha) * r * r * r * grid.dr;
+        state.inflow[i] = sol.inflow;
+        state.tip_loss[i] = sol.tip_loss;
+        state.loading[i] = q;
+        state.alpha[i] = alpha;
+        state.has_root[i] = sol.has_root;
+        no_root += usize::from(!sol.has_root);
+        unconverged += usize::from(!sol.converged);
+    }
+    state.ct = ct;
+    state.cp_induced = cpi;
+    state.cp_profile = cp0;
+    state.stations_without_root = no_root;
+    state.stations_unconverged = unconverged;
+}

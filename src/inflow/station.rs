@@ -1,0 +1,280 @@
+//! One blade station: the momentum equation λ = D + P √(E + T(λ)/F) with the
+//! blade-element loading T(λ) and the tip-loss factor F(λ) (SPEC §3-6).
+
+use crate::traits::{Polar, Real, StationCoefficients, TipLoss, TipLossInput};
+
+/// A station's fixed data: where it is and how it is pitched.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StationSetup<T> {
+    /// Radius r.
+    pub r: T,
+    /// Local solidity σ(r).
+    pub solidity: T,
+    /// Blade pitch θ(r), radians.
+    pub pitch: T,
+    /// Blade count (for the tip loss).
+    pub blades: T,
+    /// Root cutout of this rotor.
+    pub root_radius: T,
+    /// Tip radius of this rotor.
+    pub tip_radius: T,
+}
+
+/// How tightly a station's λ-F fixed point is solved.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StationTolerance<T> {
+    /// Converged when |Δλ| between fixed-point iterations is below this.
+    pub inflow: T,
+    /// Cap on fixed-point iterations.
+    pub max_iterations: usize,
+}
+
+impl<T: Real> Default for StationTolerance<T> {
+    fn default() -> Self {
+        Self {
+            inflow: (T::epsilon() * T::from_f64(64.0)).max(T::from_f64(1e-14)),
+            max_iterations: 100,
+        }
+    }
+}
+
+/// A station's solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StationSolution<T> {
+    /// Total inflow λ.
+    pub inflow: T,
+    /// Tip-loss factor F at that inflow.
+    pub tip_loss: T,
+    /// False when the momentum equation had no admissible root and the
+    /// station took λ = D (SPEC §6).
+    pub has_root: bool,
+    /// False when the λ-F fixed point hit its iteration cap.
+    pub converged: bool,
+}
+
+/// Inflow angle φ = λ / r (SPEC §3).
+pub fn inflow_angle<T: Real>(inflow: T, r: T) -> T {
+    inflow / r
+}
+
+/// Angle of attack α = θ − φ (SPEC §3).
+pub fn angle_of_attack<T: Real>(pitch: T, inflow: T, r: T) -> T {
+    pitch - inflow_angle(inflow, r)
+}
+
+/// Blade-element loading T = dC_T/(r dr) = ½ σ c_l(α) r (SPEC §3, §6).
+pub fn blade_element_loading<T: Real, P: Polar<T>>(polar: &P, s: &StationSetup<T>, inflow: T) -> T {
+    T::from_f64(0.5) * s.solidity * polar.cl(angle_of_attack(s.pitch, inflow, s.r)) * s.r
+}
+
+/// Residual of the momentum equation in x = λ − D ≥ 0:
+/// h(x) = x² − P² (E + T(D + x)/F). A root of h with x ≥ 0 solves the station.
+pub fn momentum_residual<T: Real, P: Polar<T>>(
+    polar: &P,
+    s: &StationSetup<T>,
+    c: &StationCoefficients<T>,
+    tip_loss: T,
+    x: T,
+) -> T {
+    let p2 = c.prefactor * c.prefactor;
+    x * x - p2 * (c.radicand + blade_element_loading(polar, s, c.offset + x) / tip_loss)
+}
+
+/// Closed-form root for a linear lift curve (SPEC §6): with
+/// T(λ) = k (θ_e r − λ), k = ½ σ a, θ_e = θ − α_0, the equation is
+/// x² + b x − C = 0, b = P² k / F, C = P² (E + k (θ_e r − D)/F).
+/// Returns (λ, has_root); without an admissible root (C < 0), λ = D.
+pub fn solve_linear_lift<T: Real>(
+    s: &StationSetup<T>,
+    c: &StationCoefficients<T>,
+    slope: T,
+    zero_lift_angle: T,
+    tip_loss: T,
+) -> (T, bool) {
+    let p2 = c.prefactor * c.prefactor;
+    let k = T::from_f64(0.5) * s.solidity * slope;
+    let b = p2 * k / tip_loss;
+    let cc = p2 * (c.radicand + k * ((s.pitch - zero_lift_angle) * s.r - c.offset) / tip_loss);
+    if cc < T::zero() {
+        return (c.offset, false);
+    }
+    // x = −b/2 + √(b²/4 + C), written without cancellation.
+    let half_b = T::from_f64(0.5) * b;
+    let den = half_b + (half_b * half_b + cc).sqrt();
+    let x = if den > T::zero() { cc / den } else { T::zero() };
+    (c.offset + x, true)
+}
+
+/// The same station equation for any polar, by safeguarded bisection on
+/// h(x), x ≥ 0: bracket by doubling, then halve until the bracket is at
+/// rounding level. Always terminates. Returns (λ, has_root).
+pub fn solve_bracketed<T: Real, P: Polar<T>>(
+    polar: &P,
+    s: &StationSetup<T>,
+    c: &StationCoefficients<T>,
+    tip_loss: T,
+) -> (T, bool) {
+    let h = |x: T| momentum_residual(polar, s, c, tip_loss, x);
+    let h0 = h(T::zero());
+    if !(h0 <= T::zero()) {
+        return (c.offset, false);
+    }
+    if h0 == T::zero() {
+        return (c.offset, true);
+    }
+    // Start from the root with the loading frozen at x = 0.
+    let mut hi = (-h0).sqrt().max(T::from_f64(1e-6));
+    let mut lo = T::zero();
+    let mut expansions = 0;
+    while !(h(hi) > T::zero()) {
+        lo = hi;
+        hi = hi * T::from_f64(2.0);
+        expansions += 1;
+        if expansions > 200 || !hi.is_finite() {
+            return (c.offset, false);
+        }
+    }
+    for _ in 0..200 {
+        let mid = T::from_f64(0.5) * (lo + hi);
+        if !(mid > lo && mid < hi) {
+            break;
+        }
+        if h(mid) > T::zero() {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    (c.offset + T::from_f64(0.5) * (lo + hi), true)
+}
+
+/// Solves one station for fixed coefficients: the momentum equation for a
+/// given F, iterated with F(λ) to a fixed point (SPEC §4). `start` is the
+/// inflow used to evaluate the first F (a warm start; λ_c or 0 when cold).
+pub fn solve_station<T: Real, P: Polar<T>, L: TipLoss<T>>(
+    polar: &P,
+    tip: &L,
+    s: &StationSetup<T>,
+    c: &StationCoefficients<T>,
+    start: T,
+    tol: &StationTolerance<T>,
+) -> StationSolution<T> {
+    let lift = polar.linear_lift();
+    let solve = |f: T| match &lift {
+        Some(l) => solve_linear_lift(s, c, l.slope, l.zero_lift_angle, f),
+        None => solve_bracketed(polar, s, c, f),
+    };
+    let factor = |inflow: T| {
+        tip.factor(&TipLossInput {
+            r: s.r,
+            inflow,
+            blades: s.blades,
+            root_radius: s.root_radius,
+            tip_radius: s.tip_radius,
+        })
+    };
+    let mut f = factor(start);
+    let (mut inflow, mut has_root) = solve(f);
+    if tip.is_constant() {
+        return StationSolution { inflow, tip_loss: f, has_root, converged: true };
+    }
+    for _ in 0..tol.max_iterations {
+        f = factor(inflow);
+        let (next, root) = solve(f);
+        let change = (next - inflow).abs();
+        inflow = next;
+        has_root = root;
+        if change <= tol.inflow * (T::one() + inflow.abs()) {
+            return StationSolution { inflow, tip_loss: factor(inflow), has_root, converged: true };
+        }
+    }
+    StationSolution { inflow, tip_loss: factor(inflow), has_root, converged: false }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::inflow::isolated_coefficients;
+    use crate::models::{LinearPolar, PrandtlTipLoss};
+
+    fn setup(pitch: f64, r: f64) -> StationSetup<f64> {
+        StationSetup { r, solidity: 0.084, pitch, blades: 3.0, root_radius: 0.191, tip_radius: 1.0 }
+    }
+
+    #[test]
+    fn isolated_closed_form_matches_spec_section_5() {
+        let s = setup(0.15, 0.6);
+        let (sa, f, climb) = (0.084 * 5.73, 0.9, 0.02);
+        let c = isolated_coefficients(climb);
+        let (l, ok) = solve_linear_lift(&s, &c, 5.73, 0.0, f);
+        let g = sa / (16.0 * f) - climb / 2.0;
+        let expect = (g * g + sa * 0.15 * 0.6 / (8.0 * f)).sqrt() - g;
+        assert!(ok);
+        assert!((l - expect).abs() < 1e-15, "{l} vs {expect}");
+    }
+
+    #[test]
+    fn closed_form_agrees_with_bisection() {
+        // Isolated and coaxial-like coefficients, hover and climb, positive
+        // and negative offsets, several tip-loss factors.
+        let polar = LinearPolar { lift_slope: 5.73, drag: [0.01, 0.0, 0.0] };
+        let coeffs = [
+            isolated_coefficients(0.0),
+            isolated_coefficients(0.04),
+            StationCoefficients { prefactor: 0.6084, offset: -0.01, radicand: 0.002 },
+            StationCoefficients { prefactor: 1.0, offset: 0.03, radicand: 0.0 },
+            StationCoefficients { prefactor: 0.8, offset: 0.05, radicand: 0.004 },
+        ];
+        for c in &coeffs {
+            for &(pitch, r) in &[(0.2, 0.3), (0.1, 0.7), (0.05, 0.95), (0.3, 0.5)] {
+                for &f in &[1.0, 0.7, 0.2] {
+                    let s = setup(pitch, r);
+                    let (a, oka) = solve_linear_lift(&s, c, 5.73, 0.0, f);
+                    let (b, okb) = solve_bracketed(&polar, &s, c, f);
+                    assert_eq!(oka, okb);
+                    assert!((a - b).abs() < 1e-13, "{a} vs {b} for {c:?} θ={pitch} r={r} F={f}");
+                    if oka {
+                        // And it really solves λ = D + P √(E + T/F).
+                        let t = blade_element_loading(&polar, &s, a);
+                        let rhs = c.offset + c.prefactor * (c.radicand + t / f).sqrt();
+                        assert!((a - rhs).abs() < 1e-14);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn no_root_takes_the_offset() {
+        // Negative pitch: the loading under the root would be negative.
+        let s = setup(-0.3, 0.5);
+        let c = StationCoefficients { prefactor: 0.6, offset: 0.01, radicand: 0.0 };
+        let (l, ok) = solve_linear_lift(&s, &c, 5.73, 0.0, 1.0);
+        assert!(!ok);
+        assert_eq!(l, 0.01);
+        let polar = LinearPolar { lift_slope: 5.73, drag: [0.01, 0.0, 0.0] };
+        let (l2, ok2) = solve_bracketed(&polar, &s, &c, 1.0);
+        assert!(!ok2);
+        assert_eq!(l2, 0.01);
+    }
+
+    #[test]
+    fn tip_loss_fixed_point_is_self_consistent() {
+        let polar = LinearPolar { lift_slope: 5.73, drag: [0.01, 0.0, 0.0] };
+        let s = setup(0.2, 0.97);
+        let c = isolated_coefficients(0.0);
+        let sol = solve_station(&polar, &PrandtlTipLoss, &s, &c, 0.0, &StationTolerance::default());
+        assert!(sol.converged && sol.has_root);
+        let f = PrandtlTipLoss.factor(&TipLossInput {
+            r: 0.97,
+            inflow: sol.inflow,
+            blades: 3.0,
+            root_radius: 0.191,
+            tip_radius: 1.0,
+        });
+        assert!((f - sol.tip_loss).abs() < 1e-12);
+        let (again, _) = solve_linear_lift(&s, &c, 5.73, 0.0, f);
+        assert!((again - sol.inflow).abs() < 1e-12);
+        assert!(f < 0.9);
+    }
+}

@@ -1,0 +1,34 @@
+//! # coax-bemt
+//!
+//! Blade element momentum theory for rotors in hover and axial climb, above
+//! all coaxial rotors: the iterative coaxial BEMT of the paper in
+//! `shared/paper/` (upper and lower inflow solved together, eqs. 17-19; a
+//! Landgrebe wake contraction, eqs. 20-21; a Broyden trim to torque balance
+//! and thrust, eq. 22), as `SPEC.md` fixes it.
+//!
+//! The physics is generic over [`Real`] (f32, f64; dual numbers later) and
+//! built from plug-in traits ([`traits`]): polar, tip loss, wake contraction,
+//! coaxial coupling and trim solver.
+//!
+//! ```
+//! use coax_bemt::{cases, SolverSettings};
+//! let pair = cases::ramasamy::<f64>(50);
+//! let point = pair.trim(0.014, 0.25, 0.0, &SolverSettings::default()).unwrap();
+//! let (u, l) = (&point.solution.upper, &point.solution.lower);
+//! assert!((u.cp - l.cp).abs() < 1e-8);            // torque balance
+//! assert!((u.ct + l.ct - 0.014).abs() < 1e-8);     // total thrust
+//! ```
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod cases;
+pub mod error;
+pub mod inflow;
+pub mod models;
+pub mod traits;
+pub mod trim;
+pub mod wake;
+
+pub use error::{InputError, SolveError};
+pub use models::{CoaxialRotor, RotorModel, SolverSettings};
+pub use traits::Real;

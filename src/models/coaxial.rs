@@ -1,0 +1,460 @@
+//! The coaxial pair: coupling iteration (SPEC §8), torque-balance trim
+//! (SPEC §9), loss factors (SPEC §10) and the sweep over separation.
+
+use crate::error::{InputError, SolveError};
+use crate::inflow::{RotorInflow, solve_rotor_stations};
+use crate::models::geometry::{StationGrid, finite, interp_held, positive};
+use crate::models::results::{
+    CoaxialSolution, CoaxialTrim, CouplingReport, CouplingSample, LossFactors, ReferenceRotors,
+    RotorPerformance, Sections, Sweep, SweepFailure, TrimReport, coaxial_figure_of_merit_eq23,
+    coaxial_figure_of_merit_eq24,
+};
+use crate::models::rotor::{RotorModel, check_climb, check_collective, check_thrust};
+use crate::models::settings::SolverSettings;
+use crate::traits::{
+    CoaxialCoupling, LowerStationInput, Polar, Real, Residual, ResidualFailure, StopReason,
+    TipLoss, TrimSolver, UpperStationInput, WakeContraction, WakeInput,
+};
+
+/// A coaxial pair: two rotors, a wake-contraction model, a coupling model and
+/// the far-wake contraction K_t.
+#[derive(Debug, Clone)]
+pub struct CoaxialRotor<T: Real, P, L, W, C> {
+    /// The upper rotor.
+    pub upper: RotorModel<T, P, L>,
+    /// The lower rotor.
+    pub lower: RotorModel<T, P, L>,
+    /// Upper-to-lower wake contraction model (K_u).
+    pub wake: W,
+    /// Rotor-to-rotor coupling model.
+    pub coupling: C,
+    far_wake_contraction: T,
+}
+
+/// The state of the coupling iteration: both rotors' stations and K_u. Keep
+/// it to warm-start the next solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoaxialState<T> {
+    /// Upper rotor stations.
+    pub upper: RotorInflow<T>,
+    /// Lower rotor stations.
+    pub lower: RotorInflow<T>,
+    /// The contraction K_u of the last sweep.
+    pub contraction: T,
+}
+
+impl<T: Real> CoaxialState<T> {
+    /// Both rotors unloaded (SPEC §8's start).
+    pub fn unloaded(upper_stations: usize, lower_stations: usize, climb: T) -> Self {
+        Self {
+            upper: RotorInflow::unloaded(upper_stations, climb),
+            lower: RotorInflow::unloaded(lower_stations, climb),
+            contraction: T::one(),
+        }
+    }
+    /// Copies another state of the same sizes (no allocation).
+    pub fn copy_from(&mut self, other: &Self) {
+        self.upper.copy_from(&other.upper);
+        self.lower.copy_from(&other.lower);
+        self.contraction = other.contraction;
+    }
+}
+
+/// The other rotor's loading density q = dC_T/dr at radius r: linear
+/// between station midpoints, held at the end station's value between a span
+/// edge and the nearest midpoint, zero outside the blade span (SPEC §6).
+pub fn loading_density_at<T: Real>(grid: &StationGrid<T>, loading: &[T], r: T) -> T {
+    if r < grid.root_radius || r > grid.tip_radius {
+        T::zero()
+    } else {
+        interp_held(&grid.r, loading, r)
+    }
+}
+
+/// Where a coaxial trim starts.
+#[derive(Debug, Clone)]
+enum TrimStart<T> {
+    /// From the isolated rotors trimmed to C_T,req/2 (SPEC §9).
+    Cold,
+    /// From a previous point: collectives and coupling state.
+    Warm([T; 2], CoaxialState<T>),
+}
+
+impl<T, P, L, W, C> CoaxialRotor<T, P, L, W, C>
+where
+    T: Real,
+    P: Polar<T> + Clone,
+    L: TipLoss<T> + Clone,
+    W: WakeContraction<T>,
+    C: CoaxialCoupling<T>,
+{
+    /// A coaxial pair. `far_wake_contraction` is K_t (0.78 in the paper).
+    pub fn new(
+        upper: RotorModel<T, P, L>,
+        lower: RotorModel<T, P, L>,
+        wake: W,
+        coupling: C,
+        far_wake_contraction: T,
+    ) -> Result<Self, InputError> {
+        positive("coupling.kt", far_wake_contraction)?;
+        Ok(Self { upper, lower, wake, coupling, far_wake_contraction })
+    }
+
+    /// K_t.
+    pub fn far_wake_contraction(&self) -> T {
+        self.far_wake_contraction
+    }
+
+    /// A cold coupling state sized for this pair.
+    pub fn unloaded_state(&self, climb: T) -> CoaxialState<T> {
+        CoaxialState::unloaded(self.upper.grid().len(), self.lower.grid().len(), climb)
+    }
+
+    /// K_u from the wake model at the upper rotor's thrust `ct_upper` (SPEC §7).
+    pub fn contraction(&self, z_over_d: T, ct_upper: T, collective_upper: T) -> Result<T, SolveError> {
+        let g = self.upper.grid();
+        let k = self.wake.upper_to_lower_contraction(&WakeInput {
+            separation_over_radius: T::from_f64(2.0) * z_over_d,
+            upper_thrust: ct_upper,
+            upper_solidity: self.upper.solidity(),
+            upper_twist_deg: g.equivalent_linear_twist_deg(collective_upper),
+            upper_blades: g.blades,
+        });
+        if k.is_finite() && k > T::zero() {
+            Ok(k)
+        } else {
+            Err(SolveError::NonFinite { what: format!("wake contraction K_u = {}", k.to_f64()), sweeps: 0 })
+        }
+    }
+
+    /// One upper-rotor pass of eq. 18 with the lower rotor's latest data.
+    fn solve_upper(&self, theta: T, climb: T, settings_station: &crate::inflow::StationTolerance<T>, state: &mut CoaxialState<T>) {
+        let (gu, gl) = (self.upper.grid(), self.lower.grid());
+        let ku = state.contraction;
+        let kt = self.far_wake_contraction;
+        let lower = &state.lower;
+        solve_rotor_stations(gu, &self.upper.polar, &self.upper.tip_loss, theta, settings_station, &mut state.upper, |i, previous| {
+            let r_l = ku * gu.r[i];
+            self.coupling.upper_station(&UpperStationInput {
+                climb,
+                contraction: ku,
+                far_wake_contraction: kt,
+                own_induced_previous: previous - climb,
+                lower_loading: loading_density_at(gl, &lower.loading, r_l) / r_l,
+                lower_inflow: interp_held(&gl.r, &lower.inflow, r_l),
+            })
+        });
+    }
+
+    /// One lower-rotor pass of eq. 19 with the upper rotor's latest data.
+    fn solve_lower(&self, theta: T, climb: T, settings_station: &crate::inflow::StationTolerance<T>, state: &mut CoaxialState<T>) {
+        let (gu, gl) = (self.upper.grid(), self.lower.grid());
+        let ku = state.contraction;
+        let kt = self.far_wake_contraction;
+        let upper = &state.upper;
+        let wake_edge = ku * gu.tip_radius;
+        solve_rotor_stations(gl, &self.lower.polar, &self.lower.tip_loss, theta, settings_station, &mut state.lower, |j, _| {
+            let r_l = gl.r[j];
+            let inside = r_l <= wake_edge;
+            let r_u = r_l / ku;
+            let (upper_loading, upper_induced) = if inside {
+                (
+                    loading_density_at(gu, &upper.loading, r_u) / r_u,
+                    interp_held(&gu.r, &upper.inflow, r_u) - climb,
+                )
+            } else {
+                (T::zero(), T::zero())
+            };
+            self.coupling.lower_station(&LowerStationInput {
+                climb,
+                contraction: ku,
+                far_wake_contraction: kt,
+                inside_upper_wake: inside,
+                upper_loading,
+                upper_induced,
+            })
+        });
+    }
+
+    /// The coupling iteration (SPEC §8) at collectives (θ_u, θ_l), from the
+    /// state given (cold or warm). Each sweep solves the upper rotor, updates
+    /// K_u from its thrust, then solves the lower rotor. Converged when
+    /// |ΔC_T| and |ΔC_P| of both rotors fall below the tolerances; the cap on
+    /// sweeps and non-finite values end in an error.
+    pub fn couple<S>(
+        &self,
+        collectives: [T; 2],
+        z_over_d: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+        state: &mut CoaxialState<T>,
+        mut history: Option<&mut Vec<CouplingSample<T>>>,
+    ) -> Result<CouplingReport<T>, SolveError> {
+        let [theta_u, theta_l] = collectives;
+        state.contraction = self.contraction(z_over_d, state.upper.ct, theta_u)?;
+        let tol = &settings.coupling;
+        let (mut delta_ct, mut delta_cp) = (T::zero(), T::zero());
+        for sweep in 1..=tol.max_sweeps {
+            let before = [state.upper.ct, state.upper.cp(), state.lower.ct, state.lower.cp()];
+            self.solve_upper(theta_u, climb, &settings.station, state);
+            if !(state.upper.ct.is_finite() && state.upper.cp().is_finite()) {
+                return Err(SolveError::NonFinite { what: "upper rotor C_T or C_P".into(), sweeps: sweep });
+            }
+            state.contraction = self.contraction(z_over_d, state.upper.ct, theta_u)?;
+            self.solve_lower(theta_l, climb, &settings.station, state);
+            if !(state.lower.ct.is_finite() && state.lower.cp().is_finite()) {
+                return Err(SolveError::NonFinite { what: "lower rotor C_T or C_P".into(), sweeps: sweep });
+            }
+            if let Some(h) = history.as_deref_mut() {
+                h.push(CouplingSample { ct_upper: state.upper.ct, ct_lower: state.lower.ct });
+            }
+            delta_ct = (state.upper.ct - before[0]).abs().max((state.lower.ct - before[2]).abs());
+            delta_cp = (state.upper.cp() - before[1]).abs().max((state.lower.cp() - before[3]).abs());
+            let scale_ct = state.upper.ct.abs().max(state.lower.ct.abs());
+            let scale_cp = state.upper.cp().abs().max(state.lower.cp().abs());
+            let (ct_tol, cp_tol) = tol.effective(scale_ct, scale_cp);
+            if delta_ct < ct_tol && delta_cp < cp_tol {
+                return Ok(CouplingReport { sweeps: sweep, delta_ct, delta_cp });
+            }
+        }
+        let (ct_tol, cp_tol) = tol.effective(state.upper.ct.abs().max(state.lower.ct.abs()), state.upper.cp().abs().max(state.lower.cp().abs()));
+        Err(SolveError::CouplingNotConverged {
+            sweeps: tol.max_sweeps,
+            delta_ct: delta_ct.to_f64(),
+            delta_cp: delta_cp.to_f64(),
+            ct_tolerance: ct_tol.to_f64(),
+            cp_tolerance: cp_tol.to_f64(),
+        })
+    }
+
+    fn solution(&self, z_over_d: T, climb: T, collectives: [T; 2], state: &CoaxialState<T>, coupling: CouplingReport<T>) -> CoaxialSolution<T> {
+        let (u, l) = (&state.upper, &state.lower);
+        let ku = state.contraction;
+        CoaxialSolution {
+            z_over_d,
+            climb_ratio: climb,
+            upper: RotorPerformance::from_inflow(u, collectives[0]),
+            lower: RotorPerformance::from_inflow(l, collectives[1]),
+            ku,
+            kl: self.far_wake_contraction / ku,
+            thrust_ratio: if u.ct != T::zero() { Some(l.ct / u.ct) } else { None },
+            fm_coax_eq23: coaxial_figure_of_merit_eq23(u.ct, l.ct, u.cp(), l.cp()),
+            fm_coax_eq24: coaxial_figure_of_merit_eq24(u.ct, l.ct, u.cp(), l.cp()),
+            upper_sections: Sections::from_inflow(self.upper.grid(), u),
+            lower_sections: Sections::from_inflow(self.lower.grid(), l),
+            coupling,
+        }
+    }
+
+    fn check_point(z_over_d: T, climb: T) -> Result<(), InputError> {
+        finite("z_over_d", z_over_d)?;
+        if z_over_d < T::zero() {
+            return Err(InputError::new("z_over_d", format!("must be ≥ 0, got {}", z_over_d.to_f64())));
+        }
+        check_climb(climb)
+    }
+
+    /// The pair at prescribed collectives (radians), from a cold start.
+    pub fn solve_at_collectives<S>(
+        &self,
+        collectives: [T; 2],
+        z_over_d: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<CoaxialSolution<T>, SolveError> {
+        check_collective("collective_upper", collectives[0])?;
+        check_collective("collective_lower", collectives[1])?;
+        Self::check_point(z_over_d, climb)?;
+        let mut state = self.unloaded_state(climb);
+        let report = self.couple(collectives, z_over_d, climb, settings, &mut state, None)?;
+        Ok(self.solution(z_over_d, climb, collectives, &state, report))
+    }
+
+    /// The isolated reference rotors of SPEC §10 at C_T,req and climb λ_c.
+    pub fn reference_rotors<S: TrimSolver<T>>(&self, ct_required: T, climb: T, settings: &SolverSettings<T, S>) -> Result<ReferenceRotors<T>, SolveError> {
+        check_thrust(ct_required)?;
+        check_climb(climb)?;
+        let half = T::from_f64(0.5);
+        let single = self.upper.trim_isolated(half * ct_required, climb, settings)?;
+        let doubled = self.upper.with_blades(2 * self.upper.geometry().blades())?.trim_isolated(ct_required, climb, settings)?;
+        Ok(ReferenceRotors {
+            cp_induced_double_blades: doubled.performance.cp_induced,
+            cp_induced_half_thrust: single.performance.cp_induced,
+            fm_half_thrust: single.performance.fm,
+            collective_half_thrust_deg: single.performance.collective_deg,
+        })
+    }
+
+    /// Loss and interference factors (SPEC §10, eqs. 26-27).
+    fn loss_factors(ct_required: T, sol: &CoaxialSolution<T>, reference: &ReferenceRotors<T>) -> LossFactors<T> {
+        let pi_coax = sol.upper.cp_induced + sol.lower.cp_induced;
+        let pi_single = reference.cp_induced_half_thrust;
+        let ratio_u = sol.upper.cp_induced / pi_single;
+        let ratio_l = sol.lower.cp_induced / pi_single;
+        let half_ct = (T::from_f64(0.5) * ct_required).pow_three_halves();
+        let kappa = |ratio: T, ct: T| if ct > T::zero() { Some(ratio * half_ct / ct.pow_three_halves()) } else { None };
+        LossFactors {
+            kappa_sep: pi_coax / reference.cp_induced_double_blades,
+            kappa_int: pi_coax / (T::from_f64(2.0) * pi_single),
+            induced_power_ratio_upper: ratio_u,
+            induced_power_ratio_lower: ratio_l,
+            kappa_upper: kappa(ratio_u, sol.upper.ct),
+            kappa_lower: kappa(ratio_l, sol.lower.ct),
+        }
+    }
+
+    fn trim_from<S: TrimSolver<T>>(
+        &self,
+        ct_required: T,
+        z_over_d: T,
+        climb: T,
+        start: TrimStart<T>,
+        reference: &ReferenceRotors<T>,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
+        let (x0, state) = match start {
+            TrimStart::Warm(x, s) => (x, s),
+            TrimStart::Cold => {
+                let half = T::from_f64(0.5) * ct_required;
+                let tu = self.upper.trim_isolated(half, climb, settings)?.performance.collective_deg.to_radians();
+                let tl = self.lower.trim_isolated(half, climb, settings)?.performance.collective_deg.to_radians();
+                ([tu, tl], self.unloaded_state(climb))
+            }
+        };
+        let mut problem = CoaxialTrimResidual {
+            rotor: self,
+            ct_required,
+            z_over_d,
+            climb,
+            settings,
+            good: state.clone(),
+            state,
+            history: Vec::new(),
+            sweeps: 0,
+            last_error: None,
+        };
+        let out = settings.trim.solve(&mut problem, &x0);
+        if out.stop != StopReason::Converged {
+            if let (StopReason::StartFailed(_), Some(e)) = (&out.stop, problem.last_error.take()) {
+                return Err(e);
+            }
+            return Err(SolveError::TrimNotConverged {
+                problem: "coaxial",
+                reason: out.stop,
+                iterations: out.iterations,
+                evaluations: out.evaluations,
+                residual_norm: out.residual_norm.to_f64(),
+                tolerance: settings.trim.tolerance().to_f64(),
+            });
+        }
+        let collectives = [out.x[0], out.x[1]];
+        let mut state = problem.good;
+        let mut history = problem.history;
+        let report = self.couple(collectives, z_over_d, climb, settings, &mut state, Some(&mut history))?;
+        let sweeps = problem.sweeps + report.sweeps;
+        let solution = self.solution(z_over_d, climb, collectives, &state, report);
+        let losses = Self::loss_factors(ct_required, &solution, reference);
+        let trim = TrimReport {
+            iterations: out.iterations,
+            evaluations: out.evaluations,
+            residual_norm: out.residual_norm,
+            residual_history: out.history,
+            coupling_sweeps: sweeps,
+            coupling_history: history,
+        };
+        Ok((CoaxialTrim { ct_required, solution, losses, reference: reference.clone(), trim }, state))
+    }
+
+    /// Trims the pair to torque balance and total thrust C_T,req at Z/d and
+    /// climb ratio λ_c (SPEC §9), starting from the isolated rotors trimmed
+    /// to C_T,req/2.
+    pub fn trim<S: TrimSolver<T>>(&self, ct_required: T, z_over_d: T, climb: T, settings: &SolverSettings<T, S>) -> Result<CoaxialTrim<T>, SolveError> {
+        check_thrust(ct_required)?;
+        Self::check_point(z_over_d, climb)?;
+        let reference = self.reference_rotors(ct_required, climb, settings)?;
+        self.trim_from(ct_required, z_over_d, climb, TrimStart::Cold, &reference, settings).map(|(t, _)| t)
+    }
+
+    /// Trims at each separation in turn, each point warm-started from the
+    /// last one that trimmed (and retried cold if that fails). Points that
+    /// cannot be trimmed are listed in `failures`; the rest go on.
+    pub fn sweep<S: TrimSolver<T>>(&self, ct_required: T, climb: T, z_over_d: &[T], settings: &SolverSettings<T, S>) -> Result<Sweep<T>, SolveError> {
+        check_thrust(ct_required)?;
+        check_climb(climb)?;
+        for (i, z) in z_over_d.iter().enumerate() {
+            Self::check_point(*z, climb).map_err(|e| InputError::new(format!("z_over_d[{i}]"), e.problem))?;
+        }
+        let reference = self.reference_rotors(ct_required, climb, settings)?;
+        let mut sweep = Sweep { ct_required, climb_ratio: climb, points: Vec::with_capacity(z_over_d.len()), failures: Vec::new() };
+        let mut warm: Option<([T; 2], CoaxialState<T>)> = None;
+        for &z in z_over_d {
+            let mut result = match warm.take() {
+                Some((x, s)) => self.trim_from(ct_required, z, climb, TrimStart::Warm(x, s), &reference, settings),
+                None => self.trim_from(ct_required, z, climb, TrimStart::Cold, &reference, settings),
+            };
+            if result.is_err() {
+                result = self.trim_from(ct_required, z, climb, TrimStart::Cold, &reference, settings);
+            }
+            match result {
+                Ok((point, state)) => {
+                    let x = [point.solution.upper.collective_deg.to_radians(), point.solution.lower.collective_deg.to_radians()];
+                    warm = Some((x, state));
+                    sweep.points.push(point);
+                }
+                Err(e) => sweep.failures.push(SweepFailure { z_over_d: z, error: e.to_string() }),
+            }
+        }
+        Ok(sweep)
+    }
+}
+
+/// The trim residual F = [C_Qu − C_Ql, C_Tu + C_Tl − C_T,req] (eq. 22).
+struct CoaxialTrimResidual<'a, T: Real, P, L, W, C, S> {
+    rotor: &'a CoaxialRotor<T, P, L, W, C>,
+    ct_required: T,
+    z_over_d: T,
+    climb: T,
+    settings: &'a SolverSettings<T, S>,
+    /// The state being iterated.
+    state: CoaxialState<T>,
+    /// The state of the last successful evaluation (the next one's start).
+    good: CoaxialState<T>,
+    history: Vec<CouplingSample<T>>,
+    sweeps: usize,
+    last_error: Option<SolveError>,
+}
+
+impl<T, P, L, W, C, S> Residual<T> for CoaxialTrimResidual<'_, T, P, L, W, C, S>
+where
+    T: Real,
+    P: Polar<T> + Clone,
+    L: TipLoss<T> + Clone,
+    W: WakeContraction<T>,
+    C: CoaxialCoupling<T>,
+{
+    fn dim(&self) -> usize {
+        2
+    }
+
+    fn evaluate(&mut self, x: &[T], f: &mut [T]) -> Result<(), ResidualFailure> {
+        let collectives = [x[0], x[1]];
+        if check_collective("collective", x[0]).is_err() || check_collective("collective", x[1]).is_err() {
+            return Err(ResidualFailure { reason: "collective beyond ±90°".into() });
+        }
+        match self.rotor.couple(collectives, self.z_over_d, self.climb, self.settings, &mut self.state, Some(&mut self.history)) {
+            Ok(report) => {
+                self.sweeps += report.sweeps;
+                self.good.copy_from(&self.state);
+                f[0] = self.state.upper.cp() - self.state.lower.cp();
+                f[1] = self.state.upper.ct + self.state.lower.ct - self.ct_required;
+                Ok(())
+            }
+            Err(e) => {
+                self.state.copy_from(&self.good);
+                let reason = e.to_string();
+                self.last_error = Some(e);
+                Err(ResidualFailure { reason })
+            }
+        }
+    }
+}

@@ -1,0 +1,22 @@
+//! Models: rotor geometry, the reference polar and tip-loss models, the
+//! isolated rotor, the coaxial pair, settings and results.
+
+mod coaxial;
+pub mod geometry;
+mod polar;
+mod results;
+mod rotor;
+mod settings;
+mod tip_loss;
+
+pub use coaxial::{CoaxialRotor, CoaxialState, loading_density_at};
+pub use geometry::{Chord, RotorGeometry, RotorSpec, StationGrid, Twist};
+pub use polar::LinearPolar;
+pub use results::{
+    CoaxialSolution, CoaxialTrim, CouplingReport, CouplingSample, IsolatedSolution, LossFactors,
+    ReferenceRotors, RotorPerformance, Sections, Sweep, SweepFailure, TrimReport,
+    coaxial_figure_of_merit_eq23, coaxial_figure_of_merit_eq24, figure_of_merit,
+};
+pub use rotor::{RotorModel, collective_guess};
+pub use settings::{CouplingTolerance, SolverSettings};
+pub use tip_loss::{NoTipLoss, PrandtlTipLoss};

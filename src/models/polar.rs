@@ -1,0 +1,47 @@
+//! The reference polar: linear lift, quadratic drag (SPEC §3).
+
+use crate::error::InputError;
+use crate::models::geometry::{finite, positive};
+use crate::traits::{LinearLift, Polar, Real};
+use serde::{Deserialize, Serialize};
+
+/// c_l = a α, c_d = d_0 + d_1 α + d_2 α² (α in radians).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinearPolar<T> {
+    /// Lift-curve slope a, per radian (> 0).
+    pub lift_slope: T,
+    /// Drag coefficients [d_0, d_1, d_2].
+    pub drag: [T; 3],
+}
+
+impl<T: Real> LinearPolar<T> {
+    /// A validated polar.
+    pub fn new(lift_slope: T, drag: [T; 3]) -> Result<Self, InputError> {
+        positive("lift_slope", lift_slope)?;
+        for (i, d) in drag.iter().enumerate() {
+            finite(&format!("cd[{i}]"), *d)?;
+        }
+        Ok(Self { lift_slope, drag })
+    }
+
+    /// Checks a polar built by hand (fields are public).
+    pub fn validate(&self) -> Result<(), InputError> {
+        Self::new(self.lift_slope, self.drag).map(|_| ())
+    }
+}
+
+impl<T: Real> Polar<T> for LinearPolar<T> {
+    fn cl(&self, alpha: T) -> T {
+        self.lift_slope * alpha
+    }
+    fn cd(&self, alpha: T) -> T {
+        self.drag[0] + self.drag[1] * alpha + self.drag[2] * alpha * alpha
+    }
+    fn linear_lift(&self) -> Option<LinearLift<T>> {
+        Some(LinearLift {
+            slope: self.lift_slope,
+            zero_lift_angle: T::zero(),
+        })
+    }
+}

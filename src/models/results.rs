@@ -1,0 +1,246 @@
+//! Results (SPEC §10): every output the paper shows, serde-serializable.
+
+use crate::inflow::RotorInflow;
+use crate::models::geometry::StationGrid;
+use crate::traits::Real;
+use serde::{Deserialize, Serialize};
+
+/// Figure of merit FM = C_T^{3/2} / (√2 C_P); `None` where it is undefined
+/// (C_T < 0 or C_P ≤ 0).
+pub fn figure_of_merit<T: Real>(ct: T, cp: T) -> Option<T> {
+    if ct >= T::zero() && cp > T::zero() {
+        Some(ct.pow_three_halves() / (T::from_f64(2.0).sqrt() * cp))
+    } else {
+        None
+    }
+}
+
+/// Coaxial figure of merit by eq. 23: (C_Tu + C_Tl)^{3/2} / (√2 (C_Pu + C_Pl)).
+pub fn coaxial_figure_of_merit_eq23<T: Real>(ct_u: T, ct_l: T, cp_u: T, cp_l: T) -> Option<T> {
+    figure_of_merit(ct_u + ct_l, cp_u + cp_l)
+}
+
+/// Coaxial figure of merit by eq. 24: (C_Tu^{3/2} + C_Tl^{3/2}) / (√2 (C_Pu + C_Pl)).
+pub fn coaxial_figure_of_merit_eq24<T: Real>(ct_u: T, ct_l: T, cp_u: T, cp_l: T) -> Option<T> {
+    let cp = cp_u + cp_l;
+    if ct_u >= T::zero() && ct_l >= T::zero() && cp > T::zero() {
+        Some((ct_u.pow_three_halves() + ct_l.pow_three_halves()) / (T::from_f64(2.0).sqrt() * cp))
+    } else {
+        None
+    }
+}
+
+/// One rotor's integrated performance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RotorPerformance<T> {
+    /// Thrust coefficient.
+    pub ct: T,
+    /// Power (= torque) coefficient.
+    pub cp: T,
+    /// Induced part of C_P (Σ λ dC_T, climb included).
+    pub cp_induced: T,
+    /// Profile part of C_P.
+    pub cp_profile: T,
+    /// Collective θ_0 (pitch at 0.75 R), degrees.
+    pub collective_deg: T,
+    /// FM = C_T^{3/2}/(√2 C_P); `None` where undefined.
+    pub fm: Option<T>,
+    /// Stations whose momentum equation had no admissible root (λ = D).
+    pub stations_without_root: usize,
+    /// Stations whose λ-F fixed point hit its cap.
+    pub stations_unconverged: usize,
+}
+
+impl<T: Real> RotorPerformance<T> {
+    /// From a solved rotor state at collective `collective` (radians).
+    pub fn from_inflow(state: &RotorInflow<T>, collective: T) -> Self {
+        Self {
+            ct: state.ct,
+            cp: state.cp(),
+            cp_induced: state.cp_induced,
+            cp_profile: state.cp_profile,
+            collective_deg: collective.to_degrees(),
+            fm: figure_of_merit(state.ct, state.cp()),
+            stations_without_root: state.stations_without_root,
+            stations_unconverged: state.stations_unconverged,
+        }
+    }
+}
+
+/// Sectional distributions along r.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sections<T> {
+    /// Station radii.
+    pub r: Vec<T>,
+    /// dC_T/dr.
+    pub dct_dr: Vec<T>,
+    /// Total inflow ratio λ.
+    pub inflow: Vec<T>,
+    /// Angle of attack, degrees.
+    pub alpha_deg: Vec<T>,
+    /// Tip-loss factor F.
+    pub tip_loss: Vec<T>,
+}
+
+impl<T: Real> Sections<T> {
+    /// From a solved rotor state.
+    pub fn from_inflow(grid: &StationGrid<T>, state: &RotorInflow<T>) -> Self {
+        Self {
+            r: grid.r.clone(),
+            dct_dr: state.loading.clone(),
+            inflow: state.inflow.clone(),
+            alpha_deg: state.alpha.iter().map(|a| a.to_degrees()).collect(),
+            tip_loss: state.tip_loss.clone(),
+        }
+    }
+}
+
+/// An isolated rotor's solution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IsolatedSolution<T> {
+    /// Climb inflow ratio λ_c.
+    pub climb_ratio: T,
+    /// Integrated performance.
+    pub performance: RotorPerformance<T>,
+    /// Distributions.
+    pub sections: Sections<T>,
+    /// Trim iterations (0 at a prescribed collective).
+    pub trim_iterations: usize,
+    /// Final trim residual |C_T − C_T,req| (0 at a prescribed collective).
+    pub trim_residual: T,
+}
+
+/// C_T of both rotors after one coupling sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CouplingSample<T> {
+    /// Upper rotor C_T.
+    pub ct_upper: T,
+    /// Lower rotor C_T.
+    pub ct_lower: T,
+}
+
+/// How the coupling iteration (SPEC §8) ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CouplingReport<T> {
+    /// Sweeps done.
+    pub sweeps: usize,
+    /// Largest |ΔC_T| over the last sweep.
+    pub delta_ct: T,
+    /// Largest |ΔC_P| over the last sweep.
+    pub delta_cp: T,
+}
+
+/// A coaxial pair solved at given collectives.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CoaxialSolution<T> {
+    /// Separation Z/d.
+    pub z_over_d: T,
+    /// Climb inflow ratio λ_c.
+    pub climb_ratio: T,
+    /// Upper rotor.
+    pub upper: RotorPerformance<T>,
+    /// Lower rotor.
+    pub lower: RotorPerformance<T>,
+    /// Upper-to-lower wake contraction K_u (the wake model's output).
+    pub ku: T,
+    /// Lower-to-far-wake contraction K_l = K_t / K_u.
+    pub kl: T,
+    /// C_Tl / C_Tu (`None` when C_Tu = 0).
+    pub thrust_ratio: Option<T>,
+    /// Coaxial FM by eq. 23.
+    pub fm_coax_eq23: Option<T>,
+    /// Coaxial FM by eq. 24 (Ramasamy's modified FM).
+    pub fm_coax_eq24: Option<T>,
+    /// Upper rotor distributions.
+    pub upper_sections: Sections<T>,
+    /// Lower rotor distributions.
+    pub lower_sections: Sections<T>,
+    /// The coupling iteration of the final solve.
+    pub coupling: CouplingReport<T>,
+}
+
+/// The isolated reference rotors of SPEC §10 (upper geometry, same climb).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReferenceRotors<T> {
+    /// Induced C_P of the 2N_b-blade rotor trimmed to C_T,req (κ_sep).
+    pub cp_induced_double_blades: T,
+    /// Induced C_P of the N_b-blade rotor trimmed to C_T,req/2 (κ_int, κ_u/l).
+    pub cp_induced_half_thrust: T,
+    /// FM of the N_b-blade rotor at C_T,req/2.
+    pub fm_half_thrust: Option<T>,
+    /// Collective of the N_b-blade rotor at C_T,req/2, degrees.
+    pub collective_half_thrust_deg: T,
+}
+
+/// Coaxial loss and interference factors (SPEC §10, eqs. 26-27).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LossFactors<T> {
+    /// κ_sep = P_i,coax / P_i(2N_b blades, C_T,req).
+    pub kappa_sep: T,
+    /// κ_int = P_i,coax / (2 P_i(N_b blades, C_T,req/2)).
+    pub kappa_int: T,
+    /// Induced-power ratio of the upper rotor, P_i,u / P_i,single (eq. 27;
+    /// the paper's second meaning of K_u).
+    pub induced_power_ratio_upper: T,
+    /// Induced-power ratio of the lower rotor (eq. 27).
+    pub induced_power_ratio_lower: T,
+    /// κ_u (eq. 26); `None` when C_Tu ≤ 0.
+    pub kappa_upper: Option<T>,
+    /// κ_l (eq. 26); `None` when C_Tl ≤ 0.
+    pub kappa_lower: Option<T>,
+}
+
+/// How a coaxial trim went.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrimReport<T> {
+    /// Accepted trim iterations.
+    pub iterations: usize,
+    /// Residual evaluations (each a full coupling solve).
+    pub evaluations: usize,
+    /// Final ‖F‖₂ = ‖[C_Qu − C_Ql, C_Tu + C_Tl − C_T,req]‖₂.
+    pub residual_norm: T,
+    /// ‖F‖₂ at the start and after each trim iteration.
+    pub residual_history: Vec<T>,
+    /// Coupling sweeps over all evaluations.
+    pub coupling_sweeps: usize,
+    /// C_T of both rotors at every coupling sweep of every evaluation, in
+    /// order (the paper's Fig. 8).
+    pub coupling_history: Vec<CouplingSample<T>>,
+}
+
+/// A coaxial pair trimmed to torque balance and total thrust.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CoaxialTrim<T> {
+    /// Required total thrust C_T,req.
+    pub ct_required: T,
+    /// The solution at the trimmed collectives.
+    pub solution: CoaxialSolution<T>,
+    /// Loss and interference factors.
+    pub losses: LossFactors<T>,
+    /// The isolated reference rotors behind the loss factors.
+    pub reference: ReferenceRotors<T>,
+    /// How the trim went.
+    pub trim: TrimReport<T>,
+}
+
+/// A point of a sweep that could not be trimmed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepFailure<T> {
+    /// Separation Z/d.
+    pub z_over_d: T,
+    /// The error, as text.
+    pub error: String,
+}
+
+/// A sweep over separations at one C_T,req.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sweep<T> {
+    /// Required total thrust.
+    pub ct_required: T,
+    /// Climb inflow ratio.
+    pub climb_ratio: T,
+    /// Trimmed points, in the order asked.
+    pub points: Vec<CoaxialTrim<T>>,
+    /// Points that could not be trimmed.
+    pub failures: Vec<SweepFailure<T>>,
+}

@@ -1,0 +1,182 @@
+//! One rotor: geometry, polar and tip loss; the isolated rotor (SPEC §5) at
+//! a collective and trimmed to a thrust.
+
+use crate::error::{InputError, SolveError};
+use crate::inflow::{RotorInflow, isolated_coefficients, solve_rotor_stations};
+use crate::models::geometry::{RotorGeometry, StationGrid, finite};
+use crate::models::results::{IsolatedSolution, RotorPerformance, Sections};
+use crate::models::settings::SolverSettings;
+use crate::traits::{Polar, Real, Residual, ResidualFailure, StopReason, TipLoss, TrimSolver};
+
+/// A rotor ready to solve: validated geometry, its station grid, a polar and
+/// a tip-loss model.
+#[derive(Debug, Clone)]
+pub struct RotorModel<T: Real, P, L> {
+    geometry: RotorGeometry<T>,
+    grid: StationGrid<T>,
+    solidity: T,
+    /// Section polar.
+    pub polar: P,
+    /// Tip-loss model.
+    pub tip_loss: L,
+}
+
+/// Rejects a non-finite climb ratio or a descent.
+pub(crate) fn check_climb<T: Real>(climb: T) -> Result<(), InputError> {
+    finite("climb_ratio", climb)?;
+    if climb < T::zero() {
+        return Err(InputError::new(
+            "climb_ratio",
+            format!("must be ≥ 0 (hover or climb; descent is outside momentum theory), got {}", climb.to_f64()),
+        ));
+    }
+    Ok(())
+}
+
+/// Rejects a required thrust that is not finite and positive.
+pub(crate) fn check_thrust<T: Real>(ct: T) -> Result<(), InputError> {
+    finite("ct", ct)?;
+    if !(ct > T::zero()) {
+        return Err(InputError::new("ct", format!("must be > 0, got {}", ct.to_f64())));
+    }
+    if ct > T::from_f64(0.2) {
+        return Err(InputError::new("ct", format!("must be ≤ 0.2 (far beyond any hovering rotor), got {}", ct.to_f64())));
+    }
+    Ok(())
+}
+
+/// Rejects a non-finite collective or one beyond ±90°.
+pub(crate) fn check_collective<T: Real>(field: &str, theta: T) -> Result<(), InputError> {
+    finite(field, theta)?;
+    if theta.abs() > T::pi() / T::from_f64(2.0) {
+        return Err(InputError::new(field, format!("must lie within ±90°, got {}°", theta.to_degrees().to_f64())));
+    }
+    Ok(())
+}
+
+/// A first guess of the collective for thrust C_T: uniform inflow
+/// λ = λ_c/2 + √(λ_c²/4 + C_T/2) and C_T = (σa/2)(θ/3 − λ/2) (blade-element
+/// theory over the full span), with a = 2π when the polar is not linear.
+pub fn collective_guess<T: Real, P: Polar<T>>(polar: &P, solidity: T, ct: T, climb: T) -> T {
+    let a = polar.linear_lift().map(|l| l.slope).unwrap_or(T::from_f64(2.0) * T::pi());
+    let half = T::from_f64(0.5);
+    let lambda = half * climb + (climb * climb / T::from_f64(4.0) + half * ct.max(T::zero())).sqrt();
+    let theta = T::from_f64(6.0) * ct / (solidity * a) + T::from_f64(1.5) * lambda;
+    theta.min(T::from_f64(0.6)).max(-T::from_f64(0.6))
+}
+
+impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
+    /// A rotor from a validated geometry.
+    pub fn new(geometry: RotorGeometry<T>, polar: P, tip_loss: L) -> Self {
+        let grid = geometry.grid();
+        let solidity = geometry.thrust_weighted_solidity();
+        Self { geometry, grid, solidity, polar, tip_loss }
+    }
+
+    /// The geometry.
+    pub fn geometry(&self) -> &RotorGeometry<T> {
+        &self.geometry
+    }
+    /// The station grid.
+    pub fn grid(&self) -> &StationGrid<T> {
+        &self.grid
+    }
+    /// Thrust-weighted solidity (SPEC §2).
+    pub fn solidity(&self) -> T {
+        self.solidity
+    }
+
+    /// The same rotor with another blade count.
+    pub fn with_blades(&self, blades: usize) -> Result<Self, InputError>
+    where
+        P: Clone,
+        L: Clone,
+    {
+        Ok(Self::new(self.geometry.with_blades(blades)?, self.polar.clone(), self.tip_loss.clone()))
+    }
+
+    /// Solves the isolated stations into `state` (SPEC §5).
+    pub(crate) fn solve_isolated_into(&self, collective: T, climb: T, settings_station: &crate::inflow::StationTolerance<T>, state: &mut RotorInflow<T>) {
+        let coeffs = isolated_coefficients(climb);
+        solve_rotor_stations(&self.grid, &self.polar, &self.tip_loss, collective, settings_station, state, |_, _| coeffs);
+    }
+
+    fn isolated_result(&self, collective: T, climb: T, state: &RotorInflow<T>, iterations: usize, residual: T) -> Result<IsolatedSolution<T>, SolveError> {
+        if !(state.ct.is_finite() && state.cp().is_finite()) {
+            return Err(SolveError::NonFinite { what: "isolated rotor C_T or C_P".into(), sweeps: 0 });
+        }
+        Ok(IsolatedSolution {
+            climb_ratio: climb,
+            performance: RotorPerformance::from_inflow(state, collective),
+            sections: Sections::from_inflow(&self.grid, state),
+            trim_iterations: iterations,
+            trim_residual: residual,
+        })
+    }
+
+    /// The isolated rotor at collective `collective` (radians, pitch at
+    /// 0.75 R) and climb ratio λ_c (SPEC §5).
+    pub fn solve_isolated<S>(&self, collective: T, climb: T, settings: &SolverSettings<T, S>) -> Result<IsolatedSolution<T>, SolveError> {
+        check_collective("collective", collective)?;
+        check_climb(climb)?;
+        let mut state = RotorInflow::unloaded(self.grid.len(), climb);
+        self.solve_isolated_into(collective, climb, &settings.station, &mut state);
+        self.isolated_result(collective, climb, &state, 0, T::zero())
+    }
+
+    /// The isolated rotor trimmed to thrust `ct` at climb ratio λ_c.
+    pub fn trim_isolated<S: TrimSolver<T>>(&self, ct: T, climb: T, settings: &SolverSettings<T, S>) -> Result<IsolatedSolution<T>, SolveError> {
+        check_thrust(ct)?;
+        check_climb(climb)?;
+        let mut problem = IsolatedTrim {
+            rotor: self,
+            ct,
+            climb,
+            station: settings.station,
+            state: RotorInflow::unloaded(self.grid.len(), climb),
+        };
+        let x0 = [collective_guess(&self.polar, self.solidity, ct, climb)];
+        let out = settings.trim.solve(&mut problem, &x0);
+        if out.stop != StopReason::Converged {
+            return Err(SolveError::TrimNotConverged {
+                problem: "isolated rotor",
+                reason: out.stop,
+                iterations: out.iterations,
+                evaluations: out.evaluations,
+                residual_norm: out.residual_norm.to_f64(),
+                tolerance: settings.trim.tolerance().to_f64(),
+            });
+        }
+        let theta = out.x[0];
+        let mut state = problem.state;
+        self.solve_isolated_into(theta, climb, &settings.station, &mut state);
+        self.isolated_result(theta, climb, &state, out.iterations, (state.ct - ct).abs())
+    }
+}
+
+/// The isolated trim residual F(θ) = C_T(θ) − C_T,req.
+struct IsolatedTrim<'a, T: Real, P, L> {
+    rotor: &'a RotorModel<T, P, L>,
+    ct: T,
+    climb: T,
+    station: crate::inflow::StationTolerance<T>,
+    state: RotorInflow<T>,
+}
+
+impl<T: Real, P: Polar<T>, L: TipLoss<T>> Residual<T> for IsolatedTrim<'_, T, P, L> {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn evaluate(&mut self, x: &[T], f: &mut [T]) -> Result<(), ResidualFailure> {
+        if check_collective("collective", x[0]).is_err() {
+            return Err(ResidualFailure { reason: "collective beyond ±90°".into() });
+        }
+        self.rotor.solve_isolated_into(x[0], self.climb, &self.station, &mut self.state);
+        f[0] = self.state.ct - self.ct;
+        if f[0].is_finite() {
+            Ok(())
+        } else {
+            Err(ResidualFailure { reason: "non-finite thrust".into() })
+        }
+    }
+}

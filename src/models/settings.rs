@@ -1,0 +1,50 @@
+//! Solver settings: tolerances and caps of every iteration.
+
+use crate::inflow::StationTolerance;
+use crate::traits::Real;
+use crate::trim::Broyden;
+
+/// Convergence of the coupling iteration (SPEC §8).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CouplingTolerance<T> {
+    /// |ΔC_T| between sweeps, both rotors (paper: 7e-10).
+    pub ct: T,
+    /// |ΔC_P| between sweeps, both rotors (paper: 7e-11).
+    pub cp: T,
+    /// Cap on sweeps; reaching it is an error.
+    pub max_sweeps: usize,
+}
+
+impl<T: Real> Default for CouplingTolerance<T> {
+    fn default() -> Self {
+        Self { ct: T::from_f64(7e-10), cp: T::from_f64(7e-11), max_sweeps: 500 }
+    }
+}
+
+impl<T: Real> CouplingTolerance<T> {
+    /// The tolerances in force for coefficients of size `ct`, `cp`: the
+    /// configured ones, raised to a rounding floor of 16 ε times the value
+    /// where the precision cannot reach them (f32 cannot reach 7e-10 on a
+    /// C_T of 0.01).
+    pub fn effective(&self, ct: T, cp: T) -> (T, T) {
+        let floor = T::epsilon() * T::from_f64(16.0);
+        (self.ct.max(floor * ct.abs()), self.cp.max(floor * cp.abs()))
+    }
+}
+
+/// Every tolerance of a solve. `S` is the trim solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverSettings<T, S = Broyden<T>> {
+    /// Each station's λ-F fixed point.
+    pub station: StationTolerance<T>,
+    /// The rotor-to-rotor coupling iteration.
+    pub coupling: CouplingTolerance<T>,
+    /// The trim solver (isolated and coaxial trims).
+    pub trim: S,
+}
+
+impl<T: Real> Default for SolverSettings<T> {
+    fn default() -> Self {
+        Self { station: StationTolerance::default(), coupling: CouplingTolerance::default(), trim: Broyden::default() }
+    }
+}

@@ -1,0 +1,93 @@
+//! Tip-loss models (SPEC §4).
+
+use crate::traits::{Real, TipLoss, TipLossInput};
+use serde::{Deserialize, Serialize};
+
+/// No tip loss: F = 1.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct NoTipLoss;
+
+impl<T: Real> TipLoss<T> for NoTipLoss {
+    fn factor(&self, _input: &TipLossInput<T>) -> T {
+        T::one()
+    }
+    fn is_constant(&self) -> bool {
+        true
+    }
+}
+
+/// Prandtl's tip loss: F = (2/π) arccos(exp(−f)),
+/// f = (N_b/2)(r_tip − r)/(r |φ|), φ = λ/r (SPEC §4).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct PrandtlTipLoss;
+
+/// Beyond this exponent, exp(−f) < 2e-22 and F = 1 to every precision; the
+/// cut also keeps F defined at φ = 0 (the formula's limit, SPEC §4).
+const PRANDTL_EXPONENT_CUT: f64 = 50.0;
+
+/// Smallest F returned, so that T/F stays finite at a station on the tip.
+const PRANDTL_FLOOR: f64 = 1e-6;
+
+/// Prandtl's exponent times |λ|: (N_b/2)(r_tip − r), SPEC §4.
+fn prandtl_exponent_numerator<T: Real>(blades: T, tip_radius: T, r: T) -> T {
+    T::from_f64(0.5) * blades * (tip_radius - r)
+}
+
+/// Prandtl's factor from its exponent f ≥ 0: (2/π) arccos(e^{−f}).
+fn prandtl_factor_from_exponent<T: Real>(f: T) -> T {
+    T::from_f64(2.0) / T::pi() * (-f).exp().acos()
+}
+
+impl<T: Real> TipLoss<T> for PrandtlTipLoss {
+    fn factor(&self, input: &TipLossInput<T>) -> T {
+        let num = prandtl_exponent_numerator(input.blades, input.tip_radius, input.r);
+        let phi_r = input.inflow.abs(); // r |φ| = |λ|
+        if !(num > T::zero()) {
+            return T::from_f64(PRANDTL_FLOOR);
+        }
+        if !(phi_r * T::from_f64(PRANDTL_EXPONENT_CUT) > num) {
+            return T::one();
+        }
+        prandtl_factor_from_exponent(num / phi_r).max(T::from_f64(PRANDTL_FLOOR))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn input(r: f64, inflow: f64) -> TipLossInput<f64> {
+        TipLossInput {
+            r,
+            inflow,
+            blades: 3.0,
+            root_radius: 0.2,
+            tip_radius: 1.0,
+        }
+    }
+
+    #[test]
+    fn prandtl_by_hand() {
+        // f = 1.5 · 0.1 / 0.05 = 3; F = (2/π) acos(e^-3).
+        let f = PrandtlTipLoss.factor(&input(0.9, 0.05));
+        let expect = 2.0 / std::f64::consts::PI * (-3.0_f64).exp().acos();
+        assert!((f - expect).abs() < 1e-15);
+    }
+
+    #[test]
+    fn prandtl_is_even_in_inflow_and_one_at_zero_inflow() {
+        let a = PrandtlTipLoss.factor(&input(0.95, 0.04));
+        let b = PrandtlTipLoss.factor(&input(0.95, -0.04));
+        assert_eq!(a, b);
+        assert_eq!(PrandtlTipLoss.factor(&input(0.95, 0.0)), 1.0);
+        // f = 1.5 · 0.7 / 0.05 = 21: F = 1 − (2/π) e^{−21} to first order.
+        let inboard = PrandtlTipLoss.factor(&input(0.3, 0.05));
+        assert!((inboard - (1.0 - 2.0 / std::f64::consts::PI * (-21.0_f64).exp())).abs() < 1e-15);
+    }
+
+    #[test]
+    fn prandtl_stays_positive_at_the_tip() {
+        let f = PrandtlTipLoss.factor(&input(1.0, 0.05));
+        assert!(f > 0.0 && f.is_finite());
+    }
+}

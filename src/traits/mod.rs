@@ -1,0 +1,23 @@
+//! The plug-in points of the model: small, orthogonal traits.
+//!
+//! A polar knows nothing of rotors, a tip-loss model knows one station, a wake
+//! model maps a separation to a contraction, a coupling model turns the other
+//! rotor's data into the coefficients of a station's momentum equation, and a
+//! trim solver finds a root of a residual it knows nothing about. The paper's
+//! model is one combination: [`crate::models::LinearPolar`],
+//! [`crate::models::PrandtlTipLoss`], [`crate::wake::Landgrebe`],
+//! [`crate::inflow::PaperCoupling`] and [`crate::trim::Broyden`].
+
+mod coupling;
+mod polar;
+mod real;
+mod tip_loss;
+mod trim;
+mod wake;
+
+pub use coupling::{CoaxialCoupling, LowerStationInput, StationCoefficients, UpperStationInput};
+pub use polar::{LinearLift, Polar};
+pub use real::Real;
+pub use tip_loss::{TipLoss, TipLossInput};
+pub use trim::{Residual, ResidualFailure, StopReason, TrimOutcome, TrimSolver};
+pub use wake::{WakeContraction, WakeInput};

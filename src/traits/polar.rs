@@ -1,0 +1,53 @@
+//! Airfoil polar: section lift and drag coefficients against angle of attack.
+
+use super::Real;
+
+/// A linear lift curve c_l = a (α − α_0), which lets the station equation be
+/// solved in closed form (SPEC §6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearLift<T> {
+    /// Lift-curve slope a, per radian.
+    pub slope: T,
+    /// Zero-lift angle α_0, radians.
+    pub zero_lift_angle: T,
+}
+
+/// Section aerodynamics of an airfoil. Knows nothing of rotors.
+///
+/// Implement `cl` and `cd`; implement `linear_lift` only when `cl` is exactly
+/// linear in α, which unlocks the closed-form station solution. Any other polar
+/// is solved station by station with a safeguarded root finder.
+pub trait Polar<T: Real> {
+    /// Lift coefficient at angle of attack `alpha` (radians).
+    fn cl(&self, alpha: T) -> T;
+    /// Profile-drag coefficient at angle of attack `alpha` (radians).
+    fn cd(&self, alpha: T) -> T;
+    /// `Some` when c_l is exactly linear in α over all α.
+    fn linear_lift(&self) -> Option<LinearLift<T>> {
+        None
+    }
+}
+
+impl<T: Real, P: Polar<T> + ?Sized> Polar<T> for &P {
+    fn cl(&self, alpha: T) -> T {
+        (**self).cl(alpha)
+    }
+    fn cd(&self, alpha: T) -> T {
+        (**self).cd(alpha)
+    }
+    fn linear_lift(&self) -> Option<LinearLift<T>> {
+        (**self).linear_lift()
+    }
+}
+
+impl<T: Real, P: Polar<T> + ?Sized> Polar<T> for Box<P> {
+    fn cl(&self, alpha: T) -> T {
+        (**self).cl(alpha)
+    }
+    fn cd(&self, alpha: T) -> T {
+        (**self).cd(alpha)
+    }
+    fn linear_lift(&self) -> Option<LinearLift<T>> {
+        (**self).linear_lift()
+    }
+}

@@ -1,0 +1,48 @@
+//! Tip-loss models: the factor F that divides a station's own loading.
+
+use super::Real;
+
+/// What a tip-loss model may use at one station.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TipLossInput<T> {
+    /// Station radius r (by R).
+    pub r: T,
+    /// Total inflow ratio λ at the station (may be negative: upwash).
+    pub inflow: T,
+    /// Blade count of this rotor.
+    pub blades: T,
+    /// Root cutout r_root of this rotor.
+    pub root_radius: T,
+    /// Tip radius r_tip of this rotor.
+    pub tip_radius: T,
+}
+
+/// A tip-loss factor F(r, λ) in (0, 1]. Each station's inflow and F are
+/// iterated to a fixed point by the station solver.
+pub trait TipLoss<T: Real> {
+    /// The loss factor at one station. Must be finite and positive for every
+    /// finite input (including λ = 0 and λ < 0).
+    fn factor(&self, input: &TipLossInput<T>) -> T;
+    /// True when the factor never depends on λ (no fixed point needed).
+    fn is_constant(&self) -> bool {
+        false
+    }
+}
+
+impl<T: Real, L: TipLoss<T> + ?Sized> TipLoss<T> for &L {
+    fn factor(&self, input: &TipLossInput<T>) -> T {
+        (**self).factor(input)
+    }
+    fn is_constant(&self) -> bool {
+        (**self).is_constant()
+    }
+}
+
+impl<T: Real, L: TipLoss<T> + ?Sized> TipLoss<T> for Box<L> {
+    fn factor(&self, input: &TipLossInput<T>) -> T {
+        (**self).factor(input)
+    }
+    fn is_constant(&self) -> bool {
+        (**self).is_constant()
+    }
+}

@@ -1,0 +1,307 @@
+//! Trim solvers. [`Broyden`] is the paper's method (eq. 22 and steps 1-10)
+//! with the safeguards SPEC §9 asks for.
+
+mod dense;
+
+pub use dense::invert_in_place;
+
+use crate::traits::{Real, Residual, StopReason, TrimOutcome, TrimSolver};
+
+/// Broyden's method with a finite-difference initial Jacobian and the
+/// inverse update A⁻¹ ← A⁻¹ + (s − A⁻¹y) sᵀA⁻¹ / (sᵀA⁻¹y) (SPEC §9),
+/// safeguarded by a step limit, backtracking on ‖F‖₂, and a fresh
+/// finite-difference Jacobian whenever a step fails or progress stalls.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Broyden<T> {
+    /// Converged when ‖F‖₂ is below this (reference 1e-8).
+    pub tolerance: T,
+    /// Cap on accepted iterations.
+    pub max_iterations: usize,
+    /// Cap on residual evaluations (finite differences included).
+    pub max_evaluations: usize,
+    /// Largest step in any one unknown, in the unknowns' units.
+    pub max_step: T,
+    /// Relative finite-difference step for the Jacobian.
+    pub fd_step: T,
+    /// Step halvings tried before a fresh Jacobian.
+    pub max_backtracks: usize,
+}
+
+impl<T: Real> Default for Broyden<T> {
+    /// tolerance max(1e-8, 10 ε), 50 iterations, 400 evaluations, steps of
+    /// at most 0.05 (≈ 2.9° for collectives), finite-difference step
+    /// max(1e-5, 10 √ε), 10 halvings.
+    fn default() -> Self {
+        let eps = T::epsilon();
+        Self {
+            tolerance: T::from_f64(1e-8).max(T::from_f64(10.0) * eps),
+            max_iterations: 50,
+            max_evaluations: 400,
+            max_step: T::from_f64(0.05),
+            fd_step: T::from_f64(1e-5).max(T::from_f64(10.0) * eps.sqrt()),
+            max_backtracks: 10,
+        }
+    }
+}
+
+/// Euclidean norm ‖v‖₂.
+pub fn norm2<T: Real>(v: &[T]) -> T {
+    v.iter().fold(T::zero(), |a, &b| a + b * b).sqrt()
+}
+
+fn all_finite<T: Real>(v: &[T]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+struct Counter<'a, T: Real, R: Residual<T>> {
+    problem: &'a mut R,
+    evaluations: usize,
+    _t: std::marker::PhantomData<T>,
+}
+
+impl<T: Real, R: Residual<T>> Counter<'_, T, R> {
+    /// Evaluates F; a failure or a non-finite F counts as no value.
+    fn eval(&mut self, x: &[T], f: &mut [T]) -> bool {
+        self.evaluations += 1;
+        self.problem.evaluate(x, f).is_ok() && all_finite(f)
+    }
+}
+
+impl<T: Real> Broyden<T> {
+    /// The inverse of a forward-difference Jacobian at (x, f), column by
+    /// column (eq. 22); a column whose forward point fails is tried backward.
+    fn finite_difference_inverse<R: Residual<T>>(
+        &self,
+        c: &mut Counter<'_, T, R>,
+        x: &[T],
+        f: &[T],
+        inverse: &mut [T],
+    ) -> bool {
+        let n = x.len();
+        let mut xp = x.to_vec();
+        let mut fp = vec![T::zero(); n];
+        for j in 0..n {
+            let h = self.fd_step * T::one().max(x[j].abs());
+            let mut ok = false;
+            for sign in [T::one(), -T::one()] {
+                xp[j] = x[j] + sign * h;
+                if c.eval(&xp, &mut fp) {
+                    for i in 0..n {
+                        inverse[i * n + j] = (fp[i] - f[i]) / (sign * h);
+                    }
+                    ok = true;
+                    break;
+                }
+            }
+            xp[j] = x[j];
+            if !ok {
+                return false;
+            }
+        }
+        invert_in_place(n, inverse)
+    }
+
+    /// Broyden's inverse update (step 8); false when sᵀA⁻¹y vanishes.
+    fn update_inverse(n: usize, inverse: &mut [T], s: &[T], y: &[T]) -> bool {
+        let hy: Vec<T> = (0..n).map(|i| (0..n).fold(T::zero(), |a, k| a + inverse[i * n + k] * y[k])).collect();
+        let sth: Vec<T> = (0..n).map(|j| (0..n).fold(T::zero(), |a, k| a + s[k] * inverse[k * n + j])).collect();
+        let denom = (0..n).fold(T::zero(), |a, k| a + s[k] * hy[k]);
+        let scale = norm2(s) * norm2(&hy);
+        if !(denom.abs() > T::epsilon() * scale) || !denom.is_finite() {
+            return false;
+        }
+        for i in 0..n {
+            for j in 0..n {
+                inverse[i * n + j] += (s[i] - hy[i]) * sth[j] / denom;
+            }
+        }
+        all_finite(inverse)
+    }
+}
+
+impl<T: Real> TrimSolver<T> for Broyden<T> {
+    fn tolerance(&self) -> T {
+        self.tolerance
+    }
+
+    fn solve<R: Residual<T>>(&self, problem: &mut R, x0: &[T]) -> TrimOutcome<T> {
+        let n = problem.dim();
+        let mut c = Counter { problem, evaluations: 0, _t: std::marker::PhantomData };
+        let mut x = x0.to_vec();
+        let mut f = vec![T::zero(); n];
+        let outcome = |x: Vec<T>, f: Vec<T>, it, ev, history: Vec<T>, stop| {
+            let residual_norm = norm2(&f);
+            TrimOutcome { x, residual: f, residual_norm, iterations: it, evaluations: ev, history, stop }
+        };
+        if !all_finite(&x) {
+            return outcome(x, f, 0, 0, vec![], StopReason::StartFailed("non-finite start".into()));
+        }
+        if !c.eval(&x, &mut f) {
+            let ev = c.evaluations;
+            return outcome(
+                x,
+                f,
+                0,
+                ev,
+                vec![],
+                StopReason::StartFailed("the residual could not be evaluated at the start".into()),
+            );
+        }
+        let mut norm = norm2(&f);
+        let mut history = vec![norm];
+        if norm < self.tolerance {
+            return outcome(x, f, 0, c.evaluations, history, StopReason::Converged);
+        }
+        let mut inverse = vec![T::zero(); n * n];
+        if !self.finite_difference_inverse(&mut c, &x, &f, &mut inverse) {
+            let ev = c.evaluations;
+            return outcome(x, f, 0, ev, history, StopReason::SingularJacobian);
+        }
+        let mut fresh = true;
+        let mut iterations = 0;
+        let (mut xn, mut fnew, mut step) = (vec![T::zero(); n], vec![T::zero(); n], vec![T::zero(); n]);
+        let (mut s, mut y) = (vec![T::zero(); n], vec![T::zero(); n]);
+        while iterations < self.max_iterations {
+            if c.evaluations >= self.max_evaluations {
+                break;
+            }
+            // Steps 4 and 9: θ ← θ − A⁻¹ F, limited to max_step per unknown.
+            for i in 0..n {
+                step[i] = -(0..n).fold(T::zero(), |a, k| a + inverse[i * n + k] * f[k]);
+            }
+            let biggest = step.iter().fold(T::zero(), |a, v| a.max(v.abs()));
+            if biggest > self.max_step {
+                let shrink = self.max_step / biggest;
+                step.iter_mut().for_each(|v| *v *= shrink);
+            }
+            let mut t = T::one();
+            let mut accepted = false;
+            for _ in 0..=self.max_backtracks {
+                for i in 0..n {
+                    xn[i] = x[i] + t * step[i];
+                }
+                if c.eval(&xn, &mut fnew) {
+                    let nn = norm2(&fnew);
+                    if nn < (T::one() - T::from_f64(1e-4) * t) * norm {
+                        accepted = true;
+                        break;
+                    }
+                }
+                t *= T::from_f64(0.5);
+            }
+            if !accepted {
+                if fresh {
+                    let ev = c.evaluations;
+                    return outcome(x, f, iterations, ev, history, StopReason::NoProgress);
+                }
+                if !self.finite_difference_inverse(&mut c, &x, &f, &mut inverse) {
+                    let ev = c.evaluations;
+                    return outcome(x, f, iterations, ev, history, StopReason::SingularJacobian);
+                }
+                fresh = true;
+                continue;
+            }
+            // Steps 6-8: y = ΔF, s = Δθ, rank-one update of the inverse.
+            for i in 0..n {
+                s[i] = xn[i] - x[i];
+                y[i] = fnew[i] - f[i];
+            }
+            x.copy_from_slice(&xn);
+            f.copy_from_slice(&fnew);
+            let previous = norm;
+            norm = norm2(&f);
+            history.push(norm);
+            iterations += 1;
+            if norm < self.tolerance {
+                return outcome(x, f, iterations, c.evaluations, history, StopReason::Converged);
+            }
+            // A poor Broyden direction (little progress or a failed update)
+            // gets a fresh Jacobian; otherwise update.
+            let stalled = norm > T::from_f64(0.9) * previous;
+            if stalled || !Self::update_inverse(n, &mut inverse, &s, &y) {
+                if !self.finite_difference_inverse(&mut c, &x, &f, &mut inverse) {
+                    let ev = c.evaluations;
+                    return outcome(x, f, iterations, ev, history, StopReason::SingularJacobian);
+                }
+                fresh = true;
+            } else {
+                fresh = false;
+            }
+        }
+        let ev = c.evaluations;
+        outcome(x, f, iterations, ev, history, StopReason::IterationCap)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::traits::ResidualFailure;
+
+    struct Quadratic;
+    impl Residual<f64> for Quadratic {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn evaluate(&mut self, x: &[f64], f: &mut [f64]) -> Result<(), ResidualFailure> {
+            f[0] = x[0] * x[0] + x[1] - 3.0;
+            f[1] = x[0] - x[1] * x[1] + 1.0;
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn solves_a_small_nonlinear_system() {
+        let out = Broyden::default().solve(&mut Quadratic, &[1.2, 1.2]);
+        assert_eq!(out.stop, StopReason::Converged, "{out:?}");
+        let (a, b) = (out.x[0], out.x[1]);
+        assert!((a * a + b - 3.0).abs() < 1e-8 && (a - b * b + 1.0).abs() < 1e-8);
+        assert!(out.residual_norm < 1e-8);
+        assert_eq!(out.history.len(), out.iterations + 1);
+    }
+
+    struct NoRoot;
+    impl Residual<f64> for NoRoot {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn evaluate(&mut self, x: &[f64], f: &mut [f64]) -> Result<(), ResidualFailure> {
+            f[0] = x[0] * x[0] + 1.0;
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn reports_no_solution_instead_of_looping() {
+        let out = Broyden::default().solve(&mut NoRoot, &[0.3]);
+        assert_ne!(out.stop, StopReason::Converged);
+        assert!(out.evaluations <= Broyden::<f64>::default().max_evaluations + 10);
+    }
+
+    struct FailsFar;
+    impl Residual<f64> for FailsFar {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn evaluate(&mut self, x: &[f64], f: &mut [f64]) -> Result<(), ResidualFailure> {
+            if x[0] > 0.6 {
+                return Err(ResidualFailure { reason: "out of range".into() });
+            }
+            f[0] = x[0] - 0.5;
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn backs_off_from_points_where_the_residual_fails() {
+        let out = Broyden { max_step: 10.0, ..Broyden::default() }.solve(&mut FailsFar, &[-5.0]);
+        assert_eq!(out.stop, StopReason::Converged);
+        assert!((out.x[0] - 0.5).abs() < 1e-8);
+    }
+
+    #[test]
+    fn start_failure_is_reported() {
+        let out = Broyden::default().solve(&mut FailsFar, &[1.0]);
+        assert!(matches!(out.stop, StopReason::StartFailed(_)));
+    }
+}
