@@ -1,7 +1,9 @@
 //! Built-in cases.
 
 use crate::inflow::PaperCoupling;
-use crate::models::{Chord, CoaxialRotor, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist};
+use crate::models::{
+    Chord, CoaxialRotor, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist,
+};
 use crate::traits::Real;
 use crate::wake::Landgrebe;
 
@@ -25,7 +27,10 @@ pub fn ramasamy_geometry<T: Real>(stations: usize) -> RotorSpec<T> {
 /// The built-in polar until calibrated polars exist: a = 5.73,
 /// c_d = 0.0087 − 0.0216 α + 0.400 α².
 pub fn ramasamy_polar<T: Real>() -> LinearPolar<T> {
-    LinearPolar { lift_slope: T::from_f64(5.73), drag: [T::from_f64(0.0087), T::from_f64(-0.0216), T::from_f64(0.400)] }
+    LinearPolar {
+        lift_slope: T::from_f64(5.73),
+        drag: [T::from_f64(0.0087), T::from_f64(-0.0216), T::from_f64(0.400)],
+    }
 }
 
 /// The paper's coaxial Ramasamy case: both rotors alike, A = 0.5, B = 0.12,
@@ -38,6 +43,12 @@ pub fn ramasamy<T: Real>(stations: usize) -> PaperCoaxial<T> {
             PrandtlTipLoss,
         )
     };
-    CoaxialRotor::new(rotor(), rotor(), Landgrebe::default(), PaperCoupling::default(), T::from_f64(0.78))
-        .expect("the built-in case is valid")
+    CoaxialRotor::new(
+        rotor(),
+        rotor(),
+        Landgrebe::default(),
+        PaperCoupling::default(),
+        T::from_f64(0.78),
+    )
+    .expect("the built-in case is valid")
 }

@@ -20,6 +20,9 @@
 //! ```
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+// `!(x > 0)` is deliberate throughout: unlike `x <= 0` it is true for NaN,
+// so every such guard also rejects non-finite values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod cases;
 pub mod error;

@@ -37,7 +37,19 @@ fn print_sweep(sweep: &Sweep<f64>) {
     );
     println!(
         "{:>6} {:>6} {:>6} {:>7} {:>7} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}",
-        "Z/d", "K_u", "Tl/Tu", "θu deg", "θl deg", "FM_u", "FM_l", "FMeq23", "FMeq24", "κ_sep", "κ_int", "κ_u", "κ_l"
+        "Z/d",
+        "K_u",
+        "Tl/Tu",
+        "θu deg",
+        "θl deg",
+        "FM_u",
+        "FM_l",
+        "FMeq23",
+        "FMeq24",
+        "κ_sep",
+        "κ_int",
+        "κ_u",
+        "κ_l"
     );
     for p in &sweep.points {
         println!("{}", row(p));
@@ -50,11 +62,18 @@ fn print_sweep(sweep: &Sweep<f64>) {
 fn main() -> ExitCode {
     let pair = cases::ramasamy::<f64>(50);
     let settings = SolverSettings::default();
-    let z: Vec<f64> = [0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.75, 1.0, 1.25, 1.5].to_vec();
+    let z: Vec<f64> = [
+        0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.75, 1.0, 1.25, 1.5,
+    ]
+    .to_vec();
     match pair.sweep(0.014, 0.0, &z, &settings) {
         Ok(sweep) => {
             print_sweep(&sweep);
-            if sweep.failures.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(3) }
+            if sweep.failures.is_empty() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(3)
+            }
         }
         Err(e) => {
             eprintln!("error: {e}");

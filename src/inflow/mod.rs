@@ -8,8 +8,8 @@ mod station;
 pub use paper::{PaperCoupling, UpperPrefactor};
 pub use rotor::{RotorInflow, solve_rotor_stations};
 pub use station::{
-    StationSetup, StationSolution, StationTolerance, angle_of_attack, blade_element_loading,
-    inflow_angle, momentum_residual, solve_bracketed, solve_linear_lift, solve_station,
+    StationSetup, StationSolution, StationTolerance, angle_of_attack, blade_element_loading, inflow_angle,
+    momentum_residual, solve_bracketed, solve_linear_lift, solve_station,
 };
 
 use crate::traits::{Real, StationCoefficients};

@@ -2,9 +2,7 @@
 
 use crate::error::InputError;
 use crate::models::geometry::finite;
-use crate::traits::{
-    CoaxialCoupling, LowerStationInput, Real, StationCoefficients, UpperStationInput,
-};
+use crate::traits::{CoaxialCoupling, LowerStationInput, Real, StationCoefficients, UpperStationInput};
 use serde::{Deserialize, Serialize};
 
 /// The prefactor of the upper rotor's square root (SPEC §6, ambiguity 1).
@@ -77,7 +75,8 @@ impl<T: Real> CoaxialCoupling<T> for PaperCoupling<T> {
                 kl * kl
             }
         };
-        let lower_induced = lower_induced_inside_wake(s.lower_inflow, s.climb, s.own_induced_previous, s.contraction);
+        let lower_induced =
+            lower_induced_inside_wake(s.lower_inflow, s.climb, s.own_induced_previous, s.contraction);
         StationCoefficients {
             prefactor,
             offset: (T::one() - prefactor) * s.climb - (ku2 - self.lower_on_upper) * lower_induced,
@@ -126,7 +125,10 @@ mod tests {
         assert!((k.prefactor - 0.6084).abs() < 1e-15);
         assert!((k.offset - ((1.0 - 0.6084) * 0.01 - (0.81 - 0.5) * lil)).abs() < 1e-15);
         assert!((k.radicand - (1e-4 + 0.003)).abs() < 1e-15);
-        let literal = PaperCoupling { upper_prefactor: UpperPrefactor::Kl2, ..c };
+        let literal = PaperCoupling {
+            upper_prefactor: UpperPrefactor::Kl2,
+            ..c
+        };
         let kl = 0.78 / 0.9;
         assert!((literal.upper_station(&s).prefactor - kl * kl).abs() < 1e-15);
     }

@@ -128,7 +128,7 @@ pub fn solve_bracketed<T: Real, P: Polar<T>>(
     let mut expansions = 0;
     while !(h(hi) > T::zero()) {
         lo = hi;
-        hi = hi * T::from_f64(2.0);
+        hi *= T::from_f64(2.0);
         expansions += 1;
         if expansions > 200 || !hi.is_finite() {
             return (c.offset, false);
@@ -176,7 +176,12 @@ pub fn solve_station<T: Real, P: Polar<T>, L: TipLoss<T>>(
     let mut f = factor(start);
     let (mut inflow, mut has_root) = solve(f);
     if tip.is_constant() {
-        return StationSolution { inflow, tip_loss: f, has_root, converged: true };
+        return StationSolution {
+            inflow,
+            tip_loss: f,
+            has_root,
+            converged: true,
+        };
     }
     for _ in 0..tol.max_iterations {
         f = factor(inflow);
@@ -185,10 +190,20 @@ pub fn solve_station<T: Real, P: Polar<T>, L: TipLoss<T>>(
         inflow = next;
         has_root = root;
         if change <= tol.inflow * (T::one() + inflow.abs()) {
-            return StationSolution { inflow, tip_loss: factor(inflow), has_root, converged: true };
+            return StationSolution {
+                inflow,
+                tip_loss: factor(inflow),
+                has_root,
+                converged: true,
+            };
         }
     }
-    StationSolution { inflow, tip_loss: factor(inflow), has_root, converged: false }
+    StationSolution {
+        inflow,
+        tip_loss: factor(inflow),
+        has_root,
+        converged: false,
+    }
 }
 
 #[cfg(test)]
@@ -198,7 +213,14 @@ mod tests {
     use crate::models::{LinearPolar, PrandtlTipLoss};
 
     fn setup(pitch: f64, r: f64) -> StationSetup<f64> {
-        StationSetup { r, solidity: 0.084, pitch, blades: 3.0, root_radius: 0.191, tip_radius: 1.0 }
+        StationSetup {
+            r,
+            solidity: 0.084,
+            pitch,
+            blades: 3.0,
+            root_radius: 0.191,
+            tip_radius: 1.0,
+        }
     }
 
     #[test]
@@ -217,13 +239,28 @@ mod tests {
     fn closed_form_agrees_with_bisection() {
         // Isolated and coaxial-like coefficients, hover and climb, positive
         // and negative offsets, several tip-loss factors.
-        let polar = LinearPolar { lift_slope: 5.73, drag: [0.01, 0.0, 0.0] };
+        let polar = LinearPolar {
+            lift_slope: 5.73,
+            drag: [0.01, 0.0, 0.0],
+        };
         let coeffs = [
             isolated_coefficients(0.0),
             isolated_coefficients(0.04),
-            StationCoefficients { prefactor: 0.6084, offset: -0.01, radicand: 0.002 },
-            StationCoefficients { prefactor: 1.0, offset: 0.03, radicand: 0.0 },
-            StationCoefficients { prefactor: 0.8, offset: 0.05, radicand: 0.004 },
+            StationCoefficients {
+                prefactor: 0.6084,
+                offset: -0.01,
+                radicand: 0.002,
+            },
+            StationCoefficients {
+                prefactor: 1.0,
+                offset: 0.03,
+                radicand: 0.0,
+            },
+            StationCoefficients {
+                prefactor: 0.8,
+                offset: 0.05,
+                radicand: 0.004,
+            },
         ];
         for c in &coeffs {
             for &(pitch, r) in &[(0.2, 0.3), (0.1, 0.7), (0.05, 0.95), (0.3, 0.5)] {
@@ -232,7 +269,10 @@ mod tests {
                     let (a, oka) = solve_linear_lift(&s, c, 5.73, 0.0, f);
                     let (b, okb) = solve_bracketed(&polar, &s, c, f);
                     assert_eq!(oka, okb);
-                    assert!((a - b).abs() < 1e-13, "{a} vs {b} for {c:?} θ={pitch} r={r} F={f}");
+                    assert!(
+                        (a - b).abs() < 1e-13,
+                        "{a} vs {b} for {c:?} θ={pitch} r={r} F={f}"
+                    );
                     if oka {
                         // And it really solves λ = D + P √(E + T/F).
                         let t = blade_element_loading(&polar, &s, a);
@@ -248,11 +288,18 @@ mod tests {
     fn no_root_takes_the_offset() {
         // Negative pitch: the loading under the root would be negative.
         let s = setup(-0.3, 0.5);
-        let c = StationCoefficients { prefactor: 0.6, offset: 0.01, radicand: 0.0 };
+        let c = StationCoefficients {
+            prefactor: 0.6,
+            offset: 0.01,
+            radicand: 0.0,
+        };
         let (l, ok) = solve_linear_lift(&s, &c, 5.73, 0.0, 1.0);
         assert!(!ok);
         assert_eq!(l, 0.01);
-        let polar = LinearPolar { lift_slope: 5.73, drag: [0.01, 0.0, 0.0] };
+        let polar = LinearPolar {
+            lift_slope: 5.73,
+            drag: [0.01, 0.0, 0.0],
+        };
         let (l2, ok2) = solve_bracketed(&polar, &s, &c, 1.0);
         assert!(!ok2);
         assert_eq!(l2, 0.01);
@@ -260,7 +307,10 @@ mod tests {
 
     #[test]
     fn tip_loss_fixed_point_is_self_consistent() {
-        let polar = LinearPolar { lift_slope: 5.73, drag: [0.01, 0.0, 0.0] };
+        let polar = LinearPolar {
+            lift_slope: 5.73,
+            drag: [0.01, 0.0, 0.0],
+        };
         let s = setup(0.2, 0.97);
         let c = isolated_coefficients(0.0);
         let sol = solve_station(&polar, &PrandtlTipLoss, &s, &c, 0.0, &StationTolerance::default());

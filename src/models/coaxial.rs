@@ -12,8 +12,8 @@ use crate::models::results::{
 use crate::models::rotor::{RotorModel, check_climb, check_collective, check_thrust};
 use crate::models::settings::SolverSettings;
 use crate::traits::{
-    CoaxialCoupling, LowerStationInput, Polar, Real, Residual, ResidualFailure, StopReason,
-    TipLoss, TrimSolver, UpperStationInput, WakeContraction, WakeInput,
+    CoaxialCoupling, LowerStationInput, Polar, Real, Residual, ResidualFailure, StopReason, TipLoss,
+    TrimSolver, UpperStationInput, WakeContraction, WakeInput,
 };
 
 /// A coaxial pair: two rotors, a wake-contraction model, a coupling model and
@@ -77,7 +77,7 @@ enum TrimStart<T> {
     /// From the isolated rotors trimmed to C_T,req/2 (SPEC §9).
     Cold,
     /// From a previous point: collectives and coupling state.
-    Warm([T; 2], CoaxialState<T>),
+    Warm([T; 2], Box<CoaxialState<T>>),
 }
 
 impl<T, P, L, W, C> CoaxialRotor<T, P, L, W, C>
@@ -97,7 +97,13 @@ where
         far_wake_contraction: T,
     ) -> Result<Self, InputError> {
         positive("coupling.kt", far_wake_contraction)?;
-        Ok(Self { upper, lower, wake, coupling, far_wake_contraction })
+        Ok(Self {
+            upper,
+            lower,
+            wake,
+            coupling,
+            far_wake_contraction,
+        })
     }
 
     /// K_t.
@@ -123,57 +129,88 @@ where
         if k.is_finite() && k > T::zero() {
             Ok(k)
         } else {
-            Err(SolveError::NonFinite { what: format!("wake contraction K_u = {}", k.to_f64()), sweeps: 0 })
+            Err(SolveError::NonFinite {
+                what: format!("wake contraction K_u = {}", k.to_f64()),
+                sweeps: 0,
+            })
         }
     }
 
     /// One upper-rotor pass of eq. 18 with the lower rotor's latest data.
-    fn solve_upper(&self, theta: T, climb: T, settings_station: &crate::inflow::StationTolerance<T>, state: &mut CoaxialState<T>) {
+    fn solve_upper(
+        &self,
+        theta: T,
+        climb: T,
+        settings_station: &crate::inflow::StationTolerance<T>,
+        state: &mut CoaxialState<T>,
+    ) {
         let (gu, gl) = (self.upper.grid(), self.lower.grid());
         let ku = state.contraction;
         let kt = self.far_wake_contraction;
         let lower = &state.lower;
-        solve_rotor_stations(gu, &self.upper.polar, &self.upper.tip_loss, theta, settings_station, &mut state.upper, |i, previous| {
-            let r_l = ku * gu.r[i];
-            self.coupling.upper_station(&UpperStationInput {
-                climb,
-                contraction: ku,
-                far_wake_contraction: kt,
-                own_induced_previous: previous - climb,
-                lower_loading: loading_density_at(gl, &lower.loading, r_l) / r_l,
-                lower_inflow: interp_held(&gl.r, &lower.inflow, r_l),
-            })
-        });
+        solve_rotor_stations(
+            gu,
+            &self.upper.polar,
+            &self.upper.tip_loss,
+            theta,
+            settings_station,
+            &mut state.upper,
+            |i, previous| {
+                let r_l = ku * gu.r[i];
+                self.coupling.upper_station(&UpperStationInput {
+                    climb,
+                    contraction: ku,
+                    far_wake_contraction: kt,
+                    own_induced_previous: previous - climb,
+                    lower_loading: loading_density_at(gl, &lower.loading, r_l) / r_l,
+                    lower_inflow: interp_held(&gl.r, &lower.inflow, r_l),
+                })
+            },
+        );
     }
 
     /// One lower-rotor pass of eq. 19 with the upper rotor's latest data.
-    fn solve_lower(&self, theta: T, climb: T, settings_station: &crate::inflow::StationTolerance<T>, state: &mut CoaxialState<T>) {
+    fn solve_lower(
+        &self,
+        theta: T,
+        climb: T,
+        settings_station: &crate::inflow::StationTolerance<T>,
+        state: &mut CoaxialState<T>,
+    ) {
         let (gu, gl) = (self.upper.grid(), self.lower.grid());
         let ku = state.contraction;
         let kt = self.far_wake_contraction;
         let upper = &state.upper;
         let wake_edge = ku * gu.tip_radius;
-        solve_rotor_stations(gl, &self.lower.polar, &self.lower.tip_loss, theta, settings_station, &mut state.lower, |j, _| {
-            let r_l = gl.r[j];
-            let inside = r_l <= wake_edge;
-            let r_u = r_l / ku;
-            let (upper_loading, upper_induced) = if inside {
-                (
-                    loading_density_at(gu, &upper.loading, r_u) / r_u,
-                    interp_held(&gu.r, &upper.inflow, r_u) - climb,
-                )
-            } else {
-                (T::zero(), T::zero())
-            };
-            self.coupling.lower_station(&LowerStationInput {
-                climb,
-                contraction: ku,
-                far_wake_contraction: kt,
-                inside_upper_wake: inside,
-                upper_loading,
-                upper_induced,
-            })
-        });
+        solve_rotor_stations(
+            gl,
+            &self.lower.polar,
+            &self.lower.tip_loss,
+            theta,
+            settings_station,
+            &mut state.lower,
+            |j, _| {
+                let r_l = gl.r[j];
+                let inside = r_l <= wake_edge;
+                let r_u = r_l / ku;
+                let (upper_loading, upper_induced) = if inside {
+                    (
+                        loading_density_at(gu, &upper.loading, r_u) / r_u,
+                        interp_held(&gu.r, &upper.inflow, r_u) - climb,
+                    )
+                } else {
+                    (T::zero(), T::zero())
+                };
+                self.coupling.lower_station(&LowerStationInput {
+                    climb,
+                    contraction: ku,
+                    far_wake_contraction: kt,
+                    inside_upper_wake: inside,
+                    upper_loading,
+                    upper_induced,
+                })
+            },
+        );
     }
 
     /// The coupling iteration (SPEC §8) at collectives (θ_u, θ_l), from the
@@ -198,26 +235,46 @@ where
             let before = [state.upper.ct, state.upper.cp(), state.lower.ct, state.lower.cp()];
             self.solve_upper(theta_u, climb, &settings.station, state);
             if !(state.upper.ct.is_finite() && state.upper.cp().is_finite()) {
-                return Err(SolveError::NonFinite { what: "upper rotor C_T or C_P".into(), sweeps: sweep });
+                return Err(SolveError::NonFinite {
+                    what: "upper rotor C_T or C_P".into(),
+                    sweeps: sweep,
+                });
             }
             state.contraction = self.contraction(z_over_d, state.upper.ct, theta_u)?;
             self.solve_lower(theta_l, climb, &settings.station, state);
             if !(state.lower.ct.is_finite() && state.lower.cp().is_finite()) {
-                return Err(SolveError::NonFinite { what: "lower rotor C_T or C_P".into(), sweeps: sweep });
+                return Err(SolveError::NonFinite {
+                    what: "lower rotor C_T or C_P".into(),
+                    sweeps: sweep,
+                });
             }
             if let Some(h) = history.as_deref_mut() {
-                h.push(CouplingSample { ct_upper: state.upper.ct, ct_lower: state.lower.ct });
+                h.push(CouplingSample {
+                    ct_upper: state.upper.ct,
+                    ct_lower: state.lower.ct,
+                });
             }
-            delta_ct = (state.upper.ct - before[0]).abs().max((state.lower.ct - before[2]).abs());
-            delta_cp = (state.upper.cp() - before[1]).abs().max((state.lower.cp() - before[3]).abs());
+            delta_ct = (state.upper.ct - before[0])
+                .abs()
+                .max((state.lower.ct - before[2]).abs());
+            delta_cp = (state.upper.cp() - before[1])
+                .abs()
+                .max((state.lower.cp() - before[3]).abs());
             let scale_ct = state.upper.ct.abs().max(state.lower.ct.abs());
             let scale_cp = state.upper.cp().abs().max(state.lower.cp().abs());
             let (ct_tol, cp_tol) = tol.effective(scale_ct, scale_cp);
             if delta_ct < ct_tol && delta_cp < cp_tol {
-                return Ok(CouplingReport { sweeps: sweep, delta_ct, delta_cp });
+                return Ok(CouplingReport {
+                    sweeps: sweep,
+                    delta_ct,
+                    delta_cp,
+                });
             }
         }
-        let (ct_tol, cp_tol) = tol.effective(state.upper.ct.abs().max(state.lower.ct.abs()), state.upper.cp().abs().max(state.lower.cp().abs()));
+        let (ct_tol, cp_tol) = tol.effective(
+            state.upper.ct.abs().max(state.lower.ct.abs()),
+            state.upper.cp().abs().max(state.lower.cp().abs()),
+        );
         Err(SolveError::CouplingNotConverged {
             sweeps: tol.max_sweeps,
             delta_ct: delta_ct.to_f64(),
@@ -227,7 +284,14 @@ where
         })
     }
 
-    fn solution(&self, z_over_d: T, climb: T, collectives: [T; 2], state: &CoaxialState<T>, coupling: CouplingReport<T>) -> CoaxialSolution<T> {
+    fn solution(
+        &self,
+        z_over_d: T,
+        climb: T,
+        collectives: [T; 2],
+        state: &CoaxialState<T>,
+        coupling: CouplingReport<T>,
+    ) -> CoaxialSolution<T> {
         let (u, l) = (&state.upper, &state.lower);
         let ku = state.contraction;
         CoaxialSolution {
@@ -237,7 +301,11 @@ where
             lower: RotorPerformance::from_inflow(l, collectives[1]),
             ku,
             kl: self.far_wake_contraction / ku,
-            thrust_ratio: if u.ct != T::zero() { Some(l.ct / u.ct) } else { None },
+            thrust_ratio: if u.ct != T::zero() {
+                Some(l.ct / u.ct)
+            } else {
+                None
+            },
             fm_coax_eq23: coaxial_figure_of_merit_eq23(u.ct, l.ct, u.cp(), l.cp()),
             fm_coax_eq24: coaxial_figure_of_merit_eq24(u.ct, l.ct, u.cp(), l.cp()),
             upper_sections: Sections::from_inflow(self.upper.grid(), u),
@@ -249,7 +317,10 @@ where
     fn check_point(z_over_d: T, climb: T) -> Result<(), InputError> {
         finite("z_over_d", z_over_d)?;
         if z_over_d < T::zero() {
-            return Err(InputError::new("z_over_d", format!("must be ≥ 0, got {}", z_over_d.to_f64())));
+            return Err(InputError::new(
+                "z_over_d",
+                format!("must be ≥ 0, got {}", z_over_d.to_f64()),
+            ));
         }
         check_climb(climb)
     }
@@ -271,12 +342,20 @@ where
     }
 
     /// The isolated reference rotors of SPEC §10 at C_T,req and climb λ_c.
-    pub fn reference_rotors<S: TrimSolver<T>>(&self, ct_required: T, climb: T, settings: &SolverSettings<T, S>) -> Result<ReferenceRotors<T>, SolveError> {
+    pub fn reference_rotors<S: TrimSolver<T>>(
+        &self,
+        ct_required: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<ReferenceRotors<T>, SolveError> {
         check_thrust(ct_required)?;
         check_climb(climb)?;
         let half = T::from_f64(0.5);
         let single = self.upper.trim_isolated(half * ct_required, climb, settings)?;
-        let doubled = self.upper.with_blades(2 * self.upper.geometry().blades())?.trim_isolated(ct_required, climb, settings)?;
+        let doubled = self
+            .upper
+            .with_blades(2 * self.upper.geometry().blades())?
+            .trim_isolated(ct_required, climb, settings)?;
         Ok(ReferenceRotors {
             cp_induced_double_blades: doubled.performance.cp_induced,
             cp_induced_half_thrust: single.performance.cp_induced,
@@ -286,13 +365,23 @@ where
     }
 
     /// Loss and interference factors (SPEC §10, eqs. 26-27).
-    fn loss_factors(ct_required: T, sol: &CoaxialSolution<T>, reference: &ReferenceRotors<T>) -> LossFactors<T> {
+    fn loss_factors(
+        ct_required: T,
+        sol: &CoaxialSolution<T>,
+        reference: &ReferenceRotors<T>,
+    ) -> LossFactors<T> {
         let pi_coax = sol.upper.cp_induced + sol.lower.cp_induced;
         let pi_single = reference.cp_induced_half_thrust;
         let ratio_u = sol.upper.cp_induced / pi_single;
         let ratio_l = sol.lower.cp_induced / pi_single;
         let half_ct = (T::from_f64(0.5) * ct_required).pow_three_halves();
-        let kappa = |ratio: T, ct: T| if ct > T::zero() { Some(ratio * half_ct / ct.pow_three_halves()) } else { None };
+        let kappa = |ratio: T, ct: T| {
+            if ct > T::zero() {
+                Some(ratio * half_ct / ct.pow_three_halves())
+            } else {
+                None
+            }
+        };
         LossFactors {
             kappa_sep: pi_coax / reference.cp_induced_double_blades,
             kappa_int: pi_coax / (T::from_f64(2.0) * pi_single),
@@ -313,11 +402,21 @@ where
         settings: &SolverSettings<T, S>,
     ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
         let (x0, state) = match start {
-            TrimStart::Warm(x, s) => (x, s),
+            TrimStart::Warm(x, s) => (x, *s),
             TrimStart::Cold => {
                 let half = T::from_f64(0.5) * ct_required;
-                let tu = self.upper.trim_isolated(half, climb, settings)?.performance.collective_deg.to_radians();
-                let tl = self.lower.trim_isolated(half, climb, settings)?.performance.collective_deg.to_radians();
+                let tu = self
+                    .upper
+                    .trim_isolated(half, climb, settings)?
+                    .performance
+                    .collective_deg
+                    .to_radians();
+                let tl = self
+                    .lower
+                    .trim_isolated(half, climb, settings)?
+                    .performance
+                    .collective_deg
+                    .to_radians();
                 ([tu, tl], self.unloaded_state(climb))
             }
         };
@@ -350,7 +449,14 @@ where
         let collectives = [out.x[0], out.x[1]];
         let mut state = problem.good;
         let mut history = problem.history;
-        let report = self.couple(collectives, z_over_d, climb, settings, &mut state, Some(&mut history))?;
+        let report = self.couple(
+            collectives,
+            z_over_d,
+            climb,
+            settings,
+            &mut state,
+            Some(&mut history),
+        )?;
         let sweeps = problem.sweeps + report.sweeps;
         let solution = self.solution(z_over_d, climb, collectives, &state, report);
         let losses = Self::loss_factors(ct_required, &solution, reference);
@@ -362,34 +468,75 @@ where
             coupling_sweeps: sweeps,
             coupling_history: history,
         };
-        Ok((CoaxialTrim { ct_required, solution, losses, reference: reference.clone(), trim }, state))
+        Ok((
+            CoaxialTrim {
+                ct_required,
+                solution,
+                losses,
+                reference: reference.clone(),
+                trim,
+            },
+            state,
+        ))
     }
 
     /// Trims the pair to torque balance and total thrust C_T,req at Z/d and
     /// climb ratio λ_c (SPEC §9), starting from the isolated rotors trimmed
     /// to C_T,req/2.
-    pub fn trim<S: TrimSolver<T>>(&self, ct_required: T, z_over_d: T, climb: T, settings: &SolverSettings<T, S>) -> Result<CoaxialTrim<T>, SolveError> {
+    pub fn trim<S: TrimSolver<T>>(
+        &self,
+        ct_required: T,
+        z_over_d: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<CoaxialTrim<T>, SolveError> {
         check_thrust(ct_required)?;
         Self::check_point(z_over_d, climb)?;
         let reference = self.reference_rotors(ct_required, climb, settings)?;
-        self.trim_from(ct_required, z_over_d, climb, TrimStart::Cold, &reference, settings).map(|(t, _)| t)
+        self.trim_from(
+            ct_required,
+            z_over_d,
+            climb,
+            TrimStart::Cold,
+            &reference,
+            settings,
+        )
+        .map(|(t, _)| t)
     }
 
     /// Trims at each separation in turn, each point warm-started from the
     /// last one that trimmed (and retried cold if that fails). Points that
     /// cannot be trimmed are listed in `failures`; the rest go on.
-    pub fn sweep<S: TrimSolver<T>>(&self, ct_required: T, climb: T, z_over_d: &[T], settings: &SolverSettings<T, S>) -> Result<Sweep<T>, SolveError> {
+    pub fn sweep<S: TrimSolver<T>>(
+        &self,
+        ct_required: T,
+        climb: T,
+        z_over_d: &[T],
+        settings: &SolverSettings<T, S>,
+    ) -> Result<Sweep<T>, SolveError> {
         check_thrust(ct_required)?;
         check_climb(climb)?;
         for (i, z) in z_over_d.iter().enumerate() {
             Self::check_point(*z, climb).map_err(|e| InputError::new(format!("z_over_d[{i}]"), e.problem))?;
         }
         let reference = self.reference_rotors(ct_required, climb, settings)?;
-        let mut sweep = Sweep { ct_required, climb_ratio: climb, points: Vec::with_capacity(z_over_d.len()), failures: Vec::new() };
+        let mut sweep = Sweep {
+            ct_required,
+            climb_ratio: climb,
+            points: Vec::with_capacity(z_over_d.len()),
+            failures: Vec::new(),
+        };
         let mut warm: Option<([T; 2], CoaxialState<T>)> = None;
         for &z in z_over_d {
             let mut result = match warm.take() {
-                Some((x, s)) => self.trim_from(ct_required, z, climb, TrimStart::Warm(x, s), &reference, settings),
+                Some((x, s)) => self.trim_from(
+                    ct_required,
+                    z,
+                    climb,
+                    TrimStart::Warm(x, Box::new(s)),
+                    &reference,
+                    settings,
+                ),
                 None => self.trim_from(ct_required, z, climb, TrimStart::Cold, &reference, settings),
             };
             if result.is_err() {
@@ -397,11 +544,17 @@ where
             }
             match result {
                 Ok((point, state)) => {
-                    let x = [point.solution.upper.collective_deg.to_radians(), point.solution.lower.collective_deg.to_radians()];
+                    let x = [
+                        point.solution.upper.collective_deg.to_radians(),
+                        point.solution.lower.collective_deg.to_radians(),
+                    ];
                     warm = Some((x, state));
                     sweep.points.push(point);
                 }
-                Err(e) => sweep.failures.push(SweepFailure { z_over_d: z, error: e.to_string() }),
+                Err(e) => sweep.failures.push(SweepFailure {
+                    z_over_d: z,
+                    error: e.to_string(),
+                }),
             }
         }
         Ok(sweep)
@@ -439,9 +592,18 @@ where
     fn evaluate(&mut self, x: &[T], f: &mut [T]) -> Result<(), ResidualFailure> {
         let collectives = [x[0], x[1]];
         if check_collective("collective", x[0]).is_err() || check_collective("collective", x[1]).is_err() {
-            return Err(ResidualFailure { reason: "collective beyond ±90°".into() });
+            return Err(ResidualFailure {
+                reason: "collective beyond ±90°".into(),
+            });
         }
-        match self.rotor.couple(collectives, self.z_over_d, self.climb, self.settings, &mut self.state, Some(&mut self.history)) {
+        match self.rotor.couple(
+            collectives,
+            self.z_over_d,
+            self.climb,
+            self.settings,
+            &mut self.state,
+            Some(&mut self.history),
+        ) {
             Ok(report) => {
                 self.sweeps += report.sweeps;
                 self.good.copy_from(&self.state);

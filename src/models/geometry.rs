@@ -66,10 +66,7 @@ pub struct RotorSpec<T> {
 /// A validated rotor geometry. Construct with [`RotorGeometry::new`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "RotorSpec<T>", into = "RotorSpec<T>")]
-#[serde(bound(
-    serialize = "T: Real + Serialize",
-    deserialize = "T: Real + Deserialize<'de>"
-))]
+#[serde(bound(serialize = "T: Real + Serialize", deserialize = "T: Real + Deserialize<'de>"))]
 pub struct RotorGeometry<T: Real> {
     spec: RotorSpec<T>,
 }
@@ -92,7 +89,10 @@ pub(crate) fn finite<T: Real>(field: &str, v: T) -> Result<T, InputError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(InputError::new(field, format!("must be a finite number, got {:?}", v.to_f64())))
+        Err(InputError::new(
+            field,
+            format!("must be a finite number, got {:?}", v.to_f64()),
+        ))
     }
 }
 
@@ -119,7 +119,10 @@ fn check_table<T: Real>(field: &str, r: &[T], values: &[T], value_name: &str) ->
     for (i, &x) in r.iter().enumerate() {
         finite(&format!("{field}.r[{i}]"), x)?;
         if i > 0 && !(x > r[i - 1]) {
-            return Err(InputError::new(format!("{field}.r"), "must be strictly increasing"));
+            return Err(InputError::new(
+                format!("{field}.r"),
+                "must be strictly increasing",
+            ));
         }
     }
     for (i, &v) in values.iter().enumerate() {
@@ -150,21 +153,34 @@ impl<T: Real> RotorGeometry<T> {
     /// table entry, fewer than 2 stations, malformed tables.
     pub fn new(spec: RotorSpec<T>) -> Result<Self, InputError> {
         if spec.blades < 1 {
-            return Err(InputError::new("blades", format!("must be ≥ 1, got {}", spec.blades)));
+            return Err(InputError::new(
+                "blades",
+                format!("must be ≥ 1, got {}", spec.blades),
+            ));
         }
         let tip = positive("tip_radius", spec.tip_radius)?;
         let root = finite("root_cutout", spec.root_cutout)?;
         if !(root >= T::zero() && root < tip) {
             return Err(InputError::new(
                 "root_cutout",
-                format!("must lie in [0, tip_radius = {}), got {}", tip.to_f64(), root.to_f64()),
+                format!(
+                    "must lie in [0, tip_radius = {}), got {}",
+                    tip.to_f64(),
+                    root.to_f64()
+                ),
             ));
         }
         if spec.stations < 2 {
-            return Err(InputError::new("stations", format!("must be ≥ 2, got {}", spec.stations)));
+            return Err(InputError::new(
+                "stations",
+                format!("must be ≥ 2, got {}", spec.stations),
+            ));
         }
         if spec.stations > 100_000 {
-            return Err(InputError::new("stations", format!("must be ≤ 100000, got {}", spec.stations)));
+            return Err(InputError::new(
+                "stations",
+                format!("must be ≤ 100000, got {}", spec.stations),
+            ));
         }
         match &spec.chord {
             Chord::Constant(c) => {
@@ -191,10 +207,17 @@ impl<T: Real> RotorGeometry<T> {
         let geometry = Self { spec };
         // The chord law must be positive at every station actually used.
         let grid = geometry.grid();
-        if let Some(i) = grid.solidity.iter().position(|s| !(*s > T::zero()) || !s.is_finite()) {
+        if let Some(i) = grid
+            .solidity
+            .iter()
+            .position(|s| !(*s > T::zero()) || !s.is_finite())
+        {
             return Err(InputError::new(
                 "chord",
-                format!("must be positive at every station; not at r = {}", grid.r[i].to_f64()),
+                format!(
+                    "must be positive at every station; not at r = {}",
+                    grid.r[i].to_f64()
+                ),
             ));
         }
         Ok(geometry)
@@ -443,17 +466,80 @@ mod tests {
     fn invalid_geometry_names_its_field() {
         let cases: Vec<(RotorSpec<f64>, &str)> = vec![
             (RotorSpec { blades: 0, ..spec() }, "blades"),
-            (RotorSpec { root_cutout: -0.1, ..spec() }, "root_cutout"),
-            (RotorSpec { root_cutout: 1.0, ..spec() }, "root_cutout"),
-            (RotorSpec { root_cutout: f64::NAN, ..spec() }, "root_cutout"),
-            (RotorSpec { tip_radius: f64::INFINITY, ..spec() }, "tip_radius"),
-            (RotorSpec { chord: Chord::Constant(0.0), ..spec() }, "chord"),
-            (RotorSpec { chord: Chord::Constant(-0.01), ..spec() }, "chord"),
-            (RotorSpec { chord: Chord::Linear { root: 0.1, tip: f64::NAN }, ..spec() }, "chord.tip"),
-            (RotorSpec { stations: 1, ..spec() }, "stations"),
-            (RotorSpec { twist: Twist::Linear(f64::NEG_INFINITY), ..spec() }, "twist"),
             (
-                RotorSpec { chord: Chord::Table { r: vec![0.5, 0.2], chord: vec![0.1, 0.1] }, ..spec() },
+                RotorSpec {
+                    root_cutout: -0.1,
+                    ..spec()
+                },
+                "root_cutout",
+            ),
+            (
+                RotorSpec {
+                    root_cutout: 1.0,
+                    ..spec()
+                },
+                "root_cutout",
+            ),
+            (
+                RotorSpec {
+                    root_cutout: f64::NAN,
+                    ..spec()
+                },
+                "root_cutout",
+            ),
+            (
+                RotorSpec {
+                    tip_radius: f64::INFINITY,
+                    ..spec()
+                },
+                "tip_radius",
+            ),
+            (
+                RotorSpec {
+                    chord: Chord::Constant(0.0),
+                    ..spec()
+                },
+                "chord",
+            ),
+            (
+                RotorSpec {
+                    chord: Chord::Constant(-0.01),
+                    ..spec()
+                },
+                "chord",
+            ),
+            (
+                RotorSpec {
+                    chord: Chord::Linear {
+                        root: 0.1,
+                        tip: f64::NAN,
+                    },
+                    ..spec()
+                },
+                "chord.tip",
+            ),
+            (
+                RotorSpec {
+                    stations: 1,
+                    ..spec()
+                },
+                "stations",
+            ),
+            (
+                RotorSpec {
+                    twist: Twist::Linear(f64::NEG_INFINITY),
+                    ..spec()
+                },
+                "twist",
+            ),
+            (
+                RotorSpec {
+                    chord: Chord::Table {
+                        r: vec![0.5, 0.2],
+                        chord: vec![0.1, 0.1],
+                    },
+                    ..spec()
+                },
                 "chord.r",
             ),
         ];

@@ -27,7 +27,10 @@ pub(crate) fn check_climb<T: Real>(climb: T) -> Result<(), InputError> {
     if climb < T::zero() {
         return Err(InputError::new(
             "climb_ratio",
-            format!("must be ≥ 0 (hover or climb; descent is outside momentum theory), got {}", climb.to_f64()),
+            format!(
+                "must be ≥ 0 (hover or climb; descent is outside momentum theory), got {}",
+                climb.to_f64()
+            ),
         ));
     }
     Ok(())
@@ -40,7 +43,13 @@ pub(crate) fn check_thrust<T: Real>(ct: T) -> Result<(), InputError> {
         return Err(InputError::new("ct", format!("must be > 0, got {}", ct.to_f64())));
     }
     if ct > T::from_f64(0.2) {
-        return Err(InputError::new("ct", format!("must be ≤ 0.2 (far beyond any hovering rotor), got {}", ct.to_f64())));
+        return Err(InputError::new(
+            "ct",
+            format!(
+                "must be ≤ 0.2 (far beyond any hovering rotor), got {}",
+                ct.to_f64()
+            ),
+        ));
     }
     Ok(())
 }
@@ -49,7 +58,10 @@ pub(crate) fn check_thrust<T: Real>(ct: T) -> Result<(), InputError> {
 pub(crate) fn check_collective<T: Real>(field: &str, theta: T) -> Result<(), InputError> {
     finite(field, theta)?;
     if theta.abs() > T::pi() / T::from_f64(2.0) {
-        return Err(InputError::new(field, format!("must lie within ±90°, got {}°", theta.to_degrees().to_f64())));
+        return Err(InputError::new(
+            field,
+            format!("must lie within ±90°, got {}°", theta.to_degrees().to_f64()),
+        ));
     }
     Ok(())
 }
@@ -58,7 +70,10 @@ pub(crate) fn check_collective<T: Real>(field: &str, theta: T) -> Result<(), Inp
 /// λ = λ_c/2 + √(λ_c²/4 + C_T/2) and C_T = (σa/2)(θ/3 − λ/2) (blade-element
 /// theory over the full span), with a = 2π when the polar is not linear.
 pub fn collective_guess<T: Real, P: Polar<T>>(polar: &P, solidity: T, ct: T, climb: T) -> T {
-    let a = polar.linear_lift().map(|l| l.slope).unwrap_or(T::from_f64(2.0) * T::pi());
+    let a = polar
+        .linear_lift()
+        .map(|l| l.slope)
+        .unwrap_or(T::from_f64(2.0) * T::pi());
     let half = T::from_f64(0.5);
     let lambda = half * climb + (climb * climb / T::from_f64(4.0) + half * ct.max(T::zero())).sqrt();
     let theta = T::from_f64(6.0) * ct / (solidity * a) + T::from_f64(1.5) * lambda;
@@ -70,7 +85,13 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
     pub fn new(geometry: RotorGeometry<T>, polar: P, tip_loss: L) -> Self {
         let grid = geometry.grid();
         let solidity = geometry.thrust_weighted_solidity();
-        Self { geometry, grid, solidity, polar, tip_loss }
+        Self {
+            geometry,
+            grid,
+            solidity,
+            polar,
+            tip_loss,
+        }
     }
 
     /// The geometry.
@@ -92,18 +113,46 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         P: Clone,
         L: Clone,
     {
-        Ok(Self::new(self.geometry.with_blades(blades)?, self.polar.clone(), self.tip_loss.clone()))
+        Ok(Self::new(
+            self.geometry.with_blades(blades)?,
+            self.polar.clone(),
+            self.tip_loss.clone(),
+        ))
     }
 
     /// Solves the isolated stations into `state` (SPEC §5).
-    pub(crate) fn solve_isolated_into(&self, collective: T, climb: T, settings_station: &crate::inflow::StationTolerance<T>, state: &mut RotorInflow<T>) {
+    pub(crate) fn solve_isolated_into(
+        &self,
+        collective: T,
+        climb: T,
+        settings_station: &crate::inflow::StationTolerance<T>,
+        state: &mut RotorInflow<T>,
+    ) {
         let coeffs = isolated_coefficients(climb);
-        solve_rotor_stations(&self.grid, &self.polar, &self.tip_loss, collective, settings_station, state, |_, _| coeffs);
+        solve_rotor_stations(
+            &self.grid,
+            &self.polar,
+            &self.tip_loss,
+            collective,
+            settings_station,
+            state,
+            |_, _| coeffs,
+        );
     }
 
-    fn isolated_result(&self, collective: T, climb: T, state: &RotorInflow<T>, iterations: usize, residual: T) -> Result<IsolatedSolution<T>, SolveError> {
+    fn isolated_result(
+        &self,
+        collective: T,
+        climb: T,
+        state: &RotorInflow<T>,
+        iterations: usize,
+        residual: T,
+    ) -> Result<IsolatedSolution<T>, SolveError> {
         if !(state.ct.is_finite() && state.cp().is_finite()) {
-            return Err(SolveError::NonFinite { what: "isolated rotor C_T or C_P".into(), sweeps: 0 });
+            return Err(SolveError::NonFinite {
+                what: "isolated rotor C_T or C_P".into(),
+                sweeps: 0,
+            });
         }
         Ok(IsolatedSolution {
             climb_ratio: climb,
@@ -116,7 +165,12 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
 
     /// The isolated rotor at collective `collective` (radians, pitch at
     /// 0.75 R) and climb ratio λ_c (SPEC §5).
-    pub fn solve_isolated<S>(&self, collective: T, climb: T, settings: &SolverSettings<T, S>) -> Result<IsolatedSolution<T>, SolveError> {
+    pub fn solve_isolated<S>(
+        &self,
+        collective: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<IsolatedSolution<T>, SolveError> {
         check_collective("collective", collective)?;
         check_climb(climb)?;
         let mut state = RotorInflow::unloaded(self.grid.len(), climb);
@@ -125,7 +179,12 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
     }
 
     /// The isolated rotor trimmed to thrust `ct` at climb ratio λ_c.
-    pub fn trim_isolated<S: TrimSolver<T>>(&self, ct: T, climb: T, settings: &SolverSettings<T, S>) -> Result<IsolatedSolution<T>, SolveError> {
+    pub fn trim_isolated<S: TrimSolver<T>>(
+        &self,
+        ct: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<IsolatedSolution<T>, SolveError> {
         check_thrust(ct)?;
         check_climb(climb)?;
         let mut problem = IsolatedTrim {
@@ -169,14 +228,19 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> Residual<T> for IsolatedTrim<'_, T, P,
     }
     fn evaluate(&mut self, x: &[T], f: &mut [T]) -> Result<(), ResidualFailure> {
         if check_collective("collective", x[0]).is_err() {
-            return Err(ResidualFailure { reason: "collective beyond ±90°".into() });
+            return Err(ResidualFailure {
+                reason: "collective beyond ±90°".into(),
+            });
         }
-        self.rotor.solve_isolated_into(x[0], self.climb, &self.station, &mut self.state);
+        self.rotor
+            .solve_isolated_into(x[0], self.climb, &self.station, &mut self.state);
         f[0] = self.state.ct - self.ct;
         if f[0].is_finite() {
             Ok(())
         } else {
-            Err(ResidualFailure { reason: "non-finite thrust".into() })
+            Err(ResidualFailure {
+                reason: "non-finite thrust".into(),
+            })
         }
     }
 }

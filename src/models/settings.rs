@@ -17,7 +17,11 @@ pub struct CouplingTolerance<T> {
 
 impl<T: Real> Default for CouplingTolerance<T> {
     fn default() -> Self {
-        Self { ct: T::from_f64(7e-10), cp: T::from_f64(7e-11), max_sweeps: 500 }
+        Self {
+            ct: T::from_f64(7e-10),
+            cp: T::from_f64(7e-11),
+            max_sweeps: 500,
+        }
     }
 }
 
@@ -45,6 +49,10 @@ pub struct SolverSettings<T, S = Broyden<T>> {
 
 impl<T: Real> Default for SolverSettings<T> {
     fn default() -> Self {
-        Self { station: StationTolerance::default(), coupling: CouplingTolerance::default(), trim: Broyden::default() }
+        Self {
+            station: StationTolerance::default(),
+            coupling: CouplingTolerance::default(),
+            trim: Broyden::default(),
+        }
     }
 }

@@ -18,7 +18,12 @@ pub fn invert_in_place<T: Real>(n: usize, a: &mut [T]) -> bool {
     }
     for col in 0..n {
         let pivot_row = (col..n)
-            .max_by(|&i, &j| a[i * n + col].abs().partial_cmp(&a[j * n + col].abs()).unwrap_or(std::cmp::Ordering::Equal))
+            .max_by(|&i, &j| {
+                a[i * n + col]
+                    .abs()
+                    .partial_cmp(&a[j * n + col].abs())
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            })
             .unwrap_or(col);
         let pivot = a[pivot_row * n + col];
         if !(pivot.abs() > T::epsilon() * T::from_f64(16.0) * scale) {

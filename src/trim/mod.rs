@@ -103,8 +103,12 @@ impl<T: Real> Broyden<T> {
 
     /// Broyden's inverse update (step 8); false when sᵀA⁻¹y vanishes.
     fn update_inverse(n: usize, inverse: &mut [T], s: &[T], y: &[T]) -> bool {
-        let hy: Vec<T> = (0..n).map(|i| (0..n).fold(T::zero(), |a, k| a + inverse[i * n + k] * y[k])).collect();
-        let sth: Vec<T> = (0..n).map(|j| (0..n).fold(T::zero(), |a, k| a + s[k] * inverse[k * n + j])).collect();
+        let hy: Vec<T> = (0..n)
+            .map(|i| (0..n).fold(T::zero(), |a, k| a + inverse[i * n + k] * y[k]))
+            .collect();
+        let sth: Vec<T> = (0..n)
+            .map(|j| (0..n).fold(T::zero(), |a, k| a + s[k] * inverse[k * n + j]))
+            .collect();
         let denom = (0..n).fold(T::zero(), |a, k| a + s[k] * hy[k]);
         let scale = norm2(s) * norm2(&hy);
         if !(denom.abs() > T::epsilon() * scale) || !denom.is_finite() {
@@ -126,15 +130,34 @@ impl<T: Real> TrimSolver<T> for Broyden<T> {
 
     fn solve<R: Residual<T>>(&self, problem: &mut R, x0: &[T]) -> TrimOutcome<T> {
         let n = problem.dim();
-        let mut c = Counter { problem, evaluations: 0, _t: std::marker::PhantomData };
+        let mut c = Counter {
+            problem,
+            evaluations: 0,
+            _t: std::marker::PhantomData,
+        };
         let mut x = x0.to_vec();
         let mut f = vec![T::zero(); n];
         let outcome = |x: Vec<T>, f: Vec<T>, it, ev, history: Vec<T>, stop| {
             let residual_norm = norm2(&f);
-            TrimOutcome { x, residual: f, residual_norm, iterations: it, evaluations: ev, history, stop }
+            TrimOutcome {
+                x,
+                residual: f,
+                residual_norm,
+                iterations: it,
+                evaluations: ev,
+                history,
+                stop,
+            }
         };
         if !all_finite(&x) {
-            return outcome(x, f, 0, 0, vec![], StopReason::StartFailed("non-finite start".into()));
+            return outcome(
+                x,
+                f,
+                0,
+                0,
+                vec![],
+                StopReason::StartFailed("non-finite start".into()),
+            );
         }
         if !c.eval(&x, &mut f) {
             let ev = c.evaluations;
@@ -285,7 +308,9 @@ mod tests {
         }
         fn evaluate(&mut self, x: &[f64], f: &mut [f64]) -> Result<(), ResidualFailure> {
             if x[0] > 0.6 {
-                return Err(ResidualFailure { reason: "out of range".into() });
+                return Err(ResidualFailure {
+                    reason: "out of range".into(),
+                });
             }
             f[0] = x[0] - 0.5;
             Ok(())
@@ -294,7 +319,11 @@ mod tests {
 
     #[test]
     fn backs_off_from_points_where_the_residual_fails() {
-        let out = Broyden { max_step: 10.0, ..Broyden::default() }.solve(&mut FailsFar, &[-5.0]);
+        let out = Broyden {
+            max_step: 10.0,
+            ..Broyden::default()
+        }
+        .solve(&mut FailsFar, &[-5.0]);
         assert_eq!(out.stop, StopReason::Converged);
         assert!((out.x[0] - 0.5).abs() < 1e-8);
     }

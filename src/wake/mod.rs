@@ -34,7 +34,9 @@ pub struct Landgrebe<T> {
 
 impl<T: Real> Default for Landgrebe<T> {
     fn default() -> Self {
-        Self { asymptotic_radius: T::from_f64(0.78) }
+        Self {
+            asymptotic_radius: T::from_f64(0.78),
+        }
     }
 }
 
