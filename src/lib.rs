@@ -24,10 +24,12 @@
 // so every such guard also rejects non-finite values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod case;
 pub mod cases;
 pub mod error;
 pub mod inflow;
 pub mod models;
+pub mod report;
 pub mod traits;
 pub mod trim;
 pub mod wake;

@@ -1,0 +1,621 @@
+//! Case files (TOML): a coaxial rotor, its models and its operating points.
+//!
+//! `[rotor]` holds the keys shared by both rotors; `[upper]` and `[lower]`
+//! override any of them (a table such as `airfoil` is replaced as a whole).
+//! Unknown keys are rejected. See the README for the full format.
+
+use crate::error::InputError;
+use crate::inflow::{PaperCoupling, UpperPrefactor};
+use crate::models::geometry::{finite, positive};
+use crate::models::{
+    Chord, CoaxialRotor, CouplingTolerance, LinearPolar, NoTipLoss, PrandtlTipLoss, RotorGeometry,
+    RotorModel, RotorSpec, SolverSettings, Twist,
+};
+use crate::traits::{LinearLift, Polar, TipLoss, TipLossInput, WakeContraction, WakeInput};
+use crate::trim::Broyden;
+use crate::wake::{ConstantContraction, Landgrebe};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Why a case could not be read.
+#[derive(Debug, Error)]
+pub enum CaseError {
+    /// The file could not be read.
+    #[error("cannot read case file {path}: {source}")]
+    Io {
+        /// The path given.
+        path: String,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// The TOML is malformed, has an unknown key or a wrong type (the
+    /// message names the line and column).
+    #[error("{0}")]
+    Parse(String),
+    /// A value is out of range.
+    #[error("invalid case: {0}")]
+    Invalid(#[from] InputError),
+    /// No built-in case of that name.
+    #[error("no built-in case named `{0}` (try `coax-bemt cases`)")]
+    UnknownBuiltin(String),
+}
+
+/// One number or a list of numbers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged, expecting = "a number or a list of numbers")]
+pub enum OneOrMany {
+    /// One number.
+    One(f64),
+    /// A list.
+    Many(Vec<f64>),
+}
+
+impl OneOrMany {
+    fn to_vec(&self) -> Vec<f64> {
+        match self {
+            Self::One(x) => vec![*x],
+            Self::Many(v) => v.clone(),
+        }
+    }
+}
+
+/// `chord = 0.08`, `{ root = .., tip = .. }` or `{ r = [..], c = [..] }`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged, expecting = "a number (c/R), { root = .., tip = .. } or { r = [..], c = [..] }")]
+pub enum ChordInput {
+    /// Constant c/R.
+    Constant(f64),
+    /// Linear from the root cutout to the tip.
+    Linear {
+        /// c/R at the root cutout.
+        root: f64,
+        /// c/R at the tip.
+        tip: f64,
+    },
+    /// Tabulated.
+    Table {
+        /// Radii r/R.
+        r: Vec<f64>,
+        /// c/R at those radii.
+        c: Vec<f64>,
+    },
+}
+
+/// `twist_deg = -8.0` (linear, degrees per unit r), `"ideal"`, or
+/// `{ r = [..], deg = [..] }`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged, expecting = "a number (degrees per unit r), \"ideal\" or { r = [..], deg = [..] }")]
+pub enum TwistInput {
+    /// θ(r) = θ_0 + twist_deg (r − 0.75).
+    Linear(f64),
+    /// θ r constant.
+    Named(IdealTwist),
+    /// Tabulated, degrees.
+    Table {
+        /// Radii r/R.
+        r: Vec<f64>,
+        /// Twist in degrees.
+        deg: Vec<f64>,
+    },
+}
+
+/// The word `ideal`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum IdealTwist {
+    /// θ(r) = θ_0 · 0.75 / r.
+    Ideal,
+}
+
+/// `[rotor.airfoil]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum AirfoilInput {
+    /// c_l = lift_slope α, c_d = cd[0] + cd[1] α + cd[2] α².
+    Linear {
+        /// Per radian.
+        lift_slope: f64,
+        /// Drag polynomial in α (radians).
+        cd: [f64; 3],
+    },
+}
+
+/// `tip_loss = "prandtl" | "none"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TipLossName {
+    /// Prandtl's tip loss.
+    Prandtl,
+    /// F = 1.
+    None,
+}
+
+/// `[rotor]`, `[upper]`, `[lower]`: every key optional here; merged, then
+/// checked for completeness.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RotorTable {
+    /// Blade count.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub blades: Option<usize>,
+    /// Root cutout r/R.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub root_cutout: Option<f64>,
+    /// Tip radius by the upper rotor's radius (default 1).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tip_radius: Option<f64>,
+    /// Chord law.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub chord: Option<ChordInput>,
+    /// Twist law (default 0).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub twist_deg: Option<TwistInput>,
+    /// Station count (default 50).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stations: Option<usize>,
+    /// Tip-loss model (default prandtl).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tip_loss: Option<TipLossName>,
+    /// Airfoil polar.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub airfoil: Option<AirfoilInput>,
+}
+
+/// `wake = "landgrebe"` or `wake = { constant = 0.85 }`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged, expecting = "\"landgrebe\" or { constant = K_u }")]
+pub enum WakeChoiceInput {
+    /// By name.
+    Named(WakeName),
+    /// A constant K_u.
+    Constant {
+        /// The contraction.
+        constant: f64,
+    },
+}
+
+/// Wake models by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WakeName {
+    /// Landgrebe's prescribed wake (eqs. 20-21).
+    Landgrebe,
+}
+
+/// `[coupling]`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CouplingTable {
+    /// `"kt2"` (reference) or `"kl2"` (the literal print).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub upper_prefactor: Option<UpperPrefactor>,
+    /// Lower-on-upper constant of eq. 18 (default 0.5).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub a: Option<f64>,
+    /// Upper-on-lower constant of eq. 19 (default 0.12).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub b: Option<f64>,
+    /// Far-wake contraction K_t (default 0.78).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kt: Option<f64>,
+    /// Wake-contraction model (default landgrebe).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wake: Option<WakeChoiceInput>,
+}
+
+/// `[operating]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OperatingTable {
+    /// Required total C_T, one or several.
+    pub ct: OneOrMany,
+    /// Separations Z/d, one or several.
+    pub z_over_d: OneOrMany,
+    /// Climb inflow ratio λ_c (default 0, hover).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub climb_ratio: Option<f64>,
+    /// Upper rotor radius in metres (for dimensional thrust and power).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius_m: Option<f64>,
+    /// Tip speed ΩR in m/s (for dimensional thrust and power).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tip_speed_m_s: Option<f64>,
+    /// Air density in kg/m³ (default 1.225 when dimensions are given).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density_kg_m3: Option<f64>,
+}
+
+/// `[solver]`: tolerances (defaults: the paper's and SPEC's).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverTable {
+    /// Coupling |ΔC_T| tolerance (7e-10).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coupling_ct_tolerance: Option<f64>,
+    /// Coupling |ΔC_P| tolerance (7e-11).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coupling_cp_tolerance: Option<f64>,
+    /// Cap on coupling sweeps (500).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_sweeps: Option<usize>,
+    /// Trim ‖F‖₂ tolerance (1e-8).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trim_tolerance: Option<f64>,
+    /// Cap on trim iterations (50).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trim_max_iterations: Option<usize>,
+}
+
+/// A whole case file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseFile {
+    /// A name for reports.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Free text.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// Keys shared by both rotors.
+    #[serde(default)]
+    pub rotor: RotorTable,
+    /// Upper-rotor overrides.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub upper: Option<RotorTable>,
+    /// Lower-rotor overrides.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lower: Option<RotorTable>,
+    /// Coupling and wake.
+    #[serde(default)]
+    pub coupling: CouplingTable,
+    /// Operating points.
+    pub operating: OperatingTable,
+    /// Solver tolerances.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solver: Option<SolverTable>,
+}
+
+/// The polar a case selects.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PolarChoice {
+    /// The linear polar.
+    Linear(LinearPolar<f64>),
+}
+
+impl Polar<f64> for PolarChoice {
+    fn cl(&self, alpha: f64) -> f64 {
+        match self {
+            Self::Linear(p) => p.cl(alpha),
+        }
+    }
+    fn cd(&self, alpha: f64) -> f64 {
+        match self {
+            Self::Linear(p) => p.cd(alpha),
+        }
+    }
+    fn linear_lift(&self) -> Option<LinearLift<f64>> {
+        match self {
+            Self::Linear(p) => p.linear_lift(),
+        }
+    }
+}
+
+/// The tip-loss model a case selects.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TipLossChoice {
+    /// Prandtl.
+    Prandtl,
+    /// None.
+    None,
+}
+
+impl TipLoss<f64> for TipLossChoice {
+    fn factor(&self, input: &TipLossInput<f64>) -> f64 {
+        match self {
+            Self::Prandtl => PrandtlTipLoss.factor(input),
+            Self::None => TipLoss::<f64>::factor(&NoTipLoss, input),
+        }
+    }
+    fn is_constant(&self) -> bool {
+        matches!(self, Self::None)
+    }
+}
+
+/// The wake model a case selects.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WakeChoice {
+    /// Landgrebe.
+    Landgrebe(Landgrebe<f64>),
+    /// Constant.
+    Constant(ConstantContraction<f64>),
+}
+
+impl WakeContraction<f64> for WakeChoice {
+    fn upper_to_lower_contraction(&self, input: &WakeInput<f64>) -> f64 {
+        match self {
+            Self::Landgrebe(w) => w.upper_to_lower_contraction(input),
+            Self::Constant(w) => w.upper_to_lower_contraction(input),
+        }
+    }
+}
+
+/// The coaxial pair a case builds.
+pub type CaseCoaxial = CoaxialRotor<f64, PolarChoice, TipLossChoice, WakeChoice, PaperCoupling<f64>>;
+
+/// Dimensional reference quantities, when the case gives them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Dimensions {
+    /// Radius, m.
+    pub radius_m: f64,
+    /// Tip speed, m/s.
+    pub tip_speed_m_s: f64,
+    /// Density, kg/m³.
+    pub density_kg_m3: f64,
+}
+
+impl Dimensions {
+    /// Thrust in newtons for a C_T.
+    pub fn thrust_n(&self, ct: f64) -> f64 {
+        ct * self.density_kg_m3 * std::f64::consts::PI * self.radius_m.powi(2) * self.tip_speed_m_s.powi(2)
+    }
+    /// Power in watts for a C_P.
+    pub fn power_w(&self, cp: f64) -> f64 {
+        cp * self.density_kg_m3 * std::f64::consts::PI * self.radius_m.powi(2) * self.tip_speed_m_s.powi(3)
+    }
+}
+
+/// A case ready to run.
+#[derive(Debug, Clone)]
+pub struct Case {
+    /// Name for reports.
+    pub name: String,
+    /// The pair.
+    pub coaxial: CaseCoaxial,
+    /// Required thrusts.
+    pub ct: Vec<f64>,
+    /// Separations.
+    pub z_over_d: Vec<f64>,
+    /// Climb ratio.
+    pub climb_ratio: f64,
+    /// Dimensional quantities, if given.
+    pub dimensions: Option<Dimensions>,
+    /// Solver settings.
+    pub settings: SolverSettings<f64>,
+    /// The file it came from (normalised).
+    pub file: CaseFile,
+}
+
+fn merged(base: &RotorTable, over: Option<&RotorTable>) -> RotorTable {
+    let Some(o) = over else { return base.clone() };
+    RotorTable {
+        blades: o.blades.or(base.blades),
+        root_cutout: o.root_cutout.or(base.root_cutout),
+        tip_radius: o.tip_radius.or(base.tip_radius),
+        chord: o.chord.clone().or_else(|| base.chord.clone()),
+        twist_deg: o.twist_deg.clone().or_else(|| base.twist_deg.clone()),
+        stations: o.stations.or(base.stations),
+        tip_loss: o.tip_loss.or(base.tip_loss),
+        airfoil: o.airfoil.clone().or_else(|| base.airfoil.clone()),
+    }
+}
+
+fn required<T>(v: Option<T>, which: &str, key: &str) -> Result<T, InputError> {
+    v.ok_or_else(|| {
+        InputError::new(format!("{which}.{key}"), format!("missing: set `{key}` in [rotor] or in [{which}]"))
+    })
+}
+
+fn build_rotor(t: &RotorTable, which: &str) -> Result<RotorModel<f64, PolarChoice, TipLossChoice>, InputError> {
+    let chord = match required(t.chord.clone(), which, "chord")? {
+        ChordInput::Constant(c) => Chord::Constant(c),
+        ChordInput::Linear { root, tip } => Chord::Linear { root, tip },
+        ChordInput::Table { r, c } => Chord::Table { r, chord: c },
+    };
+    let twist = match t.twist_deg.clone().unwrap_or(TwistInput::Linear(0.0)) {
+        TwistInput::Linear(d) => Twist::Linear(d),
+        TwistInput::Named(IdealTwist::Ideal) => Twist::Ideal,
+        TwistInput::Table { r, deg } => Twist::Table { r, deg },
+    };
+    let spec = RotorSpec {
+        blades: required(t.blades, which, "blades")?,
+        root_cutout: required(t.root_cutout, which, "root_cutout")?,
+        tip_radius: t.tip_radius.unwrap_or(1.0),
+        chord,
+        twist,
+        stations: t.stations.unwrap_or(50),
+    };
+    let geometry = RotorGeometry::new(spec).map_err(|e| e.within(which))?;
+    let polar = match required(t.airfoil.clone(), which, "airfoil")? {
+        AirfoilInput::Linear { lift_slope, cd } => {
+            PolarChoice::Linear(LinearPolar::new(lift_slope, cd).map_err(|e| e.within(&format!("{which}.airfoil")))?)
+        }
+    };
+    let tip = match t.tip_loss.unwrap_or(TipLossName::Prandtl) {
+        TipLossName::Prandtl => TipLossChoice::Prandtl,
+        TipLossName::None => TipLossChoice::None,
+    };
+    Ok(RotorModel::new(geometry, polar, tip))
+}
+
+fn check_list(field: &str, v: &[f64], min_exclusive: Option<f64>) -> Result<(), InputError> {
+    if v.is_empty() {
+        return Err(InputError::new(field, "must hold at least one value"));
+    }
+    for (i, &x) in v.iter().enumerate() {
+        let f = if v.len() == 1 { field.to_string() } else { format!("{field}[{i}]") };
+        finite(&f, x)?;
+        match min_exclusive {
+            Some(m) if !(x > m) => return Err(InputError::new(f, format!("must be > {m}, got {x}"))),
+            None if x < 0.0 => return Err(InputError::new(f, format!("must be ≥ 0, got {x}"))),
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+impl CaseFile {
+    /// Parses TOML text (unknown keys and wrong types name line and column).
+    pub fn from_toml(text: &str) -> Result<Self, CaseError> {
+        toml::from_str(text).map_err(|e| CaseError::Parse(e.to_string()))
+    }
+
+    /// The case file as TOML text.
+    pub fn to_toml(&self) -> String {
+        toml::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Builds and validates the case.
+    pub fn build(&self) -> Result<Case, CaseError> {
+        let upper = build_rotor(&merged(&self.rotor, self.upper.as_ref()), "upper")?;
+        let lower = build_rotor(&merged(&self.rotor, self.lower.as_ref()), "lower")?;
+        let c = &self.coupling;
+        let coupling = PaperCoupling {
+            lower_on_upper: c.a.unwrap_or(0.5),
+            upper_on_lower: c.b.unwrap_or(0.12),
+            upper_prefactor: c.upper_prefactor.unwrap_or_default(),
+        };
+        coupling.validate()?;
+        let wake = match c.wake.clone().unwrap_or(WakeChoiceInput::Named(WakeName::Landgrebe)) {
+            WakeChoiceInput::Named(WakeName::Landgrebe) => WakeChoice::Landgrebe(Landgrebe::default()),
+            WakeChoiceInput::Constant { constant } => WakeChoice::Constant(ConstantContraction::new(constant)?),
+        };
+        let coaxial = CoaxialRotor::new(upper, lower, wake, coupling, c.kt.unwrap_or(0.78))?;
+        let op = &self.operating;
+        let ct = op.ct.to_vec();
+        check_list("operating.ct", &ct, Some(0.0))?;
+        if let Some((i, _)) = ct.iter().enumerate().find(|(_, x)| **x > 0.2) {
+            return Err(InputError::new(format!("operating.ct[{i}]"), "must be ≤ 0.2").into());
+        }
+        let z_over_d = op.z_over_d.to_vec();
+        check_list("operating.z_over_d", &z_over_d, None)?;
+        let climb_ratio = op.climb_ratio.unwrap_or(0.0);
+        finite("operating.climb_ratio", climb_ratio)?;
+        if climb_ratio < 0.0 {
+            return Err(InputError::new("operating.climb_ratio", "must be ≥ 0 (hover or climb)").into());
+        }
+        let dimensions = match (op.radius_m, op.tip_speed_m_s) {
+            (Some(r), Some(v)) => Some(Dimensions {
+                radius_m: positive("operating.radius_m", r)?,
+                tip_speed_m_s: positive("operating.tip_speed_m_s", v)?,
+                density_kg_m3: positive("operating.density_kg_m3", op.density_kg_m3.unwrap_or(1.225))?,
+            }),
+            (None, None) => None,
+            (Some(_), None) => {
+                return Err(InputError::new("operating.tip_speed_m_s", "missing: needed with radius_m").into());
+            }
+            (None, Some(_)) => {
+                return Err(InputError::new("operating.radius_m", "missing: needed with tip_speed_m_s").into());
+            }
+        };
+        let mut settings = SolverSettings::<f64>::default();
+        if let Some(s) = &self.solver {
+            let d = CouplingTolerance::<f64>::default();
+            settings.coupling = CouplingTolerance {
+                ct: positive("solver.coupling_ct_tolerance", s.coupling_ct_tolerance.unwrap_or(d.ct))?,
+                cp: positive("solver.coupling_cp_tolerance", s.coupling_cp_tolerance.unwrap_or(d.cp))?,
+                max_sweeps: s.max_sweeps.unwrap_or(d.max_sweeps).clamp(1, 100_000),
+            };
+            let b = Broyden::<f64>::default();
+            settings.trim = Broyden {
+                tolerance: positive("solver.trim_tolerance", s.trim_tolerance.unwrap_or(b.tolerance))?,
+                max_iterations: s.trim_max_iterations.unwrap_or(b.max_iterations).clamp(1, 10_000),
+                ..b
+            };
+        }
+        Ok(Case {
+            name: self.name.clone().unwrap_or_else(|| "case".into()),
+            coaxial,
+            ct,
+            z_over_d,
+            climb_ratio,
+            dimensions,
+            settings,
+            file: self.clone(),
+        })
+    }
+}
+
+/// Reads and builds a case file from disk.
+pub fn load(path: &std::path::Path) -> Result<Case, CaseError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|source| CaseError::Io { path: path.display().to_string(), source })?;
+    CaseFile::from_toml(&text)?.build()
+}
+
+/// The built-in cases: (name, one-line description, TOML text).
+pub const BUILTIN: [(&str, &str, &str); 3] = [
+    ("ramasamy", "the paper's Ramasamy coaxial rotor (3+3 blades, untwisted)", include_str!("builtin/ramasamy.toml")),
+    ("harrington-1", "Harrington rotor 1 (NACA TN 2318): tapered, 2+2 blades", include_str!("builtin/harrington-1.toml")),
+    ("harrington-2", "Harrington rotor 2 (NACA TN 2318): constant chord, 2+2 blades", include_str!("builtin/harrington-2.toml")),
+];
+
+/// A built-in case by name.
+pub fn builtin(name: &str) -> Result<CaseFile, CaseError> {
+    let (_, _, text) =
+        BUILTIN.iter().find(|(n, _, _)| *n == name).ok_or_else(|| CaseError::UnknownBuiltin(name.into()))?;
+    CaseFile::from_toml(text)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtins_parse_and_build() {
+        for (name, _, _) in BUILTIN {
+            let case = builtin(name).unwrap().build().unwrap();
+            assert!(!case.ct.is_empty() && !case.z_over_d.is_empty(), "{name}");
+        }
+    }
+
+    #[test]
+    fn builtin_ramasamy_is_the_library_case() {
+        let case = builtin("ramasamy").unwrap().build().unwrap();
+        let lib = crate::cases::ramasamy::<f64>(50);
+        assert_eq!(case.coaxial.upper.geometry(), lib.upper.geometry());
+        assert_eq!(case.coaxial.lower.solidity(), lib.lower.solidity());
+    }
+
+    #[test]
+    fn round_trip_through_toml() {
+        let file = builtin("harrington-1").unwrap();
+        let again = CaseFile::from_toml(&file.to_toml()).unwrap();
+        assert_eq!(file, again);
+    }
+
+    #[test]
+    fn upper_and_lower_override_rotor() {
+        let text = r#"
+            [rotor]
+            blades = 3
+            root_cutout = 0.2
+            chord = 0.08
+            [rotor.airfoil]
+            kind = "linear"
+            lift_slope = 5.73
+            cd = [0.01, 0.0, 0.0]
+            [lower]
+            blades = 4
+            chord = { root = 0.1, tip = 0.05 }
+            [operating]
+            ct = 0.01
+            z_over_d = [0.1, 0.2]
+        "#;
+        let case = CaseFile::from_toml(text).unwrap().build().unwrap();
+        assert_eq!(case.coaxial.upper.geometry().blades(), 3);
+        assert_eq!(case.coaxial.lower.geometry().blades(), 4);
+        assert_eq!(case.z_over_d, vec![0.1, 0.2]);
+    }
+
+    #[test]
+    fn errors_name_line_key_and_range() {
+        let e = CaseFile::from_toml("[rotor]\nblade = 3\n[operating]\nct = 0.01\nz_over_d = 0.1\n").unwrap_err();
+        let m = e.to_string();
+        assert!(m.contains("line 2") && m.contains("blade"), "{m}");
+        let text = builtin("ramasamy").unwrap().to_toml().replace("root_cutout = 0.191", "root_cutout = 1.5");
+        let m = CaseFile::from_toml(&text).unwrap().build().unwrap_err().to_string();
+        assert!(m.contains("upper.root_cutout") && m.contains("[0, tip_radius"), "{m}");
+        let m = CaseFile::from_toml("[operating]\nct = 0.01\nz_over_d = 0.1\n").unwrap().build().unwrap_err().to_string();
+        assert!(m.contains("upper.chord") && m.contains("missing"), "{m}");
+    }
+}

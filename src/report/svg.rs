@@ -1,0 +1,236 @@
+//! A small, dependency-free SVG line-plot writer for the paper's figures.
+
+/// One line of a plot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend label.
+    pub name: String,
+    /// (x, y) points; non-finite points are skipped.
+    pub points: Vec<(f64, f64)>,
+    /// Dashed instead of solid.
+    pub dashed: bool,
+}
+
+impl Series {
+    /// A solid series.
+    pub fn solid(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self { name: name.into(), points, dashed: false }
+    }
+    /// A dashed series.
+    pub fn dashed(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self { name: name.into(), points, dashed: true }
+    }
+}
+
+/// A line plot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinePlot {
+    /// Title above the plot.
+    pub title: String,
+    /// x-axis label, with units.
+    pub x_label: String,
+    /// y-axis label, with units.
+    pub y_label: String,
+    /// The lines.
+    pub series: Vec<Series>,
+}
+
+const W: f64 = 680.0;
+const H: f64 = 440.0;
+const LEFT: f64 = 84.0;
+const RIGHT: f64 = 24.0;
+const TOP: f64 = 44.0;
+const BOTTOM: f64 = 60.0;
+const COLORS: [&str; 6] = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"];
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// A "nice" tick step (1, 2 or 5 times a power of ten) for a span.
+fn nice_step(span: f64, target_ticks: f64) -> f64 {
+    let raw = span / target_ticks;
+    let mag = 10f64.powf(raw.log10().floor());
+    let f = raw / mag;
+    let nice = if f < 1.5 {
+        1.0
+    } else if f < 3.0 {
+        2.0
+    } else if f < 7.0 {
+        5.0
+    } else {
+        10.0
+    };
+    nice * mag
+}
+
+/// Axis range padded to whole ticks; a flat or empty range is widened.
+fn axis(values: impl Iterator<Item = f64>) -> (f64, f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (0.0, 1.0, 0.2);
+    }
+    if hi - lo <= 1e-12 * (1.0 + hi.abs()) {
+        let pad = if hi.abs() > 0.0 { 0.05 * hi.abs() } else { 1.0 };
+        lo -= pad;
+        hi += pad;
+    }
+    let step = nice_step(hi - lo, 5.0);
+    ((lo / step).floor() * step, (hi / step).ceil() * step, step)
+}
+
+fn fmt_tick(v: f64, step: f64) -> String {
+    if v.abs() < step * 1e-9 {
+        return "0".into();
+    }
+    let a = step.abs();
+    if !(1e-3..1e5).contains(&a) {
+        format!("{v:.1e}")
+    } else {
+        let decimals = (-a.log10().floor()).max(0.0) as usize;
+        format!("{v:.decimals$}")
+    }
+}
+
+impl LinePlot {
+    /// A plot with no series yet.
+    pub fn new(title: impl Into<String>, x_label: impl Into<String>, y_label: impl Into<String>) -> Self {
+        Self { title: title.into(), x_label: x_label.into(), y_label: y_label.into(), series: Vec::new() }
+    }
+
+    /// Adds a series.
+    pub fn with(mut self, s: Series) -> Self {
+        self.series.push(s);
+        self
+    }
+
+    /// The SVG document.
+    pub fn to_svg(&self) -> String {
+        let pts = || self.series.iter().flat_map(|s| s.points.iter());
+        let (x0, x1, xs) = axis(pts().map(|p| p.0));
+        let (y0, y1, ys) = axis(pts().map(|p| p.1));
+        let (pw, ph) = (W - LEFT - RIGHT, H - TOP - BOTTOM);
+        let px = |x: f64| LEFT + (x - x0) / (x1 - x0) * pw;
+        let py = |y: f64| TOP + ph - (y - y0) / (y1 - y0) * ph;
+        let mut o = String::new();
+        o.push_str(&format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{W}\" height=\"{H}\" viewBox=\"0 0 {W} {H}\" \
+             font-family=\"Helvetica, Arial, sans-serif\" font-size=\"13\">\n"
+        ));
+        o.push_str(&format!("<rect width=\"{W}\" height=\"{H}\" fill=\"white\"/>\n"));
+        o.push_str(&format!(
+            "<text x=\"{}\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">{}</text>\n",
+            W / 2.0,
+            escape(&self.title)
+        ));
+        // Grid and ticks.
+        let mut x = x0;
+        while x <= x1 + xs * 1e-9 {
+            let xp = px(x);
+            o.push_str(&format!(
+                "<line x1=\"{xp:.2}\" y1=\"{TOP}\" x2=\"{xp:.2}\" y2=\"{:.2}\" stroke=\"#e6e6e6\"/>\n\
+                 <text x=\"{xp:.2}\" y=\"{:.2}\" text-anchor=\"middle\">{}</text>\n",
+                TOP + ph,
+                TOP + ph + 18.0,
+                fmt_tick(x, xs)
+            ));
+            x += xs;
+        }
+        let mut y = y0;
+        while y <= y1 + ys * 1e-9 {
+            let yp = py(y);
+            o.push_str(&format!(
+                "<line x1=\"{LEFT}\" y1=\"{yp:.2}\" x2=\"{:.2}\" y2=\"{yp:.2}\" stroke=\"#e6e6e6\"/>\n\
+                 <text x=\"{:.2}\" y=\"{:.2}\" text-anchor=\"end\">{}</text>\n",
+                LEFT + pw,
+                LEFT - 6.0,
+                yp + 4.0,
+                fmt_tick(y, ys)
+            ));
+            y += ys;
+        }
+        o.push_str(&format!(
+            "<rect x=\"{LEFT}\" y=\"{TOP}\" width=\"{pw}\" height=\"{ph}\" fill=\"none\" stroke=\"black\"/>\n"
+        ));
+        o.push_str(&format!(
+            "<text x=\"{:.2}\" y=\"{:.2}\" text-anchor=\"middle\">{}</text>\n",
+            LEFT + pw / 2.0,
+            H - 16.0,
+            escape(&self.x_label)
+        ));
+        o.push_str(&format!(
+            "<text transform=\"translate(20 {:.2}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n",
+            TOP + ph / 2.0,
+            escape(&self.y_label)
+        ));
+        // Series.
+        for (i, s) in self.series.iter().enumerate() {
+            let color = COLORS[i % COLORS.len()];
+            let dash = if s.dashed { " stroke-dasharray=\"7 4\"" } else { "" };
+            let coords: Vec<String> = s
+                .points
+                .iter()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .map(|p| format!("{:.2},{:.2}", px(p.0), py(p.1)))
+                .collect();
+            o.push_str(&format!(
+                "<polyline class=\"series\" data-name=\"{}\" fill=\"none\" stroke=\"{color}\" stroke-width=\"2\"{dash} points=\"{}\"/>\n",
+                escape(&s.name),
+                coords.join(" ")
+            ));
+            for c in &coords {
+                let (cx, cy) = c.split_once(',').unwrap_or(("0", "0"));
+                o.push_str(&format!("<circle cx=\"{cx}\" cy=\"{cy}\" r=\"2.5\" fill=\"{color}\"/>\n"));
+            }
+            // Legend entry.
+            let ly = TOP + 16.0 + 18.0 * i as f64;
+            let lx = LEFT + pw - 190.0;
+            o.push_str(&format!(
+                "<line x1=\"{lx:.2}\" y1=\"{ly:.2}\" x2=\"{:.2}\" y2=\"{ly:.2}\" stroke=\"{color}\" stroke-width=\"2\"{dash}/>\n\
+                 <text x=\"{:.2}\" y=\"{:.2}\">{}</text>\n",
+                lx + 26.0,
+                lx + 32.0,
+                ly + 4.0,
+                escape(&s.name)
+            ));
+        }
+        o.push_str("</svg>\n");
+        o
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nice_steps() {
+        assert_eq!(nice_step(1.0, 5.0), 0.2);
+        assert_eq!(nice_step(0.013, 5.0), 0.002);
+        assert_eq!(nice_step(70.0, 5.0), 10.0);
+    }
+
+    #[test]
+    fn svg_holds_its_series_and_escapes_text() {
+        let svg = LinePlot::new("a < b", "Z/d", "κ")
+            .with(Series::solid("upper", vec![(0.0, 1.0), (1.0, 2.0), (2.0, f64::NAN)]))
+            .with(Series::dashed("lower & more", vec![(0.0, 0.5)]))
+            .to_svg();
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        assert_eq!(svg.matches("class=\"series\"").count(), 2);
+        assert!(svg.contains("a &lt; b") && svg.contains("lower &amp; more"));
+        assert!(!svg.contains("NaN"));
+    }
+
+    #[test]
+    fn empty_and_flat_plots_are_well_formed() {
+        let svg = LinePlot::new("t", "x", "y").with(Series::solid("flat", vec![(0.0, 3.0), (1.0, 3.0)])).to_svg();
+        assert!(!svg.contains("NaN") && !svg.contains("inf"));
+        let svg = LinePlot::new("t", "x", "y").to_svg();
+        assert!(!svg.contains("NaN"));
+    }
+}
