@@ -61,7 +61,10 @@ impl OneOrMany {
 
 /// `chord = 0.08`, `{ root = .., tip = .. }` or `{ r = [..], c = [..] }`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged, expecting = "a number (c/R), { root = .., tip = .. } or { r = [..], c = [..] }")]
+#[serde(
+    untagged,
+    expecting = "a number (c/R), { root = .., tip = .. } or { r = [..], c = [..] }"
+)]
 pub enum ChordInput {
     /// Constant c/R.
     Constant(f64),
@@ -84,7 +87,10 @@ pub enum ChordInput {
 /// `twist_deg = -8.0` (linear, degrees per unit r), `"ideal"`, or
 /// `{ r = [..], deg = [..] }`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged, expecting = "a number (degrees per unit r), \"ideal\" or { r = [..], deg = [..] }")]
+#[serde(
+    untagged,
+    expecting = "a number (degrees per unit r), \"ideal\" or { r = [..], deg = [..] }"
+)]
 pub enum TwistInput {
     /// θ(r) = θ_0 + twist_deg (r − 0.75).
     Linear(f64),
@@ -401,11 +407,17 @@ fn merged(base: &RotorTable, over: Option<&RotorTable>) -> RotorTable {
 
 fn required<T>(v: Option<T>, which: &str, key: &str) -> Result<T, InputError> {
     v.ok_or_else(|| {
-        InputError::new(format!("{which}.{key}"), format!("missing: set `{key}` in [rotor] or in [{which}]"))
+        InputError::new(
+            format!("{which}.{key}"),
+            format!("missing: set `{key}` in [rotor] or in [{which}]"),
+        )
     })
 }
 
-fn build_rotor(t: &RotorTable, which: &str) -> Result<RotorModel<f64, PolarChoice, TipLossChoice>, InputError> {
+fn build_rotor(
+    t: &RotorTable,
+    which: &str,
+) -> Result<RotorModel<f64, PolarChoice, TipLossChoice>, InputError> {
     let chord = match required(t.chord.clone(), which, "chord")? {
         ChordInput::Constant(c) => Chord::Constant(c),
         ChordInput::Linear { root, tip } => Chord::Linear { root, tip },
@@ -426,9 +438,9 @@ fn build_rotor(t: &RotorTable, which: &str) -> Result<RotorModel<f64, PolarChoic
     };
     let geometry = RotorGeometry::new(spec).map_err(|e| e.within(which))?;
     let polar = match required(t.airfoil.clone(), which, "airfoil")? {
-        AirfoilInput::Linear { lift_slope, cd } => {
-            PolarChoice::Linear(LinearPolar::new(lift_slope, cd).map_err(|e| e.within(&format!("{which}.airfoil")))?)
-        }
+        AirfoilInput::Linear { lift_slope, cd } => PolarChoice::Linear(
+            LinearPolar::new(lift_slope, cd).map_err(|e| e.within(&format!("{which}.airfoil")))?,
+        ),
     };
     let tip = match t.tip_loss.unwrap_or(TipLossName::Prandtl) {
         TipLossName::Prandtl => TipLossChoice::Prandtl,
@@ -442,7 +454,11 @@ fn check_list(field: &str, v: &[f64], min_exclusive: Option<f64>) -> Result<(), 
         return Err(InputError::new(field, "must hold at least one value"));
     }
     for (i, &x) in v.iter().enumerate() {
-        let f = if v.len() == 1 { field.to_string() } else { format!("{field}[{i}]") };
+        let f = if v.len() == 1 {
+            field.to_string()
+        } else {
+            format!("{field}[{i}]")
+        };
         finite(&f, x)?;
         match min_exclusive {
             Some(m) if !(x > m) => return Err(InputError::new(f, format!("must be > {m}, got {x}"))),
@@ -475,9 +491,15 @@ impl CaseFile {
             upper_prefactor: c.upper_prefactor.unwrap_or_default(),
         };
         coupling.validate()?;
-        let wake = match c.wake.clone().unwrap_or(WakeChoiceInput::Named(WakeName::Landgrebe)) {
+        let wake = match c
+            .wake
+            .clone()
+            .unwrap_or(WakeChoiceInput::Named(WakeName::Landgrebe))
+        {
             WakeChoiceInput::Named(WakeName::Landgrebe) => WakeChoice::Landgrebe(Landgrebe::default()),
-            WakeChoiceInput::Constant { constant } => WakeChoice::Constant(ConstantContraction::new(constant)?),
+            WakeChoiceInput::Constant { constant } => {
+                WakeChoice::Constant(ConstantContraction::new(constant)?)
+            }
         };
         let coaxial = CoaxialRotor::new(upper, lower, wake, coupling, c.kt.unwrap_or(0.78))?;
         let op = &self.operating;
@@ -501,18 +523,28 @@ impl CaseFile {
             }),
             (None, None) => None,
             (Some(_), None) => {
-                return Err(InputError::new("operating.tip_speed_m_s", "missing: needed with radius_m").into());
+                return Err(
+                    InputError::new("operating.tip_speed_m_s", "missing: needed with radius_m").into(),
+                );
             }
             (None, Some(_)) => {
-                return Err(InputError::new("operating.radius_m", "missing: needed with tip_speed_m_s").into());
+                return Err(
+                    InputError::new("operating.radius_m", "missing: needed with tip_speed_m_s").into(),
+                );
             }
         };
         let mut settings = SolverSettings::<f64>::default();
         if let Some(s) = &self.solver {
             let d = CouplingTolerance::<f64>::default();
             settings.coupling = CouplingTolerance {
-                ct: positive("solver.coupling_ct_tolerance", s.coupling_ct_tolerance.unwrap_or(d.ct))?,
-                cp: positive("solver.coupling_cp_tolerance", s.coupling_cp_tolerance.unwrap_or(d.cp))?,
+                ct: positive(
+                    "solver.coupling_ct_tolerance",
+                    s.coupling_ct_tolerance.unwrap_or(d.ct),
+                )?,
+                cp: positive(
+                    "solver.coupling_cp_tolerance",
+                    s.coupling_cp_tolerance.unwrap_or(d.cp),
+                )?,
                 max_sweeps: s.max_sweeps.unwrap_or(d.max_sweeps).clamp(1, 100_000),
             };
             let b = Broyden::<f64>::default();
@@ -537,22 +569,38 @@ impl CaseFile {
 
 /// Reads and builds a case file from disk.
 pub fn load(path: &std::path::Path) -> Result<Case, CaseError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|source| CaseError::Io { path: path.display().to_string(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| CaseError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
     CaseFile::from_toml(&text)?.build()
 }
 
 /// The built-in cases: (name, one-line description, TOML text).
 pub const BUILTIN: [(&str, &str, &str); 3] = [
-    ("ramasamy", "the paper's Ramasamy coaxial rotor (3+3 blades, untwisted)", include_str!("builtin/ramasamy.toml")),
-    ("harrington-1", "Harrington rotor 1 (NACA TN 2318): tapered, 2+2 blades", include_str!("builtin/harrington-1.toml")),
-    ("harrington-2", "Harrington rotor 2 (NACA TN 2318): constant chord, 2+2 blades", include_str!("builtin/harrington-2.toml")),
+    (
+        "ramasamy",
+        "the paper's Ramasamy coaxial rotor (3+3 blades, untwisted)",
+        include_str!("builtin/ramasamy.toml"),
+    ),
+    (
+        "harrington-1",
+        "Harrington rotor 1 (NACA TN 2318): tapered, 2+2 blades",
+        include_str!("builtin/harrington-1.toml"),
+    ),
+    (
+        "harrington-2",
+        "Harrington rotor 2 (NACA TN 2318): constant chord, 2+2 blades",
+        include_str!("builtin/harrington-2.toml"),
+    ),
 ];
 
 /// A built-in case by name.
 pub fn builtin(name: &str) -> Result<CaseFile, CaseError> {
-    let (_, _, text) =
-        BUILTIN.iter().find(|(n, _, _)| *n == name).ok_or_else(|| CaseError::UnknownBuiltin(name.into()))?;
+    let (_, _, text) = BUILTIN
+        .iter()
+        .find(|(n, _, _)| *n == name)
+        .ok_or_else(|| CaseError::UnknownBuiltin(name.into()))?;
     CaseFile::from_toml(text)
 }
 
@@ -609,13 +657,28 @@ mod tests {
 
     #[test]
     fn errors_name_line_key_and_range() {
-        let e = CaseFile::from_toml("[rotor]\nblade = 3\n[operating]\nct = 0.01\nz_over_d = 0.1\n").unwrap_err();
+        let e =
+            CaseFile::from_toml("[rotor]\nblade = 3\n[operating]\nct = 0.01\nz_over_d = 0.1\n").unwrap_err();
         let m = e.to_string();
         assert!(m.contains("line 2") && m.contains("blade"), "{m}");
-        let text = builtin("ramasamy").unwrap().to_toml().replace("root_cutout = 0.191", "root_cutout = 1.5");
-        let m = CaseFile::from_toml(&text).unwrap().build().unwrap_err().to_string();
-        assert!(m.contains("upper.root_cutout") && m.contains("[0, tip_radius"), "{m}");
-        let m = CaseFile::from_toml("[operating]\nct = 0.01\nz_over_d = 0.1\n").unwrap().build().unwrap_err().to_string();
+        let text = builtin("ramasamy")
+            .unwrap()
+            .to_toml()
+            .replace("root_cutout = 0.191", "root_cutout = 1.5");
+        let m = CaseFile::from_toml(&text)
+            .unwrap()
+            .build()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            m.contains("upper.root_cutout") && m.contains("[0, tip_radius"),
+            "{m}"
+        );
+        let m = CaseFile::from_toml("[operating]\nct = 0.01\nz_over_d = 0.1\n")
+            .unwrap()
+            .build()
+            .unwrap_err()
+            .to_string();
         assert!(m.contains("upper.chord") && m.contains("missing"), "{m}");
     }
 }

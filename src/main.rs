@@ -1,86 +1,503 @@
-//! `coax-bemt`: runs the built-in Ramasamy case of the paper, trimmed at
-//! C_T = 0.014 over Z/d from 0.02 to 1.5, and prints the sweep table.
+//! `coax-bemt`: the command-line tool. See the README for the commands.
 
+use clap::{Parser, Subcommand};
+use coax_bemt::SolveError;
+use coax_bemt::case::{self, Case, CaseError};
 use coax_bemt::models::{CoaxialTrim, Sweep};
-use coax_bemt::{SolverSettings, cases};
+use coax_bemt::report::svg::{LinePlot, Series};
+use coax_bemt::report::{self, SingleJson, SweepJson, TrimJson};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-fn opt(v: Option<f64>) -> String {
-    v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "  -   ".into())
+#[derive(Parser)]
+#[command(
+    name = "coax-bemt",
+    version,
+    about = "Coaxial-rotor blade element momentum theory (hover and axial climb)"
+)]
+struct Cli {
+    /// No progress bar.
+    #[arg(long, short, global = true)]
+    quiet: bool,
+    #[command(subcommand)]
+    command: Option<Command>,
 }
 
-fn row(p: &CoaxialTrim<f64>) -> String {
+#[derive(Subcommand)]
+enum Command {
+    /// Trim over the case's Z/d list at each of its C_T values, print a
+    /// summary and write a report folder (the default command).
+    Run {
+        /// Case file or built-in case name (default: the paper's case).
+        case: Option<String>,
+        /// Report folder.
+        #[arg(long, default_value = "coax-bemt-report")]
+        out: PathBuf,
+    },
+    /// One trimmed point.
+    Trim {
+        /// Case file or built-in case name.
+        case: String,
+        /// Separation (default: the case's first).
+        #[arg(long)]
+        z_over_d: Option<f64>,
+        /// Required total C_T (default: the case's first).
+        #[arg(long)]
+        ct: Option<f64>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The case's Z/d list at each of its C_T values.
+    Sweep {
+        /// Case file or built-in case name.
+        case: String,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+        /// Include radial distributions in the JSON.
+        #[arg(long)]
+        sections: bool,
+    },
+    /// The upper rotor alone, at a collective or trimmed to a thrust.
+    Single {
+        /// Case file or built-in case name.
+        case: String,
+        /// Collective (pitch at 0.75 R), degrees.
+        #[arg(long, conflicts_with = "ct", required_unless_present = "ct")]
+        pitch_deg: Option<f64>,
+        /// Thrust coefficient to trim to.
+        #[arg(long)]
+        ct: Option<f64>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// List the built-in cases, or print one as a case file.
+    Cases {
+        /// Built-in case to print.
+        name: Option<String>,
+    },
+}
+
+/// A failure with its exit code: 2 bad input, 3 no convergence, 1 output.
+struct Failure {
+    code: u8,
+    message: String,
+}
+
+impl From<CaseError> for Failure {
+    fn from(e: CaseError) -> Self {
+        Self {
+            code: 2,
+            message: e.to_string(),
+        }
+    }
+}
+
+impl From<SolveError> for Failure {
+    fn from(e: SolveError) -> Self {
+        let code = if matches!(e, SolveError::Input(_)) { 2 } else { 3 };
+        Self {
+            code,
+            message: e.to_string(),
+        }
+    }
+}
+
+fn output_error(path: &Path, e: std::io::Error) -> Failure {
+    Failure {
+        code: 1,
+        message: format!("cannot write {}: {e}", path.display()),
+    }
+}
+
+/// A case from a file path, or a built-in case by name.
+fn load_case(arg: Option<&str>) -> Result<Case, Failure> {
+    let arg = arg.unwrap_or("ramasamy");
+    let path = Path::new(arg);
+    if !path.exists() && case::BUILTIN.iter().any(|(n, _, _)| *n == arg) {
+        return Ok(case::builtin(arg)?.build()?);
+    }
+    Ok(case::load(path)?)
+}
+
+fn progress(total: usize, quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(total as u64);
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} points {msg}") {
+        bar.set_style(style);
+    }
+    bar
+}
+
+fn sweeps(case: &Case, quiet: bool) -> Result<Vec<Sweep<f64>>, Failure> {
+    let bar = progress(case.ct.len() * case.z_over_d.len(), quiet);
+    let mut out = Vec::new();
+    for &ct in &case.ct {
+        bar.set_message(format!("C_T = {ct}"));
+        let s =
+            case.coaxial
+                .sweep_observed(ct, case.climb_ratio, &case.z_over_d, &case.settings, |_, _| {
+                    bar.inc(1)
+                })?;
+        out.push(s);
+    }
+    bar.finish_and_clear();
+    Ok(out)
+}
+
+fn json<T: serde::Serialize>(v: &T) -> String {
+    serde_json::to_string_pretty(v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+}
+
+fn print_trim(p: &CoaxialTrim<f64>) {
     let s = &p.solution;
-    let l = &p.losses;
-    format!(
-        "{:>6.3} {:>6.4} {:>6} {:>7.3} {:>7.3} {:>6} {:>6} {:>6} {:>6} {:>6.3} {:>6.3} {:>6} {:>6}",
-        s.z_over_d,
+    let opt = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
+    println!(
+        "Z/d = {}, C_T,req = {}, climb ratio = {}",
+        s.z_over_d, p.ct_required, s.climb_ratio
+    );
+    println!("               upper       lower");
+    println!(
+        "collective°  {:>10.4}  {:>10.4}",
+        s.upper.collective_deg, s.lower.collective_deg
+    );
+    println!("C_T          {:>10.6}  {:>10.6}", s.upper.ct, s.lower.ct);
+    println!("C_P          {:>10.7}  {:>10.7}", s.upper.cp, s.lower.cp);
+    println!(
+        "C_P induced  {:>10.7}  {:>10.7}",
+        s.upper.cp_induced, s.lower.cp_induced
+    );
+    println!(
+        "C_P profile  {:>10.7}  {:>10.7}",
+        s.upper.cp_profile, s.lower.cp_profile
+    );
+    println!("FM           {:>10}  {:>10}", opt(s.upper.fm), opt(s.lower.fm));
+    println!(
+        "κ_u/l        {:>10}  {:>10}",
+        opt(p.losses.kappa_upper),
+        opt(p.losses.kappa_lower)
+    );
+    println!(
+        "K_u = {:.4}, K_l = {:.4}, thrust ratio = {}, FM eq.23 = {}, eq.24 = {}, κ_sep = {:.4}, κ_int = {:.4}",
         s.ku,
+        s.kl,
         opt(s.thrust_ratio),
-        s.upper.collective_deg,
-        s.lower.collective_deg,
-        opt(s.upper.fm),
-        opt(s.lower.fm),
         opt(s.fm_coax_eq23),
         opt(s.fm_coax_eq24),
-        l.kappa_sep,
-        l.kappa_int,
-        opt(l.kappa_upper),
-        opt(l.kappa_lower),
+        p.losses.kappa_sep,
+        p.losses.kappa_int
+    );
+    println!(
+        "trim: {} iterations, ‖F‖ = {:.2e}, {} coupling sweeps",
+        p.trim.iterations, p.trim.residual_norm, p.trim.coupling_sweeps
+    );
+}
+
+fn series<F: Fn(&CoaxialTrim<f64>) -> Option<f64>>(name: &str, sweep: &Sweep<f64>, f: F) -> Series {
+    Series::solid(
+        name,
+        sweep
+            .points
+            .iter()
+            .filter_map(|p| f(p).map(|y| (p.solution.z_over_d, y)))
+            .collect(),
     )
 }
 
-fn print_sweep(sweep: &Sweep<f64>) {
-    println!(
-        "Ramasamy coaxial rotor (paper case), C_T = {}, hover, 50 stations per rotor",
-        sweep.ct_required
-    );
-    println!(
-        "{:>6} {:>6} {:>6} {:>7} {:>7} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}",
-        "Z/d",
-        "K_u",
-        "Tl/Tu",
-        "θu deg",
-        "θl deg",
-        "FM_u",
-        "FM_l",
-        "FMeq23",
-        "FMeq24",
-        "κ_sep",
-        "κ_int",
-        "κ_u",
-        "κ_l"
-    );
-    for p in &sweep.points {
-        println!("{}", row(p));
+fn dashed<F: Fn(&CoaxialTrim<f64>) -> Option<f64>>(name: &str, sweep: &Sweep<f64>, f: F) -> Series {
+    Series {
+        dashed: true,
+        ..series(name, sweep, f)
     }
-    for f in &sweep.failures {
-        println!("{:>6.3}  not trimmed: {}", f.z_over_d, f.error);
+}
+
+/// The paper's figures for one C_T: (file stem, plot).
+fn figures(case: &Case, sweep: &Sweep<f64>) -> Result<Vec<(String, LinePlot)>, Failure> {
+    let ct = sweep.ct_required;
+    let zd = "Z/d (separation / diameter)";
+    let tag = format!("C_T = {ct}");
+    let mut figs = vec![
+        (
+            "fig09_ku".to_string(),
+            LinePlot::new(format!("Upper-to-lower wake contraction, {tag}"), zd, "K_u (-)").with(series(
+                "K_u (Landgrebe)",
+                sweep,
+                |p| Some(p.solution.ku),
+            )),
+        ),
+        (
+            "fig10_figure_of_merit".into(),
+            LinePlot::new(format!("Figure of merit, {tag}"), zd, "FM (-)")
+                .with(series("upper", sweep, |p| p.solution.upper.fm))
+                .with(series("lower", sweep, |p| p.solution.lower.fm))
+                .with(series("coaxial, eq. 23", sweep, |p| p.solution.fm_coax_eq23))
+                .with(series("coaxial, eq. 24", sweep, |p| p.solution.fm_coax_eq24))
+                .with(dashed("isolated rotor at C_T/2", sweep, |p| {
+                    p.reference.fm_half_thrust
+                })),
+        ),
+        (
+            "fig11a_thrust_ratio".into(),
+            LinePlot::new(
+                format!("Lower-to-upper thrust ratio, {tag}"),
+                zd,
+                "C_Tl / C_Tu (-)",
+            )
+            .with(series("C_Tl / C_Tu", sweep, |p| p.solution.thrust_ratio)),
+        ),
+        (
+            "fig11b_thrust".into(),
+            LinePlot::new(format!("Rotor thrust, {tag}"), zd, "C_T (-)")
+                .with(series("upper", sweep, |p| Some(p.solution.upper.ct)))
+                .with(series("lower", sweep, |p| Some(p.solution.lower.ct))),
+        ),
+        (
+            "fig12_power".into(),
+            LinePlot::new(format!("Rotor power, {tag}"), zd, "C_P (-)")
+                .with(series("upper total", sweep, |p| Some(p.solution.upper.cp)))
+                .with(series("lower total", sweep, |p| Some(p.solution.lower.cp)))
+                .with(dashed("upper induced", sweep, |p| {
+                    Some(p.solution.upper.cp_induced)
+                }))
+                .with(dashed("lower induced", sweep, |p| {
+                    Some(p.solution.lower.cp_induced)
+                }))
+                .with(series("upper profile", sweep, |p| {
+                    Some(p.solution.upper.cp_profile)
+                }))
+                .with(series("lower profile", sweep, |p| {
+                    Some(p.solution.lower.cp_profile)
+                })),
+        ),
+        (
+            "fig13_collectives".into(),
+            LinePlot::new(format!("Collective pitch, {tag}"), zd, "θ_0 at 0.75 R (deg)")
+                .with(series("upper", sweep, |p| Some(p.solution.upper.collective_deg)))
+                .with(series("lower", sweep, |p| Some(p.solution.lower.collective_deg))),
+        ),
+        (
+            "fig14_loss_factors".into(),
+            LinePlot::new(format!("Coaxial loss factors, {tag}"), zd, "κ (-)")
+                .with(series("κ_sep (vs 2N_b-blade rotor)", sweep, |p| {
+                    Some(p.losses.kappa_sep)
+                }))
+                .with(series("κ_int (vs 2 rotors in one plane)", sweep, |p| {
+                    Some(p.losses.kappa_int)
+                })),
+        ),
+        (
+            "fig15_interference".into(),
+            LinePlot::new(
+                format!("Rotor-to-rotor interference factors, {tag}"),
+                zd,
+                "κ_u/l (-)",
+            )
+            .with(series("κ_u", sweep, |p| p.losses.kappa_upper))
+            .with(series("κ_l", sweep, |p| p.losses.kappa_lower)),
+        ),
+    ];
+    // Figs. 16/19: radial distributions at three separations.
+    let at = [0.08, 0.15, 0.5];
+    let points: Vec<CoaxialTrim<f64>> = at
+        .iter()
+        .map(|&z| case.coaxial.trim(ct, z, case.climb_ratio, &case.settings))
+        .collect::<Result<_, _>>()?;
+    let radial = |title: &str, y: &str, pick: &dyn Fn(&coax_bemt::models::Sections<f64>) -> Vec<f64>| {
+        let mut plot = LinePlot::new(format!("{title}, {tag}"), "r/R (-)", y);
+        for (p, z) in points.iter().zip(at) {
+            let s = &p.solution;
+            let zip = |sec: &coax_bemt::models::Sections<f64>| sec.r.iter().copied().zip(pick(sec)).collect();
+            plot = plot
+                .with(Series::solid(format!("upper, Z/d = {z}"), zip(&s.upper_sections)))
+                .with(Series::dashed(
+                    format!("lower, Z/d = {z}"),
+                    zip(&s.lower_sections),
+                ));
+        }
+        plot
+    };
+    figs.push((
+        "fig16a_dct_dr".into(),
+        radial("Local thrust", "dC_T/dr (-)", &|s| s.dct_dr.clone()),
+    ));
+    figs.push((
+        "fig16b_inflow".into(),
+        radial("Total inflow ratio", "λ (-)", &|s| s.inflow.clone()),
+    ));
+    figs.push((
+        "fig16c_alpha".into(),
+        radial("Angle of attack", "α (deg)", &|s| s.alpha_deg.clone()),
+    ));
+    // Fig. 8: convergence history of cold trims at Z/d 0.08 and 1.0.
+    let mut conv = LinePlot::new(
+        format!("Convergence history, {tag}"),
+        "coupling sweep (all trim evaluations)",
+        "C_T (-)",
+    );
+    for z in [0.08, 1.0] {
+        let p = case.coaxial.trim(ct, z, case.climb_ratio, &case.settings)?;
+        let h = &p.trim.coupling_history;
+        conv = conv
+            .with(Series::solid(
+                format!("upper, Z/d = {z}"),
+                h.iter()
+                    .enumerate()
+                    .map(|(i, s)| (i as f64, s.ct_upper))
+                    .collect(),
+            ))
+            .with(Series::dashed(
+                format!("lower, Z/d = {z}"),
+                h.iter()
+                    .enumerate()
+                    .map(|(i, s)| (i as f64, s.ct_lower))
+                    .collect(),
+            ));
+    }
+    figs.push(("fig08_convergence".into(), conv));
+    Ok(figs
+        .into_iter()
+        .map(|(stem, plot)| (format!("{stem}_ct{ct}"), plot))
+        .collect())
+}
+
+fn write(path: &Path, text: &str) -> Result<(), Failure> {
+    std::fs::write(path, text).map_err(|e| output_error(path, e))
+}
+
+fn run(case: &Case, out: &Path, quiet: bool) -> Result<bool, Failure> {
+    let all = sweeps(case, quiet)?;
+    println!(
+        "{}: {}",
+        case.name,
+        case.file.description.as_deref().unwrap_or("")
+    );
+    for s in &all {
+        println!();
+        print!("{}", report::sweep_table(s));
+    }
+    std::fs::create_dir_all(out).map_err(|e| output_error(out, e))?;
+    write(&out.join("sweep.csv"), &report::sweep_csv(&all))?;
+    write(
+        &out.join("sweep.json"),
+        &json(&SweepJson::new(&all, case.dimensions.as_ref(), true)),
+    )?;
+    let mut files = vec!["sweep.csv".to_string(), "sweep.json".to_string()];
+    for s in all.iter().filter(|s| !s.points.is_empty()) {
+        for (stem, plot) in figures(case, s)? {
+            let name = format!("{stem}.svg");
+            write(&out.join(&name), &plot.to_svg())?;
+            files.push(name);
+        }
+    }
+    println!("\nreport written to {}/ ({} files)", out.display(), files.len());
+    Ok(all.iter().all(|s| s.failures.is_empty()))
+}
+
+fn execute(cli: Cli) -> Result<bool, Failure> {
+    match cli.command.unwrap_or(Command::Run {
+        case: None,
+        out: PathBuf::from("coax-bemt-report"),
+    }) {
+        Command::Run { case, out } => run(&load_case(case.as_deref())?, &out, cli.quiet),
+        Command::Trim {
+            case,
+            z_over_d,
+            ct,
+            json: as_json,
+        } => {
+            let c = load_case(Some(&case))?;
+            let z = z_over_d.unwrap_or(c.z_over_d[0]);
+            let ct = ct.unwrap_or(c.ct[0]);
+            let p = c.coaxial.trim(ct, z, c.climb_ratio, &c.settings)?;
+            if as_json {
+                println!("{}", json(&TrimJson::new(&p, c.dimensions.as_ref(), true)));
+            } else {
+                print_trim(&p);
+            }
+            Ok(true)
+        }
+        Command::Sweep {
+            case,
+            json: as_json,
+            sections,
+        } => {
+            let c = load_case(Some(&case))?;
+            let all = sweeps(&c, cli.quiet)?;
+            if as_json {
+                println!("{}", json(&SweepJson::new(&all, c.dimensions.as_ref(), sections)));
+            } else {
+                for s in &all {
+                    print!("{}", report::sweep_table(s));
+                }
+            }
+            Ok(all.iter().all(|s| s.failures.is_empty()))
+        }
+        Command::Single {
+            case,
+            pitch_deg,
+            ct,
+            json: as_json,
+        } => {
+            let c = load_case(Some(&case))?;
+            let rotor = &c.coaxial.upper;
+            let sol = match (pitch_deg, ct) {
+                (Some(p), _) => rotor.solve_isolated(p.to_radians(), c.climb_ratio, &c.settings)?,
+                (None, Some(t)) => rotor.trim_isolated(t, c.climb_ratio, &c.settings)?,
+                (None, None) => unreachable!("clap requires one of --pitch-deg and --ct"),
+            };
+            let j = SingleJson::from(&sol);
+            if as_json {
+                println!("{}", json(&j));
+            } else {
+                let fm = j.fm.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
+                println!(
+                    "θ_0 = {:.4}°, C_T = {:.6}, C_P = {:.7} (induced {:.7}, profile {:.7}), FM = {fm}",
+                    j.theta_deg, j.ct, j.cp, j.cp_induced, j.cp_profile
+                );
+            }
+            Ok(true)
+        }
+        Command::Cases { name: None } => {
+            for (name, about, _) in case::BUILTIN {
+                println!("{name:<14} {about}");
+            }
+            Ok(true)
+        }
+        Command::Cases { name: Some(n) } => {
+            let (_, _, text) = case::BUILTIN
+                .iter()
+                .find(|(b, _, _)| *b == n)
+                .ok_or_else(|| Failure::from(CaseError::UnknownBuiltin(n.clone())))?;
+            print!("{text}");
+            Ok(true)
+        }
     }
 }
 
 fn main() -> ExitCode {
-    let pair = cases::ramasamy::<f64>(50);
-    let settings = SolverSettings::default();
-    let z: Vec<f64> = [
-        0.02, 0.04, 0.06, 0.08, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.75, 1.0, 1.25, 1.5,
-    ]
-    .to_vec();
-    match pair.sweep(0.014, 0.0, &z, &settings) {
-        Ok(sweep) => {
-            print_sweep(&sweep);
-            if sweep.failures.is_empty() {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::from(3)
-            }
+    std::panic::set_hook(Box::new(|info| {
+        let at = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        eprintln!("coax-bemt: internal error{at}; this is a bug, please report it with the case file");
+    }));
+    let cli = Cli::parse();
+    match execute(cli) {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => {
+            eprintln!("coax-bemt: some points could not be trimmed (see the table)");
+            ExitCode::from(3)
         }
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(match e {
-                coax_bemt::SolveError::Input(_) => 2,
-                _ => 3,
-            })
+        Err(f) => {
+            eprintln!("coax-bemt: {}", f.message);
+            ExitCode::from(f.code)
         }
     }
 }

@@ -514,6 +514,19 @@ where
         z_over_d: &[T],
         settings: &SolverSettings<T, S>,
     ) -> Result<Sweep<T>, SolveError> {
+        self.sweep_observed(ct_required, climb, z_over_d, settings, |_, _| {})
+    }
+
+    /// [`CoaxialRotor::sweep`], calling `observe(index, trimmed)` after each
+    /// point (for progress reporting).
+    pub fn sweep_observed<S: TrimSolver<T>>(
+        &self,
+        ct_required: T,
+        climb: T,
+        z_over_d: &[T],
+        settings: &SolverSettings<T, S>,
+        mut observe: impl FnMut(usize, bool),
+    ) -> Result<Sweep<T>, SolveError> {
         check_thrust(ct_required)?;
         check_climb(climb)?;
         for (i, z) in z_over_d.iter().enumerate() {
@@ -527,21 +540,17 @@ where
             failures: Vec::new(),
         };
         let mut warm: Option<([T; 2], CoaxialState<T>)> = None;
-        for &z in z_over_d {
-            let mut result = match warm.take() {
-                Some((x, s)) => self.trim_from(
-                    ct_required,
-                    z,
-                    climb,
-                    TrimStart::Warm(x, Box::new(s)),
-                    &reference,
-                    settings,
-                ),
-                None => self.trim_from(ct_required, z, climb, TrimStart::Cold, &reference, settings),
+        for (index, &z) in z_over_d.iter().enumerate() {
+            let cold = || self.trim_from(ct_required, z, climb, TrimStart::Cold, &reference, settings);
+            let result = match &warm {
+                Some((x, s)) => {
+                    let start = TrimStart::Warm(*x, Box::new(s.clone()));
+                    self.trim_from(ct_required, z, climb, start, &reference, settings)
+                        .or_else(|_| cold())
+                }
+                None => cold(),
             };
-            if result.is_err() {
-                result = self.trim_from(ct_required, z, climb, TrimStart::Cold, &reference, settings);
-            }
+            observe(index, result.is_ok());
             match result {
                 Ok((point, state)) => {
                     let x = [

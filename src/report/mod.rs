@@ -189,7 +189,10 @@ impl SweepJson {
     /// The JSON form of several sweeps.
     pub fn new(sweeps: &[Sweep<f64>], dims: Option<&Dimensions>, sections: bool) -> Self {
         Self {
-            points: sweeps.iter().flat_map(|s| s.points.iter().map(|p| TrimJson::new(p, dims, sections))).collect(),
+            points: sweeps
+                .iter()
+                .flat_map(|s| s.points.iter().map(|p| TrimJson::new(p, dims, sections)))
+                .collect(),
             failures: sweeps
                 .iter()
                 .flat_map(|s| {
@@ -295,10 +298,25 @@ pub fn sweep_csv(sweeps: &[Sweep<f64>]) -> String {
 /// The summary table printed by `run` and `sweep`.
 pub fn sweep_table(sweep: &Sweep<f64>) -> String {
     let opt = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
-    let mut out = format!("C_T,req = {}, climb ratio = {}\n", sweep.ct_required, sweep.climb_ratio);
+    let mut out = format!(
+        "C_T,req = {}, climb ratio = {}\n",
+        sweep.ct_required, sweep.climb_ratio
+    );
     out.push_str(&format!(
         "{:>6} {:>6} {:>6} {:>7} {:>7} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}\n",
-        "Z/d", "K_u", "Tl/Tu", "θu°", "θl°", "FM_u", "FM_l", "FMeq23", "FMeq24", "κ_sep", "κ_int", "κ_u", "κ_l"
+        "Z/d",
+        "K_u",
+        "Tl/Tu",
+        "θu°",
+        "θl°",
+        "FM_u",
+        "FM_l",
+        "FMeq23",
+        "FMeq24",
+        "κ_sep",
+        "κ_int",
+        "κ_u",
+        "κ_l"
     ));
     for p in &sweep.points {
         let s = &p.solution;

@@ -14,11 +14,19 @@ pub struct Series {
 impl Series {
     /// A solid series.
     pub fn solid(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Self { name: name.into(), points, dashed: false }
+        Self {
+            name: name.into(),
+            points,
+            dashed: false,
+        }
     }
     /// A dashed series.
     pub fn dashed(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Self { name: name.into(), points, dashed: true }
+        Self {
+            name: name.into(),
+            points,
+            dashed: true,
+        }
     }
 }
 
@@ -35,16 +43,20 @@ pub struct LinePlot {
     pub series: Vec<Series>,
 }
 
-const W: f64 = 680.0;
+const W: f64 = 860.0;
 const H: f64 = 440.0;
 const LEFT: f64 = 84.0;
-const RIGHT: f64 = 24.0;
+/// Room on the right for the legend.
+const RIGHT: f64 = 230.0;
 const TOP: f64 = 44.0;
 const BOTTOM: f64 = 60.0;
 const COLORS: [&str; 6] = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"];
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// A "nice" tick step (1, 2 or 5 times a power of ten) for a span.
@@ -99,7 +111,12 @@ fn fmt_tick(v: f64, step: f64) -> String {
 impl LinePlot {
     /// A plot with no series yet.
     pub fn new(title: impl Into<String>, x_label: impl Into<String>, y_label: impl Into<String>) -> Self {
-        Self { title: title.into(), x_label: x_label.into(), y_label: y_label.into(), series: Vec::new() }
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            series: Vec::new(),
+        }
     }
 
     /// Adds a series.
@@ -124,7 +141,7 @@ impl LinePlot {
         o.push_str(&format!("<rect width=\"{W}\" height=\"{H}\" fill=\"white\"/>\n"));
         o.push_str(&format!(
             "<text x=\"{}\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">{}</text>\n",
-            W / 2.0,
+            LEFT + (W - LEFT - RIGHT) / 2.0,
             escape(&self.title)
         ));
         // Grid and ticks.
@@ -184,11 +201,13 @@ impl LinePlot {
             ));
             for c in &coords {
                 let (cx, cy) = c.split_once(',').unwrap_or(("0", "0"));
-                o.push_str(&format!("<circle cx=\"{cx}\" cy=\"{cy}\" r=\"2.5\" fill=\"{color}\"/>\n"));
+                o.push_str(&format!(
+                    "<circle cx=\"{cx}\" cy=\"{cy}\" r=\"2.5\" fill=\"{color}\"/>\n"
+                ));
             }
             // Legend entry.
             let ly = TOP + 16.0 + 18.0 * i as f64;
-            let lx = LEFT + pw - 190.0;
+            let lx = LEFT + pw + 14.0;
             o.push_str(&format!(
                 "<line x1=\"{lx:.2}\" y1=\"{ly:.2}\" x2=\"{:.2}\" y2=\"{ly:.2}\" stroke=\"{color}\" stroke-width=\"2\"{dash}/>\n\
                  <text x=\"{:.2}\" y=\"{:.2}\">{}</text>\n",
@@ -217,7 +236,10 @@ mod tests {
     #[test]
     fn svg_holds_its_series_and_escapes_text() {
         let svg = LinePlot::new("a < b", "Z/d", "κ")
-            .with(Series::solid("upper", vec![(0.0, 1.0), (1.0, 2.0), (2.0, f64::NAN)]))
+            .with(Series::solid(
+                "upper",
+                vec![(0.0, 1.0), (1.0, 2.0), (2.0, f64::NAN)],
+            ))
             .with(Series::dashed("lower & more", vec![(0.0, 0.5)]))
             .to_svg();
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
@@ -228,7 +250,9 @@ mod tests {
 
     #[test]
     fn empty_and_flat_plots_are_well_formed() {
-        let svg = LinePlot::new("t", "x", "y").with(Series::solid("flat", vec![(0.0, 3.0), (1.0, 3.0)])).to_svg();
+        let svg = LinePlot::new("t", "x", "y")
+            .with(Series::solid("flat", vec![(0.0, 3.0), (1.0, 3.0)]))
+            .to_svg();
         assert!(!svg.contains("NaN") && !svg.contains("inf"));
         let svg = LinePlot::new("t", "x", "y").to_svg();
         assert!(!svg.contains("NaN"));
