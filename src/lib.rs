@@ -37,3 +37,6 @@ pub mod wake;
 pub use error::{InputError, SolveError};
 pub use models::{CoaxialRotor, RotorModel, SolverSettings};
 pub use traits::Real;
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
