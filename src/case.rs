@@ -546,6 +546,7 @@ impl CaseFile {
                     s.coupling_cp_tolerance.unwrap_or(d.cp),
                 )?,
                 max_sweeps: s.max_sweeps.unwrap_or(d.max_sweeps).clamp(1, 100_000),
+                station_iterations: d.station_iterations,
             };
             let b = Broyden::<f64>::default();
             settings.trim = Broyden {

@@ -25,7 +25,9 @@ pub struct StationSetup<T> {
 pub struct StationTolerance<T> {
     /// Converged when |Δλ| between fixed-point iterations is below this.
     pub inflow: T,
-    /// Cap on fixed-point iterations.
+    /// Cap on fixed-point iterations. Zero means one pass with F taken at
+    /// the starting inflow (for outer iterations that converge λ and F
+    /// together).
     pub max_iterations: usize,
 }
 
@@ -175,7 +177,9 @@ pub fn solve_station<T: Real, P: Polar<T>, L: TipLoss<T>>(
     };
     let mut f = factor(start);
     let (mut inflow, mut has_root) = solve(f);
-    if tip.is_constant() {
+    // No iterations asked: F lags one pass behind λ, for outer iterations
+    // (the coupling sweeps) that converge λ and F together.
+    if tip.is_constant() || tol.max_iterations == 0 {
         return StationSolution {
             inflow,
             tip_loss: f,
@@ -183,20 +187,34 @@ pub fn solve_station<T: Real, P: Polar<T>, L: TipLoss<T>>(
             converged: true,
         };
     }
+    // Secant iteration on g(λ) = G(λ) − λ, G(λ) the root at F(λ); a step
+    // that the secant cannot take (flat or non-finite) is a plain
+    // fixed-point step, so the iteration never leaves the fixed-point map.
+    let (mut x_prev, mut g_prev) = (start, inflow - start);
+    let mut x = inflow;
     for _ in 0..tol.max_iterations {
-        f = factor(inflow);
-        let (next, root) = solve(f);
-        let change = (next - inflow).abs();
-        inflow = next;
+        f = factor(x);
+        let (gx, root) = solve(f);
         has_root = root;
-        if change <= tol.inflow * (T::one() + inflow.abs()) {
+        let g = gx - x;
+        inflow = gx;
+        if g.abs() <= tol.inflow * (T::one() + gx.abs()) {
             return StationSolution {
                 inflow,
-                tip_loss: factor(inflow),
+                tip_loss: f,
                 has_root,
                 converged: true,
             };
         }
+        let slope = g - g_prev;
+        let secant = x - g * (x - x_prev) / slope;
+        x_prev = x;
+        g_prev = g;
+        x = if slope != T::zero() && secant.is_finite() {
+            secant
+        } else {
+            gx
+        };
     }
     StationSolution {
         inflow,

@@ -230,10 +230,14 @@ where
         let [theta_u, theta_l] = collectives;
         state.contraction = self.contraction(z_over_d, state.upper.ct, theta_u)?;
         let tol = &settings.coupling;
+        let station = crate::inflow::StationTolerance {
+            max_iterations: tol.station_iterations,
+            ..settings.station
+        };
         let (mut delta_ct, mut delta_cp) = (T::zero(), T::zero());
         for sweep in 1..=tol.max_sweeps {
             let before = [state.upper.ct, state.upper.cp(), state.lower.ct, state.lower.cp()];
-            self.solve_upper(theta_u, climb, &settings.station, state);
+            self.solve_upper(theta_u, climb, &station, state);
             if !(state.upper.ct.is_finite() && state.upper.cp().is_finite()) {
                 return Err(SolveError::NonFinite {
                     what: "upper rotor C_T or C_P".into(),
@@ -241,7 +245,7 @@ where
                 });
             }
             state.contraction = self.contraction(z_over_d, state.upper.ct, theta_u)?;
-            self.solve_lower(theta_l, climb, &settings.station, state);
+            self.solve_lower(theta_l, climb, &station, state);
             if !(state.lower.ct.is_finite() && state.lower.cp().is_finite()) {
                 return Err(SolveError::NonFinite {
                     what: "lower rotor C_T or C_P".into(),
@@ -404,19 +408,20 @@ where
         let (x0, state) = match start {
             TrimStart::Warm(x, s) => (x, *s),
             TrimStart::Cold => {
-                let half = T::from_f64(0.5) * ct_required;
-                let tu = self
-                    .upper
-                    .trim_isolated(half, climb, settings)?
-                    .performance
-                    .collective_deg
-                    .to_radians();
-                let tl = self
-                    .lower
-                    .trim_isolated(half, climb, settings)?
-                    .performance
-                    .collective_deg
-                    .to_radians();
+                // The upper rotor's start is the reference rotor at C_T,req/2
+                // (already trimmed); the lower rotor's too when it has the
+                // same geometry, else its own isolated trim.
+                let tu = reference.collective_half_thrust_deg.to_radians();
+                let tl = if self.lower.geometry() == self.upper.geometry() {
+                    tu
+                } else {
+                    let half = T::from_f64(0.5) * ct_required;
+                    self.lower
+                        .trim_isolated(half, climb, settings)?
+                        .performance
+                        .collective_deg
+                        .to_radians()
+                };
                 ([tu, tl], self.unloaded_state(climb))
             }
         };
@@ -627,5 +632,58 @@ where
                 Err(ResidualFailure { reason })
             }
         }
+    }
+}
+
+impl<T, P, L, W, C> CoaxialRotor<T, P, L, W, C>
+where
+    T: Real,
+    P: Polar<T> + Clone + Sync,
+    L: TipLoss<T> + Clone + Sync,
+    W: WakeContraction<T> + Sync,
+    C: CoaxialCoupling<T> + Sync,
+{
+    /// One [`CoaxialRotor::sweep`] per required thrust, run on up to
+    /// `threads` threads (each sweep stays sequential, so its warm starts
+    /// are kept). Results are in the order of `ct_required`; the first
+    /// input error is returned.
+    pub fn sweeps<S: TrimSolver<T> + Sync>(
+        &self,
+        ct_required: &[T],
+        climb: T,
+        z_over_d: &[T],
+        settings: &SolverSettings<T, S>,
+        threads: usize,
+    ) -> Result<Vec<Sweep<T>>, SolveError> {
+        use std::sync::Mutex;
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        let next = AtomicUsize::new(0);
+        let results: Mutex<Vec<Option<Result<Sweep<T>, SolveError>>>> =
+            Mutex::new((0..ct_required.len()).map(|_| None).collect());
+        let work = || {
+            loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let Some(&ct) = ct_required.get(i) else { break };
+                let r = self.sweep(ct, climb, z_over_d, settings);
+                if let Ok(mut guard) = results.lock() {
+                    guard[i] = Some(r);
+                }
+            }
+        };
+        let threads = threads.clamp(1, ct_required.len().max(1));
+        if threads == 1 {
+            work();
+        } else {
+            std::thread::scope(|scope| {
+                for _ in 0..threads {
+                    scope.spawn(work);
+                }
+            });
+        }
+        let results = results.into_inner().unwrap_or_else(|e| e.into_inner());
+        results
+            .into_iter()
+            .map(|r| r.unwrap_or_else(|| Err(InputError::new("threads", "a worker thread stopped").into())))
+            .collect()
     }
 }

@@ -13,6 +13,11 @@ pub struct CouplingTolerance<T> {
     pub cp: T,
     /// Cap on sweeps; reaching it is an error.
     pub max_sweeps: usize,
+    /// λ-F fixed-point iterations per station per sweep. 0 (the default)
+    /// updates each station's F once per sweep from its previous inflow, so
+    /// that the sweeps converge λ and F together; the converged solution is
+    /// the same, to the coupling tolerance.
+    pub station_iterations: usize,
 }
 
 impl<T: Real> Default for CouplingTolerance<T> {
@@ -21,6 +26,7 @@ impl<T: Real> Default for CouplingTolerance<T> {
             ct: T::from_f64(7e-10),
             cp: T::from_f64(7e-11),
             max_sweeps: 500,
+            station_iterations: 0,
         }
     }
 }
