@@ -658,8 +658,8 @@ where
         use std::sync::Mutex;
         use std::sync::atomic::{AtomicUsize, Ordering};
         let next = AtomicUsize::new(0);
-        let results: Mutex<Vec<Option<Result<Sweep<T>, SolveError>>>> =
-            Mutex::new((0..ct_required.len()).map(|_| None).collect());
+        type Slot<T> = Option<Result<Sweep<T>, SolveError>>;
+        let results: Mutex<Vec<Slot<T>>> = Mutex::new((0..ct_required.len()).map(|_| None).collect());
         let work = || {
             loop {
                 let i = next.fetch_add(1, Ordering::Relaxed);
