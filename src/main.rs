@@ -184,14 +184,14 @@ fn print_trim(p: &CoaxialTrim<f64>) {
         opt(p.losses.kappa_lower)
     );
     println!(
-        "K_u = {:.4}, K_l = {:.4}, thrust ratio = {}, FM eq.23 = {}, eq.24 = {}, κ_sep = {:.4}, κ_int = {:.4}",
+        "K_u = {:.4}, K_l = {:.4}, thrust ratio = {}, FM eq.23 = {}, eq.24 = {}, κ_sep = {}, κ_int = {}",
         s.ku,
         s.kl,
         opt(s.thrust_ratio),
         opt(s.fm_coax_eq23),
         opt(s.fm_coax_eq24),
-        p.losses.kappa_sep,
-        p.losses.kappa_int
+        opt(p.losses.kappa_sep),
+        opt(p.losses.kappa_int)
     );
     println!(
         "trim: {} iterations, ‖F‖ = {:.2e}, {} coupling sweeps",
@@ -285,10 +285,10 @@ fn figures(case: &Case, sweep: &Sweep<f64>) -> Result<Vec<(String, LinePlot)>, F
             "fig14_loss_factors".into(),
             LinePlot::new(format!("Coaxial loss factors, {tag}"), zd, "κ (-)")
                 .with(series("κ_sep (vs 2N_b-blade rotor)", sweep, |p| {
-                    Some(p.losses.kappa_sep)
+                    p.losses.kappa_sep
                 }))
                 .with(series("κ_int (vs 2 rotors in one plane)", sweep, |p| {
-                    Some(p.losses.kappa_int)
+                    p.losses.kappa_int
                 })),
         ),
         (

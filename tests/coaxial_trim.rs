@@ -95,7 +95,7 @@ fn f32_and_f64_trim_agree() {
             (a.solution.lower.ct, b.solution.lower.ct as f64),
             (a.solution.upper.cp, b.solution.upper.cp as f64),
             (a.solution.ku, b.solution.ku as f64),
-            (a.losses.kappa_int, b.losses.kappa_int as f64),
+            (a.losses.kappa_int.unwrap(), b.losses.kappa_int.unwrap() as f64),
         ];
         for (x, y) in pairs {
             assert!(
@@ -172,7 +172,7 @@ fn outputs_are_consistent_with_their_definitions() {
     assert!((p.solution.kl * p.solution.ku - 0.78).abs() < 1e-14);
     assert!((p.solution.thrust_ratio.unwrap() - l.ct / u.ct).abs() < 1e-14);
     let kint = (u.cp_induced + l.cp_induced) / (2.0 * p.reference.cp_induced_half_thrust);
-    assert!((p.losses.kappa_int - kint).abs() < 1e-14);
+    assert!((p.losses.kappa_int.unwrap() - kint).abs() < 1e-14);
     // The convergence history ends at the solution.
     let last = p.trim.coupling_history.last().unwrap();
     assert_eq!((last.ct_upper, last.ct_lower), (u.ct, l.ct));

@@ -86,7 +86,7 @@ fn independent_identical_rotors_split_the_thrust_evenly() {
     assert!((u.ct - 0.006).abs() < 1e-8 && (l.ct - 0.006).abs() < 1e-8);
     assert!((u.collective_deg - single.performance.collective_deg).abs() < 1e-5);
     // κ_int is then exactly 1: two rotors at half thrust, no interference.
-    assert!((p.losses.kappa_int - 1.0).abs() < 1e-6);
+    assert!((p.losses.kappa_int.unwrap() - 1.0).abs() < 1e-6);
     assert!(p.solution.upper_sections.tip_loss.iter().all(|&f| f == 0.97));
 }
 

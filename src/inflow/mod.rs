@@ -24,3 +24,17 @@ pub fn isolated_coefficients<T: Real>(climb: T) -> StationCoefficients<T> {
         radicand: climb * climb,
     }
 }
+
+/// Independent rotors: each station sees only its own rotor, as if the other
+/// were absent (the no-interaction baseline). Both rotors follow SPEC §5.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct IndependentCoupling;
+
+impl<T: Real> crate::traits::CoaxialCoupling<T> for IndependentCoupling {
+    fn upper_station(&self, s: &crate::traits::UpperStationInput<T>) -> StationCoefficients<T> {
+        isolated_coefficients(s.climb)
+    }
+    fn lower_station(&self, s: &crate::traits::LowerStationInput<T>) -> StationCoefficients<T> {
+        isolated_coefficients(s.climb)
+    }
+}

@@ -7,7 +7,7 @@ use crate::models::geometry::{StationGrid, finite, interp_held, positive};
 use crate::models::results::{
     CoaxialSolution, CoaxialTrim, CouplingReport, CouplingSample, LossFactors, ReferenceRotors,
     RotorPerformance, Sections, Sweep, SweepFailure, TrimReport, coaxial_figure_of_merit_eq23,
-    coaxial_figure_of_merit_eq24,
+    coaxial_figure_of_merit_eq24, finite_value, positive_ratio,
 };
 use crate::models::rotor::{RotorModel, check_climb, check_collective, check_thrust};
 use crate::models::settings::SolverSettings;
@@ -306,7 +306,7 @@ where
             ku,
             kl: self.far_wake_contraction / ku,
             thrust_ratio: if u.ct != T::zero() {
-                Some(l.ct / u.ct)
+                finite_value(l.ct / u.ct)
             } else {
                 None
             },
@@ -315,6 +315,18 @@ where
             upper_sections: Sections::from_inflow(self.upper.grid(), u),
             lower_sections: Sections::from_inflow(self.lower.grid(), l),
             coupling,
+        }
+    }
+
+    /// The last guard before an `Ok`: every number finite.
+    fn finite(solution: CoaxialSolution<T>) -> Result<CoaxialSolution<T>, SolveError> {
+        if solution.is_finite() {
+            Ok(solution)
+        } else {
+            Err(SolveError::NonFinite {
+                what: "a coaxial output".into(),
+                sweeps: solution.coupling.sweeps,
+            })
         }
     }
 
@@ -342,7 +354,7 @@ where
         Self::check_point(z_over_d, climb)?;
         let mut state = self.unloaded_state(climb);
         let report = self.couple(collectives, z_over_d, climb, settings, &mut state, None)?;
-        Ok(self.solution(z_over_d, climb, collectives, &state, report))
+        Self::finite(self.solution(z_over_d, climb, collectives, &state, report))
     }
 
     /// The isolated reference rotors of SPEC §10 at C_T,req and climb λ_c.
@@ -376,19 +388,19 @@ where
     ) -> LossFactors<T> {
         let pi_coax = sol.upper.cp_induced + sol.lower.cp_induced;
         let pi_single = reference.cp_induced_half_thrust;
-        let ratio_u = sol.upper.cp_induced / pi_single;
-        let ratio_l = sol.lower.cp_induced / pi_single;
+        let ratio_u = positive_ratio(sol.upper.cp_induced, pi_single);
+        let ratio_l = positive_ratio(sol.lower.cp_induced, pi_single);
         let half_ct = (T::from_f64(0.5) * ct_required).pow_three_halves();
-        let kappa = |ratio: T, ct: T| {
+        let kappa = |ratio: Option<T>, ct: T| {
             if ct > T::zero() {
-                Some(ratio * half_ct / ct.pow_three_halves())
+                ratio.and_then(|r| positive_ratio(r * half_ct, ct.pow_three_halves()))
             } else {
                 None
             }
         };
         LossFactors {
-            kappa_sep: pi_coax / reference.cp_induced_double_blades,
-            kappa_int: pi_coax / (T::from_f64(2.0) * pi_single),
+            kappa_sep: positive_ratio(pi_coax, reference.cp_induced_double_blades),
+            kappa_int: positive_ratio(pi_coax, T::from_f64(2.0) * pi_single),
             induced_power_ratio_upper: ratio_u,
             induced_power_ratio_lower: ratio_l,
             kappa_upper: kappa(ratio_u, sol.upper.ct),
@@ -448,7 +460,7 @@ where
                 iterations: out.iterations,
                 evaluations: out.evaluations,
                 residual_norm: out.residual_norm.to_f64(),
-                tolerance: settings.trim.tolerance().to_f64(),
+                tolerance: settings.trim.tolerance().max(problem.noise_floor()).to_f64(),
             });
         }
         let collectives = [out.x[0], out.x[1]];
@@ -463,7 +475,7 @@ where
             Some(&mut history),
         )?;
         let sweeps = problem.sweeps + report.sweeps;
-        let solution = self.solution(z_over_d, climb, collectives, &state, report);
+        let solution = Self::finite(self.solution(z_over_d, climb, collectives, &state, report))?;
         let losses = Self::loss_factors(ct_required, &solution, reference);
         let trim = TrimReport {
             iterations: out.iterations,
@@ -601,6 +613,12 @@ where
 {
     fn dim(&self) -> usize {
         2
+    }
+
+    /// Four times the coupling's C_T tolerance in force: F's noise from
+    /// stopping the coupling iteration (only above 1e-8 in f32).
+    fn noise_floor(&self) -> T {
+        T::from_f64(4.0) * self.settings.coupling.effective(self.ct_required, T::zero()).0
     }
 
     fn evaluate(&mut self, x: &[T], f: &mut [T]) -> Result<(), ResidualFailure> {

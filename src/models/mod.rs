@@ -15,7 +15,8 @@ pub use polar::LinearPolar;
 pub use results::{
     CoaxialSolution, CoaxialTrim, CouplingReport, CouplingSample, IsolatedSolution, LossFactors,
     ReferenceRotors, RotorPerformance, Sections, Sweep, SweepFailure, TrimReport,
-    coaxial_figure_of_merit_eq23, coaxial_figure_of_merit_eq24, figure_of_merit,
+    coaxial_figure_of_merit_eq23, coaxial_figure_of_merit_eq24, figure_of_merit, finite_value,
+    positive_ratio,
 };
 pub use rotor::{RotorModel, collective_guess};
 pub use settings::{CouplingTolerance, SolverSettings};

@@ -5,11 +5,25 @@ use crate::models::geometry::StationGrid;
 use crate::traits::Real;
 use serde::{Deserialize, Serialize};
 
+/// `Some(x)` when x is finite.
+pub fn finite_value<T: Real>(x: T) -> Option<T> {
+    if x.is_finite() { Some(x) } else { None }
+}
+
+/// num / den when den > 0 and the quotient is finite.
+pub fn positive_ratio<T: Real>(num: T, den: T) -> Option<T> {
+    if den > T::zero() {
+        finite_value(num / den)
+    } else {
+        None
+    }
+}
+
 /// Figure of merit FM = C_T^{3/2} / (√2 C_P); `None` where it is undefined
 /// (C_T < 0 or C_P ≤ 0).
 pub fn figure_of_merit<T: Real>(ct: T, cp: T) -> Option<T> {
-    if ct >= T::zero() && cp > T::zero() {
-        Some(ct.pow_three_halves() / (T::from_f64(2.0).sqrt() * cp))
+    if ct >= T::zero() {
+        positive_ratio(ct.pow_three_halves(), T::from_f64(2.0).sqrt() * cp)
     } else {
         None
     }
@@ -22,12 +36,19 @@ pub fn coaxial_figure_of_merit_eq23<T: Real>(ct_u: T, ct_l: T, cp_u: T, cp_l: T)
 
 /// Coaxial figure of merit by eq. 24: (C_Tu^{3/2} + C_Tl^{3/2}) / (√2 (C_Pu + C_Pl)).
 pub fn coaxial_figure_of_merit_eq24<T: Real>(ct_u: T, ct_l: T, cp_u: T, cp_l: T) -> Option<T> {
-    let cp = cp_u + cp_l;
-    if ct_u >= T::zero() && ct_l >= T::zero() && cp > T::zero() {
-        Some((ct_u.pow_three_halves() + ct_l.pow_three_halves()) / (T::from_f64(2.0).sqrt() * cp))
+    if ct_u >= T::zero() && ct_l >= T::zero() {
+        positive_ratio(
+            ct_u.pow_three_halves() + ct_l.pow_three_halves(),
+            T::from_f64(2.0).sqrt() * (cp_u + cp_l),
+        )
     } else {
         None
     }
+}
+
+/// Whether every number in a slice is finite.
+fn all_finite<T: Real>(v: &[T]) -> bool {
+    v.iter().all(|x| x.is_finite())
 }
 
 /// One rotor's integrated performance.
@@ -67,6 +88,19 @@ impl<T: Real> RotorPerformance<T> {
     }
 }
 
+impl<T: Real> RotorPerformance<T> {
+    /// Whether every number is finite.
+    pub fn is_finite(&self) -> bool {
+        all_finite(&[
+            self.ct,
+            self.cp,
+            self.cp_induced,
+            self.cp_profile,
+            self.collective_deg,
+        ])
+    }
+}
+
 /// Sectional distributions along r.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Sections<T> {
@@ -92,6 +126,21 @@ impl<T: Real> Sections<T> {
             alpha_deg: state.alpha.iter().map(|a| a.to_degrees()).collect(),
             tip_loss: state.tip_loss.clone(),
         }
+    }
+}
+
+impl<T: Real> Sections<T> {
+    /// Whether every number is finite.
+    pub fn is_finite(&self) -> bool {
+        [
+            &self.r,
+            &self.dct_dr,
+            &self.inflow,
+            &self.alpha_deg,
+            &self.tip_loss,
+        ]
+        .iter()
+        .all(|v| all_finite(v))
     }
 }
 
@@ -159,6 +208,17 @@ pub struct CoaxialSolution<T> {
     pub coupling: CouplingReport<T>,
 }
 
+impl<T: Real> CoaxialSolution<T> {
+    /// Whether every number is finite (undefined ratios are `None`).
+    pub fn is_finite(&self) -> bool {
+        self.upper.is_finite()
+            && self.lower.is_finite()
+            && all_finite(&[self.z_over_d, self.climb_ratio, self.ku, self.kl])
+            && self.upper_sections.is_finite()
+            && self.lower_sections.is_finite()
+    }
+}
+
 /// The isolated reference rotors of SPEC §10 (upper geometry, same climb).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ReferenceRotors<T> {
@@ -175,18 +235,19 @@ pub struct ReferenceRotors<T> {
 /// Coaxial loss and interference factors (SPEC §10, eqs. 26-27).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LossFactors<T> {
-    /// κ_sep = P_i,coax / P_i(2N_b blades, C_T,req).
-    pub kappa_sep: T,
-    /// κ_int = P_i,coax / (2 P_i(N_b blades, C_T,req/2)).
-    pub kappa_int: T,
+    /// κ_sep = P_i,coax / P_i(2N_b blades, C_T,req); `None` when the
+    /// reference induced power is not positive.
+    pub kappa_sep: Option<T>,
+    /// κ_int = P_i,coax / (2 P_i(N_b blades, C_T,req/2)); `None` likewise.
+    pub kappa_int: Option<T>,
     /// Induced-power ratio of the upper rotor, P_i,u / P_i,single (eq. 27;
-    /// the paper's second meaning of K_u).
-    pub induced_power_ratio_upper: T,
-    /// Induced-power ratio of the lower rotor (eq. 27).
-    pub induced_power_ratio_lower: T,
-    /// κ_u (eq. 26); `None` when C_Tu ≤ 0.
+    /// the paper's second meaning of K_u); `None` likewise.
+    pub induced_power_ratio_upper: Option<T>,
+    /// Induced-power ratio of the lower rotor (eq. 27); `None` likewise.
+    pub induced_power_ratio_lower: Option<T>,
+    /// κ_u (eq. 26); `None` when C_Tu ≤ 0 or the reference is degenerate.
     pub kappa_upper: Option<T>,
-    /// κ_l (eq. 26); `None` when C_Tl ≤ 0.
+    /// κ_l (eq. 26); `None` likewise.
     pub kappa_lower: Option<T>,
 }
 

@@ -36,11 +36,18 @@ pub(crate) fn check_climb<T: Real>(climb: T) -> Result<(), InputError> {
     Ok(())
 }
 
-/// Rejects a required thrust that is not finite and positive.
+/// The smallest required thrust accepted: far below any rotor in use, and
+/// far above the subnormal numbers where ratios of powers stop being finite.
+pub const MIN_THRUST: f64 = 1e-6;
+
+/// Rejects a required thrust that is not finite and in [1e-6, 0.2].
 pub(crate) fn check_thrust<T: Real>(ct: T) -> Result<(), InputError> {
     finite("ct", ct)?;
-    if !(ct > T::zero()) {
-        return Err(InputError::new("ct", format!("must be > 0, got {}", ct.to_f64())));
+    if !(ct >= T::from_f64(MIN_THRUST)) {
+        return Err(InputError::new(
+            "ct",
+            format!("must be ≥ {MIN_THRUST} (and > 0), got {}", ct.to_f64()),
+        ));
     }
     if ct > T::from_f64(0.2) {
         return Err(InputError::new(
@@ -148,19 +155,21 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         iterations: usize,
         residual: T,
     ) -> Result<IsolatedSolution<T>, SolveError> {
-        if !(state.ct.is_finite() && state.cp().is_finite()) {
-            return Err(SolveError::NonFinite {
-                what: "isolated rotor C_T or C_P".into(),
-                sweeps: 0,
-            });
-        }
-        Ok(IsolatedSolution {
+        let solution = IsolatedSolution {
             climb_ratio: climb,
             performance: RotorPerformance::from_inflow(state, collective),
             sections: Sections::from_inflow(&self.grid, state),
             trim_iterations: iterations,
             trim_residual: residual,
-        })
+        };
+        if solution.performance.is_finite() && solution.sections.is_finite() && residual.is_finite() {
+            Ok(solution)
+        } else {
+            Err(SolveError::NonFinite {
+                what: "an isolated-rotor output".into(),
+                sweeps: 0,
+            })
+        }
     }
 
     /// The isolated rotor at collective `collective` (radians, pitch at
@@ -203,7 +212,7 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
                 iterations: out.iterations,
                 evaluations: out.evaluations,
                 residual_norm: out.residual_norm.to_f64(),
-                tolerance: settings.trim.tolerance().to_f64(),
+                tolerance: settings.trim.tolerance().max(problem.noise_floor()).to_f64(),
             });
         }
         let theta = out.x[0];
@@ -225,6 +234,11 @@ struct IsolatedTrim<'a, T: Real, P, L> {
 impl<T: Real, P: Polar<T>, L: TipLoss<T>> Residual<T> for IsolatedTrim<'_, T, P, L> {
     fn dim(&self) -> usize {
         1
+    }
+
+    /// Rounding of a sum of station thrusts: 64 ε C_T (only above 1e-8 in f32).
+    fn noise_floor(&self) -> T {
+        T::from_f64(64.0) * T::epsilon() * self.ct
     }
     fn evaluate(&mut self, x: &[T], f: &mut [T]) -> Result<(), ResidualFailure> {
         if check_collective("collective", x[0]).is_err() {

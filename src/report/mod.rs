@@ -109,17 +109,17 @@ pub struct TrimJson {
     /// FM by eq. 24.
     pub fm_coax_eq24: Option<f64>,
     /// κ_sep.
-    pub kappa_sep: f64,
+    pub kappa_sep: Option<f64>,
     /// κ_int.
-    pub kappa_int: f64,
+    pub kappa_int: Option<f64>,
     /// κ_u (eq. 26).
     pub kappa_upper: Option<f64>,
     /// κ_l (eq. 26).
     pub kappa_lower: Option<f64>,
     /// Induced-power ratio of the upper rotor (eq. 27).
-    pub induced_power_ratio_upper: f64,
+    pub induced_power_ratio_upper: Option<f64>,
     /// Induced-power ratio of the lower rotor (eq. 27).
-    pub induced_power_ratio_lower: f64,
+    pub induced_power_ratio_lower: Option<f64>,
     /// Coupling sweeps over the whole trim.
     pub coupling_sweeps: usize,
     /// Trim iterations.
@@ -281,8 +281,8 @@ pub fn sweep_csv(sweeps: &[Sweep<f64>]) -> String {
             cell(s.lower.fm),
             cell(s.fm_coax_eq23),
             cell(s.fm_coax_eq24),
-            cell(Some(p.losses.kappa_sep)),
-            cell(Some(p.losses.kappa_int)),
+            cell(p.losses.kappa_sep),
+            cell(p.losses.kappa_int),
             cell(p.losses.kappa_upper),
             cell(p.losses.kappa_lower),
             p.trim.coupling_sweeps.to_string(),
@@ -322,7 +322,7 @@ pub fn sweep_table(sweep: &Sweep<f64>) -> String {
         let s = &p.solution;
         let l = &p.losses;
         out.push_str(&format!(
-            "{:>6.3} {:>6.4} {:>6} {:>7.3} {:>7.3} {:>6} {:>6} {:>6} {:>6} {:>6.3} {:>6.3} {:>6} {:>6}\n",
+            "{:>6.3} {:>6.4} {:>6} {:>7.3} {:>7.3} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}\n",
             s.z_over_d,
             s.ku,
             opt(s.thrust_ratio),
@@ -332,8 +332,8 @@ pub fn sweep_table(sweep: &Sweep<f64>) -> String {
             opt(s.lower.fm),
             opt(s.fm_coax_eq23),
             opt(s.fm_coax_eq24),
-            l.kappa_sep,
-            l.kappa_int,
+            opt(l.kappa_sep),
+            opt(l.kappa_int),
             opt(l.kappa_upper),
             opt(l.kappa_lower),
         ));

@@ -19,6 +19,11 @@ pub trait Residual<T: Real> {
     /// Evaluates F at `x` into `f`. A failure is a point where F does not
     /// exist; solvers treat it like a very large residual and step back.
     fn evaluate(&mut self, x: &[T], f: &mut [T]) -> Result<(), ResidualFailure>;
+    /// The size of ‖F‖₂ that is only rounding and inner-iteration noise;
+    /// solvers do not ask for less. Default 0.
+    fn noise_floor(&self) -> T {
+        T::zero()
+    }
 }
 
 /// Why a trim solver stopped.
@@ -58,7 +63,8 @@ pub struct TrimOutcome<T> {
 
 /// A solver for a [`Residual`].
 pub trait TrimSolver<T: Real> {
-    /// The ‖F‖₂ below which the solver reports convergence.
+    /// The ‖F‖₂ below which the solver reports convergence (raised to the
+    /// residual's [`Residual::noise_floor`] where that is larger).
     fn tolerance(&self) -> T;
     /// Solves `problem` from `x0`. Always terminates.
     fn solve<R: Residual<T>>(&self, problem: &mut R, x0: &[T]) -> TrimOutcome<T>;

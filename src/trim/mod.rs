@@ -28,13 +28,13 @@ pub struct Broyden<T> {
 }
 
 impl<T: Real> Default for Broyden<T> {
-    /// tolerance max(1e-8, 10 ε), 50 iterations, 400 evaluations, steps of
+    /// tolerance 1e-8, 50 iterations, 400 evaluations, steps of
     /// at most 0.05 (≈ 2.9° for collectives), finite-difference step
     /// max(1e-5, 10 √ε), 10 halvings.
     fn default() -> Self {
         let eps = T::epsilon();
         Self {
-            tolerance: T::from_f64(1e-8).max(T::from_f64(10.0) * eps),
+            tolerance: T::from_f64(1e-8),
             max_iterations: 50,
             max_evaluations: 400,
             max_step: T::from_f64(0.05),
@@ -170,9 +170,10 @@ impl<T: Real> TrimSolver<T> for Broyden<T> {
                 StopReason::StartFailed("the residual could not be evaluated at the start".into()),
             );
         }
+        let tolerance = self.tolerance.max(c.problem.noise_floor());
         let mut norm = norm2(&f);
         let mut history = vec![norm];
-        if norm < self.tolerance {
+        if norm < tolerance {
             return outcome(x, f, 0, c.evaluations, history, StopReason::Converged);
         }
         let mut inverse = vec![T::zero(); n * n];
@@ -235,7 +236,7 @@ impl<T: Real> TrimSolver<T> for Broyden<T> {
             norm = norm2(&f);
             history.push(norm);
             iterations += 1;
-            if norm < self.tolerance {
+            if norm < tolerance {
                 return outcome(x, f, iterations, c.evaluations, history, StopReason::Converged);
             }
             // A poor Broyden direction (little progress or a failed update)
