@@ -11,10 +11,12 @@ use crate::models::{
     Chord, CoaxialRotor, CouplingTolerance, LinearPolar, NoTipLoss, PrandtlTipLoss, RotorGeometry,
     RotorModel, RotorSpec, SolverSettings, Twist,
 };
+use crate::models::{TableError, TabulatedPolar};
 use crate::traits::{LinearLift, Polar, TipLoss, TipLossInput, WakeContraction, WakeInput};
 use crate::trim::Broyden;
 use crate::wake::{ConstantContraction, Landgrebe};
 use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 /// Why a case could not be read.
@@ -35,6 +37,14 @@ pub enum CaseError {
     /// A value is out of range.
     #[error("invalid case: {0}")]
     Invalid(#[from] InputError),
+    /// A polar file is malformed.
+    #[error("polar file {path}: {error}")]
+    Polar {
+        /// The file.
+        path: String,
+        /// What is wrong with it.
+        error: TableError,
+    },
     /// No built-in case of that name.
     #[error("no built-in case named `{0}` (try `coax-bemt cases`)")]
     UnknownBuiltin(String),
@@ -113,6 +123,19 @@ pub enum IdealTwist {
     Ideal,
 }
 
+/// One radial section of a blade whose polar changes along r.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SectionInput {
+    /// The section starts here (r/R) and runs to the next one's start.
+    pub r_from: f64,
+    /// Polar file (CCBlade or AeroDyn format), relative to the case file.
+    pub file: String,
+    /// Added to every c_d of the table (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cd_add: Option<f64>,
+}
+
 /// `[rotor.airfoil]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
@@ -123,6 +146,20 @@ pub enum AirfoilInput {
         lift_slope: f64,
         /// Drag polynomial in α (radians).
         cd: [f64; 3],
+    },
+    /// A tabulated polar from a file (CCBlade or AeroDyn format, told apart
+    /// by the header), relative to the case file.
+    Table {
+        /// The polar file.
+        file: String,
+        /// Added to every c_d of the table (default 0).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        cd_add: Option<f64>,
+    },
+    /// Tabulated polars by radial range.
+    Sections {
+        /// The sections, r_from strictly increasing.
+        sections: Vec<SectionInput>,
     },
 }
 
@@ -286,22 +323,27 @@ pub struct CaseFile {
 pub enum PolarChoice {
     /// The linear polar.
     Linear(LinearPolar<f64>),
+    /// A tabulated polar.
+    Table(TabulatedPolar<f64>),
 }
 
 impl Polar<f64> for PolarChoice {
     fn cl(&self, alpha: f64) -> f64 {
         match self {
             Self::Linear(p) => p.cl(alpha),
+            Self::Table(p) => p.cl(alpha),
         }
     }
     fn cd(&self, alpha: f64) -> f64 {
         match self {
             Self::Linear(p) => p.cd(alpha),
+            Self::Table(p) => p.cd(alpha),
         }
     }
     fn linear_lift(&self) -> Option<LinearLift<f64>> {
         match self {
             Self::Linear(p) => p.linear_lift(),
+            Self::Table(_) => None,
         }
     }
 }
@@ -417,7 +459,8 @@ fn required<T>(v: Option<T>, which: &str, key: &str) -> Result<T, InputError> {
 fn build_rotor(
     t: &RotorTable,
     which: &str,
-) -> Result<RotorModel<f64, PolarChoice, TipLossChoice>, InputError> {
+    dir: Option<&Path>,
+) -> Result<RotorModel<f64, PolarChoice, TipLossChoice>, CaseError> {
     let chord = match required(t.chord.clone(), which, "chord")? {
         ChordInput::Constant(c) => Chord::Constant(c),
         ChordInput::Linear { root, tip } => Chord::Linear { root, tip },
@@ -437,16 +480,41 @@ fn build_rotor(
         stations: t.stations.unwrap_or(50),
     };
     let geometry = RotorGeometry::new(spec).map_err(|e| e.within(which))?;
-    let polar = match required(t.airfoil.clone(), which, "airfoil")? {
-        AirfoilInput::Linear { lift_slope, cd } => PolarChoice::Linear(
-            LinearPolar::new(lift_slope, cd).map_err(|e| e.within(&format!("{which}.airfoil")))?,
-        ),
+    let field = format!("{which}.airfoil");
+    let table = |file: &str, cd_add: Option<f64>| -> Result<PolarChoice, CaseError> {
+        let path = match dir {
+            Some(d) => d.join(file),
+            None => PathBuf::from(file),
+        };
+        let text = std::fs::read_to_string(&path).map_err(|source| CaseError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        let polar = TabulatedPolar::parse(&text).map_err(|error| CaseError::Polar {
+            path: path.display().to_string(),
+            error,
+        })?;
+        let add = finite(&format!("{field}.cd_add"), cd_add.unwrap_or(0.0))?;
+        Ok(PolarChoice::Table(polar.with_added_drag(add)))
+    };
+    let sections: Vec<(f64, PolarChoice)> = match required(t.airfoil.clone(), which, "airfoil")? {
+        AirfoilInput::Linear { lift_slope, cd } => {
+            vec![(
+                0.0,
+                PolarChoice::Linear(LinearPolar::new(lift_slope, cd).map_err(|e| e.within(&field))?),
+            )]
+        }
+        AirfoilInput::Table { file, cd_add } => vec![(0.0, table(&file, cd_add)?)],
+        AirfoilInput::Sections { sections } => sections
+            .iter()
+            .map(|sec| Ok((sec.r_from, table(&sec.file, sec.cd_add)?)))
+            .collect::<Result<_, CaseError>>()?,
     };
     let tip = match t.tip_loss.unwrap_or(TipLossName::Prandtl) {
         TipLossName::Prandtl => TipLossChoice::Prandtl,
         TipLossName::None => TipLossChoice::None,
     };
-    Ok(RotorModel::new(geometry, polar, tip))
+    Ok(RotorModel::with_sections(geometry, sections, tip).map_err(|e| e.within(which))?)
 }
 
 fn check_list(field: &str, v: &[f64], min_exclusive: Option<f64>) -> Result<(), InputError> {
@@ -480,10 +548,16 @@ impl CaseFile {
         toml::to_string_pretty(self).unwrap_or_default()
     }
 
-    /// Builds and validates the case.
+    /// Builds and validates the case; polar files are relative to the
+    /// working directory.
     pub fn build(&self) -> Result<Case, CaseError> {
-        let upper = build_rotor(&merged(&self.rotor, self.upper.as_ref()), "upper")?;
-        let lower = build_rotor(&merged(&self.rotor, self.lower.as_ref()), "lower")?;
+        self.build_in(None)
+    }
+
+    /// Builds and validates the case; polar files are relative to `dir`.
+    pub fn build_in(&self, dir: Option<&Path>) -> Result<Case, CaseError> {
+        let upper = build_rotor(&merged(&self.rotor, self.upper.as_ref()), "upper", dir)?;
+        let lower = build_rotor(&merged(&self.rotor, self.lower.as_ref()), "lower", dir)?;
         let c = &self.coupling;
         let coupling = PaperCoupling {
             lower_on_upper: c.a.unwrap_or(0.5),
@@ -574,7 +648,7 @@ pub fn load(path: &std::path::Path) -> Result<Case, CaseError> {
         path: path.display().to_string(),
         source,
     })?;
-    CaseFile::from_toml(&text)?.build()
+    CaseFile::from_toml(&text)?.build_in(path.parent())
 }
 
 /// The built-in cases: (name, one-line description, TOML text).

@@ -18,7 +18,7 @@ fuzz_target!(|data: &[u8]| {
         return;
     }
     if let Ok(t) = case.coaxial.trim(ct, z, case.climb_ratio, &case.settings) {
-        let s = &t.solution;
-        assert!(s.upper.ct.is_finite() && s.lower.cp.is_finite() && s.ku.is_finite());
+        
+        assert!(t.solution.is_finite());
     }
 });

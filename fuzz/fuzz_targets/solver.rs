@@ -68,7 +68,8 @@ fuzz_target!(|inp: Input| {
         assert!(s.upper_sections.inflow.iter().all(|x| x.is_finite()));
     }
     if let Ok(t) = pair.trim(inp.ct, inp.z_over_d, inp.climb, &settings) {
-        assert!(t.solution.upper.cp.is_finite() && t.losses.kappa_int.is_finite());
+        assert!(t.solution.is_finite());
+        assert!(t.losses.kappa_int.is_none_or(f64::is_finite) && t.losses.kappa_sep.is_none_or(f64::is_finite));
     }
     if let Ok(i) = pair.upper.trim_isolated(inp.ct, inp.climb, &settings) {
         assert!(i.performance.cp.is_finite());

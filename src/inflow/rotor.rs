@@ -72,10 +72,12 @@ impl<T: Real> RotorInflow<T> {
 /// Solves every station of one rotor at collective θ_0, with the momentum
 /// coefficients that `coefficients(i, λ_i,previous)` gives, and integrates
 /// dC_T = ½ σ c_l r² dr and dC_P = λ dC_T + ½ σ c_d r³ dr (SPEC §3).
-/// Stations are warm-started from the inflow already in `state`.
+/// Station i uses `polars[station_polar[i]]`. Stations are warm-started from
+/// the inflow already in `state`.
 pub fn solve_rotor_stations<T, P, L, C>(
     grid: &StationGrid<T>,
-    polar: &P,
+    polars: &[P],
+    station_polar: &[usize],
     tip: &L,
     collective: T,
     tol: &StationTolerance<T>,
@@ -92,6 +94,7 @@ pub fn solve_rotor_stations<T, P, L, C>(
     let (mut no_root, mut unconverged) = (0, 0);
     for i in 0..grid.len() {
         let r = grid.r[i];
+        let polar = &polars[station_polar[i]];
         let setup = StationSetup {
             r,
             solidity: grid.solidity[i],

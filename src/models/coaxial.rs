@@ -150,7 +150,8 @@ where
         let lower = &state.lower;
         solve_rotor_stations(
             gu,
-            &self.upper.polar,
+            self.upper.polars(),
+            self.upper.station_polars(),
             &self.upper.tip_loss,
             theta,
             settings_station,
@@ -184,7 +185,8 @@ where
         let wake_edge = ku * gu.tip_radius;
         solve_rotor_stations(
             gl,
-            &self.lower.polar,
+            self.lower.polars(),
+            self.lower.station_polars(),
             &self.lower.tip_loss,
             theta,
             settings_station,

@@ -7,6 +7,7 @@ mod polar;
 mod results;
 mod rotor;
 mod settings;
+mod tabulated;
 mod tip_loss;
 
 pub use coaxial::{CoaxialRotor, CoaxialState, loading_density_at};
@@ -20,4 +21,5 @@ pub use results::{
 };
 pub use rotor::{RotorModel, collective_guess};
 pub use settings::{CouplingTolerance, SolverSettings};
+pub use tabulated::{TableError, TabulatedPolar};
 pub use tip_loss::{NoTipLoss, PrandtlTipLoss};

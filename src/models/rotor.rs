@@ -15,8 +15,9 @@ pub struct RotorModel<T: Real, P, L> {
     geometry: RotorGeometry<T>,
     grid: StationGrid<T>,
     solidity: T,
-    /// Section polar.
-    pub polar: P,
+    /// Section polars; station i uses `polars[station_polar[i]]`.
+    polars: Vec<P>,
+    station_polar: Vec<usize>,
     /// Tip-loss model.
     pub tip_loss: L,
 }
@@ -88,16 +89,87 @@ pub fn collective_guess<T: Real, P: Polar<T>>(polar: &P, solidity: T, ct: T, cli
 }
 
 impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
-    /// A rotor from a validated geometry.
+    /// A rotor from a validated geometry, one polar along the whole blade.
     pub fn new(geometry: RotorGeometry<T>, polar: P, tip_loss: L) -> Self {
         let grid = geometry.grid();
         let solidity = geometry.thrust_weighted_solidity();
+        let station_polar = vec![0; grid.len()];
         Self {
             geometry,
             grid,
             solidity,
-            polar,
+            polars: vec![polar],
+            station_polar,
             tip_loss,
+        }
+    }
+
+    /// A rotor whose polar changes along the blade: `sections` lists
+    /// (r_from, polar) with r_from strictly increasing; each station uses the
+    /// last section whose r_from is at or inboard of it (the first section
+    /// also covers any station inboard of its r_from).
+    pub fn with_sections(
+        geometry: RotorGeometry<T>,
+        sections: Vec<(T, P)>,
+        tip_loss: L,
+    ) -> Result<Self, InputError> {
+        if sections.is_empty() {
+            return Err(InputError::new("airfoil.sections", "needs at least one section"));
+        }
+        for (i, (r, _)) in sections.iter().enumerate() {
+            finite(&format!("airfoil.sections[{i}].r_from"), *r)?;
+            if i > 0 && !(*r > sections[i - 1].0) {
+                return Err(InputError::new(
+                    "airfoil.sections",
+                    "r_from must increase strictly",
+                ));
+            }
+        }
+        let grid = geometry.grid();
+        let station_polar = grid
+            .r
+            .iter()
+            .map(|&r| sections.iter().rposition(|(from, _)| *from <= r).unwrap_or(0))
+            .collect();
+        let solidity = geometry.thrust_weighted_solidity();
+        let polars = sections.into_iter().map(|(_, p)| p).collect();
+        Ok(Self {
+            geometry,
+            grid,
+            solidity,
+            polars,
+            station_polar,
+            tip_loss,
+        })
+    }
+
+    /// The polar at station `i`.
+    pub fn polar_at(&self, i: usize) -> &P {
+        &self.polars[self.station_polar[i]]
+    }
+
+    /// The distinct polars, in section order.
+    pub fn polars(&self) -> &[P] {
+        &self.polars
+    }
+
+    /// Which polar each station uses.
+    pub fn station_polars(&self) -> &[usize] {
+        &self.station_polar
+    }
+
+    /// The same rotor with every polar replaced by `f(polar)`.
+    pub fn map_polars<Q: Polar<T>>(&self, f: impl Fn(&P) -> Q) -> RotorModel<T, Q, L>
+    where
+        L: Clone,
+    {
+        RotorModel {
+            geometry: self.geometry.clone(),
+            grid: self.grid.clone(),
+            solidity: self.solidity,
+            polars: self.polars.iter().map(f).collect(),
+            station_polar: self.station_polar.clone(),
+            tip_loss: self.tip_loss.clone(),
         }
     }
 
@@ -120,11 +192,13 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         P: Clone,
         L: Clone,
     {
-        Ok(Self::new(
-            self.geometry.with_blades(blades)?,
-            self.polar.clone(),
-            self.tip_loss.clone(),
-        ))
+        let geometry = self.geometry.with_blades(blades)?;
+        Ok(Self {
+            geometry,
+            polars: self.polars.clone(),
+            station_polar: self.station_polar.clone(),
+            ..self.clone()
+        })
     }
 
     /// Solves the isolated stations into `state` (SPEC §5).
@@ -138,7 +212,8 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         let coeffs = isolated_coefficients(climb);
         solve_rotor_stations(
             &self.grid,
-            &self.polar,
+            &self.polars,
+            &self.station_polar,
             &self.tip_loss,
             collective,
             settings_station,
@@ -203,7 +278,12 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
             station: settings.station,
             state: RotorInflow::unloaded(self.grid.len(), climb),
         };
-        let x0 = [collective_guess(&self.polar, self.solidity, ct, climb)];
+        let x0 = [collective_guess(
+            self.polar_at(self.grid.len() * 3 / 4),
+            self.solidity,
+            ct,
+            climb,
+        )];
         let out = settings.trim.solve(&mut problem, &x0);
         if out.stop != StopReason::Converged {
             return Err(SolveError::TrimNotConverged {
