@@ -6,7 +6,7 @@ mod rotor;
 mod station;
 
 pub use paper::{PaperCoupling, UpperPrefactor};
-pub use rotor::{RotorInflow, solve_rotor_stations};
+pub use rotor::{RotorInflow, SectionPolars, solve_rotor_stations};
 pub use station::{
     StationSetup, StationSolution, StationTolerance, angle_of_attack, blade_element_loading, inflow_angle,
     momentum_residual, solve_bracketed, solve_linear_lift, solve_station,

@@ -69,15 +69,37 @@ impl<T: Real> RotorInflow<T> {
     }
 }
 
+/// A blade's polars by station: station i uses `polars[by_station[i]]`.
+#[derive(Debug)]
+pub struct SectionPolars<'a, P> {
+    /// The distinct polars.
+    pub polars: &'a [P],
+    /// Index into `polars` for each station.
+    pub by_station: &'a [usize],
+}
+
+impl<P> Clone for SectionPolars<'_, P> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<P> Copy for SectionPolars<'_, P> {}
+
+impl<P> SectionPolars<'_, P> {
+    /// The polar of station `i`.
+    pub fn at(&self, i: usize) -> &P {
+        &self.polars[self.by_station[i]]
+    }
+}
+
 /// Solves every station of one rotor at collective θ_0, with the momentum
 /// coefficients that `coefficients(i, λ_i,previous)` gives, and integrates
 /// dC_T = ½ σ c_l r² dr and dC_P = λ dC_T + ½ σ c_d r³ dr (SPEC §3).
-/// Station i uses `polars[station_polar[i]]`. Stations are warm-started from
+/// Stations are warm-started from
 /// the inflow already in `state`.
 pub fn solve_rotor_stations<T, P, L, C>(
     grid: &StationGrid<T>,
-    polars: &[P],
-    station_polar: &[usize],
+    polars: SectionPolars<'_, P>,
     tip: &L,
     collective: T,
     tol: &StationTolerance<T>,
@@ -94,7 +116,7 @@ pub fn solve_rotor_stations<T, P, L, C>(
     let (mut no_root, mut unconverged) = (0, 0);
     for i in 0..grid.len() {
         let r = grid.r[i];
-        let polar = &polars[station_polar[i]];
+        let polar = polars.at(i);
         let setup = StationSetup {
             r,
             solidity: grid.solidity[i],

@@ -150,8 +150,7 @@ where
         let lower = &state.lower;
         solve_rotor_stations(
             gu,
-            self.upper.polars(),
-            self.upper.station_polars(),
+            self.upper.section_polars(),
             &self.upper.tip_loss,
             theta,
             settings_station,
@@ -185,8 +184,7 @@ where
         let wake_edge = ku * gu.tip_radius;
         solve_rotor_stations(
             gl,
-            self.lower.polars(),
-            self.lower.station_polars(),
+            self.lower.section_polars(),
             &self.lower.tip_loss,
             theta,
             settings_station,

@@ -158,6 +158,14 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         &self.station_polar
     }
 
+    /// The polars by station, as the station solver takes them.
+    pub fn section_polars(&self) -> crate::inflow::SectionPolars<'_, P> {
+        crate::inflow::SectionPolars {
+            polars: &self.polars,
+            by_station: &self.station_polar,
+        }
+    }
+
     /// The same rotor with every polar replaced by `f(polar)`.
     pub fn map_polars<Q: Polar<T>>(&self, f: impl Fn(&P) -> Q) -> RotorModel<T, Q, L>
     where
@@ -212,8 +220,7 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         let coeffs = isolated_coefficients(climb);
         solve_rotor_stations(
             &self.grid,
-            &self.polars,
-            &self.station_polar,
+            self.section_polars(),
             &self.tip_loss,
             collective,
             settings_station,

@@ -33,6 +33,9 @@ impl TableError {
     }
 }
 
+/// The α, c_l and c_d columns of a table.
+type Columns = (Vec<f64>, Vec<f64>, Vec<f64>);
+
 /// A polar given as a table against α, interpolated by monotone cubic
 /// Hermite splines (Fritsch-Carlson slopes), held at the end values outside
 /// the table.
@@ -125,11 +128,7 @@ impl<T: Real> TabulatedPolar<T> {
     }
 
     /// Rows of numbers (α, c_l, c_d, ...) from `lines`, skipping `skip` lines.
-    fn rows(
-        text: &str,
-        skip: usize,
-        stop_at_text: bool,
-    ) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), TableError> {
+    fn rows(text: &str, skip: usize, stop_at_text: bool) -> Result<Columns, TableError> {
         let (mut a, mut l, mut d) = (vec![], vec![], vec![]);
         for (i, line) in text.lines().enumerate().skip(skip) {
             let t = line.trim();
@@ -155,7 +154,7 @@ impl<T: Real> TabulatedPolar<T> {
         Ok((a, l, d))
     }
 
-    fn checked(rows: (Vec<f64>, Vec<f64>, Vec<f64>), first_line: usize) -> Result<Self, TableError> {
+    fn checked(rows: Columns, first_line: usize) -> Result<Self, TableError> {
         Self::new(&rows.0, &rows.1, &rows.2).map_err(|e| TableError {
             line: e.line.or(Some(first_line)),
             problem: e.problem,
