@@ -27,6 +27,7 @@
 pub mod case;
 pub mod cases;
 pub mod error;
+pub mod fit;
 pub mod inflow;
 pub mod models;
 pub mod report;
