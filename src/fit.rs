@@ -100,7 +100,14 @@ where
         stop,
     };
     if !res(&p, &mut r) || r.iter().any(|x| !x.is_finite()) {
-        return base(FitStop::StartFailed("residuals undefined at the start".into()), &r, p, 0, f64::NAN, vec![None; n]);
+        return base(
+            FitStop::StartFailed("residuals undefined at the start".into()),
+            &r,
+            p,
+            0,
+            f64::NAN,
+            vec![None; n],
+        );
     }
     let before = rms(&r);
     let mut cost = r.iter().map(|x| x * x).sum::<f64>();
@@ -122,7 +129,14 @@ where
         last_j = Some(j);
         let mut accepted = false;
         for _ in 0..12 {
-            let damped = Mat::<f64>::from_fn(n, n, |i, k| a[(i, k)] + if i == k { lambda * a[(i, i)].max(1e-300) } else { 0.0 });
+            let damped = Mat::<f64>::from_fn(n, n, |i, k| {
+                a[(i, k)]
+                    + if i == k {
+                        lambda * a[(i, i)].max(1e-300)
+                    } else {
+                        0.0
+                    }
+            });
             let step = damped.partial_piv_lu().solve(&g);
             let q: Vec<f64> = (0..n).map(|k| p[k] - step[(k, 0)]).collect();
             if q.iter().all(|x| x.is_finite()) && res(&q, &mut trial) && trial.iter().all(|x| x.is_finite()) {
@@ -159,7 +173,9 @@ where
             let a = j.transpose() * &j;
             let s2 = cost / (m - n) as f64;
             let inv = a.partial_piv_lu().inverse();
-            (0..n).map(|k| Some((s2 * inv[(k, k)]).sqrt()).filter(|v| v.is_finite())).collect()
+            (0..n)
+                .map(|k| Some((s2 * inv[(k, k)]).sqrt()).filter(|v| v.is_finite()))
+                .collect()
         }
         _ => vec![None; n],
     };
@@ -182,7 +198,11 @@ mod tests {
             true
         });
         assert_eq!(f.stop, FitStop::Converged);
-        assert!((f.values[0] - 2.0).abs() < 1e-6 && (f.values[1] - 0.5).abs() < 1e-6, "{:?}", f.values);
+        assert!(
+            (f.values[0] - 2.0).abs() < 1e-6 && (f.values[1] - 0.5).abs() < 1e-6,
+            "{:?}",
+            f.values
+        );
         assert!(f.rms_after < 1e-8 && f.rms_before > 0.1);
     }
 

@@ -33,6 +33,7 @@ pub mod models;
 pub mod report;
 pub mod traits;
 pub mod trim;
+pub mod validation;
 pub mod wake;
 
 pub use error::{InputError, SolveError};

@@ -75,6 +75,27 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Reproduce the validation tables (docs/VALIDATION.md) and write their
+    /// plots.
+    Validate {
+        /// Folder for the tables (VALIDATION.md) and SVG plots.
+        #[arg(long, default_value = "coax-bemt-validation")]
+        out: PathBuf,
+    },
+    /// Fit parameters of a case to measured coaxial data (C_Q, C_T rows, as
+    /// in the Harrington files) by least squares.
+    Calibrate {
+        /// Case file or built-in case name (its first Z/d is used).
+        case: String,
+        /// Data file: rows `C_Q, C_T, ...`; `#` lines are comments.
+        data: PathBuf,
+        /// Parameters to fit, comma-separated: a, b, kt, lift_slope, cd0, cd1, cd2.
+        #[arg(long, default_value = "a,b,kt")]
+        params: String,
+        /// Write the calibrated case file here.
+        #[arg(long)]
+        write: Option<PathBuf>,
+    },
     /// List the built-in cases, or print one as a case file.
     Cases {
         /// Built-in case to print.
@@ -112,6 +133,23 @@ fn output_error(path: &Path, e: std::io::Error) -> Failure {
         code: 1,
         message: format!("cannot write {}: {e}", path.display()),
     }
+}
+
+/// A case file from a path (with its folder, for polar files), or a
+/// built-in case by name.
+fn case_file(arg: &str) -> Result<(case::CaseFile, Option<PathBuf>), Failure> {
+    let path = Path::new(arg);
+    if !path.exists() && case::BUILTIN.iter().any(|(n, _, _)| *n == arg) {
+        return Ok((case::builtin(arg)?, None));
+    }
+    let text = std::fs::read_to_string(path).map_err(|source| CaseError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
+    Ok((
+        case::CaseFile::from_toml(&text)?,
+        path.parent().map(Path::to_path_buf),
+    ))
 }
 
 /// A case from a file path, or a built-in case by name.
@@ -462,6 +500,76 @@ fn execute(cli: Cli) -> Result<bool, Failure> {
                 );
             }
             Ok(true)
+        }
+        Command::Validate { out } => {
+            if !cli.quiet {
+                eprintln!("coax-bemt: running every validation case (about a minute)…");
+            }
+            let r = coax_bemt::validation::report()?;
+            std::fs::create_dir_all(&out).map_err(|e| output_error(&out, e))?;
+            write(&out.join("VALIDATION.md"), &r.markdown)?;
+            for (stem, plot) in &r.plots {
+                write(&out.join(format!("{stem}.svg")), &plot.to_svg())?;
+            }
+            print!("{}", r.markdown);
+            println!(
+                "\nwritten to {}/ (VALIDATION.md and {} plots)",
+                out.display(),
+                r.plots.len()
+            );
+            Ok(true)
+        }
+        Command::Calibrate {
+            case: name,
+            data,
+            params,
+            write: target,
+        } => {
+            use coax_bemt::validation::{CalibrationParameter, calibrate_case, harrington_points};
+            let (file, dir) = case_file(&name)?;
+            let text = std::fs::read_to_string(&data).map_err(|e| Failure {
+                code: 2,
+                message: format!("cannot read data file {}: {e}", data.display()),
+            })?;
+            let points = harrington_points(&text);
+            let params: Vec<CalibrationParameter> = params
+                .split(',')
+                .map(|p| {
+                    CalibrationParameter::parse(p).ok_or_else(|| Failure {
+                        code: 2,
+                        message: format!(
+                            "--params: unknown parameter `{p}` (allowed: a, b, kt, lift_slope, cd0, cd1, cd2)"
+                        ),
+                    })
+                })
+                .collect::<Result<_, _>>()?;
+            let (fit, fitted) = calibrate_case(&file, dir.as_deref(), &points, &params)?;
+            println!(
+                "{} points; RMS C_Q residual {:.4e} before, {:.4e} after ({:?}, {} iterations)",
+                fit.residuals.len(),
+                fit.rms_before,
+                fit.rms_after,
+                fit.stop,
+                fit.iterations
+            );
+            println!(
+                "{:<12} {:>12} {:>14} {:>14}",
+                "parameter", "start", "fitted", "std. error"
+            );
+            for i in 0..fit.names.len() {
+                let se = fit.std_errors[i]
+                    .map(|v| format!("{v:.4e}"))
+                    .unwrap_or_else(|| "-".into());
+                println!(
+                    "{:<12} {:>12.6} {:>14.6} {:>14}",
+                    fit.names[i], fit.start[i], fit.values[i], se
+                );
+            }
+            if let Some(t) = target {
+                write(&t, &fitted.to_toml())?;
+                println!("calibrated case written to {}", t.display());
+            }
+            Ok(matches!(fit.stop, coax_bemt::fit::FitStop::Converged))
         }
         Command::Cases { name: None } => {
             for (name, about, _) in case::BUILTIN {

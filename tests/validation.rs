@@ -1,0 +1,149 @@
+//! Validation against measured and peer data (docs/VALIDATION.md). The
+//! CCBlade bound is justified by the known model differences; every other
+//! number is a REGRESSION GUARD: the error this model achieved when the
+//! guard was written (docs/VALIDATION.md), with a small margin, so that a
+//! change that makes the agreement worse fails loudly. The guards are not
+//! claims that the model is accurate; VALIDATION.md says where it is not.
+
+use coax_bemt::validation::*;
+
+#[test]
+fn ccblade_cross_check_within_the_known_model_differences() {
+    // CCBlade.jl solves the full BEM (no small angles, swirl) with Prandtl
+    // tip *and hub* loss and integrates by trapezoids over its stations;
+    // this model has small angles, no swirl, tip loss only and midpoint
+    // annuli. The missing hub loss and the small-angle inflow both raise C_T
+    // and C_Q here by about 1-2 % (inboard stations at φ up to 0.2 rad);
+    // swirl is below 0.5 % at these loadings. Bound: 3 %, and the sign is
+    // known: this model is above CCBlade everywhere.
+    let rows = ccblade_crosscheck().unwrap();
+    assert_eq!(rows.len(), 40);
+    for r in &rows {
+        let dq = (r.cq - r.cq_peer) / r.cq_peer;
+        assert!(dq > 0.0 && dq < 0.03, "C_Q at {}°: {dq}", r.pitch_deg);
+        if r.ct_peer > 1e-3 {
+            let dt = (r.ct - r.ct_peer) / r.ct_peer;
+            assert!(dt > 0.0 && dt < 0.03, "C_T at {}°: {dt}", r.pitch_deg);
+        }
+    }
+}
+
+#[test]
+fn harrington_single_rotor_fits() {
+    // Regression guards on the fit residuals (achieved 2.416e-6, 4.136e-6).
+    for (rotor, rms) in [(Harrington::Rotor1, 2.416e-6), (Harrington::Rotor2, 4.136e-6)] {
+        let f = fit_single_polar(rotor, false);
+        assert_eq!(f.stop, coax_bemt::fit::FitStop::Converged);
+        assert!(f.rms_after < 1.05 * rms, "{}: {}", rotor.name(), f.rms_after);
+        assert!(f.rms_after < 0.2 * f.rms_before);
+        // d0 is well determined and close to Harrington's zero-thrust
+        // profile power (σ d0 / 8 ≈ C_Q0 per rotor).
+        assert!(f.values[1] > 0.009 && f.values[1] < 0.013, "{:?}", f.values);
+    }
+}
+
+#[test]
+fn harrington_coaxial_errors_regression_guard() {
+    // Achieved RMS relative C_Q errors (docs/VALIDATION.md, section 3).
+    let achieved = [
+        (Harrington::Rotor1, CouplingOption::PaperKt2, 0.175),
+        (Harrington::Rotor1, CouplingOption::PaperKl2, 0.372),
+        (Harrington::Rotor1, CouplingOption::Independent, 0.203),
+        (Harrington::Rotor2, CouplingOption::PaperKt2, 0.229),
+        (Harrington::Rotor2, CouplingOption::PaperKl2, 0.409),
+        (Harrington::Rotor2, CouplingOption::Independent, 0.121),
+    ];
+    for rotor in [Harrington::Rotor1, Harrington::Rotor2] {
+        let polar = fit_single_polar(rotor, false).values;
+        for (r, c, rms) in achieved.iter().filter(|a| a.0 == rotor) {
+            let s = summarise(&harrington_coaxial(*r, &polar, *c, 0.5, 0.12, 0.78));
+            assert_eq!(s.failed, 0, "{} {}", r.name(), c.name());
+            assert!(
+                s.rms_relative < rms + 0.01,
+                "{} {}: {}",
+                r.name(),
+                c.name(),
+                s.rms_relative
+            );
+        }
+    }
+}
+
+#[test]
+fn tmotor_regression_guard() {
+    // Achieved |bias| of thrust and power (docs/VALIDATION.md, section 4).
+    let single = tmotor_single();
+    assert!(summarise(&single.thrust).mean_relative.abs() < 0.124 + 0.01);
+    assert!(summarise(&single.power).mean_relative.abs() < 0.154 + 0.01);
+    let [up, low] = tmotor_coaxial(CouplingOption::PaperKt2, 0.5, 0.12, 0.78);
+    for (r, t, p) in [(&up, 0.134, 0.049), (&low, 0.393, 0.167)] {
+        assert!(summarise(&r.thrust).mean_relative.abs() < t + 0.01, "{}", r.rotor);
+        assert!(summarise(&r.power).mean_relative.abs() < p + 0.01, "{}", r.rotor);
+        assert_eq!(r.thrust.len(), 19);
+    }
+}
+
+#[test]
+fn ramasamy_claims_regression_guard() {
+    // Which of the paper's claims the built-in case reproduces (section 5).
+    let claims = ramasamy_claims().unwrap();
+    let held: Vec<bool> = claims.iter().map(|c| c.holds).collect();
+    let expected = [
+        true, true, true, false, true, true, false, false, false, false, false, false, false, false, false,
+        true, false, true, false, true, true,
+    ];
+    assert_eq!(held, expected, "{claims:#?}");
+}
+
+#[test]
+fn calibration_improves_the_fitted_rotor_and_transfers() {
+    // Regression guard: fitted on rotor 1, the RMS C_Q residual falls from
+    // 5.35e-5 to 5.59e-6 and rotor 2's RMS error from 22.9 % to 6.7 %.
+    let p1 = fit_single_polar(Harrington::Rotor1, false).values;
+    let c = calibrate_coupling(Harrington::Rotor1, &p1);
+    assert!(c.rms_after < 1.05 * 5.591e-6, "{}", c.rms_after);
+    assert!(c.std_errors.iter().all(|e| e.is_some()));
+    let p2 = fit_single_polar(Harrington::Rotor2, false).values;
+    let s = summarise(&harrington_coaxial(
+        Harrington::Rotor2,
+        &p2,
+        CouplingOption::PaperKt2,
+        c.values[0],
+        c.values[1],
+        c.values[2],
+    ));
+    assert!(s.rms_relative < 0.067 + 0.01, "{}", s.rms_relative);
+}
+
+#[test]
+fn builtin_harrington_cases_carry_the_single_rotor_fits() {
+    use coax_bemt::case::{AirfoilInput, builtin};
+    for (name, rotor) in [
+        ("harrington-1", Harrington::Rotor1),
+        ("harrington-2", Harrington::Rotor2),
+    ] {
+        let fit = fit_single_polar(rotor, false).values;
+        let file = builtin(name).unwrap();
+        let Some(AirfoilInput::Linear { lift_slope, cd }) = file.rotor.airfoil else {
+            panic!("{name}: linear polar")
+        };
+        assert_eq!(lift_slope, fit[0]);
+        for k in 0..3 {
+            assert!(
+                (cd[k] - fit[k + 1]).abs() < 1e-9 * (1.0 + cd[k].abs()),
+                "{name} cd[{k}] {} vs fit {}",
+                cd[k],
+                fit[k + 1]
+            );
+        }
+        // And the built-in case then predicts a measured coaxial point.
+        let case = file.build().unwrap();
+        let pt = rotor.coaxial()[6];
+        let t = case
+            .coaxial
+            .trim(pt.ct, case.z_over_d[0], 0.0, &case.settings)
+            .unwrap();
+        let cq = t.solution.upper.cp + t.solution.lower.cp;
+        assert!((cq - pt.cq).abs() / pt.cq < 0.3, "{name}: {cq} vs {}", pt.cq);
+    }
+}
