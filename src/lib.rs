@@ -26,6 +26,8 @@
 
 pub mod case;
 pub mod cases;
+#[cfg(feature = "derivatives")]
+mod dual;
 pub mod error;
 pub mod fit;
 pub mod inflow;

@@ -98,9 +98,18 @@ impl<T: Real> TabulatedPolar<T> {
             if !(alpha_deg[i].is_finite() && cl[i].is_finite() && cd[i].is_finite()) {
                 return Err(TableError::whole(format!("row {} is not finite", i + 1)));
             }
-            if i > 0 && !(alpha_deg[i] > alpha_deg[i - 1]) {
+            if !(alpha_deg[i].abs() <= 360.0 && cl[i].abs() <= 100.0 && cd[i].abs() <= 100.0) {
                 return Err(TableError::whole(format!(
-                    "α must increase strictly: {}° follows {}° (row {})",
+                    "row {}: α must lie within ±360° and |c_l|, |c_d| ≤ 100, got ({}, {}, {})",
+                    i + 1,
+                    alpha_deg[i],
+                    cl[i],
+                    cd[i]
+                )));
+            }
+            if i > 0 && !(alpha_deg[i] > alpha_deg[i - 1] + 1e-6) {
+                return Err(TableError::whole(format!(
+                    "α must increase strictly (by more than 1e-6°): {}° follows {}° (row {})",
                     alpha_deg[i],
                     alpha_deg[i - 1],
                     i + 1
@@ -278,6 +287,12 @@ mod tests {
         assert!(e.line.is_none());
         let e = TabulatedPolar::<f64>::parse("a\nb\nc\n0 0 NaN\n1 0 0.01\n").unwrap_err();
         assert!(e.problem.contains("finite"), "{e}");
+        // Values whose interpolation slopes would overflow are refused:
+        // |c| ≤ 100, α within ±360°, spacing above 1e-6°.
+        let e = TabulatedPolar::<f64>::parse("a\nb\nc\n0 1e308 0.01\n1 -1e308 0.01\n").unwrap_err();
+        assert!(e.problem.contains("≤ 100"), "{e}");
+        let e = TabulatedPolar::<f64>::parse("a\nb\nc\n0 0 0.01\n1e-300 0.1 0.01\n").unwrap_err();
+        assert!(e.problem.contains("increase"), "{e}");
     }
 
     #[test]
