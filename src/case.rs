@@ -5,15 +5,18 @@
 //! Unknown keys are rejected. See the README for the full format.
 
 use crate::error::InputError;
-use crate::inflow::{PaperCoupling, UpperPrefactor};
+use crate::inflow::{CoplanarCoupling, IndependentCoupling, LeishmanCoupling, PaperCoupling, UpperPrefactor};
 use crate::models::geometry::{finite, positive};
 use crate::models::{
     Chord, CoaxialRotor, CouplingTolerance, LinearPolar, NoTipLoss, PrandtlTipLoss, RotorGeometry,
     RotorModel, RotorSpec, SolverSettings, Twist,
 };
+use crate::models::{PrandtlTipRootLoss, TrimTarget};
 use crate::models::{TableError, TabulatedPolar};
+use crate::traits::{CoaxialCoupling, LowerStationInput, StationCoefficients, UpperStationInput};
 use crate::traits::{LinearLift, Polar, TipLoss, TipLossInput, WakeContraction, WakeInput};
 use crate::trim::Broyden;
+use crate::wake::IdealContraction;
 use crate::wake::{ConstantContraction, Landgrebe};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -163,12 +166,14 @@ pub enum AirfoilInput {
     },
 }
 
-/// `tip_loss = "prandtl" | "none"`.
+/// `tip_loss = "prandtl" | "prandtl-tip-root" | "none"`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "kebab-case")]
 pub enum TipLossName {
     /// Prandtl's tip loss.
     Prandtl,
+    /// Prandtl's tip and root loss.
+    PrandtlTipRoot,
     /// F = 1.
     None,
 }
@@ -206,7 +211,7 @@ pub struct RotorTable {
 
 /// `wake = "landgrebe"` or `wake = { constant = 0.85 }`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged, expecting = "\"landgrebe\" or { constant = K_u }")]
+#[serde(untagged, expecting = "\"landgrebe\", \"ideal\" or { constant = K_u }")]
 pub enum WakeChoiceInput {
     /// By name.
     Named(WakeName),
@@ -223,12 +228,31 @@ pub enum WakeChoiceInput {
 pub enum WakeName {
     /// Landgrebe's prescribed wake (eqs. 20-21).
     Landgrebe,
+    /// The ideal-momentum contraction (→ 1/√2).
+    Ideal,
+}
+
+/// Coupling models by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CouplingName {
+    /// The paper's eqs. 17-19 (the reference).
+    Paper,
+    /// Leishman's one-way model.
+    Leishman,
+    /// No interaction.
+    Independent,
+    /// Both rotors in one plane.
+    Coplanar,
 }
 
 /// `[coupling]`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CouplingTable {
+    /// `"paper"` (default), `"leishman"`, `"independent"` or `"coplanar"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model: Option<CouplingName>,
     /// `"kt2"` (reference) or `"kl2"` (the literal print).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub upper_prefactor: Option<UpperPrefactor>,
@@ -266,6 +290,53 @@ pub struct OperatingTable {
     /// Air density in kg/m³ (default 1.225 when dimensions are given).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub density_kg_m3: Option<f64>,
+}
+
+/// `[trim] mode`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TrimModeName {
+    /// C_Qu = C_Ql and total thrust (the paper's trim).
+    TorqueBalance,
+    /// C_Tu / C_Tl = `thrust_ratio` and total thrust.
+    ThrustRatio,
+    /// No trim: `collectives_deg` prescribed (the `ct` list is ignored).
+    Collectives,
+}
+
+/// `[trim] solver`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TrimSolverName {
+    /// Safeguarded Broyden (SPEC §9).
+    Broyden,
+}
+
+/// `[trim]`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrimTable {
+    /// Default `"torque-balance"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mode: Option<TrimModeName>,
+    /// Upper-to-lower thrust ratio, for `mode = "thrust-ratio"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub thrust_ratio: Option<f64>,
+    /// [upper, lower] collectives in degrees, for `mode = "collectives"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub collectives_deg: Option<[f64; 2]>,
+    /// Default `"broyden"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub solver: Option<TrimSolverName>,
+}
+
+/// How a case's points are solved.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TrimMode {
+    /// Trimmed to a target at each C_T.
+    Trim(TrimTarget<f64>),
+    /// Prescribed collectives, radians.
+    Collectives([f64; 2]),
 }
 
 /// `[solver]`: tolerances (defaults: the paper's and SPEC's).
@@ -313,6 +384,9 @@ pub struct CaseFile {
     pub coupling: CouplingTable,
     /// Operating points.
     pub operating: OperatingTable,
+    /// Trim mode and solver.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trim: Option<TrimTable>,
     /// Solver tolerances.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub solver: Option<SolverTable>,
@@ -353,6 +427,8 @@ impl Polar<f64> for PolarChoice {
 pub enum TipLossChoice {
     /// Prandtl.
     Prandtl,
+    /// Prandtl tip and root.
+    PrandtlTipRoot,
     /// None.
     None,
 }
@@ -361,6 +437,7 @@ impl TipLoss<f64> for TipLossChoice {
     fn factor(&self, input: &TipLossInput<f64>) -> f64 {
         match self {
             Self::Prandtl => PrandtlTipLoss.factor(input),
+            Self::PrandtlTipRoot => PrandtlTipRootLoss.factor(input),
             Self::None => TipLoss::<f64>::factor(&NoTipLoss, input),
         }
     }
@@ -374,6 +451,8 @@ impl TipLoss<f64> for TipLossChoice {
 pub enum WakeChoice {
     /// Landgrebe.
     Landgrebe(Landgrebe<f64>),
+    /// Ideal momentum.
+    Ideal,
     /// Constant.
     Constant(ConstantContraction<f64>),
 }
@@ -382,13 +461,52 @@ impl WakeContraction<f64> for WakeChoice {
     fn upper_to_lower_contraction(&self, input: &WakeInput<f64>) -> f64 {
         match self {
             Self::Landgrebe(w) => w.upper_to_lower_contraction(input),
+            Self::Ideal => IdealContraction.upper_to_lower_contraction(input),
             Self::Constant(w) => w.upper_to_lower_contraction(input),
         }
     }
 }
 
+/// The coupling model a case selects.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CouplingChoice {
+    /// The paper's.
+    Paper(PaperCoupling<f64>),
+    /// Leishman's one-way.
+    Leishman,
+    /// Independent rotors.
+    Independent,
+    /// Coplanar.
+    Coplanar,
+}
+
+impl CoaxialCoupling<f64> for CouplingChoice {
+    fn upper_station(&self, s: &UpperStationInput<f64>) -> StationCoefficients<f64> {
+        match self {
+            Self::Paper(c) => c.upper_station(s),
+            Self::Leishman => LeishmanCoupling.upper_station(s),
+            Self::Independent => IndependentCoupling.upper_station(s),
+            Self::Coplanar => CoplanarCoupling.upper_station(s),
+        }
+    }
+    fn lower_station(&self, s: &LowerStationInput<f64>) -> StationCoefficients<f64> {
+        match self {
+            Self::Paper(c) => c.lower_station(s),
+            Self::Leishman => LeishmanCoupling.lower_station(s),
+            Self::Independent => IndependentCoupling.lower_station(s),
+            Self::Coplanar => CoplanarCoupling.lower_station(s),
+        }
+    }
+    fn fixed_contraction(&self) -> Option<f64> {
+        match self {
+            Self::Coplanar => CoaxialCoupling::<f64>::fixed_contraction(&CoplanarCoupling),
+            _ => None,
+        }
+    }
+}
+
 /// The coaxial pair a case builds.
-pub type CaseCoaxial = CoaxialRotor<f64, PolarChoice, TipLossChoice, WakeChoice, PaperCoupling<f64>>;
+pub type CaseCoaxial = CoaxialRotor<f64, PolarChoice, TipLossChoice, WakeChoice, CouplingChoice>;
 
 /// Dimensional reference quantities, when the case gives them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -427,6 +545,8 @@ pub struct Case {
     pub climb_ratio: f64,
     /// Dimensional quantities, if given.
     pub dimensions: Option<Dimensions>,
+    /// Trim mode.
+    pub trim: TrimMode,
     /// Solver settings.
     pub settings: SolverSettings<f64>,
     /// The file it came from (normalised).
@@ -512,6 +632,7 @@ fn build_rotor(
     };
     let tip = match t.tip_loss.unwrap_or(TipLossName::Prandtl) {
         TipLossName::Prandtl => TipLossChoice::Prandtl,
+        TipLossName::PrandtlTipRoot => TipLossChoice::PrandtlTipRoot,
         TipLossName::None => TipLossChoice::None,
     };
     Ok(RotorModel::with_sections(geometry, sections, tip).map_err(|e| e.within(which))?)
@@ -565,12 +686,19 @@ impl CaseFile {
             upper_prefactor: c.upper_prefactor.unwrap_or_default(),
         };
         coupling.validate()?;
+        let coupling = match c.model.unwrap_or(CouplingName::Paper) {
+            CouplingName::Paper => CouplingChoice::Paper(coupling),
+            CouplingName::Leishman => CouplingChoice::Leishman,
+            CouplingName::Independent => CouplingChoice::Independent,
+            CouplingName::Coplanar => CouplingChoice::Coplanar,
+        };
         let wake = match c
             .wake
             .clone()
             .unwrap_or(WakeChoiceInput::Named(WakeName::Landgrebe))
         {
             WakeChoiceInput::Named(WakeName::Landgrebe) => WakeChoice::Landgrebe(Landgrebe::default()),
+            WakeChoiceInput::Named(WakeName::Ideal) => WakeChoice::Ideal,
             WakeChoiceInput::Constant { constant } => {
                 WakeChoice::Constant(ConstantContraction::new(constant)?)
             }
@@ -629,8 +757,37 @@ impl CaseFile {
                 ..b
             };
         }
+        let t = self.trim.clone().unwrap_or_default();
+        let trim = match t.mode.unwrap_or(TrimModeName::TorqueBalance) {
+            TrimModeName::TorqueBalance => TrimMode::Trim(TrimTarget::TorqueBalance),
+            TrimModeName::ThrustRatio => {
+                let r = t.thrust_ratio.ok_or_else(|| {
+                    InputError::new(
+                        "trim.thrust_ratio",
+                        "missing: needed with mode = \"thrust-ratio\"",
+                    )
+                })?;
+                TrimMode::Trim(TrimTarget::ThrustRatio(positive("trim.thrust_ratio", r)?))
+            }
+            TrimModeName::Collectives => {
+                let [u, l] = t.collectives_deg.ok_or_else(|| {
+                    InputError::new(
+                        "trim.collectives_deg",
+                        "missing: needed with mode = \"collectives\"",
+                    )
+                })?;
+                for (f, v) in [("trim.collectives_deg[0]", u), ("trim.collectives_deg[1]", l)] {
+                    finite(f, v)?;
+                    if v.abs() > 90.0 {
+                        return Err(InputError::new(f, format!("must lie within ±90°, got {v}")).into());
+                    }
+                }
+                TrimMode::Collectives([u.to_radians(), l.to_radians()])
+            }
+        };
         Ok(Case {
             name: self.name.clone().unwrap_or_else(|| "case".into()),
+            trim,
             coaxial,
             ct,
             z_over_d,
@@ -639,6 +796,82 @@ impl CaseFile {
             settings,
             file: self.clone(),
         })
+    }
+}
+
+impl Case {
+    /// One point: trimmed to `ct` (or at the prescribed collectives, where
+    /// `ct` is ignored) at separation `z_over_d`.
+    pub fn point(
+        &self,
+        ct: f64,
+        z_over_d: f64,
+    ) -> Result<crate::models::CoaxialTrim<f64>, crate::SolveError> {
+        match self.trim {
+            TrimMode::Trim(target) => {
+                self.coaxial
+                    .trim_to(target, ct, z_over_d, self.climb_ratio, &self.settings)
+            }
+            TrimMode::Collectives(c) => {
+                self.coaxial
+                    .at_collectives(c, z_over_d, self.climb_ratio, &self.settings)
+            }
+        }
+    }
+
+    /// The case's Z/d list at one C_T, calling `observe` after each point.
+    pub fn sweep(
+        &self,
+        ct: f64,
+        observe: impl FnMut(usize, bool),
+    ) -> Result<crate::models::Sweep<f64>, crate::SolveError> {
+        match self.trim {
+            TrimMode::Trim(target) => self.coaxial.sweep_observed(
+                target,
+                ct,
+                self.climb_ratio,
+                &self.z_over_d,
+                &self.settings,
+                observe,
+            ),
+            TrimMode::Collectives(c) => {
+                let mut observe = observe;
+                let mut sweep = crate::models::Sweep {
+                    ct_required: ct,
+                    climb_ratio: self.climb_ratio,
+                    points: vec![],
+                    failures: vec![],
+                };
+                for (i, &z) in self.z_over_d.iter().enumerate() {
+                    match self
+                        .coaxial
+                        .at_collectives(c, z, self.climb_ratio, &self.settings)
+                    {
+                        Ok(p) => {
+                            observe(i, true);
+                            sweep.points.push(p);
+                        }
+                        Err(e) => {
+                            observe(i, false);
+                            sweep.failures.push(crate::models::SweepFailure {
+                                z_over_d: z,
+                                error: e.to_string(),
+                            });
+                        }
+                    }
+                }
+                Ok(sweep)
+            }
+        }
+    }
+
+    /// The C_T values to run: the case's list, or one entry (ignored) with
+    /// prescribed collectives.
+    pub fn thrusts(&self) -> Vec<f64> {
+        match self.trim {
+            TrimMode::Trim(_) => self.ct.clone(),
+            TrimMode::Collectives(_) => vec![self.ct[0]],
+        }
     }
 }
 

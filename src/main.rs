@@ -174,16 +174,12 @@ fn progress(total: usize, quiet: bool) -> ProgressBar {
 }
 
 fn sweeps(case: &Case, quiet: bool) -> Result<Vec<Sweep<f64>>, Failure> {
-    let bar = progress(case.ct.len() * case.z_over_d.len(), quiet);
+    let thrusts = case.thrusts();
+    let bar = progress(thrusts.len() * case.z_over_d.len(), quiet);
     let mut out = Vec::new();
-    for &ct in &case.ct {
+    for ct in thrusts {
         bar.set_message(format!("C_T = {ct}"));
-        let s =
-            case.coaxial
-                .sweep_observed(ct, case.climb_ratio, &case.z_over_d, &case.settings, |_, _| {
-                    bar.inc(1)
-                })?;
-        out.push(s);
+        out.push(case.sweep(ct, |_, _| bar.inc(1))?);
     }
     bar.finish_and_clear();
     Ok(out)
@@ -342,10 +338,7 @@ fn figures(case: &Case, sweep: &Sweep<f64>) -> Result<Vec<(String, LinePlot)>, F
     ];
     // Figs. 16/19: radial distributions at three separations.
     let at = [0.08, 0.15, 0.5];
-    let points: Vec<CoaxialTrim<f64>> = at
-        .iter()
-        .map(|&z| case.coaxial.trim(ct, z, case.climb_ratio, &case.settings))
-        .collect::<Result<_, _>>()?;
+    let points: Vec<CoaxialTrim<f64>> = at.iter().map(|&z| case.point(ct, z)).collect::<Result<_, _>>()?;
     let radial = |title: &str, y: &str, pick: &dyn Fn(&coax_bemt::models::Sections<f64>) -> Vec<f64>| {
         let mut plot = LinePlot::new(format!("{title}, {tag}"), "r/R (-)", y);
         for (p, z) in points.iter().zip(at) {
@@ -379,7 +372,7 @@ fn figures(case: &Case, sweep: &Sweep<f64>) -> Result<Vec<(String, LinePlot)>, F
         "C_T (-)",
     );
     for z in [0.08, 1.0] {
-        let p = case.coaxial.trim(ct, z, case.climb_ratio, &case.settings)?;
+        let p = case.point(ct, z)?;
         let h = &p.trim.coupling_history;
         conv = conv
             .with(Series::solid(
@@ -452,7 +445,7 @@ fn execute(cli: Cli) -> Result<bool, Failure> {
             let c = load_case(Some(&case))?;
             let z = z_over_d.unwrap_or(c.z_over_d[0]);
             let ct = ct.unwrap_or(c.ct[0]);
-            let p = c.coaxial.trim(ct, z, c.climb_ratio, &c.settings)?;
+            let p = c.point(ct, z)?;
             if as_json {
                 println!("{}", json(&TrimJson::new(&p, c.dimensions.as_ref(), true)));
             } else {

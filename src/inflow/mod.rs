@@ -38,3 +38,59 @@ impl<T: Real> crate::traits::CoaxialCoupling<T> for IndependentCoupling {
         isolated_coefficients(s.climb)
     }
 }
+
+/// Leishman's one-way coaxial BEMT (Leishman & Ananthan 2006; Leishman,
+/// *Principles of Helicopter Aerodynamics*, 2nd ed., §3.8): the upper rotor
+/// is an isolated rotor (SPEC §5); the lower rotor's stations inside the
+/// upper rotor's contracted slipstream (r_l ≤ K_u r_u,tip) see the
+/// slipstream's velocity as an added climb inflow,
+/// λ_c,eff = λ_c + λ_iu(r_l/K_u) / K_u² (continuity through the contracted
+/// streamtube), and solve the isolated equation with it; outside, the lower
+/// rotor is isolated too. The lower rotor does not act on the upper.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct LeishmanCoupling;
+
+/// The climb inflow a lower station inside the upper slipstream sees:
+/// λ_c + λ_iu / K_u².
+pub fn slipstream_climb_inflow<T: Real>(climb: T, upper_induced: T, contraction: T) -> T {
+    climb + upper_induced / (contraction * contraction)
+}
+
+impl<T: Real> crate::traits::CoaxialCoupling<T> for LeishmanCoupling {
+    fn upper_station(&self, s: &crate::traits::UpperStationInput<T>) -> StationCoefficients<T> {
+        isolated_coefficients(s.climb)
+    }
+    fn lower_station(&self, s: &crate::traits::LowerStationInput<T>) -> StationCoefficients<T> {
+        if s.inside_upper_wake {
+            isolated_coefficients(slipstream_climb_inflow(s.climb, s.upper_induced, s.contraction))
+        } else {
+            isolated_coefficients(s.climb)
+        }
+    }
+}
+
+/// Both rotors in one plane, as one rotor of twice the blades sharing the
+/// thrust (Payne's coplanar limit): at each radius the momentum balance
+/// carries both rotors' loading, 4 F λ (λ − λ_c) = T_u + T_l, so each
+/// station solves λ = λ_c/2 + ½ √(λ_c² + T_other + T_own/F). The contraction
+/// is 1 (same plane) whatever the wake model says. F is each rotor's own
+/// N_b-blade Prandtl factor (the 2N_b-blade factor of the combined rotor is
+/// slightly closer to 1 near the tip; the difference is left out).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct CoplanarCoupling;
+
+impl<T: Real> crate::traits::CoaxialCoupling<T> for CoplanarCoupling {
+    fn upper_station(&self, s: &crate::traits::UpperStationInput<T>) -> StationCoefficients<T> {
+        let mut c = isolated_coefficients(s.climb);
+        c.radicand += s.lower_loading;
+        c
+    }
+    fn lower_station(&self, s: &crate::traits::LowerStationInput<T>) -> StationCoefficients<T> {
+        let mut c = isolated_coefficients(s.climb);
+        c.radicand += s.upper_loading;
+        c
+    }
+    fn fixed_contraction(&self) -> Option<T> {
+        Some(T::one())
+    }
+}

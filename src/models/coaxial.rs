@@ -71,6 +71,34 @@ pub fn loading_density_at<T: Real>(grid: &StationGrid<T>, loading: &[T], r: T) -
     }
 }
 
+/// What the first trim equation asks for (the second is always the total
+/// thrust C_Tu + C_Tl = C_T,req).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TrimTarget<T> {
+    /// C_Qu = C_Ql: the paper's torque balance (eq. 22).
+    TorqueBalance,
+    /// C_Tu = ratio · C_Tl: a prescribed upper-to-lower thrust ratio.
+    ThrustRatio(T),
+}
+
+impl<T: Real> TrimTarget<T> {
+    /// The first residual, F_1.
+    pub fn residual(&self, upper: &RotorInflow<T>, lower: &RotorInflow<T>) -> T {
+        match self {
+            Self::TorqueBalance => upper.cp() - lower.cp(),
+            Self::ThrustRatio(r) => upper.ct - *r * lower.ct,
+        }
+    }
+
+    fn check(&self) -> Result<(), InputError> {
+        if let Self::ThrustRatio(r) = self {
+            positive("trim.thrust_ratio", *r)?;
+        }
+        Ok(())
+    }
+}
+
 /// Where a coaxial trim starts.
 #[derive(Debug, Clone)]
 enum TrimStart<T> {
@@ -116,8 +144,12 @@ where
         CoaxialState::unloaded(self.upper.grid().len(), self.lower.grid().len(), climb)
     }
 
-    /// K_u from the wake model at the upper rotor's thrust `ct_upper` (SPEC §7).
+    /// K_u from the wake model at the upper rotor's thrust `ct_upper` (SPEC §7),
+    /// unless the coupling model fixes it.
     pub fn contraction(&self, z_over_d: T, ct_upper: T, collective_upper: T) -> Result<T, SolveError> {
+        if let Some(k) = self.coupling.fixed_contraction() {
+            return Ok(k);
+        }
         let g = self.upper.grid();
         let k = self.wake.upper_to_lower_contraction(&WakeInput {
             separation_over_radius: T::from_f64(2.0) * z_over_d,
@@ -408,8 +440,10 @@ where
         }
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn trim_from<S: TrimSolver<T>>(
         &self,
+        target: TrimTarget<T>,
         ct_required: T,
         z_over_d: T,
         climb: T,
@@ -439,6 +473,7 @@ where
         };
         let mut problem = CoaxialTrimResidual {
             rotor: self,
+            target,
             ct_required,
             z_over_d,
             climb,
@@ -507,10 +542,25 @@ where
         climb: T,
         settings: &SolverSettings<T, S>,
     ) -> Result<CoaxialTrim<T>, SolveError> {
+        self.trim_to(TrimTarget::TorqueBalance, ct_required, z_over_d, climb, settings)
+    }
+
+    /// [`CoaxialRotor::trim`] to another first trim equation (a thrust ratio
+    /// instead of torque balance).
+    pub fn trim_to<S: TrimSolver<T>>(
+        &self,
+        target: TrimTarget<T>,
+        ct_required: T,
+        z_over_d: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<CoaxialTrim<T>, SolveError> {
+        target.check()?;
         check_thrust(ct_required)?;
         Self::check_point(z_over_d, climb)?;
         let reference = self.reference_rotors(ct_required, climb, settings)?;
         self.trim_from(
+            target,
             ct_required,
             z_over_d,
             climb,
@@ -519,6 +569,37 @@ where
             settings,
         )
         .map(|(t, _)| t)
+    }
+
+    /// The pair at prescribed collectives (no trim), reported like a trimmed
+    /// point: `ct_required` is the total thrust achieved and the loss
+    /// factors use reference rotors at that thrust.
+    pub fn at_collectives<S: TrimSolver<T>>(
+        &self,
+        collectives: [T; 2],
+        z_over_d: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<CoaxialTrim<T>, SolveError> {
+        let solution = self.solve_at_collectives(collectives, z_over_d, climb, settings)?;
+        let ct = solution.upper.ct + solution.lower.ct;
+        let reference = self.reference_rotors(ct, climb, settings)?;
+        let losses = Self::loss_factors(ct, &solution, &reference);
+        let trim = TrimReport {
+            iterations: 0,
+            evaluations: 1,
+            residual_norm: T::zero(),
+            residual_history: Vec::new(),
+            coupling_sweeps: solution.coupling.sweeps,
+            coupling_history: Vec::new(),
+        };
+        Ok(CoaxialTrim {
+            ct_required: ct,
+            solution,
+            losses,
+            reference,
+            trim,
+        })
     }
 
     /// Trims at each separation in turn, each point warm-started from the
@@ -531,19 +612,28 @@ where
         z_over_d: &[T],
         settings: &SolverSettings<T, S>,
     ) -> Result<Sweep<T>, SolveError> {
-        self.sweep_observed(ct_required, climb, z_over_d, settings, |_, _| {})
+        self.sweep_observed(
+            TrimTarget::TorqueBalance,
+            ct_required,
+            climb,
+            z_over_d,
+            settings,
+            |_, _| {},
+        )
     }
 
     /// [`CoaxialRotor::sweep`], calling `observe(index, trimmed)` after each
     /// point (for progress reporting).
     pub fn sweep_observed<S: TrimSolver<T>>(
         &self,
+        target: TrimTarget<T>,
         ct_required: T,
         climb: T,
         z_over_d: &[T],
         settings: &SolverSettings<T, S>,
         mut observe: impl FnMut(usize, bool),
     ) -> Result<Sweep<T>, SolveError> {
+        target.check()?;
         check_thrust(ct_required)?;
         check_climb(climb)?;
         for (i, z) in z_over_d.iter().enumerate() {
@@ -558,11 +648,21 @@ where
         };
         let mut warm: Option<([T; 2], CoaxialState<T>)> = None;
         for (index, &z) in z_over_d.iter().enumerate() {
-            let cold = || self.trim_from(ct_required, z, climb, TrimStart::Cold, &reference, settings);
+            let cold = || {
+                self.trim_from(
+                    target,
+                    ct_required,
+                    z,
+                    climb,
+                    TrimStart::Cold,
+                    &reference,
+                    settings,
+                )
+            };
             let result = match &warm {
                 Some((x, s)) => {
                     let start = TrimStart::Warm(*x, Box::new(s.clone()));
-                    self.trim_from(ct_required, z, climb, start, &reference, settings)
+                    self.trim_from(target, ct_required, z, climb, start, &reference, settings)
                         .or_else(|_| cold())
                 }
                 None => cold(),
@@ -590,6 +690,7 @@ where
 /// The trim residual F = [C_Qu − C_Ql, C_Tu + C_Tl − C_T,req] (eq. 22).
 struct CoaxialTrimResidual<'a, T: Real, P, L, W, C, S> {
     rotor: &'a CoaxialRotor<T, P, L, W, C>,
+    target: TrimTarget<T>,
     ct_required: T,
     z_over_d: T,
     climb: T,
@@ -639,7 +740,7 @@ where
             Ok(report) => {
                 self.sweeps += report.sweeps;
                 self.good.copy_from(&self.state);
-                f[0] = self.state.upper.cp() - self.state.lower.cp();
+                f[0] = self.target.residual(&self.state.upper, &self.state.lower);
                 f[1] = self.state.upper.ct + self.state.lower.ct - self.ct_required;
                 Ok(())
             }

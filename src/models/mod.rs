@@ -10,7 +10,7 @@ mod settings;
 mod tabulated;
 mod tip_loss;
 
-pub use coaxial::{CoaxialRotor, CoaxialState, loading_density_at};
+pub use coaxial::{CoaxialRotor, CoaxialState, TrimTarget, loading_density_at};
 pub use geometry::{Chord, RotorGeometry, RotorSpec, StationGrid, Twist};
 pub use polar::LinearPolar;
 pub use results::{
@@ -22,4 +22,4 @@ pub use results::{
 pub use rotor::{RotorModel, collective_guess};
 pub use settings::{CouplingTolerance, SolverSettings};
 pub use tabulated::{TableError, TabulatedPolar};
-pub use tip_loss::{NoTipLoss, PrandtlTipLoss};
+pub use tip_loss::{NoTipLoss, PrandtlTipLoss, PrandtlTipRootLoss};

@@ -91,3 +91,61 @@ mod tests {
         assert!(f > 0.0 && f.is_finite());
     }
 }
+
+/// Prandtl's tip and root (hub) loss: F = F_tip F_root, with F_tip as in
+/// [`PrandtlTipLoss`] and F_root = (2/π) arccos(exp(−f_r)),
+/// f_r = (N_b/2)(r − r_root)/(r_root |φ|) (the hub-loss form of Glauert and
+/// of CCBlade.jl, small angles: sin φ ≈ φ = λ/r).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct PrandtlTipRootLoss;
+
+impl<T: Real> TipLoss<T> for PrandtlTipRootLoss {
+    fn factor(&self, input: &TipLossInput<T>) -> T {
+        let tip = PrandtlTipLoss.factor(input);
+        if !(input.root_radius > T::zero()) {
+            return tip;
+        }
+        // f_r |λ| = (N_b/2)(r − r_root) r / r_root.
+        let num =
+            T::from_f64(0.5) * input.blades * (input.r - input.root_radius) * input.r / input.root_radius;
+        let phi_r = input.inflow.abs();
+        let root = if !(num > T::zero()) {
+            T::from_f64(PRANDTL_FLOOR)
+        } else if !(phi_r * T::from_f64(PRANDTL_EXPONENT_CUT) > num) {
+            T::one()
+        } else {
+            prandtl_factor_from_exponent(num / phi_r).max(T::from_f64(PRANDTL_FLOOR))
+        };
+        tip * root
+    }
+}
+
+#[cfg(test)]
+mod root_tests {
+    use super::*;
+
+    #[test]
+    fn root_loss_by_hand_and_tip_alone_far_from_the_root() {
+        let i = TipLossInput {
+            r: 0.25,
+            inflow: 0.05,
+            blades: 3.0,
+            root_radius: 0.2,
+            tip_radius: 1.0,
+        };
+        // f_r = 1.5 · 0.05 · 0.25 / (0.2 · 0.05) = 1.875.
+        let fr = 2.0 / std::f64::consts::PI * (-1.875_f64).exp().acos();
+        let expect = PrandtlTipLoss.factor(&i) * fr;
+        assert!((PrandtlTipRootLoss.factor(&i) - expect).abs() < 1e-15);
+        let mid = TipLossInput { r: 0.6, ..i };
+        assert!((PrandtlTipRootLoss.factor(&mid) - PrandtlTipLoss.factor(&mid)).abs() < 1e-12);
+        let no_root = TipLossInput {
+            root_radius: 0.0,
+            ..i
+        };
+        assert_eq!(
+            PrandtlTipRootLoss.factor(&no_root),
+            PrandtlTipLoss.factor(&no_root)
+        );
+    }
+}

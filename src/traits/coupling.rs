@@ -71,6 +71,11 @@ pub trait CoaxialCoupling<T: Real> {
     fn upper_station(&self, input: &UpperStationInput<T>) -> StationCoefficients<T>;
     /// Coefficients of a lower-rotor station.
     fn lower_station(&self, input: &LowerStationInput<T>) -> StationCoefficients<T>;
+    /// A contraction that this model imposes whatever the wake model says
+    /// (1 for rotors in one plane); `None` to use the wake model.
+    fn fixed_contraction(&self) -> Option<T> {
+        None
+    }
 }
 
 impl<T: Real, C: CoaxialCoupling<T> + ?Sized> CoaxialCoupling<T> for &C {
@@ -80,6 +85,9 @@ impl<T: Real, C: CoaxialCoupling<T> + ?Sized> CoaxialCoupling<T> for &C {
     fn lower_station(&self, input: &LowerStationInput<T>) -> StationCoefficients<T> {
         (**self).lower_station(input)
     }
+    fn fixed_contraction(&self) -> Option<T> {
+        (**self).fixed_contraction()
+    }
 }
 
 impl<T: Real, C: CoaxialCoupling<T> + ?Sized> CoaxialCoupling<T> for Box<C> {
@@ -88,5 +96,8 @@ impl<T: Real, C: CoaxialCoupling<T> + ?Sized> CoaxialCoupling<T> for Box<C> {
     }
     fn lower_station(&self, input: &LowerStationInput<T>) -> StationCoefficients<T> {
         (**self).lower_station(input)
+    }
+    fn fixed_contraction(&self) -> Option<T> {
+        (**self).fixed_contraction()
     }
 }

@@ -23,6 +23,26 @@ impl<T: Real> WakeContraction<T> for ConstantContraction<T> {
     }
 }
 
+/// The ideal-momentum contraction of an actuator disk's slipstream: with
+/// the axial velocity of a uniformly loaded vortex cylinder,
+/// v(ζ) = v_i (1 + ζ/√(1 + ζ²)), ζ = Z/R, continuity gives
+/// K_u = √(1 / (1 + ζ/√(1 + ζ²))): 1 at the disk, 1/√2 far downstream.
+/// Independent of thrust.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct IdealContraction;
+
+/// K_u = (1 + ζ/√(1 + ζ²))^(−1/2), ζ = Z/R ≥ 0.
+pub fn ideal_contraction<T: Real>(z_over_r: T) -> T {
+    let z = z_over_r.max(T::zero());
+    (T::one() / (T::one() + z / (T::one() + z * z).sqrt())).sqrt()
+}
+
+impl<T: Real> WakeContraction<T> for IdealContraction {
+    fn upper_to_lower_contraction(&self, input: &WakeInput<T>) -> T {
+        ideal_contraction(input.separation_over_radius)
+    }
+}
+
 /// Landgrebe's prescribed tip-vortex geometry (eqs. 20-21, SPEC §7). The
 /// asymptotic radius (the paper's second `A`, 0.78) is `asymptotic_radius`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -157,6 +177,20 @@ mod tests {
         // = 7.5653, Λ = 0.334, K_u = 0.78 + 0.22 e^{−2.5268} = 0.79758.
         let k = ku(0.25, ct);
         assert!((k - 0.797_58).abs() < 5e-6, "{k}");
+    }
+
+    #[test]
+    fn ideal_contraction_limits_and_a_hand_value() {
+        assert_eq!(ideal_contraction(0.0_f64), 1.0);
+        assert!((ideal_contraction(1e8_f64) - 0.5_f64.sqrt()).abs() < 1e-12);
+        // ζ = 1: √(1/(1 + 1/√2)) = 0.765367.
+        assert!((ideal_contraction(1.0_f64) - 0.765_366_864_7).abs() < 1e-9);
+        let mut last = 1.0;
+        for i in 1..100 {
+            let k = ideal_contraction(i as f64 * 0.05);
+            assert!(k < last);
+            last = k;
+        }
     }
 
     #[test]
