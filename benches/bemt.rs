@@ -36,7 +36,7 @@ fn single_hover_40(c: &mut Criterion) {
 }
 
 fn coax_trim_ramasamy_50(c: &mut Criterion) {
-    let pair = cases::ramasamy::<f64>(50);
+    let pair = cases::ramasamy::<f64>(50).unwrap();
     let s = SolverSettings::default();
     c.bench_function("coax_trim_ramasamy_50", |b| {
         b.iter(|| {
@@ -56,7 +56,7 @@ fn separations(n: usize, lo: f64, hi: f64) -> Vec<f64> {
 }
 
 fn coax_sweep_ramasamy_50x50(c: &mut Criterion) {
-    let pair = cases::ramasamy::<f64>(50);
+    let pair = cases::ramasamy::<f64>(50).unwrap();
     let s = SolverSettings::default();
     let z = separations(50, 0.02, 1.0);
     c.bench_function("coax_sweep_ramasamy_50x50", |b| {
@@ -65,7 +65,7 @@ fn coax_sweep_ramasamy_50x50(c: &mut Criterion) {
 }
 
 fn coax_sweep_parallel(c: &mut Criterion) {
-    let pair = cases::ramasamy::<f64>(50);
+    let pair = cases::ramasamy::<f64>(50).unwrap();
     let s = SolverSettings::default();
     let z = separations(50, 0.02, 1.0);
     let cts = separations(13, 0.004, 0.016);
@@ -86,7 +86,7 @@ fn scaling_stations(c: &mut Criterion) {
     let s = SolverSettings::default();
     let mut g = c.benchmark_group("scaling_stations");
     for n in [25, 50, 100, 200, 400] {
-        let pair = cases::ramasamy::<f64>(n);
+        let pair = cases::ramasamy::<f64>(n).unwrap();
         g.bench_with_input(BenchmarkId::new("coax_trim_ramasamy", n), &n, |b, _| {
             b.iter(|| {
                 pair.trim(black_box(0.014), 0.25, 0.0, &s)

@@ -12,7 +12,7 @@ use crate::models::{
     RotorModel, RotorSpec, SolverSettings, Twist,
 };
 use crate::models::{PrandtlTipRootLoss, TrimTarget};
-use crate::models::{TableError, TabulatedPolar};
+use crate::models::{ReynoldsTables, TableError, TabulatedPolar};
 use crate::traits::{CoaxialCoupling, LowerStationInput, StationCoefficients, UpperStationInput};
 use crate::traits::{LinearLift, Polar, TipLoss, TipLossInput, WakeContraction, WakeInput};
 use crate::trim::Broyden;
@@ -159,6 +159,18 @@ pub enum AirfoilInput {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         cd_add: Option<f64>,
     },
+    /// One airfoil tabulated at several Reynolds numbers: each station uses
+    /// the table interpolated (linearly in ln Re) at its own Reynolds number
+    /// ρ ΩR r c R / μ, which needs `radius_m` and `tip_speed_m_s`.
+    Reynolds {
+        /// Polar files, one per Reynolds number.
+        files: Vec<String>,
+        /// Their Reynolds numbers, increasing.
+        reynolds: Vec<f64>,
+        /// Added to every c_d (default 0).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        cd_add: Option<f64>,
+    },
     /// Tabulated polars by radial range.
     Sections {
         /// The sections, r_from strictly increasing.
@@ -290,6 +302,9 @@ pub struct OperatingTable {
     /// Air density in kg/m³ (default 1.225 when dimensions are given).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub density_kg_m3: Option<f64>,
+    /// Dynamic viscosity in Pa s (default 1.81e-5), for Reynolds tables.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub viscosity_pa_s: Option<f64>,
 }
 
 /// `[trim] mode`.
@@ -517,9 +532,17 @@ pub struct Dimensions {
     pub tip_speed_m_s: f64,
     /// Density, kg/m³.
     pub density_kg_m3: f64,
+    /// Dynamic viscosity, Pa s (for station Reynolds numbers).
+    pub viscosity_pa_s: f64,
 }
 
 impl Dimensions {
+    /// The Reynolds number of a section at r (by R) with chord c (by R):
+    /// ρ (ΩR r) (c R) / μ; the inflow's share of the local speed is left out.
+    pub fn reynolds(&self, r: f64, chord: f64) -> f64 {
+        self.density_kg_m3 * self.tip_speed_m_s * r * chord * self.radius_m / self.viscosity_pa_s
+    }
+
     /// Thrust in newtons for a C_T.
     pub fn thrust_n(&self, ct: f64) -> f64 {
         ct * self.density_kg_m3 * std::f64::consts::PI * self.radius_m.powi(2) * self.tip_speed_m_s.powi(2)
@@ -580,6 +603,7 @@ fn build_rotor(
     t: &RotorTable,
     which: &str,
     dir: Option<&Path>,
+    dims: Option<&Dimensions>,
 ) -> Result<RotorModel<f64, PolarChoice, TipLossChoice>, CaseError> {
     let chord = match required(t.chord.clone(), which, "chord")? {
         ChordInput::Constant(c) => Chord::Constant(c),
@@ -601,7 +625,7 @@ fn build_rotor(
     };
     let geometry = RotorGeometry::new(spec).map_err(|e| e.within(which))?;
     let field = format!("{which}.airfoil");
-    let table = |file: &str, cd_add: Option<f64>| -> Result<PolarChoice, CaseError> {
+    let table = |file: &str, cd_add: Option<f64>| -> Result<TabulatedPolar<f64>, CaseError> {
         let path = match dir {
             Some(d) => d.join(file),
             None => PathBuf::from(file),
@@ -615,7 +639,7 @@ fn build_rotor(
             error,
         })?;
         let add = finite(&format!("{field}.cd_add"), cd_add.unwrap_or(0.0))?;
-        Ok(PolarChoice::Table(polar.with_added_drag(add)))
+        Ok(polar.with_added_drag(add))
     };
     let sections: Vec<(f64, PolarChoice)> = match required(t.airfoil.clone(), which, "airfoil")? {
         AirfoilInput::Linear { lift_slope, cd } => {
@@ -624,10 +648,40 @@ fn build_rotor(
                 PolarChoice::Linear(LinearPolar::new(lift_slope, cd).map_err(|e| e.within(&field))?),
             )]
         }
-        AirfoilInput::Table { file, cd_add } => vec![(0.0, table(&file, cd_add)?)],
+        AirfoilInput::Table { file, cd_add } => vec![(0.0, PolarChoice::Table(table(&file, cd_add)?))],
+        AirfoilInput::Reynolds {
+            files,
+            reynolds,
+            cd_add,
+        } => {
+            let dims = dims.ok_or_else(|| {
+                InputError::new(
+                    format!("{field}.reynolds"),
+                    "needs operating.radius_m and operating.tip_speed_m_s (for station Reynolds numbers)",
+                )
+            })?;
+            let tables: Vec<TabulatedPolar<f64>> = files
+                .iter()
+                .map(|f| table(f, cd_add))
+                .collect::<Result<_, CaseError>>()?;
+            let by_re = ReynoldsTables::new(reynolds, tables).map_err(|error| CaseError::Polar {
+                path: format!("{field}.files"),
+                error,
+            })?;
+            let grid = geometry.grid();
+            grid.r
+                .iter()
+                .map(|&r| {
+                    (
+                        r - 0.5 * grid.dr,
+                        PolarChoice::Table(by_re.at(dims.reynolds(r, geometry.chord_at(r)))),
+                    )
+                })
+                .collect()
+        }
         AirfoilInput::Sections { sections } => sections
             .iter()
-            .map(|sec| Ok((sec.r_from, table(&sec.file, sec.cd_add)?)))
+            .map(|sec| Ok((sec.r_from, PolarChoice::Table(table(&sec.file, sec.cd_add)?))))
             .collect::<Result<_, CaseError>>()?,
     };
     let tip = match t.tip_loss.unwrap_or(TipLossName::Prandtl) {
@@ -675,10 +729,46 @@ impl CaseFile {
         self.build_in(None)
     }
 
+    /// Dimensional quantities, when `radius_m` and `tip_speed_m_s` are given.
+    fn dimensions(&self) -> Result<Option<Dimensions>, CaseError> {
+        let op = &self.operating;
+        let dimensions = match (op.radius_m, op.tip_speed_m_s) {
+            (Some(r), Some(v)) => Some(Dimensions {
+                radius_m: positive("operating.radius_m", r)?,
+                tip_speed_m_s: positive("operating.tip_speed_m_s", v)?,
+                density_kg_m3: positive("operating.density_kg_m3", op.density_kg_m3.unwrap_or(1.225))?,
+                viscosity_pa_s: positive("operating.viscosity_pa_s", op.viscosity_pa_s.unwrap_or(1.81e-5))?,
+            }),
+            (None, None) => None,
+            (Some(_), None) => {
+                return Err(
+                    InputError::new("operating.tip_speed_m_s", "missing: needed with radius_m").into(),
+                );
+            }
+            (None, Some(_)) => {
+                return Err(
+                    InputError::new("operating.radius_m", "missing: needed with tip_speed_m_s").into(),
+                );
+            }
+        };
+        Ok(dimensions)
+    }
+
     /// Builds and validates the case; polar files are relative to `dir`.
     pub fn build_in(&self, dir: Option<&Path>) -> Result<Case, CaseError> {
-        let upper = build_rotor(&merged(&self.rotor, self.upper.as_ref()), "upper", dir)?;
-        let lower = build_rotor(&merged(&self.rotor, self.lower.as_ref()), "lower", dir)?;
+        let dimensions = self.dimensions()?;
+        let upper = build_rotor(
+            &merged(&self.rotor, self.upper.as_ref()),
+            "upper",
+            dir,
+            dimensions.as_ref(),
+        )?;
+        let lower = build_rotor(
+            &merged(&self.rotor, self.lower.as_ref()),
+            "lower",
+            dir,
+            dimensions.as_ref(),
+        )?;
         let c = &self.coupling;
         let coupling = PaperCoupling {
             lower_on_upper: c.a.unwrap_or(0.5),
@@ -717,24 +807,6 @@ impl CaseFile {
         if climb_ratio < 0.0 {
             return Err(InputError::new("operating.climb_ratio", "must be ≥ 0 (hover or climb)").into());
         }
-        let dimensions = match (op.radius_m, op.tip_speed_m_s) {
-            (Some(r), Some(v)) => Some(Dimensions {
-                radius_m: positive("operating.radius_m", r)?,
-                tip_speed_m_s: positive("operating.tip_speed_m_s", v)?,
-                density_kg_m3: positive("operating.density_kg_m3", op.density_kg_m3.unwrap_or(1.225))?,
-            }),
-            (None, None) => None,
-            (Some(_), None) => {
-                return Err(
-                    InputError::new("operating.tip_speed_m_s", "missing: needed with radius_m").into(),
-                );
-            }
-            (None, Some(_)) => {
-                return Err(
-                    InputError::new("operating.radius_m", "missing: needed with tip_speed_m_s").into(),
-                );
-            }
-        };
         let mut settings = SolverSettings::<f64>::default();
         if let Some(s) = &self.solver {
             let d = CouplingTolerance::<f64>::default();
@@ -927,7 +999,7 @@ mod tests {
     #[test]
     fn builtin_ramasamy_is_the_library_case() {
         let case = builtin("ramasamy").unwrap().build().unwrap();
-        let lib = crate::cases::ramasamy::<f64>(50);
+        let lib = crate::cases::ramasamy::<f64>(50).unwrap();
         assert_eq!(case.coaxial.upper.geometry(), lib.upper.geometry());
         assert_eq!(case.coaxial.lower.solidity(), lib.lower.solidity());
     }

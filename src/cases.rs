@@ -1,5 +1,6 @@
 //! Built-in cases.
 
+use crate::error::InputError;
 use crate::inflow::PaperCoupling;
 use crate::models::{
     Chord, CoaxialRotor, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist,
@@ -34,21 +35,15 @@ pub fn ramasamy_polar<T: Real>() -> LinearPolar<T> {
 }
 
 /// The paper's coaxial Ramasamy case: both rotors alike, A = 0.5, B = 0.12,
-/// K_t = 0.78, P_u = K_t², Landgrebe wake.
-pub fn ramasamy<T: Real>(stations: usize) -> PaperCoaxial<T> {
-    let rotor = || {
-        RotorModel::new(
-            RotorGeometry::new(ramasamy_geometry(stations)).expect("the built-in geometry is valid"),
-            ramasamy_polar(),
-            PrandtlTipLoss,
-        )
-    };
+/// K_t = 0.78, P_u = K_t², Landgrebe wake, `stations` per rotor (≥ 2).
+pub fn ramasamy<T: Real>(stations: usize) -> Result<PaperCoaxial<T>, InputError> {
+    let geometry = RotorGeometry::new(ramasamy_geometry(stations))?;
+    let rotor = RotorModel::new(geometry, ramasamy_polar(), PrandtlTipLoss);
     CoaxialRotor::new(
-        rotor(),
-        rotor(),
+        rotor.clone(),
+        rotor,
         Landgrebe::default(),
         PaperCoupling::default(),
         T::from_f64(0.78),
     )
-    .expect("the built-in case is valid")
 }

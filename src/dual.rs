@@ -48,8 +48,8 @@ mod tests {
 
     #[test]
     fn isolated_thrust_derivative_matches_central_differences() {
-        let rotor = cases::ramasamy::<f64>(40).upper;
-        let rotor_d = cases::ramasamy::<Dual64>(40).upper;
+        let rotor = cases::ramasamy::<f64>(40).unwrap().upper;
+        let rotor_d = cases::ramasamy::<Dual64>(40).unwrap().upper;
         let theta = 10f64.to_radians();
         let s = SolverSettings::<Dual64>::default();
         let d = rotor_d
@@ -84,8 +84,8 @@ mod tests {
         // central differences. Both solves are converged to rounding (the
         // coupling tolerances at their f64 floor) so that the difference
         // quotient is not dominated by the stopping noise of the iteration.
-        let pair = cases::ramasamy::<f64>(40);
-        let pair_d = cases::ramasamy::<Dual64>(40);
+        let pair = cases::ramasamy::<f64>(40).unwrap();
+        let pair_d = cases::ramasamy::<Dual64>(40).unwrap();
         let th = [14.5f64.to_radians(), 16.5f64.to_radians()];
         let mut s = SolverSettings::<Dual64>::default();
         s.coupling.ct = Dual64::from_re(0.0);

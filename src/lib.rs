@@ -12,7 +12,7 @@
 //!
 //! ```
 //! use coax_bemt::{cases, SolverSettings};
-//! let pair = cases::ramasamy::<f64>(50);
+//! let pair = cases::ramasamy::<f64>(50).unwrap();
 //! let point = pair.trim(0.014, 0.25, 0.0, &SolverSettings::default()).unwrap();
 //! let (u, l) = (&point.solution.upper, &point.solution.lower);
 //! assert!((u.cp - l.cp).abs() < 1e-8);            // torque balance

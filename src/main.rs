@@ -480,7 +480,12 @@ fn execute(cli: Cli) -> Result<bool, Failure> {
             let sol = match (pitch_deg, ct) {
                 (Some(p), _) => rotor.solve_isolated(p.to_radians(), c.climb_ratio, &c.settings)?,
                 (None, Some(t)) => rotor.trim_isolated(t, c.climb_ratio, &c.settings)?,
-                (None, None) => unreachable!("clap requires one of --pitch-deg and --ct"),
+                (None, None) => {
+                    return Err(Failure {
+                        code: 2,
+                        message: "single: give --pitch-deg or --ct".into(),
+                    });
+                }
             };
             let j = SingleJson::from(&sol);
             if as_json {

@@ -651,7 +651,7 @@ fn crossing(t: &crate::models::CoaxialTrim<f64>) -> Option<f64> {
 /// The paper's claims for the Ramasamy rotor (its Figs. 9-19 text) against
 /// the built-in case.
 pub fn ramasamy_claims() -> Result<Vec<Claim>, SolveError> {
-    let pair = crate::cases::ramasamy::<f64>(50);
+    let pair = crate::cases::ramasamy::<f64>(50)?;
     let s = SolverSettings::default();
     let hi = pair.sweep(0.014, 0.0, &CLAIM_Z, &s)?;
     let lo = pair.sweep(0.007, 0.0, &CLAIM_Z, &s)?;

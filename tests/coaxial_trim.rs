@@ -27,7 +27,7 @@ fn assert_trimmed(p: &CoaxialTrim<f64>, ct_req: f64, tol: f64) {
 
 #[test]
 fn cold_trims_converge_over_the_separation_range() {
-    let pair = cases::ramasamy::<f64>(50);
+    let pair = cases::ramasamy::<f64>(50).unwrap();
     let s = SolverSettings::default();
     for ct in [0.007, 0.014] {
         for z in SEPARATIONS {
@@ -41,7 +41,7 @@ fn cold_trims_converge_over_the_separation_range() {
 
 #[test]
 fn warm_started_sweep_converges_everywhere() {
-    let pair = cases::ramasamy::<f64>(50);
+    let pair = cases::ramasamy::<f64>(50).unwrap();
     let s = SolverSettings::default();
     for ct in [0.007, 0.014] {
         let sweep = pair.sweep(ct, 0.0, &SEPARATIONS, &s).unwrap();
@@ -63,7 +63,7 @@ fn warm_started_sweep_converges_everywhere() {
 
 #[test]
 fn climb_trims_too() {
-    let pair = cases::ramasamy::<f64>(40);
+    let pair = cases::ramasamy::<f64>(40).unwrap();
     let s = SolverSettings::default();
     for climb in [0.01, 0.05] {
         let p = pair.trim(0.01, 0.2, climb, &s).unwrap();
@@ -77,8 +77,8 @@ fn climb_trims_too() {
 fn f32_and_f64_trim_agree() {
     let s64 = SolverSettings::default();
     let s32 = SolverSettings::<f32>::default();
-    let p64 = cases::ramasamy::<f64>(50);
-    let p32 = cases::ramasamy::<f32>(50);
+    let p64 = cases::ramasamy::<f64>(50).unwrap();
+    let p32 = cases::ramasamy::<f32>(50).unwrap();
     for (ct, z) in [(0.014, 0.08), (0.014, 0.5), (0.007, 0.25), (0.007, 1.5)] {
         let a = p64.trim(ct, z, 0.0, &s64).unwrap();
         let b = p32.trim(ct as f32, z as f32, 0.0, &s32).unwrap();
@@ -109,7 +109,7 @@ fn f32_and_f64_trim_agree() {
 #[test]
 fn without_the_empirical_constants_the_coupling_does_not_settle() {
     // SPEC §6 ambiguity 2: with A = B = 0 the two momentum equations are one.
-    let mut pair = cases::ramasamy::<f64>(50);
+    let mut pair = cases::ramasamy::<f64>(50).unwrap();
     pair.coupling = PaperCoupling {
         lower_on_upper: 0.0,
         upper_on_lower: 0.0,
@@ -131,7 +131,7 @@ fn without_the_empirical_constants_the_coupling_does_not_settle() {
 #[test]
 fn the_literal_kl2_print_is_an_option_and_reverses_the_thrust_ratio() {
     // SPEC §6 ambiguity 1, both forms on the same rotor.
-    let mut pair = cases::ramasamy::<f64>(50);
+    let mut pair = cases::ramasamy::<f64>(50).unwrap();
     let s = SolverSettings::default();
     let kt2 = pair.trim(0.014, 1.0, 0.0, &s).unwrap();
     pair.coupling.upper_prefactor = UpperPrefactor::Kl2;
@@ -143,7 +143,7 @@ fn the_literal_kl2_print_is_an_option_and_reverses_the_thrust_ratio() {
 
 #[test]
 fn large_separation_limit_exists_and_contraction_reaches_its_asymptote() {
-    let pair = cases::ramasamy::<f64>(50);
+    let pair = cases::ramasamy::<f64>(50).unwrap();
     let s = SolverSettings::default();
     let a = pair.trim(0.014, 2.0, 0.0, &s).unwrap();
     let b = pair.trim(0.014, 4.0, 0.0, &s).unwrap();
@@ -154,7 +154,7 @@ fn large_separation_limit_exists_and_contraction_reaches_its_asymptote() {
 
 #[test]
 fn outputs_are_consistent_with_their_definitions() {
-    let pair = cases::ramasamy::<f64>(50);
+    let pair = cases::ramasamy::<f64>(50).unwrap();
     let p = pair.trim(0.014, 0.15, 0.0, &SolverSettings::default()).unwrap();
     let (u, l) = (&p.solution.upper, &p.solution.lower);
     // Eq. 23 and 24 by hand.
@@ -186,7 +186,7 @@ fn outputs_are_consistent_with_their_definitions() {
 fn reference_single_rotor_matches_momentum_theory_bounds() {
     // The isolated N_b rotor at C_T/2: its induced power is at least ideal
     // momentum theory's (C_T/2)^{3/2}/√2 and, with tip loss, not far above.
-    let pair = cases::ramasamy::<f64>(50);
+    let pair = cases::ramasamy::<f64>(50).unwrap();
     let r = pair
         .reference_rotors(0.014, 0.0, &SolverSettings::default())
         .unwrap();

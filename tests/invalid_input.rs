@@ -143,7 +143,7 @@ fn table_chords_must_be_positive() {
 
 #[test]
 fn operating_point_errors_name_the_field() {
-    let pair = cases::ramasamy::<f64>(20);
+    let pair = cases::ramasamy::<f64>(20).unwrap();
     let s = SolverSettings::default();
     assert_eq!(field_of(pair.trim(-0.01, 0.1, 0.0, &s).unwrap_err()), "ct");
     assert_eq!(field_of(pair.trim(0.0, 0.1, 0.0, &s).unwrap_err()), "ct");

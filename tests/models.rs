@@ -42,7 +42,7 @@ fn coplanar_pair_is_one_rotor_of_twice_the_blades() {
 #[test]
 fn leishman_upper_rotor_is_isolated_and_the_lower_sees_its_slipstream() {
     let s = SolverSettings::default();
-    let base = cases::ramasamy::<f64>(40);
+    let base = cases::ramasamy::<f64>(40).unwrap();
     let pair = CoaxialRotor::new(
         base.upper.clone(),
         base.lower.clone(),
@@ -71,7 +71,7 @@ fn leishman_upper_rotor_is_isolated_and_the_lower_sees_its_slipstream() {
 #[test]
 fn ideal_contraction_drives_the_coupling() {
     let s = SolverSettings::default();
-    let base = cases::ramasamy::<f64>(40);
+    let base = cases::ramasamy::<f64>(40).unwrap();
     let pair = CoaxialRotor::new(
         base.upper.clone(),
         base.lower.clone(),
@@ -88,7 +88,7 @@ fn ideal_contraction_drives_the_coupling() {
 fn tip_and_root_loss_lowers_thrust_at_a_collective() {
     let s = SolverSettings::default();
     let geom = RotorGeometry::new(cases::ramasamy_geometry::<f64>(40)).unwrap();
-    let tip = cases::ramasamy::<f64>(40).upper;
+    let tip = cases::ramasamy::<f64>(40).unwrap().upper;
     let both = RotorModel::new(geom, cases::ramasamy_polar(), PrandtlTipRootLoss);
     let theta = 10f64.to_radians();
     let a = tip.solve_isolated(theta, 0.0, &s).unwrap();
@@ -100,7 +100,7 @@ fn tip_and_root_loss_lowers_thrust_at_a_collective() {
 #[test]
 fn thrust_ratio_trim_holds_its_ratio_and_total() {
     let s = SolverSettings::default();
-    let pair = cases::ramasamy::<f64>(40);
+    let pair = cases::ramasamy::<f64>(40).unwrap();
     let t = pair
         .trim_to(TrimTarget::ThrustRatio(1.2), 0.012, 0.3, 0.0, &s)
         .unwrap();

@@ -30,7 +30,10 @@ fn geometry(stations: usize) -> RotorGeometry<f64> {
 #[test]
 fn a_polar_without_closed_form_gives_the_closed_form_answer() {
     let s = SolverSettings::default();
-    let a = cases::ramasamy::<f64>(30).trim(0.014, 0.1, 0.0, &s).unwrap();
+    let a = cases::ramasamy::<f64>(30)
+        .unwrap()
+        .trim(0.014, 0.1, 0.0, &s)
+        .unwrap();
     let rotor = || RotorModel::new(geometry(30), Opaque(cases::ramasamy_polar()), PrandtlTipLoss);
     let pair = CoaxialRotor::new(
         rotor(),

@@ -21,5 +21,5 @@ pub use results::{
 };
 pub use rotor::{RotorModel, collective_guess};
 pub use settings::{CouplingTolerance, SolverSettings};
-pub use tabulated::{TableError, TabulatedPolar};
+pub use tabulated::{ReynoldsTables, TableError, TabulatedPolar};
 pub use tip_loss::{NoTipLoss, PrandtlTipLoss, PrandtlTipRootLoss};

@@ -130,6 +130,43 @@ impl<T: Real> TabulatedPolar<T> {
         })
     }
 
+    /// A polar from α in radians (strictly increasing) and finite values.
+    fn from_radians(alpha: Vec<T>, cl: Vec<T>, cd: Vec<T>) -> Self {
+        let cl_slope = monotone_slopes(&alpha, &cl);
+        let cd_slope = monotone_slopes(&alpha, &cd);
+        Self {
+            alpha,
+            cl,
+            cd,
+            cl_slope,
+            cd_slope,
+        }
+    }
+
+    /// (1 − w) · self + w · other, tabulated on the union of both α grids
+    /// (points closer than 1e-5° merged).
+    pub fn blend(&self, other: &Self, w: T) -> Self {
+        let mut grid: Vec<T> = self.alpha.iter().chain(&other.alpha).copied().collect();
+        grid.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+        let gap = T::from_f64(1e-5).to_radians();
+        let mut alpha: Vec<T> = Vec::with_capacity(grid.len());
+        for a in grid {
+            if alpha.last().is_none_or(|&l| a - l > gap) {
+                alpha.push(a);
+            }
+        }
+        let one = T::one();
+        let cl = alpha
+            .iter()
+            .map(|&a| (one - w) * self.cl(a) + w * other.cl(a))
+            .collect();
+        let cd = alpha
+            .iter()
+            .map(|&a| (one - w) * self.cd(a) + w * other.cd(a))
+            .collect();
+        Self::from_radians(alpha, cl, cd)
+    }
+
     /// The same polar with `add` added to every c_d.
     pub fn with_added_drag(mut self, add: T) -> Self {
         self.cd.iter_mut().for_each(|c| *c += add);
@@ -230,6 +267,51 @@ impl<T: Real> TabulatedPolar<T> {
     }
 }
 
+/// One airfoil tabulated at several Reynolds numbers. [`ReynoldsTables::at`]
+/// gives the polar at a Reynolds number, linear in ln Re between the two
+/// tables that bracket it and the end table outside their range. A rotor
+/// uses it per station, with each station's Re from the tip speed (the
+/// inflow's share of the local speed is left out: λ ≪ r in hover).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReynoldsTables<T> {
+    reynolds: Vec<T>,
+    tables: Vec<TabulatedPolar<T>>,
+}
+
+impl<T: Real> ReynoldsTables<T> {
+    /// Tables at strictly increasing, positive Reynolds numbers.
+    pub fn new(reynolds: Vec<T>, tables: Vec<TabulatedPolar<T>>) -> Result<Self, TableError> {
+        if reynolds.is_empty() || reynolds.len() != tables.len() {
+            return Err(TableError::whole(
+                "needs one Reynolds number per table, and at least one table",
+            ));
+        }
+        for (i, &re) in reynolds.iter().enumerate() {
+            if !(re > T::zero() && re.is_finite()) || (i > 0 && !(re > reynolds[i - 1])) {
+                return Err(TableError::whole(
+                    "Reynolds numbers must be finite, positive and strictly increasing",
+                ));
+            }
+        }
+        Ok(Self { reynolds, tables })
+    }
+
+    /// The polar at Reynolds number `re`.
+    pub fn at(&self, re: T) -> TabulatedPolar<T> {
+        let n = self.reynolds.len();
+        if n == 1 || !(re > self.reynolds[0]) {
+            return self.tables[0].clone();
+        }
+        if !(re < self.reynolds[n - 1]) {
+            return self.tables[n - 1].clone();
+        }
+        let j = self.reynolds.partition_point(|&x| x <= re).clamp(1, n - 1);
+        let (lo, hi) = (self.reynolds[j - 1], self.reynolds[j]);
+        let w = (re.ln() - lo.ln()) / (hi.ln() - lo.ln());
+        self.tables[j - 1].blend(&self.tables[j], w)
+    }
+}
+
 impl<T: Real> Polar<T> for TabulatedPolar<T> {
     fn cl(&self, alpha: T) -> T {
         self.interpolate(&self.cl, &self.cl_slope, alpha)
@@ -265,6 +347,27 @@ mod tests {
             assert!(v >= last - 1e-15 && v <= 0.05 + 1e-15);
             last = v;
         }
+    }
+
+    #[test]
+    fn reynolds_tables_interpolate_in_log_reynolds() {
+        let a =
+            TabulatedPolar::<f64>::new(&[-10.0, 0.0, 10.0], &[-1.0, 0.0, 1.0], &[0.02, 0.01, 0.02]).unwrap();
+        let b = TabulatedPolar::<f64>::new(
+            &[-10.0, 0.0, 5.0, 10.0],
+            &[-1.2, 0.0, 0.6, 1.2],
+            &[0.012, 0.006, 0.008, 0.012],
+        )
+        .unwrap();
+        let t = ReynoldsTables::new(vec![1e5, 1e6], vec![a.clone(), b.clone()]).unwrap();
+        let x = 10f64.to_radians();
+        // Halfway in ln Re: √(1e5 · 1e6).
+        let mid = t.at((1e5_f64 * 1e6).sqrt());
+        assert!((mid.cl(x) - 1.1).abs() < 1e-12 && (mid.cd(x) - 0.016).abs() < 1e-12);
+        assert_eq!(t.at(1e3).cl(x), a.cl(x));
+        assert_eq!(t.at(1e7).cd(x), b.cd(x));
+        assert!(ReynoldsTables::new(vec![1e6, 1e5], vec![a.clone(), b]).is_err());
+        assert!(ReynoldsTables::new(vec![1e5], vec![]).is_err());
     }
 
     #[test]
