@@ -72,22 +72,23 @@ impl<T: Real> crate::traits::CoaxialCoupling<T> for LeishmanCoupling {
 /// Both rotors in one plane, as one rotor of twice the blades sharing the
 /// thrust (Payne's coplanar limit): at each radius the momentum balance
 /// carries both rotors' loading, 4 F λ (λ − λ_c) = T_u + T_l, so each
-/// station solves λ = λ_c/2 + ½ √(λ_c² + T_other + T_own/F). The contraction
-/// is 1 (same plane) whatever the wake model says. F is each rotor's own
-/// N_b-blade Prandtl factor (the 2N_b-blade factor of the combined rotor is
-/// slightly closer to 1 near the tip; the difference is left out).
+/// station solves λ = λ_c/2 + ½ √(λ_c² + T_other/F_other + T_own/F). The
+/// contraction is 1 (same plane) whatever the wake model says. F is each
+/// rotor's own N_b-blade Prandtl factor (equal for both at convergence, as
+/// both see the same inflow); the 2N_b-blade factor of the combined rotor is
+/// slightly closer to 1 near the tip, a difference left out.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct CoplanarCoupling;
 
 impl<T: Real> crate::traits::CoaxialCoupling<T> for CoplanarCoupling {
     fn upper_station(&self, s: &crate::traits::UpperStationInput<T>) -> StationCoefficients<T> {
         let mut c = isolated_coefficients(s.climb);
-        c.radicand += s.lower_loading;
+        c.radicand += s.lower_loading / s.lower_tip_loss;
         c
     }
     fn lower_station(&self, s: &crate::traits::LowerStationInput<T>) -> StationCoefficients<T> {
         let mut c = isolated_coefficients(s.climb);
-        c.radicand += s.upper_loading;
+        c.radicand += s.upper_loading / s.upper_tip_loss;
         c
     }
     fn fixed_contraction(&self) -> Option<T> {

@@ -119,6 +119,7 @@ mod tests {
             own_induced_previous: 0.05,
             lower_loading: 0.003,
             lower_inflow: 0.09,
+            lower_tip_loss: 0.9,
         };
         let k = c.upper_station(&s);
         let lil = 0.09 - 0.01 - 0.05 / 0.81;
@@ -143,6 +144,7 @@ mod tests {
             inside_upper_wake: true,
             upper_loading: 0.004,
             upper_induced: 0.06,
+            upper_tip_loss: 0.9,
         };
         let kl2 = (0.78_f64 / 0.8).powi(2);
         let k = c.lower_station(&s);

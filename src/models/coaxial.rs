@@ -196,6 +196,7 @@ where
                     own_induced_previous: previous - climb,
                     lower_loading: loading_density_at(gl, &lower.loading, r_l) / r_l,
                     lower_inflow: interp_held(&gl.r, &lower.inflow, r_l),
+                    lower_tip_loss: interp_held(&gl.r, &lower.tip_loss, r_l),
                 })
             },
         );
@@ -225,13 +226,14 @@ where
                 let r_l = gl.r[j];
                 let inside = r_l <= wake_edge;
                 let r_u = r_l / ku;
-                let (upper_loading, upper_induced) = if inside {
+                let (upper_loading, upper_induced, upper_tip_loss) = if inside {
                     (
                         loading_density_at(gu, &upper.loading, r_u) / r_u,
                         interp_held(&gu.r, &upper.inflow, r_u) - climb,
+                        interp_held(&gu.r, &upper.tip_loss, r_u),
                     )
                 } else {
-                    (T::zero(), T::zero())
+                    (T::zero(), T::zero(), T::one())
                 };
                 self.coupling.lower_station(&LowerStationInput {
                     climb,
@@ -240,6 +242,7 @@ where
                     inside_upper_wake: inside,
                     upper_loading,
                     upper_induced,
+                    upper_tip_loss,
                 })
             },
         );

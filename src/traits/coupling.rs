@@ -44,6 +44,8 @@ pub struct UpperStationInput<T> {
     /// The lower rotor's total inflow λ_l at r_l (held at the end station's
     /// value outside the lower rotor's station range).
     pub lower_inflow: T,
+    /// The lower rotor's tip-loss factor at r_l (held likewise).
+    pub lower_tip_loss: T,
 }
 
 /// The data a lower-rotor station sees (station r_l; the upper rotor's data
@@ -62,6 +64,8 @@ pub struct LowerStationInput<T> {
     pub upper_loading: T,
     /// The upper rotor's induced inflow λ_iu at r_u (0 outside the wake).
     pub upper_induced: T,
+    /// The upper rotor's tip-loss factor at r_u (1 outside the wake).
+    pub upper_tip_loss: T,
 }
 
 /// A coaxial coupling model: turns the other rotor's data into the
