@@ -195,3 +195,24 @@ fn reference_single_rotor_matches_momentum_theory_bounds() {
     let ideal2 = 0.014_f64.powf(1.5) / 2f64.sqrt();
     assert!(r.cp_induced_double_blades > ideal2 && r.cp_induced_double_blades < 1.3 * ideal2);
 }
+
+#[test]
+fn the_double_blade_reference_is_a_true_six_bladed_rotor() {
+    // κ_sep's reference rotor, built independently from a 6-blade spec.
+    use coax_bemt::models::{PrandtlTipLoss, RotorGeometry, RotorModel};
+    let s = SolverSettings::default();
+    let pair = cases::ramasamy::<f64>(50).unwrap();
+    let mut spec = cases::ramasamy_geometry::<f64>(50);
+    spec.blades = 6;
+    let six = RotorModel::new(
+        RotorGeometry::new(spec).unwrap(),
+        cases::ramasamy_polar(),
+        PrandtlTipLoss,
+    );
+    let direct = six.trim_isolated(0.014, 0.0, &s).unwrap();
+    let via = pair.upper.with_blades(6).unwrap();
+    assert_eq!(via.grid(), six.grid());
+    assert!((via.solidity() - 2.0 * pair.upper.solidity()).abs() < 1e-15);
+    let r = pair.reference_rotors(0.014, 0.0, &s).unwrap();
+    assert!((r.cp_induced_double_blades - direct.performance.cp_induced).abs() < 1e-12);
+}

@@ -200,12 +200,19 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         P: Clone,
         L: Clone,
     {
+        // A new blade count changes the grid's solidity and blade count:
+        // rebuild both from the geometry (station radii, and so the polar of
+        // each station, stay the same).
         let geometry = self.geometry.with_blades(blades)?;
+        let grid = geometry.grid();
+        let solidity = geometry.thrust_weighted_solidity();
         Ok(Self {
             geometry,
+            grid,
+            solidity,
             polars: self.polars.clone(),
             station_polar: self.station_polar.clone(),
-            ..self.clone()
+            tip_loss: self.tip_loss.clone(),
         })
     }
 
