@@ -113,6 +113,26 @@ fn geometry_errors_name_the_field() {
             },
             "twist.deg",
         ),
+        (
+            RotorSpec {
+                chord: Chord::Table {
+                    r: vec![0.5, 0.2],
+                    chord: vec![0.1, 0.1],
+                },
+                ..spec()
+            },
+            "chord.r",
+        ),
+        (
+            RotorSpec {
+                chord: Chord::Linear {
+                    root: 0.1,
+                    tip: f64::NAN,
+                },
+                ..spec()
+            },
+            "chord.tip",
+        ),
     ];
     for (s, field) in cases {
         let e = RotorGeometry::new(s).unwrap_err();
