@@ -33,6 +33,8 @@ pub mod fit;
 pub mod inflow;
 pub mod models;
 pub mod report;
+#[cfg(feature = "derivatives")]
+pub mod sensitivity;
 pub mod traits;
 pub mod trim;
 pub mod validation;

@@ -49,6 +49,10 @@ enum Command {
         /// Print JSON.
         #[arg(long)]
         json: bool,
+        /// Add exact derivatives of C_P, each rotor's C_T and collective and
+        /// the coaxial FM with respect to every model parameter (JSON).
+        #[arg(long, requires = "json")]
+        sensitivities: bool,
     },
     /// The case's Z/d list at each of its C_T values.
     Sweep {
@@ -441,13 +445,20 @@ fn execute(cli: Cli) -> Result<bool, Failure> {
             z_over_d,
             ct,
             json: as_json,
+            sensitivities,
         } => {
             let c = load_case(Some(&case))?;
             let z = z_over_d.unwrap_or(c.z_over_d[0]);
             let ct = ct.unwrap_or(c.ct[0]);
             let p = c.point(ct, z)?;
             if as_json {
-                println!("{}", json(&TrimJson::new(&p, c.dimensions.as_ref(), true)));
+                let mut j = TrimJson::new(&p, c.dimensions.as_ref(), true);
+                if sensitivities {
+                    use coax_bemt::sensitivity::{Parameter, trimmed_point};
+                    let (file, _) = case_file(&case)?;
+                    j.sensitivities = Some(trimmed_point(&file, ct, z, &Parameter::ALL)?.by_name());
+                }
+                println!("{}", json(&j));
             } else {
                 print_trim(&p);
             }

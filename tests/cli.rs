@@ -295,3 +295,49 @@ fn broken_inputs_give_their_message_and_exit_code() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("cannot read case file"));
 }
+
+#[test]
+fn trim_sensitivities_name_every_output_and_parameter() {
+    let v = json(&run(&[
+        "trim",
+        "ramasamy",
+        "--z-over-d",
+        "0.25",
+        "--ct",
+        "0.014",
+        "--json",
+        "--sensitivities",
+    ]));
+    let s = &v["sensitivities"];
+    for o in [
+        "cp",
+        "ct_upper",
+        "ct_lower",
+        "theta_upper_deg",
+        "theta_lower_deg",
+        "fm_coax_eq23",
+    ] {
+        for p in [
+            "z_over_d",
+            "ct_required",
+            "a",
+            "b",
+            "kt",
+            "chord_scale",
+            "twist_deg",
+            "root_cutout",
+            "lift_slope",
+            "cd0",
+            "cd1",
+            "cd2",
+        ] {
+            assert!(s[o][p].is_number(), "{o}/{p}");
+        }
+    }
+    // d(C_Tu + C_Tl)/dC_T,req = 1 exactly (the thrust trim equation).
+    let sum = s["ct_upper"]["ct_required"].as_f64().unwrap() + s["ct_lower"]["ct_required"].as_f64().unwrap();
+    assert!((sum - 1.0).abs() < 1e-9, "{sum}");
+    assert!(v.get("sensitivities").is_some());
+    let plain = json(&run(&["trim", "ramasamy", "--json"]));
+    assert!(plain.get("sensitivities").is_none());
+}

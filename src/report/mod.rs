@@ -129,6 +129,9 @@ pub struct TrimJson {
     /// Distributions (with `--sections`, always for `trim`).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub sections: Option<PairSectionsJson>,
+    /// With `trim --sensitivities`: output → parameter → derivative.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub sensitivities: Option<std::collections::BTreeMap<String, std::collections::BTreeMap<String, f64>>>,
 }
 
 impl TrimJson {
@@ -161,6 +164,7 @@ impl TrimJson {
                 upper: (&s.upper_sections).into(),
                 lower: (&s.lower_sections).into(),
             }),
+            sensitivities: None,
         }
     }
 }
