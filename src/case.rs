@@ -797,8 +797,13 @@ impl CaseFile {
         let op = &self.operating;
         let ct = op.ct.to_vec();
         check_list("operating.ct", &ct, Some(0.0))?;
-        if let Some((i, _)) = ct.iter().enumerate().find(|(_, x)| **x > 0.2) {
-            return Err(InputError::new(format!("operating.ct[{i}]"), "must be ≤ 0.2").into());
+        for (i, &x) in ct.iter().enumerate() {
+            let field = if ct.len() == 1 {
+                "operating.ct".to_string()
+            } else {
+                format!("operating.ct[{i}]")
+            };
+            crate::models::check_thrust(x).map_err(|e| InputError::new(field, e.problem))?;
         }
         let z_over_d = op.z_over_d.to_vec();
         check_list("operating.z_over_d", &z_over_d, None)?;
@@ -1060,5 +1065,10 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(m.contains("upper.chord") && m.contains("missing"), "{m}");
+        // The case file applies the solver's own thrust range (C_T,req ≥ 1e-6).
+        let mut file = builtin("ramasamy").unwrap();
+        file.operating.ct = OneOrMany::Many(vec![0.014, 1e-7]);
+        let m = file.build().unwrap_err().to_string();
+        assert!(m.contains("operating.ct[1]") && m.contains("≥ 0.000001"), "{m}");
     }
 }

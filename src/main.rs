@@ -375,8 +375,9 @@ fn figures(case: &Case, sweep: &Sweep<f64>) -> Result<Vec<(String, LinePlot)>, F
         "coupling sweep (all trim evaluations)",
         "C_T (-)",
     );
-    for z in [0.08, 1.0] {
-        let p = case.point(ct, z)?;
+    // The Z/d = 0.08 trim is the first of the radial-distribution points.
+    let far = case.point(ct, 1.0)?;
+    for (z, p) in [(0.08, &points[0]), (1.0, &far)] {
         let h = &p.trim.coupling_history;
         conv = conv
             .with(Series::solid(

@@ -1192,6 +1192,7 @@ pub fn report() -> Result<Report, SolveError> {
     );
     md.push_str("Each measured total C_T is trimmed (torque balance) at the report's separation; the table gives predicted minus measured total C_Q, relative. Points with C_T < 1e-4 are left out (a thrust of zero cannot be trimmed to).\n\n");
     md.push_str("| rotor | coupling | points | RMS | max | mean (bias) | not converged |\n|---|---|---|---|---|---|---|\n");
+    let mut per_point = Vec::new();
     for (rotor, f) in &fits {
         let mut plot = LinePlot::new(
             format!("{}: coaxial pair at Z/d = {}", rotor.name(), rotor.z_over_d()),
@@ -1205,6 +1206,9 @@ pub fn report() -> Result<Report, SolveError> {
         for c in CouplingOption::ALL {
             let e = harrington_coaxial(*rotor, &f.values, c, 0.5, 0.12, 0.78);
             let s = summarise(&e);
+            if c == CouplingOption::PaperKt2 {
+                per_point.push((*rotor, e.clone()));
+            }
             md.push_str(&format!(
                 "| {} | {} | {} | {:.1} % | {:.1} % | {} | {} |\n",
                 rotor.name(),
@@ -1229,9 +1233,9 @@ pub fn report() -> Result<Report, SolveError> {
         ));
     }
     md.push('\n');
-    for (rotor, f) in &fits {
+    for (rotor, errors) in &per_point {
         md.push_str(&format!("Per point, {} (reference coupling):\n\n| C_T | C_Q measured | C_Q predicted | error |\n|---|---|---|---|\n", rotor.name()));
-        for p in harrington_coaxial(*rotor, &f.values, CouplingOption::PaperKt2, 0.5, 0.12, 0.78) {
+        for p in errors {
             md.push_str(&format!(
                 "| {:.5} | {:.4e} | {} | {} |\n",
                 p.x,
@@ -1270,7 +1274,7 @@ pub fn report() -> Result<Report, SolveError> {
             reference = Some(both);
         }
     }
-    if let Some([up, low]) = reference {
+    if let Some([up, low]) = &reference {
         for (name, pick, unit) in [("thrust", 0usize, "N"), ("power", 1, "W")] {
             let series = |r: &TmotorComparison, measured: bool| {
                 let v = if pick == 0 { &r.thrust } else { &r.power };
@@ -1291,10 +1295,10 @@ pub fn report() -> Result<Report, SolveError> {
                     "RPM",
                     format!("{name} ({unit})"),
                 )
-                .with(Series::dashed("upper, measured", series(&up, true)))
-                .with(Series::solid("upper, coax-bemt", series(&up, false)))
-                .with(Series::dashed("lower, measured", series(&low, true)))
-                .with(Series::solid("lower, coax-bemt", series(&low, false)))
+                .with(Series::dashed("upper, measured", series(up, true)))
+                .with(Series::solid("upper, coax-bemt", series(up, false)))
+                .with(Series::dashed("lower, measured", series(low, true)))
+                .with(Series::solid("lower, coax-bemt", series(low, false)))
                 .with(Series::dashed("isolated, measured", series(&single, true)))
                 .with(Series::solid("isolated, coax-bemt", series(&single, false))),
             ));
@@ -1319,7 +1323,12 @@ pub fn report() -> Result<Report, SolveError> {
     md.push('\n');
 
     // 6. Calibration.
-    let reference_t = tmotor_coaxial(CouplingOption::PaperKt2, 0.5, 0.12, 0.78);
+    let Some(reference_t) = reference else {
+        return Err(SolveError::NonFinite {
+            what: "T-Motor reference comparison".into(),
+            sweeps: 0,
+        });
+    };
     md.push_str(
         "## 6. Calibration: A, B and K_t fitted to one rotor's coaxial data, checked on the other\n\n",
     );

@@ -19,6 +19,7 @@ pub use results::{
     coaxial_figure_of_merit_eq23, coaxial_figure_of_merit_eq24, figure_of_merit, finite_value,
     positive_ratio,
 };
+pub(crate) use rotor::check_thrust;
 pub use rotor::{RotorModel, collective_guess};
 pub use settings::{CouplingTolerance, SolverSettings};
 pub use tabulated::{ReynoldsTables, TableError, TabulatedPolar};
