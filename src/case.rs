@@ -13,7 +13,10 @@ use crate::models::{
 };
 use crate::models::{PrandtlTipRootLoss, TrimTarget};
 use crate::models::{ReynoldsTables, TableError, TabulatedPolar};
-use crate::traits::{CoaxialCoupling, LowerStationInput, StationCoefficients, UpperStationInput};
+use crate::traits::{
+    CoaxialCoupling, LowerStationInput, LowerStationPartials, StationCoefficients, UpperStationInput,
+    UpperStationPartials, WakeSlopes,
+};
 use crate::traits::{LinearLift, Polar, TipLoss, TipLossInput, WakeContraction, WakeInput};
 use crate::trim::Broyden;
 use crate::wake::IdealContraction;
@@ -435,6 +438,18 @@ impl Polar<f64> for PolarChoice {
             Self::Table(_) => None,
         }
     }
+    fn cl_slope(&self, alpha: f64) -> f64 {
+        match self {
+            Self::Linear(p) => p.cl_slope(alpha),
+            Self::Table(p) => p.cl_slope(alpha),
+        }
+    }
+    fn cd_slope(&self, alpha: f64) -> f64 {
+        match self {
+            Self::Linear(p) => p.cd_slope(alpha),
+            Self::Table(p) => p.cd_slope(alpha),
+        }
+    }
 }
 
 /// The tip-loss model a case selects.
@@ -459,6 +474,13 @@ impl TipLoss<f64> for TipLossChoice {
     fn is_constant(&self) -> bool {
         matches!(self, Self::None)
     }
+    fn inflow_slope(&self, input: &TipLossInput<f64>) -> f64 {
+        match self {
+            Self::Prandtl => PrandtlTipLoss.inflow_slope(input),
+            Self::PrandtlTipRoot => PrandtlTipRootLoss.inflow_slope(input),
+            Self::None => 0.0,
+        }
+    }
 }
 
 /// The wake model a case selects.
@@ -478,6 +500,13 @@ impl WakeContraction<f64> for WakeChoice {
             Self::Landgrebe(w) => w.upper_to_lower_contraction(input),
             Self::Ideal => IdealContraction.upper_to_lower_contraction(input),
             Self::Constant(w) => w.upper_to_lower_contraction(input),
+        }
+    }
+    fn contraction_slopes(&self, input: &WakeInput<f64>) -> WakeSlopes<f64> {
+        match self {
+            Self::Landgrebe(w) => w.contraction_slopes(input),
+            Self::Ideal => IdealContraction.contraction_slopes(input),
+            Self::Constant(w) => w.contraction_slopes(input),
         }
     }
 }
@@ -516,6 +545,22 @@ impl CoaxialCoupling<f64> for CouplingChoice {
         match self {
             Self::Coplanar => CoaxialCoupling::<f64>::fixed_contraction(&CoplanarCoupling),
             _ => None,
+        }
+    }
+    fn upper_station_partials(&self, s: &UpperStationInput<f64>) -> UpperStationPartials<f64> {
+        match self {
+            Self::Paper(c) => c.upper_station_partials(s),
+            Self::Leishman => LeishmanCoupling.upper_station_partials(s),
+            Self::Independent => IndependentCoupling.upper_station_partials(s),
+            Self::Coplanar => CoplanarCoupling.upper_station_partials(s),
+        }
+    }
+    fn lower_station_partials(&self, s: &LowerStationInput<f64>) -> LowerStationPartials<f64> {
+        match self {
+            Self::Paper(c) => c.lower_station_partials(s),
+            Self::Leishman => LeishmanCoupling.lower_station_partials(s),
+            Self::Independent => IndependentCoupling.lower_station_partials(s),
+            Self::Coplanar => CoplanarCoupling.lower_station_partials(s),
         }
     }
 }

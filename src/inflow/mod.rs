@@ -37,6 +37,19 @@ impl<T: Real> crate::traits::CoaxialCoupling<T> for IndependentCoupling {
     fn lower_station(&self, s: &crate::traits::LowerStationInput<T>) -> StationCoefficients<T> {
         isolated_coefficients(s.climb)
     }
+
+    fn upper_station_partials(
+        &self,
+        s: &crate::traits::UpperStationInput<T>,
+    ) -> crate::traits::UpperStationPartials<T> {
+        crate::traits::upper_partials_by_tangents(self, s)
+    }
+    fn lower_station_partials(
+        &self,
+        s: &crate::traits::LowerStationInput<T>,
+    ) -> crate::traits::LowerStationPartials<T> {
+        crate::traits::lower_partials_by_tangents(self, s)
+    }
 }
 
 /// Leishman's one-way coaxial BEMT (Leishman & Ananthan 2006; Leishman,
@@ -67,6 +80,19 @@ impl<T: Real> crate::traits::CoaxialCoupling<T> for LeishmanCoupling {
             isolated_coefficients(s.climb)
         }
     }
+
+    fn upper_station_partials(
+        &self,
+        s: &crate::traits::UpperStationInput<T>,
+    ) -> crate::traits::UpperStationPartials<T> {
+        crate::traits::upper_partials_by_tangents(self, s)
+    }
+    fn lower_station_partials(
+        &self,
+        s: &crate::traits::LowerStationInput<T>,
+    ) -> crate::traits::LowerStationPartials<T> {
+        crate::traits::lower_partials_by_tangents(self, s)
+    }
 }
 
 /// Both rotors in one plane, as one rotor of twice the blades sharing the
@@ -93,5 +119,18 @@ impl<T: Real> crate::traits::CoaxialCoupling<T> for CoplanarCoupling {
     }
     fn fixed_contraction(&self) -> Option<T> {
         Some(T::one())
+    }
+
+    fn upper_station_partials(
+        &self,
+        s: &crate::traits::UpperStationInput<T>,
+    ) -> crate::traits::UpperStationPartials<T> {
+        crate::traits::upper_partials_by_tangents(self, s)
+    }
+    fn lower_station_partials(
+        &self,
+        s: &crate::traits::LowerStationInput<T>,
+    ) -> crate::traits::LowerStationPartials<T> {
+        crate::traits::lower_partials_by_tangents(self, s)
     }
 }

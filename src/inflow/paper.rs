@@ -2,7 +2,10 @@
 
 use crate::error::InputError;
 use crate::models::geometry::finite;
-use crate::traits::{CoaxialCoupling, LowerStationInput, Real, StationCoefficients, UpperStationInput};
+use crate::traits::{
+    CoaxialCoupling, LowerStationInput, LowerStationPartials, Real, StationCoefficients, Tangent,
+    UpperStationInput, UpperStationPartials, lower_partials_by_tangents, upper_partials_by_tangents,
+};
 use serde::{Deserialize, Serialize};
 
 /// The prefactor of the upper rotor's square root (SPEC §6, ambiguity 1).
@@ -44,6 +47,15 @@ impl<T: Real> Default for PaperCoupling<T> {
 }
 
 impl<T: Real> PaperCoupling<T> {
+    /// The same model in [`Tangent`] numbers (for exact partials).
+    fn lifted(&self) -> PaperCoupling<Tangent<T>> {
+        PaperCoupling {
+            lower_on_upper: Tangent::constant(self.lower_on_upper),
+            upper_on_lower: Tangent::constant(self.upper_on_lower),
+            upper_prefactor: self.upper_prefactor,
+        }
+    }
+
     /// Checks that the constants are finite.
     pub fn validate(&self) -> Result<(), InputError> {
         finite("coupling.a", self.lower_on_upper)?;
@@ -102,6 +114,14 @@ impl<T: Real> CoaxialCoupling<T> for PaperCoupling<T> {
                 radicand: s.climb * s.climb,
             }
         }
+    }
+
+    fn upper_station_partials(&self, s: &UpperStationInput<T>) -> UpperStationPartials<T> {
+        upper_partials_by_tangents(&self.lifted(), s)
+    }
+
+    fn lower_station_partials(&self, s: &LowerStationInput<T>) -> LowerStationPartials<T> {
+        lower_partials_by_tangents(&self.lifted(), s)
     }
 }
 

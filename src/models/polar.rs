@@ -44,4 +44,10 @@ impl<T: Real> Polar<T> for LinearPolar<T> {
             zero_lift_angle: T::zero(),
         })
     }
+    fn cl_slope(&self, _alpha: T) -> T {
+        self.lift_slope
+    }
+    fn cd_slope(&self, alpha: T) -> T {
+        self.drag[1] + T::from_f64(2.0) * self.drag[2] * alpha
+    }
 }

@@ -4,7 +4,7 @@
 //! Hermite spline in α (C¹, so the station root finder and derivatives see
 //! a smooth curve; no overshoot between points).
 
-use crate::traits::{Polar, Real};
+use crate::traits::{Polar, Real, Tangent};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -265,6 +265,27 @@ impl<T: Real> TabulatedPolar<T> {
             a,
         )
     }
+
+    /// d/dα of [`Self::interpolate`]: the Hermite cubic's own derivative
+    /// (taken exactly with a [`Tangent`] number); 0 where the table is held.
+    fn interpolate_slope(&self, y: &[T], m: &[T], a: T) -> T {
+        let n = self.alpha.len();
+        if !(a > self.alpha[0]) || !(a < self.alpha[n - 1]) {
+            return T::zero();
+        }
+        let j = self.alpha.partition_point(|&x| x <= a).clamp(1, n - 1);
+        let c = Tangent::constant;
+        hermite(
+            c(self.alpha[j - 1]),
+            c(self.alpha[j]),
+            c(y[j - 1]),
+            c(y[j]),
+            c(m[j - 1]),
+            c(m[j]),
+            Tangent::variable(a),
+        )
+        .slope
+    }
 }
 
 /// One airfoil tabulated at several Reynolds numbers. [`ReynoldsTables::at`]
@@ -318,6 +339,12 @@ impl<T: Real> Polar<T> for TabulatedPolar<T> {
     }
     fn cd(&self, alpha: T) -> T {
         self.interpolate(&self.cd, &self.cd_slope, alpha)
+    }
+    fn cl_slope(&self, alpha: T) -> T {
+        self.interpolate_slope(&self.cl, &self.cl_slope, alpha)
+    }
+    fn cd_slope(&self, alpha: T) -> T {
+        self.interpolate_slope(&self.cd, &self.cd_slope, alpha)
     }
 }
 

@@ -1,6 +1,6 @@
 //! Tip-loss models (SPEC §4).
 
-use crate::traits::{Real, TipLoss, TipLossInput};
+use crate::traits::{Real, Tangent, TipLoss, TipLossInput};
 use serde::{Deserialize, Serialize};
 
 /// No tip loss: F = 1.
@@ -49,6 +49,21 @@ impl<T: Real> TipLoss<T> for PrandtlTipLoss {
             return T::one();
         }
         prandtl_factor_from_exponent(num / phi_r).max(T::from_f64(PRANDTL_FLOOR))
+    }
+    fn inflow_slope(&self, input: &TipLossInput<T>) -> T {
+        self.factor(&seeded_inflow(input)).slope
+    }
+}
+
+/// A tip-loss input in [`Tangent`] numbers with λ seeded (for ∂F/∂λ).
+fn seeded_inflow<T: Real>(input: &TipLossInput<T>) -> TipLossInput<Tangent<T>> {
+    let c = Tangent::constant;
+    TipLossInput {
+        r: c(input.r),
+        inflow: Tangent::variable(input.inflow),
+        blades: c(input.blades),
+        root_radius: c(input.root_radius),
+        tip_radius: c(input.tip_radius),
     }
 }
 
@@ -117,6 +132,9 @@ impl<T: Real> TipLoss<T> for PrandtlTipRootLoss {
             prandtl_factor_from_exponent(num / phi_r).max(T::from_f64(PRANDTL_FLOOR))
         };
         tip * root
+    }
+    fn inflow_slope(&self, input: &TipLossInput<T>) -> T {
+        self.factor(&seeded_inflow(input)).slope
     }
 }
 

@@ -15,6 +15,7 @@
 //! contracted wake and the interpolation; the model does the algebra.
 
 use super::Real;
+use super::tangent::{Tangent, central_difference};
 
 /// The coefficients of `λ = D + P √(E + T_own/F)` at one station.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,6 +81,173 @@ pub trait CoaxialCoupling<T: Real> {
     fn fixed_contraction(&self) -> Option<T> {
         None
     }
+    /// ∂(P, D, E)/∂ each input of an upper station (for the monolithic
+    /// Newton solver's exact Jacobian). The default is central differences;
+    /// the built-in models give them exactly ([`upper_partials_by_tangents`]).
+    fn upper_station_partials(&self, s: &UpperStationInput<T>) -> UpperStationPartials<T> {
+        let f = |g: &dyn Fn(T) -> UpperStationInput<T>, x: T| {
+            coefficient_difference(|v| self.upper_station(&g(v)), x)
+        };
+        UpperStationPartials {
+            own_induced: f(
+                &|v| UpperStationInput {
+                    own_induced_previous: v,
+                    ..*s
+                },
+                s.own_induced_previous,
+            ),
+            lower_loading: f(
+                &|v| UpperStationInput {
+                    lower_loading: v,
+                    ..*s
+                },
+                s.lower_loading,
+            ),
+            lower_inflow: f(
+                &|v| UpperStationInput {
+                    lower_inflow: v,
+                    ..*s
+                },
+                s.lower_inflow,
+            ),
+            lower_tip_loss: f(
+                &|v| UpperStationInput {
+                    lower_tip_loss: v,
+                    ..*s
+                },
+                s.lower_tip_loss,
+            ),
+            contraction: f(&|v| UpperStationInput { contraction: v, ..*s }, s.contraction),
+        }
+    }
+    /// ∂(P, D, E)/∂ each input of a lower station; the default is central
+    /// differences, the built-in models are exact ([`lower_partials_by_tangents`]).
+    fn lower_station_partials(&self, s: &LowerStationInput<T>) -> LowerStationPartials<T> {
+        let f = |g: &dyn Fn(T) -> LowerStationInput<T>, x: T| {
+            coefficient_difference(|v| self.lower_station(&g(v)), x)
+        };
+        LowerStationPartials {
+            upper_loading: f(
+                &|v| LowerStationInput {
+                    upper_loading: v,
+                    ..*s
+                },
+                s.upper_loading,
+            ),
+            upper_induced: f(
+                &|v| LowerStationInput {
+                    upper_induced: v,
+                    ..*s
+                },
+                s.upper_induced,
+            ),
+            upper_tip_loss: f(
+                &|v| LowerStationInput {
+                    upper_tip_loss: v,
+                    ..*s
+                },
+                s.upper_tip_loss,
+            ),
+            contraction: f(&|v| LowerStationInput { contraction: v, ..*s }, s.contraction),
+        }
+    }
+}
+
+/// ∂(P, D, E) of an upper station with respect to each of its inputs
+/// (each field holds the three partials as a [`StationCoefficients`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UpperStationPartials<T> {
+    /// With respect to the station's own induced inflow λ_iu.
+    pub own_induced: StationCoefficients<T>,
+    /// With respect to the lower rotor's loading T_l.
+    pub lower_loading: StationCoefficients<T>,
+    /// With respect to the lower rotor's inflow λ_l.
+    pub lower_inflow: StationCoefficients<T>,
+    /// With respect to the lower rotor's tip-loss factor.
+    pub lower_tip_loss: StationCoefficients<T>,
+    /// With respect to the contraction K_u.
+    pub contraction: StationCoefficients<T>,
+}
+
+/// ∂(P, D, E) of a lower station with respect to each of its inputs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LowerStationPartials<T> {
+    /// With respect to the upper rotor's loading T_u'.
+    pub upper_loading: StationCoefficients<T>,
+    /// With respect to the upper rotor's induced inflow λ_iu.
+    pub upper_induced: StationCoefficients<T>,
+    /// With respect to the upper rotor's tip-loss factor.
+    pub upper_tip_loss: StationCoefficients<T>,
+    /// With respect to the contraction K_u.
+    pub contraction: StationCoefficients<T>,
+}
+
+fn coefficient_difference<T: Real>(f: impl Fn(T) -> StationCoefficients<T>, x: T) -> StationCoefficients<T> {
+    StationCoefficients {
+        prefactor: central_difference(|v| f(v).prefactor, x),
+        offset: central_difference(|v| f(v).offset, x),
+        radicand: central_difference(|v| f(v).radicand, x),
+    }
+}
+
+fn slopes<T: Real>(c: StationCoefficients<Tangent<T>>) -> StationCoefficients<T> {
+    StationCoefficients {
+        prefactor: c.prefactor.slope,
+        offset: c.offset.slope,
+        radicand: c.radicand.slope,
+    }
+}
+
+/// Exact upper-station partials of a coupling model that also runs in
+/// [`Tangent`] numbers (`lifted`, the same model with its constants lifted):
+/// one evaluation per input, each seeded in turn.
+pub fn upper_partials_by_tangents<T: Real, C: CoaxialCoupling<Tangent<T>>>(
+    lifted: &C,
+    s: &UpperStationInput<T>,
+) -> UpperStationPartials<T> {
+    let at = |k: usize| {
+        slopes(lifted.upper_station(&UpperStationInput {
+            climb: Tangent::constant(s.climb),
+            contraction: Tangent::seeded(s.contraction, k == 4),
+            far_wake_contraction: Tangent::constant(s.far_wake_contraction),
+            own_induced_previous: Tangent::seeded(s.own_induced_previous, k == 0),
+            lower_loading: Tangent::seeded(s.lower_loading, k == 1),
+            lower_inflow: Tangent::seeded(s.lower_inflow, k == 2),
+            lower_tip_loss: Tangent::seeded(s.lower_tip_loss, k == 3),
+        }))
+    };
+    UpperStationPartials {
+        own_induced: at(0),
+        lower_loading: at(1),
+        lower_inflow: at(2),
+        lower_tip_loss: at(3),
+        contraction: at(4),
+    }
+}
+
+/// Exact lower-station partials by [`Tangent`] numbers, as
+/// [`upper_partials_by_tangents`].
+pub fn lower_partials_by_tangents<T: Real, C: CoaxialCoupling<Tangent<T>>>(
+    lifted: &C,
+    s: &LowerStationInput<T>,
+) -> LowerStationPartials<T> {
+    let at = |k: usize| {
+        slopes(lifted.lower_station(&LowerStationInput {
+            climb: Tangent::constant(s.climb),
+            contraction: Tangent::seeded(s.contraction, k == 3),
+            far_wake_contraction: Tangent::constant(s.far_wake_contraction),
+            inside_upper_wake: s.inside_upper_wake,
+            upper_loading: Tangent::seeded(s.upper_loading, k == 0),
+            upper_induced: Tangent::seeded(s.upper_induced, k == 1),
+            upper_tip_loss: Tangent::seeded(s.upper_tip_loss, k == 2),
+        }))
+    };
+    LowerStationPartials {
+        upper_loading: at(0),
+        upper_induced: at(1),
+        upper_tip_loss: at(2),
+        contraction: at(3),
+    }
 }
 
 impl<T: Real, C: CoaxialCoupling<T> + ?Sized> CoaxialCoupling<T> for &C {
@@ -92,6 +260,12 @@ impl<T: Real, C: CoaxialCoupling<T> + ?Sized> CoaxialCoupling<T> for &C {
     fn fixed_contraction(&self) -> Option<T> {
         (**self).fixed_contraction()
     }
+    fn upper_station_partials(&self, s: &UpperStationInput<T>) -> UpperStationPartials<T> {
+        (**self).upper_station_partials(s)
+    }
+    fn lower_station_partials(&self, s: &LowerStationInput<T>) -> LowerStationPartials<T> {
+        (**self).lower_station_partials(s)
+    }
 }
 
 impl<T: Real, C: CoaxialCoupling<T> + ?Sized> CoaxialCoupling<T> for Box<C> {
@@ -103,5 +277,11 @@ impl<T: Real, C: CoaxialCoupling<T> + ?Sized> CoaxialCoupling<T> for Box<C> {
     }
     fn fixed_contraction(&self) -> Option<T> {
         (**self).fixed_contraction()
+    }
+    fn upper_station_partials(&self, s: &UpperStationInput<T>) -> UpperStationPartials<T> {
+        (**self).upper_station_partials(s)
+    }
+    fn lower_station_partials(&self, s: &LowerStationInput<T>) -> LowerStationPartials<T> {
+        (**self).lower_station_partials(s)
     }
 }

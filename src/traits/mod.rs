@@ -11,13 +11,18 @@
 mod coupling;
 mod polar;
 mod real;
+mod tangent;
 mod tip_loss;
 mod trim;
 mod wake;
 
-pub use coupling::{CoaxialCoupling, LowerStationInput, StationCoefficients, UpperStationInput};
+pub use coupling::{
+    CoaxialCoupling, LowerStationInput, LowerStationPartials, StationCoefficients, UpperStationInput,
+    UpperStationPartials, lower_partials_by_tangents, upper_partials_by_tangents,
+};
 pub use polar::{LinearLift, Polar};
 pub use real::Real;
+pub use tangent::{Tangent, central_difference, derivative};
 pub use tip_loss::{TipLoss, TipLossInput};
 pub use trim::{Residual, ResidualFailure, StopReason, TrimOutcome, TrimSolver};
-pub use wake::{WakeContraction, WakeInput};
+pub use wake::{WakeContraction, WakeInput, WakeSlopes};

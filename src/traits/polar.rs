@@ -1,6 +1,7 @@
 //! Airfoil polar: section lift and drag coefficients against angle of attack.
 
 use super::Real;
+use super::tangent::central_difference;
 
 /// A linear lift curve c_l = a (α − α_0), which lets the station equation be
 /// solved in closed form (SPEC §6).
@@ -26,6 +27,15 @@ pub trait Polar<T: Real> {
     fn linear_lift(&self) -> Option<LinearLift<T>> {
         None
     }
+    /// dc_l/dα at `alpha` (for exact Jacobians). The default is a central
+    /// difference; the built-in polars give it exactly.
+    fn cl_slope(&self, alpha: T) -> T {
+        central_difference(|a| self.cl(a), alpha)
+    }
+    /// dc_d/dα at `alpha`; the default is a central difference.
+    fn cd_slope(&self, alpha: T) -> T {
+        central_difference(|a| self.cd(a), alpha)
+    }
 }
 
 impl<T: Real, P: Polar<T> + ?Sized> Polar<T> for &P {
@@ -38,6 +48,12 @@ impl<T: Real, P: Polar<T> + ?Sized> Polar<T> for &P {
     fn linear_lift(&self) -> Option<LinearLift<T>> {
         (**self).linear_lift()
     }
+    fn cl_slope(&self, alpha: T) -> T {
+        (**self).cl_slope(alpha)
+    }
+    fn cd_slope(&self, alpha: T) -> T {
+        (**self).cd_slope(alpha)
+    }
 }
 
 impl<T: Real, P: Polar<T> + ?Sized> Polar<T> for Box<P> {
@@ -49,5 +65,11 @@ impl<T: Real, P: Polar<T> + ?Sized> Polar<T> for Box<P> {
     }
     fn linear_lift(&self) -> Option<LinearLift<T>> {
         (**self).linear_lift()
+    }
+    fn cl_slope(&self, alpha: T) -> T {
+        (**self).cl_slope(alpha)
+    }
+    fn cd_slope(&self, alpha: T) -> T {
+        (**self).cd_slope(alpha)
     }
 }

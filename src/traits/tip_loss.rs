@@ -1,6 +1,7 @@
 //! Tip-loss models: the factor F that divides a station's own loading.
 
 use super::Real;
+use super::tangent::central_difference;
 
 /// What a tip-loss model may use at one station.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,6 +28,18 @@ pub trait TipLoss<T: Real> {
     fn is_constant(&self) -> bool {
         false
     }
+    /// ∂F/∂λ at one station (for exact Jacobians). The default is 0 for a
+    /// constant model and a central difference otherwise; the built-in
+    /// models give it exactly.
+    fn inflow_slope(&self, input: &TipLossInput<T>) -> T {
+        if self.is_constant() {
+            return T::zero();
+        }
+        central_difference(
+            |inflow| self.factor(&TipLossInput { inflow, ..*input }),
+            input.inflow,
+        )
+    }
 }
 
 impl<T: Real, L: TipLoss<T> + ?Sized> TipLoss<T> for &L {
@@ -36,6 +49,9 @@ impl<T: Real, L: TipLoss<T> + ?Sized> TipLoss<T> for &L {
     fn is_constant(&self) -> bool {
         (**self).is_constant()
     }
+    fn inflow_slope(&self, input: &TipLossInput<T>) -> T {
+        (**self).inflow_slope(input)
+    }
 }
 
 impl<T: Real, L: TipLoss<T> + ?Sized> TipLoss<T> for Box<L> {
@@ -44,5 +60,8 @@ impl<T: Real, L: TipLoss<T> + ?Sized> TipLoss<T> for Box<L> {
     }
     fn is_constant(&self) -> bool {
         (**self).is_constant()
+    }
+    fn inflow_slope(&self, input: &TipLossInput<T>) -> T {
+        (**self).inflow_slope(input)
     }
 }

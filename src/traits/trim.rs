@@ -24,6 +24,18 @@ pub trait Residual<T: Real> {
     fn noise_floor(&self) -> T {
         T::zero()
     }
+    /// Evaluates F into `f` and its Jacobian ∂F_i/∂x_j into `jacobian`
+    /// (row-major, `jacobian[i * dim + j]`) and returns `Ok(true)`. The
+    /// default returns `Ok(false)` without writing: the problem has no
+    /// Jacobian of its own, and Jacobian-based solvers difference F.
+    fn evaluate_with_jacobian(
+        &mut self,
+        _x: &[T],
+        _f: &mut [T],
+        _jacobian: &mut [T],
+    ) -> Result<bool, ResidualFailure> {
+        Ok(false)
+    }
 }
 
 /// Why a trim solver stopped.

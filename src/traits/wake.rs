@@ -2,6 +2,7 @@
 //! rotor's plane.
 
 use super::Real;
+use super::tangent::central_difference;
 
 /// What a wake-contraction model may use.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,16 +25,55 @@ pub trait WakeContraction<T: Real> {
     /// The contraction ratio at the lower rotor's plane. Must be finite and
     /// positive for every finite input.
     fn upper_to_lower_contraction(&self, input: &WakeInput<T>) -> T;
+    /// ∂K_u/∂C_T,u and ∂K_u/∂θ_tw at `input` (for exact Jacobians). The
+    /// default is central differences; the built-in models give them exactly.
+    fn contraction_slopes(&self, input: &WakeInput<T>) -> WakeSlopes<T> {
+        WakeSlopes {
+            thrust: central_difference(
+                |upper_thrust| {
+                    self.upper_to_lower_contraction(&WakeInput {
+                        upper_thrust,
+                        ..*input
+                    })
+                },
+                input.upper_thrust,
+            ),
+            twist_deg: central_difference(
+                |upper_twist_deg| {
+                    self.upper_to_lower_contraction(&WakeInput {
+                        upper_twist_deg,
+                        ..*input
+                    })
+                },
+                input.upper_twist_deg,
+            ),
+        }
+    }
+}
+
+/// The partial derivatives of K_u that the monolithic Newton solver needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WakeSlopes<T> {
+    /// ∂K_u/∂C_T,u.
+    pub thrust: T,
+    /// ∂K_u/∂θ_tw (per degree per unit r).
+    pub twist_deg: T,
 }
 
 impl<T: Real, W: WakeContraction<T> + ?Sized> WakeContraction<T> for &W {
     fn upper_to_lower_contraction(&self, input: &WakeInput<T>) -> T {
         (**self).upper_to_lower_contraction(input)
     }
+    fn contraction_slopes(&self, input: &WakeInput<T>) -> WakeSlopes<T> {
+        (**self).contraction_slopes(input)
+    }
 }
 
 impl<T: Real, W: WakeContraction<T> + ?Sized> WakeContraction<T> for Box<W> {
     fn upper_to_lower_contraction(&self, input: &WakeInput<T>) -> T {
         (**self).upper_to_lower_contraction(input)
+    }
+    fn contraction_slopes(&self, input: &WakeInput<T>) -> WakeSlopes<T> {
+        (**self).contraction_slopes(input)
     }
 }

@@ -2,8 +2,10 @@
 //! with the safeguards SPEC §9 asks for.
 
 mod dense;
+mod newton;
 
 pub use dense::invert_in_place;
+pub use newton::Newton;
 
 use crate::traits::{Real, Residual, StopReason, TrimOutcome, TrimSolver};
 
@@ -49,7 +51,7 @@ pub fn norm2<T: Real>(v: &[T]) -> T {
     v.iter().fold(T::zero(), |a, &b| a + b * b).sqrt()
 }
 
-fn all_finite<T: Real>(v: &[T]) -> bool {
+pub(crate) fn all_finite<T: Real>(v: &[T]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 

@@ -3,7 +3,7 @@
 
 use crate::error::InputError;
 use crate::models::geometry::positive;
-use crate::traits::{Real, WakeContraction, WakeInput};
+use crate::traits::{Real, Tangent, WakeContraction, WakeInput, WakeSlopes};
 use serde::{Deserialize, Serialize};
 
 /// A contraction that does not depend on separation or thrust.
@@ -20,6 +20,12 @@ impl<T: Real> ConstantContraction<T> {
 impl<T: Real> WakeContraction<T> for ConstantContraction<T> {
     fn upper_to_lower_contraction(&self, _input: &WakeInput<T>) -> T {
         self.0
+    }
+    fn contraction_slopes(&self, _input: &WakeInput<T>) -> WakeSlopes<T> {
+        WakeSlopes {
+            thrust: T::zero(),
+            twist_deg: T::zero(),
+        }
     }
 }
 
@@ -40,6 +46,12 @@ pub fn ideal_contraction<T: Real>(z_over_r: T) -> T {
 impl<T: Real> WakeContraction<T> for IdealContraction {
     fn upper_to_lower_contraction(&self, input: &WakeInput<T>) -> T {
         ideal_contraction(input.separation_over_radius)
+    }
+    fn contraction_slopes(&self, _input: &WakeInput<T>) -> WakeSlopes<T> {
+        WakeSlopes {
+            thrust: T::zero(),
+            twist_deg: T::zero(),
+        }
     }
 }
 
@@ -115,6 +127,29 @@ impl<T: Real> WakeContraction<T> for Landgrebe<T> {
         let k2 = landgrebe_k2(ct, w.upper_twist_deg);
         let psi = landgrebe_wake_age(w.separation_over_radius, k1, k2, w.upper_blades);
         landgrebe_radius(self.asymptotic_radius, landgrebe_rate(ct), psi)
+    }
+
+    /// Exact, by running eqs. 20-21 in [`Tangent`] numbers.
+    fn contraction_slopes(&self, w: &WakeInput<T>) -> WakeSlopes<T> {
+        let lifted = Landgrebe {
+            asymptotic_radius: Tangent::constant(self.asymptotic_radius),
+        };
+        let c = Tangent::constant;
+        let at = |thrust: bool| {
+            lifted
+                .upper_to_lower_contraction(&WakeInput {
+                    separation_over_radius: c(w.separation_over_radius),
+                    upper_thrust: Tangent::seeded(w.upper_thrust, thrust),
+                    upper_solidity: c(w.upper_solidity),
+                    upper_twist_deg: Tangent::seeded(w.upper_twist_deg, !thrust),
+                    upper_blades: c(w.upper_blades),
+                })
+                .slope
+        };
+        WakeSlopes {
+            thrust: at(true),
+            twist_deg: at(false),
+        }
     }
 }
 

@@ -1,0 +1,255 @@
+//! Newton's method with the problem's own Jacobian and a dense LU solve
+//! (faer), safeguarded by backtracking on ‖F‖₂. Meant for large systems
+//! with an exact Jacobian, such as the monolithic coaxial solve
+//! ([`crate::models::MonolithicResidual`]); problems without one are
+//! differenced.
+
+use super::{all_finite, norm2};
+use crate::traits::{Real, Residual, StopReason, TrimOutcome, TrimSolver};
+use faer::Mat;
+use faer::prelude::*;
+
+/// Newton's method: x ← x − t J⁻¹F, t halved until ‖F‖₂ falls
+/// (Armijo: by at least 1e-4 t of itself).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Newton<T> {
+    /// Converged when ‖F‖₂ is below this (default 1e-11).
+    pub tolerance: T,
+    /// Cap on accepted iterations (default 40).
+    pub max_iterations: usize,
+    /// Step halvings tried before giving up (default 30).
+    pub max_backtracks: usize,
+    /// Relative forward-difference step, used only for problems without a
+    /// Jacobian (default √ε).
+    pub fd_step: T,
+}
+
+impl<T: Real> Default for Newton<T> {
+    fn default() -> Self {
+        Self {
+            tolerance: T::from_f64(1e-11),
+            max_iterations: 40,
+            max_backtracks: 30,
+            fd_step: T::epsilon().sqrt(),
+        }
+    }
+}
+
+impl<T: Real> Newton<T> {
+    /// F and J at x: the problem's Jacobian, or forward differences.
+    fn linearize<R: Residual<T>>(
+        &self,
+        problem: &mut R,
+        x: &[T],
+        f: &mut [T],
+        jacobian: &mut [T],
+        evaluations: &mut usize,
+    ) -> bool {
+        let n = x.len();
+        *evaluations += 1;
+        match problem.evaluate_with_jacobian(x, f, jacobian) {
+            Ok(true) => return all_finite(f) && all_finite(jacobian),
+            Ok(false) => {}
+            Err(_) => return false,
+        }
+        if problem.evaluate(x, f).is_err() || !all_finite(f) {
+            return false;
+        }
+        let mut xp = x.to_vec();
+        let mut fp = vec![T::zero(); n];
+        for j in 0..n {
+            let h = self.fd_step * T::one().max(x[j].abs());
+            xp[j] = x[j] + h;
+            *evaluations += 1;
+            if problem.evaluate(&xp, &mut fp).is_err() || !all_finite(&fp) {
+                return false;
+            }
+            for i in 0..n {
+                jacobian[i * n + j] = (fp[i] - f[i]) / h;
+            }
+            xp[j] = x[j];
+        }
+        true
+    }
+
+    /// The Newton step −J⁻¹F by a partially pivoted LU (in f64, whatever T);
+    /// `None` when it is not finite (a singular Jacobian).
+    fn newton_step(n: usize, jacobian: &[T], f: &[T]) -> Option<Vec<T>> {
+        let a = Mat::<f64>::from_fn(n, n, |i, j| jacobian[i * n + j].to_f64());
+        let b = Mat::<f64>::from_fn(n, 1, |i, _| -f[i].to_f64());
+        let x = a.partial_piv_lu().solve(&b);
+        let step: Vec<T> = (0..n).map(|i| T::from_f64(x[(i, 0)])).collect();
+        all_finite(&step).then_some(step)
+    }
+}
+
+impl<T: Real> TrimSolver<T> for Newton<T> {
+    fn tolerance(&self) -> T {
+        self.tolerance
+    }
+
+    fn solve<R: Residual<T>>(&self, problem: &mut R, x0: &[T]) -> TrimOutcome<T> {
+        let n = problem.dim();
+        let mut x = x0.to_vec();
+        let mut f = vec![T::zero(); n];
+        let mut jacobian = vec![T::zero(); n * n];
+        let mut evaluations = 0;
+        let outcome = |x: Vec<T>, f: Vec<T>, it, ev, history: Vec<T>, stop| TrimOutcome {
+            residual_norm: norm2(&f),
+            x,
+            residual: f,
+            iterations: it,
+            evaluations: ev,
+            history,
+            stop,
+        };
+        if !all_finite(&x) {
+            let stop = StopReason::StartFailed("non-finite start".into());
+            return outcome(x, f, 0, 0, vec![], stop);
+        }
+        if !self.linearize(problem, &x, &mut f, &mut jacobian, &mut evaluations) {
+            let stop = StopReason::StartFailed("the residual could not be evaluated at the start".into());
+            return outcome(x, f, 0, evaluations, vec![], stop);
+        }
+        let tolerance = self.tolerance.max(problem.noise_floor());
+        let mut norm = norm2(&f);
+        let mut history = vec![norm];
+        let (mut xn, mut fnew) = (vec![T::zero(); n], vec![T::zero(); n]);
+        for iteration in 0..self.max_iterations {
+            if norm < tolerance {
+                return outcome(x, f, iteration, evaluations, history, StopReason::Converged);
+            }
+            let Some(step) = Self::newton_step(n, &jacobian, &f) else {
+                return outcome(
+                    x,
+                    f,
+                    iteration,
+                    evaluations,
+                    history,
+                    StopReason::SingularJacobian,
+                );
+            };
+            let mut t = T::one();
+            let mut accepted = false;
+            for _ in 0..=self.max_backtracks {
+                for i in 0..n {
+                    xn[i] = x[i] + t * step[i];
+                }
+                evaluations += 1;
+                if problem.evaluate(&xn, &mut fnew).is_ok()
+                    && all_finite(&fnew)
+                    && norm2(&fnew) < (T::one() - T::from_f64(1e-4) * t) * norm
+                {
+                    accepted = true;
+                    break;
+                }
+                t *= T::from_f64(0.5);
+            }
+            if !accepted {
+                return outcome(x, f, iteration, evaluations, history, StopReason::NoProgress);
+            }
+            x.copy_from_slice(&xn);
+            if !self.linearize(problem, &x, &mut f, &mut jacobian, &mut evaluations) {
+                // The point evaluated a moment ago; keep its residual.
+                f.copy_from_slice(&fnew);
+                return outcome(x, f, iteration + 1, evaluations, history, StopReason::NoProgress);
+            }
+            norm = norm2(&f);
+            history.push(norm);
+        }
+        let stop = if norm < tolerance {
+            StopReason::Converged
+        } else {
+            StopReason::IterationCap
+        };
+        let it = self.max_iterations;
+        outcome(x, f, it, evaluations, history, stop)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::traits::ResidualFailure;
+
+    /// x² + y − 3 = 0, x − y² + 3 = 0 (root (1, 2)), with its Jacobian.
+    struct Quadratic {
+        exact: bool,
+    }
+    impl Residual<f64> for Quadratic {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn evaluate(&mut self, x: &[f64], f: &mut [f64]) -> Result<(), ResidualFailure> {
+            f[0] = x[0] * x[0] + x[1] - 3.0;
+            f[1] = x[0] - x[1] * x[1] + 3.0;
+            Ok(())
+        }
+        fn evaluate_with_jacobian(
+            &mut self,
+            x: &[f64],
+            f: &mut [f64],
+            j: &mut [f64],
+        ) -> Result<bool, ResidualFailure> {
+            if !self.exact {
+                return Ok(false);
+            }
+            self.evaluate(x, f)?;
+            j.copy_from_slice(&[2.0 * x[0], 1.0, 1.0, -2.0 * x[1]]);
+            Ok(true)
+        }
+    }
+
+    #[test]
+    fn converges_quadratically_with_an_exact_jacobian() {
+        let out = Newton::default().solve(&mut Quadratic { exact: true }, &[1.3, 1.6]);
+        assert_eq!(out.stop, StopReason::Converged, "{out:?}");
+        assert!((out.x[0] - 1.0).abs() < 1e-11 && (out.x[1] - 2.0).abs() < 1e-11);
+        // Quadratic convergence: each residual at most C times the square
+        // of the last once close (C ≈ ‖J⁻¹‖ ‖F''‖, below 10 here).
+        let h = &out.history;
+        for k in 1..h.len() {
+            if h[k - 1] < 1e-2 {
+                assert!(h[k] <= 10.0 * h[k - 1] * h[k - 1], "{h:?}");
+            }
+        }
+        let fd = Newton::default().solve(&mut Quadratic { exact: false }, &[1.3, 1.6]);
+        assert_eq!(fd.stop, StopReason::Converged);
+        assert!(fd.evaluations > out.evaluations, "{fd:?} {out:?}");
+    }
+
+    struct Singular;
+    impl Residual<f64> for Singular {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn evaluate(&mut self, x: &[f64], f: &mut [f64]) -> Result<(), ResidualFailure> {
+            // Both equations depend on x + y only: J is singular everywhere.
+            f[0] = x[0] + x[1] - 1.0;
+            f[1] = 2.0 * (x[0] + x[1]) - 3.0;
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn stops_with_a_reason_on_singular_or_rootless_problems() {
+        let out = Newton::default().solve(&mut Singular, &[0.0, 0.0]);
+        assert!(
+            matches!(out.stop, StopReason::SingularJacobian | StopReason::NoProgress),
+            "{out:?}"
+        );
+        struct NoRoot;
+        impl Residual<f64> for NoRoot {
+            fn dim(&self) -> usize {
+                1
+            }
+            fn evaluate(&mut self, x: &[f64], f: &mut [f64]) -> Result<(), ResidualFailure> {
+                f[0] = x[0] * x[0] + 1.0;
+                Ok(())
+            }
+        }
+        let out = Newton::default().solve(&mut NoRoot, &[0.3]);
+        assert_ne!(out.stop, StopReason::Converged);
+        assert!(out.iterations <= Newton::<f64>::default().max_iterations);
+    }
+}
