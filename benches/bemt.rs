@@ -1,6 +1,8 @@
 //! Criterion benches of issue 6. Run with `cargo bench --bench bemt`.
 
-use coax_bemt::models::{Chord, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist};
+use coax_bemt::models::{
+    Chord, CoaxialMethod, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist,
+};
 use coax_bemt::{SolverSettings, cases};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -46,6 +48,29 @@ fn coax_trim_ramasamy_50(c: &mut Criterion) {
                 .upper
                 .ct
         })
+    });
+}
+
+/// The same trim by the monolithic Newton solve (issue 5's comparison),
+/// and the Newton sweep.
+fn coax_newton(c: &mut Criterion) {
+    let pair = cases::ramasamy::<f64>(50).unwrap();
+    let s = SolverSettings {
+        method: CoaxialMethod::Newton,
+        ..SolverSettings::default()
+    };
+    c.bench_function("coax_trim_ramasamy_50_newton", |b| {
+        b.iter(|| {
+            pair.trim(black_box(0.014), 0.25, 0.0, &s)
+                .unwrap()
+                .solution
+                .upper
+                .ct
+        })
+    });
+    let z = separations(50, 0.02, 1.0);
+    c.bench_function("coax_sweep_ramasamy_50x50_newton", |b| {
+        b.iter(|| pair.sweep(black_box(0.014), 0.0, &z, &s).unwrap().points.len())
     });
 }
 
@@ -106,6 +131,7 @@ criterion_group!(
     coax_trim_ramasamy_50,
     coax_sweep_ramasamy_50x50,
     coax_sweep_parallel,
-    scaling_stations
+    scaling_stations,
+    coax_newton
 );
 criterion_main!(benches);

@@ -11,7 +11,7 @@ use crate::models::{
     Chord, CoaxialRotor, CouplingTolerance, LinearPolar, NoTipLoss, PrandtlTipLoss, RotorGeometry,
     RotorModel, RotorSpec, SolverSettings, Twist,
 };
-use crate::models::{PrandtlTipRootLoss, TrimTarget};
+use crate::models::{CoaxialMethod, PrandtlTipRootLoss, TrimTarget};
 use crate::models::{ReynoldsTables, TableError, TabulatedPolar};
 use crate::traits::{
     CoaxialCoupling, LowerStationInput, LowerStationPartials, StationCoefficients, UpperStationInput,
@@ -326,8 +326,12 @@ pub enum TrimModeName {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TrimSolverName {
-    /// Safeguarded Broyden (SPEC §9).
+    /// Safeguarded Broyden around the coupling iteration (SPEC §8-9), with
+    /// the monolithic Newton solve as the fallback where it fails.
     Broyden,
+    /// The monolithic Newton solve: every station inflow and both
+    /// collectives at once, with the exact Jacobian.
+    Newton,
 }
 
 /// `[trim]`.
@@ -880,6 +884,10 @@ impl CaseFile {
             };
         }
         let t = self.trim.clone().unwrap_or_default();
+        settings.method = match t.solver.unwrap_or(TrimSolverName::Broyden) {
+            TrimSolverName::Broyden => CoaxialMethod::NestedThenNewton,
+            TrimSolverName::Newton => CoaxialMethod::Newton,
+        };
         let trim = match t.mode.unwrap_or(TrimModeName::TorqueBalance) {
             TrimModeName::TorqueBalance => TrimMode::Trim(TrimTarget::TorqueBalance),
             TrimModeName::ThrustRatio => {

@@ -60,6 +60,14 @@ pub enum SolveError {
         /// Sweeps done when it happened.
         sweeps: usize,
     },
+    /// The nested solve failed and so did the monolithic Newton fallback.
+    #[error("{nested}; the monolithic Newton fallback failed too: {newton}")]
+    FallbackFailed {
+        /// Why the nested solve (coupling iteration and trim) failed.
+        nested: Box<SolveError>,
+        /// Why the Newton solve failed.
+        newton: Box<SolveError>,
+    },
     /// A trim (isolated or coaxial) did not reach its tolerance.
     #[error(
         "{problem} trim did not converge: stopped by {reason:?} after {iterations} iterations \

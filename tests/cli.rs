@@ -31,7 +31,7 @@ fn json(o: &Output) -> serde_json::Value {
     serde_json::from_str(&stdout(o)).expect("valid JSON")
 }
 
-const TRIM_KEYS: [&str; 20] = [
+const TRIM_KEYS: [&str; 21] = [
     "z_over_d",
     "ct_required",
     "climb_ratio",
@@ -51,6 +51,7 @@ const TRIM_KEYS: [&str; 20] = [
     "trim_iterations",
     "thrust_ratio",
     "trim_residual",
+    "solved_by",
     "sections",
 ];
 
@@ -187,6 +188,24 @@ fn run_writes_the_report_folder() {
                 "{stem} axis label"
             );
         }
+    }
+}
+
+#[test]
+fn trim_solver_newton_in_a_case_file_solves_by_newton_and_agrees() {
+    let dir = temp_dir("newton");
+    let path = dir.join("newton.toml");
+    let text = format!("{}\n[trim]\nsolver = \"newton\"\n", ramasamy_text());
+    std::fs::write(&path, text).unwrap();
+    let args = ["--z-over-d", "0.25", "--ct", "0.014", "--json"];
+    let newton = json(&run(&[&["trim", path.to_str().unwrap()][..], &args[..]].concat()));
+    let nested = json(&run(&[&["trim", "ramasamy"][..], &args[..]].concat()));
+    assert_eq!(newton["solved_by"], "newton");
+    assert_eq!(nested["solved_by"], "nested");
+    assert_eq!(newton["coupling_sweeps"], 0);
+    for k in ["theta_upper_deg", "theta_lower_deg"] {
+        let (a, b) = (newton[k].as_f64().unwrap(), nested[k].as_f64().unwrap());
+        assert!((a - b).abs() < 1e-4, "{k}: {a} vs {b}");
     }
 }
 

@@ -1,7 +1,7 @@
 //! Whole-model checks of the coaxial trim on the Ramasamy rotor (SPEC §6-10).
 
 use coax_bemt::inflow::{PaperCoupling, UpperPrefactor};
-use coax_bemt::models::CoaxialTrim;
+use coax_bemt::models::{CoaxialMethod, CoaxialTrim};
 use coax_bemt::{SolveError, SolverSettings, cases};
 
 const SEPARATIONS: [f64; 12] = [0.02, 0.04, 0.08, 0.1, 0.15, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0];
@@ -115,8 +115,13 @@ fn without_the_empirical_constants_the_coupling_does_not_settle() {
         upper_on_lower: 0.0,
         upper_prefactor: UpperPrefactor::Kt2,
     };
-    let s = SolverSettings::default();
-    let at = pair.solve_at_collectives([14.5_f64.to_radians(), 16.5_f64.to_radians()], 0.25, 0.0, &s);
+    // The reference solve alone: the coupling iteration runs to its cap.
+    let s = SolverSettings {
+        method: CoaxialMethod::Nested,
+        ..SolverSettings::default()
+    };
+    let theta = [14.5_f64.to_radians(), 16.5_f64.to_radians()];
+    let at = pair.solve_at_collectives(theta, 0.25, 0.0, &s);
     match at {
         Err(SolveError::CouplingNotConverged { sweeps, .. }) => assert_eq!(sweeps, s.coupling.max_sweeps),
         other => panic!("expected CouplingNotConverged, got {other:?}"),
@@ -126,6 +131,24 @@ fn without_the_empirical_constants_the_coupling_does_not_settle() {
         matches!(trimmed, Err(SolveError::CouplingNotConverged { .. })),
         "{trimmed:?}"
     );
+    // With the default Newton fallback: Newton stops too (here, no
+    // progress after one step from the isolated rotors; with A = 0 each
+    // upper station's own λ_iu cancels out of eq. 18's offset, leaving it
+    // only under the root), and the error reports both solves.
+    let at = pair.solve_at_collectives(theta, 0.25, 0.0, &SolverSettings::default());
+    match at {
+        Err(SolveError::FallbackFailed { nested, newton }) => {
+            assert!(
+                matches!(*nested, SolveError::CouplingNotConverged { .. }),
+                "{nested:?}"
+            );
+            assert!(
+                matches!(*newton, SolveError::TrimNotConverged { .. }),
+                "{newton:?}"
+            );
+        }
+        other => panic!("expected FallbackFailed, got {other:?}"),
+    }
 }
 
 #[test]

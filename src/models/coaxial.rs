@@ -4,13 +4,15 @@
 use crate::error::{InputError, SolveError};
 use crate::inflow::{RotorInflow, solve_rotor_stations};
 use crate::models::geometry::{StationGrid, finite, interp_held, positive};
+use crate::models::monolithic::MonolithicResidual;
+use crate::models::results::SolvedBy;
 use crate::models::results::{
     CoaxialSolution, CoaxialTrim, CouplingReport, CouplingSample, LossFactors, ReferenceRotors,
     RotorPerformance, Sections, Sweep, SweepFailure, TrimReport, coaxial_figure_of_merit_eq23,
     coaxial_figure_of_merit_eq24, finite_value, positive_ratio,
 };
 use crate::models::rotor::{RotorModel, check_climb, check_collective, check_thrust};
-use crate::models::settings::SolverSettings;
+use crate::models::settings::{CoaxialMethod, SolverSettings};
 use crate::traits::{
     CoaxialCoupling, LowerStationInput, Polar, Real, Residual, ResidualFailure, StopReason, TipLoss,
     TrimSolver, UpperStationInput, WakeContraction, WakeInput,
@@ -384,12 +386,112 @@ where
         climb: T,
         settings: &SolverSettings<T, S>,
     ) -> Result<CoaxialSolution<T>, SolveError> {
+        self.solve_at_collectives_by(collectives, z_over_d, climb, settings)
+            .map(|(s, _)| s)
+    }
+
+    /// [`Self::solve_at_collectives`], saying which solve produced it.
+    fn solve_at_collectives_by<S>(
+        &self,
+        collectives: [T; 2],
+        z_over_d: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<(CoaxialSolution<T>, SolvedBy), SolveError> {
         check_collective("collective_upper", collectives[0])?;
         check_collective("collective_lower", collectives[1])?;
         Self::check_point(z_over_d, climb)?;
-        let mut state = self.unloaded_state(climb);
-        let report = self.couple(collectives, z_over_d, climb, settings, &mut state, None)?;
-        Self::finite(self.solution(z_over_d, climb, collectives, &state, report))
+        let nested = || {
+            let mut state = self.unloaded_state(climb);
+            let report = self.couple(collectives, z_over_d, climb, settings, &mut state, None)?;
+            Self::finite(self.solution(z_over_d, climb, collectives, &state, report))
+        };
+        let newton = || -> Result<CoaxialSolution<T>, SolveError> {
+            let mut problem = MonolithicResidual::at_collectives(self, collectives, z_over_d, climb);
+            let x0 = self.isolated_start(collectives, climb, settings, &problem)?;
+            let (x, _) = Self::run_newton(&mut problem, &x0, settings)?;
+            let state = Self::monolithic_state(&mut problem, &x)?;
+            Self::finite(self.solution(z_over_d, climb, collectives, &state, Self::no_sweeps()))
+        };
+        match settings.method {
+            CoaxialMethod::Nested => nested().map(|s| (s, SolvedBy::Nested)),
+            CoaxialMethod::Newton => newton().map(|s| (s, SolvedBy::Newton)),
+            CoaxialMethod::NestedThenNewton => match nested() {
+                Ok(s) => Ok((s, SolvedBy::Nested)),
+                Err(e @ SolveError::Input(_)) => Err(e),
+                Err(first) => newton().map(|s| (s, SolvedBy::NewtonFallback)).map_err(|second| {
+                    SolveError::FallbackFailed {
+                        nested: Box::new(first),
+                        newton: Box::new(second),
+                    }
+                }),
+            },
+        }
+    }
+
+    /// The coupling report of a monolithic solve: no sweeps.
+    fn no_sweeps() -> CouplingReport<T> {
+        CouplingReport {
+            sweeps: 0,
+            delta_ct: T::zero(),
+            delta_cp: T::zero(),
+        }
+    }
+
+    /// A cold start for the monolithic solve: each rotor's isolated
+    /// inflow at its collective (SPEC §5), then the collectives.
+    fn isolated_start<S, R>(
+        &self,
+        collectives: [T; 2],
+        climb: T,
+        settings: &SolverSettings<T, S>,
+        problem: &R,
+    ) -> Result<Vec<T>, SolveError>
+    where
+        R: Residual<T>,
+    {
+        let upper = self.upper.solve_isolated(collectives[0], climb, settings)?;
+        let mut x = upper.sections.inflow.clone();
+        if self.lower.geometry() == self.upper.geometry() && collectives[0] == collectives[1] {
+            x.extend_from_slice(&upper.sections.inflow);
+        } else {
+            let lower = self.lower.solve_isolated(collectives[1], climb, settings)?;
+            x.extend_from_slice(&lower.sections.inflow);
+        }
+        if problem.dim() == x.len() + 2 {
+            x.extend_from_slice(&collectives);
+        }
+        Ok(x)
+    }
+
+    /// Newton on the monolithic system; an error unless it converged.
+    fn run_newton<S, R: Residual<T>>(
+        problem: &mut R,
+        x0: &[T],
+        settings: &SolverSettings<T, S>,
+    ) -> Result<(Vec<T>, crate::traits::TrimOutcome<T>), SolveError> {
+        let out = settings.newton.solve(problem, x0);
+        if out.stop != StopReason::Converged {
+            return Err(SolveError::TrimNotConverged {
+                problem: "coaxial monolithic Newton",
+                reason: out.stop,
+                iterations: out.iterations,
+                evaluations: out.evaluations,
+                residual_norm: out.residual_norm.to_f64(),
+                tolerance: settings.newton.tolerance.max(problem.noise_floor()).to_f64(),
+            });
+        }
+        Ok((out.x.clone(), out))
+    }
+
+    fn monolithic_state(
+        problem: &mut MonolithicResidual<'_, T, P, L, W, C>,
+        x: &[T],
+    ) -> Result<CoaxialState<T>, SolveError> {
+        problem.state(x).map_err(|e| SolveError::NonFinite {
+            what: e.reason,
+            sweeps: 0,
+        })
     }
 
     /// The isolated reference rotors of SPEC §10 at C_T,req and climb λ_c.
@@ -443,8 +545,162 @@ where
         }
     }
 
+    /// The collectives a cold trim starts from: the reference rotor at
+    /// C_T,req/2 for the upper rotor, and for the lower rotor too when it
+    /// has the same geometry (else its own isolated trim).
+    fn cold_collectives<S: TrimSolver<T>>(
+        &self,
+        ct_required: T,
+        climb: T,
+        reference: &ReferenceRotors<T>,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<[T; 2], SolveError> {
+        let tu = reference.collective_half_thrust_deg.to_radians();
+        let tl = if self.lower.geometry() == self.upper.geometry() {
+            tu
+        } else {
+            let half = T::from_f64(0.5) * ct_required;
+            self.lower
+                .trim_isolated(half, climb, settings)?
+                .performance
+                .collective_deg
+                .to_radians()
+        };
+        Ok([tu, tl])
+    }
+
+    /// One trimmed point by the method the settings ask for: a warm start
+    /// (from the previous point of a sweep) is tried first, then a cold
+    /// one; with [`CoaxialMethod::NestedThenNewton`] a failed nested solve
+    /// goes on to Newton.
     #[allow(clippy::too_many_arguments)]
-    fn trim_from<S: TrimSolver<T>>(
+    fn trim_point<S: TrimSolver<T>>(
+        &self,
+        target: TrimTarget<T>,
+        ct_required: T,
+        z_over_d: T,
+        climb: T,
+        warm: Option<&([T; 2], CoaxialState<T>)>,
+        reference: &ReferenceRotors<T>,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
+        let start = |warm: Option<&([T; 2], CoaxialState<T>)>| match warm {
+            Some((x, s)) => TrimStart::Warm(*x, Box::new(s.clone())),
+            None => TrimStart::Cold,
+        };
+        let nested = || {
+            let first = self.trim_nested(
+                target,
+                ct_required,
+                z_over_d,
+                climb,
+                start(warm),
+                reference,
+                settings,
+            );
+            match (first, warm) {
+                (Err(_), Some(_)) => self.trim_nested(
+                    target,
+                    ct_required,
+                    z_over_d,
+                    climb,
+                    TrimStart::Cold,
+                    reference,
+                    settings,
+                ),
+                (r, _) => r,
+            }
+        };
+        let newton = |by: SolvedBy| {
+            let first = self.trim_newton(
+                target,
+                ct_required,
+                z_over_d,
+                climb,
+                start(warm),
+                reference,
+                settings,
+                by,
+            );
+            match (first, warm) {
+                (Err(_), Some(_)) => self.trim_newton(
+                    target,
+                    ct_required,
+                    z_over_d,
+                    climb,
+                    TrimStart::Cold,
+                    reference,
+                    settings,
+                    by,
+                ),
+                (r, _) => r,
+            }
+        };
+        match settings.method {
+            CoaxialMethod::Nested => nested(),
+            CoaxialMethod::Newton => newton(SolvedBy::Newton),
+            CoaxialMethod::NestedThenNewton => match nested() {
+                Ok(r) => Ok(r),
+                Err(e @ SolveError::Input(_)) => Err(e),
+                Err(first) => newton(SolvedBy::NewtonFallback).map_err(|second| SolveError::FallbackFailed {
+                    nested: Box::new(first),
+                    newton: Box::new(second),
+                }),
+            },
+        }
+    }
+
+    /// The monolithic Newton trim of one point.
+    #[allow(clippy::too_many_arguments)]
+    fn trim_newton<S: TrimSolver<T>>(
+        &self,
+        target: TrimTarget<T>,
+        ct_required: T,
+        z_over_d: T,
+        climb: T,
+        start: TrimStart<T>,
+        reference: &ReferenceRotors<T>,
+        settings: &SolverSettings<T, S>,
+        solved_by: SolvedBy,
+    ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
+        let mut problem = MonolithicResidual::trimmed(self, target, ct_required, z_over_d, climb);
+        let x0 = match start {
+            TrimStart::Warm(x, s) => problem.unknowns(&s, x),
+            TrimStart::Cold => {
+                let x = self.cold_collectives(ct_required, climb, reference, settings)?;
+                self.isolated_start(x, climb, settings, &problem)?
+            }
+        };
+        let (x, out) = Self::run_newton(&mut problem, &x0, settings)?;
+        let collectives = problem.collectives(&x);
+        let state = Self::monolithic_state(&mut problem, &x)?;
+        let solution = Self::finite(self.solution(z_over_d, climb, collectives, &state, Self::no_sweeps()))?;
+        let losses = Self::loss_factors(ct_required, &solution, reference);
+        let trim = TrimReport {
+            solved_by,
+            iterations: out.iterations,
+            evaluations: out.evaluations,
+            residual_norm: out.residual_norm,
+            residual_history: out.history,
+            coupling_sweeps: 0,
+            coupling_history: Vec::new(),
+        };
+        Ok((
+            CoaxialTrim {
+                ct_required,
+                solution,
+                losses,
+                reference: reference.clone(),
+                trim,
+            },
+            state,
+        ))
+    }
+
+    /// The nested trim of one point: the coupling iteration inside the
+    /// trim solver (SPEC §8-9).
+    #[allow(clippy::too_many_arguments)]
+    fn trim_nested<S: TrimSolver<T>>(
         &self,
         target: TrimTarget<T>,
         ct_required: T,
@@ -456,23 +712,10 @@ where
     ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
         let (x0, state) = match start {
             TrimStart::Warm(x, s) => (x, *s),
-            TrimStart::Cold => {
-                // The upper rotor's start is the reference rotor at C_T,req/2
-                // (already trimmed); the lower rotor's too when it has the
-                // same geometry, else its own isolated trim.
-                let tu = reference.collective_half_thrust_deg.to_radians();
-                let tl = if self.lower.geometry() == self.upper.geometry() {
-                    tu
-                } else {
-                    let half = T::from_f64(0.5) * ct_required;
-                    self.lower
-                        .trim_isolated(half, climb, settings)?
-                        .performance
-                        .collective_deg
-                        .to_radians()
-                };
-                ([tu, tl], self.unloaded_state(climb))
-            }
+            TrimStart::Cold => (
+                self.cold_collectives(ct_required, climb, reference, settings)?,
+                self.unloaded_state(climb),
+            ),
         };
         let mut problem = CoaxialTrimResidual {
             rotor: self,
@@ -516,6 +759,7 @@ where
         let solution = Self::finite(self.solution(z_over_d, climb, collectives, &state, report))?;
         let losses = Self::loss_factors(ct_required, &solution, reference);
         let trim = TrimReport {
+            solved_by: SolvedBy::Nested,
             iterations: out.iterations,
             evaluations: out.evaluations,
             residual_norm: out.residual_norm,
@@ -562,16 +806,8 @@ where
         check_thrust(ct_required)?;
         Self::check_point(z_over_d, climb)?;
         let reference = self.reference_rotors(ct_required, climb, settings)?;
-        self.trim_from(
-            target,
-            ct_required,
-            z_over_d,
-            climb,
-            TrimStart::Cold,
-            &reference,
-            settings,
-        )
-        .map(|(t, _)| t)
+        self.trim_point(target, ct_required, z_over_d, climb, None, &reference, settings)
+            .map(|(t, _)| t)
     }
 
     /// The pair at prescribed collectives (no trim), reported like a trimmed
@@ -584,11 +820,12 @@ where
         climb: T,
         settings: &SolverSettings<T, S>,
     ) -> Result<CoaxialTrim<T>, SolveError> {
-        let solution = self.solve_at_collectives(collectives, z_over_d, climb, settings)?;
+        let (solution, solved_by) = self.solve_at_collectives_by(collectives, z_over_d, climb, settings)?;
         let ct = solution.upper.ct + solution.lower.ct;
         let reference = self.reference_rotors(ct, climb, settings)?;
         let losses = Self::loss_factors(ct, &solution, &reference);
         let trim = TrimReport {
+            solved_by,
             iterations: 0,
             evaluations: 1,
             residual_norm: T::zero(),
@@ -651,25 +888,7 @@ where
         };
         let mut warm: Option<([T; 2], CoaxialState<T>)> = None;
         for (index, &z) in z_over_d.iter().enumerate() {
-            let cold = || {
-                self.trim_from(
-                    target,
-                    ct_required,
-                    z,
-                    climb,
-                    TrimStart::Cold,
-                    &reference,
-                    settings,
-                )
-            };
-            let result = match &warm {
-                Some((x, s)) => {
-                    let start = TrimStart::Warm(*x, Box::new(s.clone()));
-                    self.trim_from(target, ct_required, z, climb, start, &reference, settings)
-                        .or_else(|_| cold())
-                }
-                None => cold(),
-            };
+            let result = self.trim_point(target, ct_required, z, climb, warm.as_ref(), &reference, settings);
             observe(index, result.is_ok());
             match result {
                 Ok((point, state)) => {

@@ -17,12 +17,12 @@ pub use monolithic::MonolithicResidual;
 pub use polar::LinearPolar;
 pub use results::{
     CoaxialSolution, CoaxialTrim, CouplingReport, CouplingSample, IsolatedSolution, LossFactors,
-    ReferenceRotors, RotorPerformance, Sections, Sweep, SweepFailure, TrimReport,
+    ReferenceRotors, RotorPerformance, Sections, SolvedBy, Sweep, SweepFailure, TrimReport,
     coaxial_figure_of_merit_eq23, coaxial_figure_of_merit_eq24, figure_of_merit, finite_value,
     positive_ratio,
 };
 pub(crate) use rotor::check_thrust;
 pub use rotor::{RotorModel, collective_guess};
-pub use settings::{CouplingTolerance, SolverSettings};
+pub use settings::{CoaxialMethod, CouplingTolerance, SolverSettings};
 pub use tabulated::{ReynoldsTables, TableError, TabulatedPolar};
 pub use tip_loss::{NoTipLoss, PrandtlTipLoss, PrandtlTipRootLoss};

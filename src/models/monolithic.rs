@@ -364,6 +364,12 @@ where
         let n = x.len();
         let trimmed = self.trim.is_some();
         let [theta_u, theta_l] = self.collectives(x);
+        let right_angle = T::pi() * T::from_f64(0.5);
+        if !(theta_u.abs() <= right_angle && theta_l.abs() <= right_angle) {
+            return Err(ResidualFailure {
+                reason: "collective beyond ±90°".into(),
+            });
+        }
         let (lam_u, lam_l) = (&x[..nu], &x[nu..nu + nl]);
         rotor_locals(&rotor.upper, lam_u, theta_u, &mut self.upper);
         rotor_locals(&rotor.lower, lam_l, theta_l, &mut self.lower);

@@ -254,11 +254,14 @@ pub struct LossFactors<T> {
 /// How a coaxial trim went.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrimReport<T> {
-    /// Accepted trim iterations.
+    /// Which solve produced the point.
+    pub solved_by: SolvedBy,
+    /// Accepted trim iterations (Newton iterations for the monolithic solve).
     pub iterations: usize,
     /// Residual evaluations (each a full coupling solve).
     pub evaluations: usize,
-    /// Final ‖F‖₂ = ‖[C_Qu − C_Ql, C_Tu + C_Tl − C_T,req]‖₂.
+    /// Final ‖F‖₂ = ‖[C_Qu − C_Ql, C_Tu + C_Tl − C_T,req]‖₂ (for the
+    /// monolithic solve, of all 2N + 2 equations: stations and trim).
     pub residual_norm: T,
     /// ‖F‖₂ at the start and after each trim iteration.
     pub residual_history: Vec<T>,
@@ -267,6 +270,18 @@ pub struct TrimReport<T> {
     /// C_T of both rotors at every coupling sweep of every evaluation, in
     /// order (the paper's Fig. 8).
     pub coupling_history: Vec<CouplingSample<T>>,
+}
+
+/// Which solve produced a coaxial point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SolvedBy {
+    /// The coupling iteration inside the trim solver (the reference).
+    Nested,
+    /// The monolithic Newton solve, as asked.
+    Newton,
+    /// The monolithic Newton solve, after the nested solve failed.
+    NewtonFallback,
 }
 
 /// A coaxial pair trimmed to torque balance and total thrust.

@@ -2,7 +2,7 @@
 
 use crate::inflow::StationTolerance;
 use crate::traits::Real;
-use crate::trim::Broyden;
+use crate::trim::{Broyden, Newton};
 
 /// Convergence of the coupling iteration (SPEC §8).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,6 +42,21 @@ impl<T: Real> CouplingTolerance<T> {
     }
 }
 
+/// How a coaxial point is solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CoaxialMethod {
+    /// The reference: the coupling iteration (SPEC §8) inside the trim
+    /// solver `S` (SPEC §9), nothing else.
+    Nested,
+    /// The reference, and where it fails (the coupling does not settle, or
+    /// the trim stops), the monolithic Newton solve from a cold start.
+    #[default]
+    NestedThenNewton,
+    /// The monolithic Newton solve only ([`crate::models::MonolithicResidual`]).
+    Newton,
+}
+
 /// Every tolerance of a solve. `S` is the trim solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverSettings<T, S = Broyden<T>> {
@@ -51,6 +66,10 @@ pub struct SolverSettings<T, S = Broyden<T>> {
     pub coupling: CouplingTolerance<T>,
     /// The trim solver (isolated and coaxial trims).
     pub trim: S,
+    /// The monolithic Newton solver of the coaxial pair.
+    pub newton: Newton<T>,
+    /// Which of the two solves a coaxial point.
+    pub method: CoaxialMethod,
 }
 
 impl<T: Real> Default for SolverSettings<T> {
@@ -59,6 +78,8 @@ impl<T: Real> Default for SolverSettings<T> {
             station: StationTolerance::default(),
             coupling: CouplingTolerance::default(),
             trim: Broyden::default(),
+            newton: Newton::default(),
+            method: CoaxialMethod::default(),
         }
     }
 }

@@ -4,7 +4,7 @@
 pub mod svg;
 
 use crate::case::Dimensions;
-use crate::models::{CoaxialTrim, IsolatedSolution, RotorPerformance, Sections, Sweep};
+use crate::models::{CoaxialTrim, IsolatedSolution, RotorPerformance, Sections, SolvedBy, Sweep};
 use serde::{Deserialize, Serialize};
 
 /// One rotor in the JSON output.
@@ -120,7 +120,10 @@ pub struct TrimJson {
     pub induced_power_ratio_upper: Option<f64>,
     /// Induced-power ratio of the lower rotor (eq. 27).
     pub induced_power_ratio_lower: Option<f64>,
-    /// Coupling sweeps over the whole trim.
+    /// Which solve produced the point: "nested", "newton" or
+    /// "newton-fallback".
+    pub solved_by: SolvedBy,
+    /// Coupling sweeps over the whole trim (0 for a Newton solve).
     pub coupling_sweeps: usize,
     /// Trim iterations.
     pub trim_iterations: usize,
@@ -157,6 +160,7 @@ impl TrimJson {
             kappa_lower: p.losses.kappa_lower,
             induced_power_ratio_upper: p.losses.induced_power_ratio_upper,
             induced_power_ratio_lower: p.losses.induced_power_ratio_lower,
+            solved_by: p.trim.solved_by,
             coupling_sweeps: p.trim.coupling_sweeps,
             trim_iterations: p.trim.iterations,
             trim_residual: p.trim.residual_norm,
@@ -256,7 +260,7 @@ fn cell(v: Option<f64>) -> String {
 pub const CSV_HEADER: &str = "ct_required,z_over_d,climb_ratio,theta_upper_deg,theta_lower_deg,ku,kl,\
 thrust_ratio,ct_upper,ct_lower,cp_upper,cp_lower,cp_induced_upper,cp_induced_lower,cp_profile_upper,\
 cp_profile_lower,fm_upper,fm_lower,fm_coax_eq23,fm_coax_eq24,kappa_sep,kappa_int,kappa_upper,kappa_lower,\
-coupling_sweeps,trim_iterations,trim_residual";
+coupling_sweeps,trim_iterations,trim_residual,solved_by";
 
 /// One row per trimmed point; empty cells where a value is undefined.
 pub fn sweep_csv(sweeps: &[Sweep<f64>]) -> String {
@@ -292,6 +296,12 @@ pub fn sweep_csv(sweeps: &[Sweep<f64>]) -> String {
             p.trim.coupling_sweeps.to_string(),
             p.trim.iterations.to_string(),
             cell(Some(p.trim.residual_norm)),
+            match p.trim.solved_by {
+                SolvedBy::Nested => "nested",
+                SolvedBy::Newton => "newton",
+                SolvedBy::NewtonFallback => "newton-fallback",
+            }
+            .to_string(),
         ];
         out.push_str(&cells.join(","));
         out.push('\n');

@@ -1,0 +1,197 @@
+//! The monolithic Newton solve (issue 5): its exact Jacobian against central
+//! differences, and its solution against the reference nested solve, for
+//! every built-in coupling, wake, tip-loss model and both polar kinds; the
+//! fallback; `[trim] solver = "newton"`.
+
+use coax_bemt::case::{Case, CaseFile};
+use coax_bemt::models::{CoaxialMethod, MonolithicResidual, SolvedBy, TrimTarget};
+use coax_bemt::traits::Residual;
+
+const POLAR: &str = "../shared/data/airfoils/naca0012v2.txt";
+
+/// The built-in Ramasamy case at 24 stations with the given model keys
+/// spliced in (TOML lines under `[rotor]` and `[coupling]`).
+fn case(rotor: &str, coupling: &str, airfoil: &str) -> Case {
+    let text = format!(
+        "[rotor]\nblades = 3\nroot_cutout = 0.191\nchord = 0.088\ntwist_deg = {twist}\nstations = 24\n{rotor}\n\
+         [rotor.airfoil]\n{airfoil}\n[coupling]\n{coupling}\n[operating]\nct = 0.012\nz_over_d = 0.25\n",
+        twist = if rotor.contains("twist") { "" } else { "-8.0" },
+    );
+    let text = text.replace("twist_deg = \n", "");
+    let file = CaseFile::from_toml(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    file.build_in(Some(dir)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+const LINEAR: &str = "kind = \"linear\"\nlift_slope = 5.73\ncd = [0.0087, -0.0216, 0.4]";
+
+fn combinations() -> Vec<(String, Case)> {
+    let table = format!("kind = \"table\"\nfile = \"{POLAR}\"");
+    let mut out = Vec::new();
+    for coupling in [
+        "model = \"paper\"",
+        "model = \"paper\"\nupper_prefactor = \"kl2\"",
+        "model = \"leishman\"",
+        "model = \"independent\"",
+        "model = \"coplanar\"",
+        "model = \"paper\"\nwake = \"ideal\"",
+        "model = \"paper\"\nwake = { constant = 0.85 }",
+    ] {
+        out.push((
+            coupling.replace('\n', ", "),
+            case("tip_loss = \"prandtl\"", coupling, LINEAR),
+        ));
+    }
+    out.push((
+        "prandtl-tip-root".into(),
+        case("tip_loss = \"prandtl-tip-root\"", "", LINEAR),
+    ));
+    out.push(("no tip loss".into(), case("tip_loss = \"none\"", "", LINEAR)));
+    out.push(("table polar".into(), case("tip_loss = \"prandtl\"", "", &table)));
+    out.push((
+        "ideal twist".into(),
+        case("tip_loss = \"prandtl\"\ntwist_deg = \"ideal\"", "", LINEAR),
+    ));
+    out
+}
+
+fn nested(c: &Case) -> coax_bemt::models::CoaxialTrim<f64> {
+    let mut s = c.settings;
+    s.method = CoaxialMethod::Nested;
+    c.coaxial.trim(0.012, 0.25, 0.0, &s).unwrap()
+}
+
+/// The largest |J − J_fd| / (|J_fd| + 1e-4 max|J|), J_fd by central
+/// differences (h = 1e-7; their rounding is ≈ ε |R| / h ≈ 1e-10).
+fn jacobian_error<R: Residual<f64>>(r: &mut R, x: &[f64]) -> f64 {
+    let n = x.len();
+    let (mut f, mut jac) = (vec![0.0; n], vec![0.0; n * n]);
+    assert!(r.evaluate_with_jacobian(x, &mut f, &mut jac).unwrap());
+    let scale = jac.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+    let mut worst = 0.0f64;
+    let h = 1e-7;
+    for col in 0..n {
+        let mut xp = x.to_vec();
+        xp[col] += h;
+        r.evaluate(&xp, &mut fp).unwrap();
+        xp[col] -= 2.0 * h;
+        r.evaluate(&xp, &mut fm).unwrap();
+        for row in 0..n {
+            let fd = (fp[row] - fm[row]) / (2.0 * h);
+            worst = worst.max((jac[row * n + col] - fd).abs() / (fd.abs() + 1e-4 * scale));
+        }
+    }
+    worst
+}
+
+#[test]
+fn exact_jacobian_matches_central_differences_for_every_model() {
+    for (name, c) in combinations() {
+        let t = nested(&c);
+        let sol = &t.solution;
+        let mut x: Vec<f64> = sol.upper_sections.inflow.clone();
+        x.extend_from_slice(&sol.lower_sections.inflow);
+        x.push(sol.upper.collective_deg.to_radians());
+        x.push(sol.lower.collective_deg.to_radians());
+        // Off the solution by up to 1 %, so that every term is exercised.
+        for (i, v) in x.iter_mut().enumerate() {
+            *v *= 1.0 + 0.01 * ((i as f64) * 0.7).sin();
+        }
+        let mut r = MonolithicResidual::trimmed(&c.coaxial, TrimTarget::TorqueBalance, 0.012, 0.25, 0.0);
+        let e = jacobian_error(&mut r, &x);
+        eprintln!("{name:40} worst Jacobian error {e:.2e}");
+        assert!(e < 1e-5, "{name}: worst relative Jacobian error {e:e}");
+    }
+}
+
+#[test]
+fn newton_and_the_nested_solve_agree_for_every_model() {
+    for (name, c) in combinations() {
+        let reference = nested(&c);
+        let mut s = c.settings;
+        s.method = CoaxialMethod::Newton;
+        let newton = c
+            .coaxial
+            .trim(0.012, 0.25, 0.0, &s)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(newton.trim.solved_by, SolvedBy::Newton);
+        let (a, b) = (&reference.solution, &newton.solution);
+        // The nested solve stops at the paper's thresholds (|ΔC_T| < 7e-10
+        // per sweep, ‖F‖ < 1e-8), Newton at ‖R‖ < 1e-11: they agree to the
+        // nested solve's own error (largest for the thrust split of the
+        // coplanar pair, whose two rotors are nearly interchangeable:
+        // 1.1e-6 measured).
+        let dtheta = (a.upper.collective_deg - b.upper.collective_deg)
+            .abs()
+            .max((a.lower.collective_deg - b.lower.collective_deg).abs());
+        let dcp = ((a.upper.cp + a.lower.cp) - (b.upper.cp + b.lower.cp)).abs() / (a.upper.cp + a.lower.cp);
+        let dct = (a.upper.ct - b.upper.ct).abs() / a.upper.ct;
+        eprintln!(
+            "{name:40} Newton {} it, nested {} it / {} sweeps; Δθ {dtheta:.1e}°, ΔC_P/C_P {dcp:.1e}, ΔC_Tu/C_Tu {dct:.1e}",
+            newton.trim.iterations, reference.trim.iterations, reference.trim.coupling_sweeps
+        );
+        assert!(
+            dtheta < 1e-4 && dcp < 1e-6 && dct < 1e-5,
+            "{name}: Δθ {dtheta}, ΔC_P {dcp}, ΔC_T {dct}"
+        );
+        // Newton's own trim equations hold to its tolerance.
+        assert!((b.upper.cp - b.lower.cp).abs() < 1e-11);
+        assert!((b.upper.ct + b.lower.ct - 0.012).abs() < 1e-11);
+        assert!(
+            newton.trim.iterations <= 15,
+            "{name}: {} iterations",
+            newton.trim.iterations
+        );
+    }
+}
+
+#[test]
+fn newton_takes_over_where_the_coupling_iteration_does_not_settle() {
+    let c = case("tip_loss = \"prandtl\"", "", LINEAR);
+    // Three sweeps cannot settle the coupling: the nested solve fails.
+    let mut s = c.settings;
+    s.coupling.max_sweeps = 3;
+    s.method = CoaxialMethod::Nested;
+    assert!(c.coaxial.trim(0.012, 0.25, 0.0, &s).is_err());
+    s.method = CoaxialMethod::NestedThenNewton;
+    let fallback = c.coaxial.trim(0.012, 0.25, 0.0, &s).unwrap();
+    assert_eq!(fallback.trim.solved_by, SolvedBy::NewtonFallback);
+    let reference = nested(&c);
+    let d = (fallback.solution.upper.collective_deg - reference.solution.upper.collective_deg).abs();
+    assert!(d < 1e-4, "{d}");
+    // And at prescribed collectives.
+    let theta = [
+        reference.solution.upper.collective_deg.to_radians(),
+        reference.solution.lower.collective_deg.to_radians(),
+    ];
+    let at = c.coaxial.at_collectives(theta, 0.25, 0.0, &s).unwrap();
+    assert_eq!(at.trim.solved_by, SolvedBy::NewtonFallback);
+    assert!((at.solution.upper.ct - reference.solution.upper.ct).abs() < 1e-8);
+}
+
+#[test]
+fn a_newton_sweep_matches_the_nested_sweep() {
+    let c = case("tip_loss = \"prandtl\"", "", LINEAR);
+    let z = [0.02, 0.1, 0.5, 1.0];
+    let mut s = c.settings;
+    s.method = CoaxialMethod::Nested;
+    let a = c.coaxial.sweep(0.012, 0.0, &z, &s).unwrap();
+    s.method = CoaxialMethod::Newton;
+    let b = c.coaxial.sweep(0.012, 0.0, &z, &s).unwrap();
+    assert!(
+        a.failures.is_empty() && b.failures.is_empty(),
+        "{:?} {:?}",
+        a.failures,
+        b.failures
+    );
+    for (p, q) in a.points.iter().zip(&b.points) {
+        let d = (p.solution.lower.collective_deg - q.solution.lower.collective_deg).abs();
+        assert!(d < 1e-4, "Z/d {}: {d}", p.solution.z_over_d);
+        assert!(
+            q.trim.iterations <= 10,
+            "warm Newton: {} iterations",
+            q.trim.iterations
+        );
+    }
+}
