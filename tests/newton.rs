@@ -188,6 +188,10 @@ fn a_newton_sweep_matches_the_nested_sweep() {
     for (p, q) in a.points.iter().zip(&b.points) {
         let d = (p.solution.lower.collective_deg - q.solution.lower.collective_deg).abs();
         assert!(d < 1e-4, "Z/d {}: {d}", p.solution.z_over_d);
+        eprintln!(
+            "Z/d {}: warm Newton {} iterations",
+            q.solution.z_over_d, q.trim.iterations
+        );
         assert!(
             q.trim.iterations <= 10,
             "warm Newton: {} iterations",
