@@ -767,6 +767,12 @@ impl CaseFile {
         toml::from_str(text).map_err(|e| CaseError::Parse(e.to_string()))
     }
 
+    /// Parses a case given as JSON, with the same keys and tables as the
+    /// TOML form (for embedding: a Python dict or a C string).
+    pub fn from_json(text: &str) -> Result<Self, CaseError> {
+        serde_json::from_str(text).map_err(|e| CaseError::Parse(format!("case JSON: {e}")))
+    }
+
     /// The case file as TOML text.
     pub fn to_toml(&self) -> String {
         toml::to_string_pretty(self).unwrap_or_default()
@@ -930,6 +936,56 @@ impl CaseFile {
 }
 
 impl Case {
+    /// The point `trim CASE --json` prints: trimmed at `ct` and `z_over_d`
+    /// (each defaulting to the case's first), with radial distributions.
+    pub fn trim_json(
+        &self,
+        ct: Option<f64>,
+        z_over_d: Option<f64>,
+    ) -> Result<crate::report::TrimJson, crate::SolveError> {
+        let ct = ct.unwrap_or(self.ct[0]);
+        let z = z_over_d.unwrap_or(self.z_over_d[0]);
+        let p = self.point(ct, z)?;
+        Ok(crate::report::TrimJson::new(&p, self.dimensions.as_ref(), true))
+    }
+
+    /// Every sweep of the case (its Z/d list at each C_T), as `sweep
+    /// --json` prints them.
+    pub fn sweep_json(&self, sections: bool) -> Result<crate::report::SweepJson, crate::SolveError> {
+        let all = self
+            .thrusts()
+            .into_iter()
+            .map(|ct| self.sweep(ct, |_, _| {}))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(crate::report::SweepJson::new(
+            &all,
+            self.dimensions.as_ref(),
+            sections,
+        ))
+    }
+
+    /// The upper rotor alone at a collective (degrees) or trimmed to a
+    /// thrust, as `single --json` prints it. Exactly one of the two must be
+    /// given.
+    pub fn single_json(
+        &self,
+        pitch_deg: Option<f64>,
+        ct: Option<f64>,
+    ) -> Result<crate::report::SingleJson, crate::SolveError> {
+        let rotor = &self.coaxial.upper;
+        let sol = match (pitch_deg, ct) {
+            (Some(p), None) => {
+                finite("pitch_deg", p)?;
+                rotor.solve_isolated(p.to_radians(), self.climb_ratio, &self.settings)?
+            }
+            (None, Some(t)) => rotor.trim_isolated(t, self.climb_ratio, &self.settings)?,
+            _ => {
+                return Err(InputError::new("pitch_deg", "give exactly one of pitch_deg and ct").into());
+            }
+        };
+        Ok(crate::report::SingleJson::from(&sol))
+    }
+
     /// One point: trimmed to `ct` (or at the prescribed collectives, where
     /// `ct` is ignored) at separation `z_over_d`.
     pub fn point(

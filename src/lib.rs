@@ -18,12 +18,17 @@
 //! assert!((u.cp - l.cp).abs() < 1e-8);            // torque balance
 //! assert!((u.ct + l.ct - 0.014).abs() < 1e-8);     // total thrust
 //! ```
-#![forbid(unsafe_code)]
+// Unsafe code is denied everywhere but the C ABI (`capi`), where each block
+// carries a `// SAFETY:` line.
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 // `!(x > 0)` is deliberate throughout: unlike `x <= 0` it is true for NaN,
 // so every such guard also rejects non-finite values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+#[cfg(feature = "capi")]
+#[allow(unsafe_code)]
+pub mod capi;
 pub mod case;
 pub mod cases;
 #[cfg(feature = "derivatives")]

@@ -5,7 +5,7 @@ use coax_bemt::SolveError;
 use coax_bemt::case::{self, Case, CaseError};
 use coax_bemt::models::{CoaxialTrim, Sweep};
 use coax_bemt::report::svg::{LinePlot, Series};
-use coax_bemt::report::{self, SingleJson, SweepJson, TrimJson};
+use coax_bemt::report::{self, SweepJson};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -451,9 +451,8 @@ fn execute(cli: Cli) -> Result<bool, Failure> {
             let c = load_case(Some(&case))?;
             let z = z_over_d.unwrap_or(c.z_over_d[0]);
             let ct = ct.unwrap_or(c.ct[0]);
-            let p = c.point(ct, z)?;
             if as_json {
-                let mut j = TrimJson::new(&p, c.dimensions.as_ref(), true);
+                let mut j = c.trim_json(Some(ct), Some(z))?;
                 if sensitivities {
                     use coax_bemt::sensitivity::{Parameter, trimmed_point};
                     let (file, _) = case_file(&case)?;
@@ -461,7 +460,7 @@ fn execute(cli: Cli) -> Result<bool, Failure> {
                 }
                 println!("{}", json(&j));
             } else {
-                print_trim(&p);
+                print_trim(&c.point(ct, z)?);
             }
             Ok(true)
         }
@@ -488,18 +487,13 @@ fn execute(cli: Cli) -> Result<bool, Failure> {
             json: as_json,
         } => {
             let c = load_case(Some(&case))?;
-            let rotor = &c.coaxial.upper;
-            let sol = match (pitch_deg, ct) {
-                (Some(p), _) => rotor.solve_isolated(p.to_radians(), c.climb_ratio, &c.settings)?,
-                (None, Some(t)) => rotor.trim_isolated(t, c.climb_ratio, &c.settings)?,
-                (None, None) => {
-                    return Err(Failure {
-                        code: 2,
-                        message: "single: give --pitch-deg or --ct".into(),
-                    });
-                }
-            };
-            let j = SingleJson::from(&sol);
+            if pitch_deg.is_none() && ct.is_none() {
+                return Err(Failure {
+                    code: 2,
+                    message: "single: give --pitch-deg or --ct".into(),
+                });
+            }
+            let j = c.single_json(pitch_deg, ct)?;
             if as_json {
                 println!("{}", json(&j));
             } else {

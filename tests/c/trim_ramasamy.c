@@ -1,0 +1,60 @@
+/* Trims the built-in Ramasamy case through the C API, as a C user would,
+ * checks torque balance and total thrust, and prints the scalar results
+ * (%.17g) and the JSON for tests/capi.rs to compare with the CLI.
+ *
+ * usage: trim_ramasamy CT Z_OVER_D  → stdout: "key value" lines, then the JSON
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include "coax_bemt.h"
+
+static int fail(const char *what, int code) {
+    fprintf(stderr, "%s failed (%d): %s\n", what, code, coax_last_error());
+    return 1;
+}
+
+int main(int argc, char **argv) {
+    if (argc != 3) {
+        fprintf(stderr, "usage: %s CT Z_OVER_D\n", argv[0]);
+        return 2;
+    }
+    double ct = atof(argv[1]), z = atof(argv[2]);
+    uint64_t c;
+    int rc = coax_case_builtin("ramasamy", &c);
+    if (rc != COAX_OK) return fail("coax_case_builtin", rc);
+
+    CoaxTrimResult r;
+    rc = coax_trim(c, ct, z, &r);
+    if (rc != COAX_OK) return fail("coax_trim", rc);
+    if (fabs(r.upper.cp - r.lower.cp) > 1e-8) {
+        fprintf(stderr, "torque not balanced: %g vs %g\n", r.upper.cp, r.lower.cp);
+        return 1;
+    }
+    if (fabs(r.upper.ct + r.lower.ct - ct) > 1e-8) {
+        fprintf(stderr, "thrust not trimmed: %g\n", r.upper.ct + r.lower.ct);
+        return 1;
+    }
+    printf("theta_upper_deg %.17g\n", r.upper.collective_deg);
+    printf("theta_lower_deg %.17g\n", r.lower.collective_deg);
+    printf("ct_upper %.17g\nct_lower %.17g\n", r.upper.ct, r.lower.ct);
+    printf("cp_upper %.17g\ncp_lower %.17g\n", r.upper.cp, r.lower.cp);
+    printf("ku %.17g\n", r.ku);
+    if (!(r.undefined & COAX_UNDEFINED_FM_COAX_EQ23)) printf("fm_coax_eq23 %.17g\n", r.fm_coax_eq23);
+    if (!(r.undefined & COAX_UNDEFINED_KAPPA_INT)) printf("kappa_int %.17g\n", r.kappa_int);
+
+    /* Errors are codes and messages, never crashes. */
+    CoaxTrimResult dummy;
+    if (coax_trim(c, -1.0, z, &dummy) != COAX_ERROR_INPUT) return fail("negative C_T not rejected", -1);
+    if (coax_trim(c + 1000, ct, z, &dummy) != COAX_ERROR_HANDLE) return fail("bad handle not rejected", -1);
+    if (coax_trim(c, ct, z, NULL) != COAX_ERROR_NULL) return fail("NULL output not rejected", -1);
+
+    char *json = NULL;
+    rc = coax_trim_json(c, ct, z, &json);
+    if (rc != COAX_OK) return fail("coax_trim_json", rc);
+    printf("%s\n", json);
+    if (coax_string_free(json) != COAX_OK) return fail("coax_string_free", -1);
+    if (coax_string_free(json) != COAX_ERROR_HANDLE) return fail("double free not refused", -1);
+    if (coax_case_free(c) != COAX_OK) return fail("coax_case_free", -1);
+    return 0;
+}
