@@ -1,0 +1,124 @@
+//! The native half of the `coax_bemt` Python package: each function takes
+//! a case (TOML text, JSON text or a built-in name) and returns the JSON the
+//! CLI prints, so Python and the CLI share one code path. Errors become
+//! `ValueError` (invalid input, the message names the field) or
+//! `RuntimeError` (a solver did not converge); the Python layer turns them
+//! into `coax_bemt.InputError` and `coax_bemt.ConvergenceError`.
+#![deny(unsafe_code)]
+
+use coax_bemt::SolveError;
+use coax_bemt::case::{Case, CaseError, CaseFile};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+
+fn input_error(e: CaseError) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+fn solve_error(e: SolveError) -> PyErr {
+    match e {
+        SolveError::Input(_) => PyValueError::new_err(e.to_string()),
+        other => PyRuntimeError::new_err(other.to_string()),
+    }
+}
+
+fn to_json<T: serde::Serialize>(v: &T) -> PyResult<String> {
+    serde_json::to_string(v).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+/// The case file of `text` in `format` ("toml", "json" or "builtin").
+fn case_file(text: &str, format: &str) -> PyResult<CaseFile> {
+    match format {
+        "toml" => CaseFile::from_toml(text).map_err(input_error),
+        "json" => CaseFile::from_json(text).map_err(input_error),
+        "builtin" => coax_bemt::case::builtin(text).map_err(input_error),
+        other => Err(PyValueError::new_err(format!(
+            "format: must be \"toml\", \"json\" or \"builtin\", got {other:?}"
+        ))),
+    }
+}
+
+fn build(text: &str, format: &str, base_dir: Option<&str>) -> PyResult<Case> {
+    case_file(text, format)?
+        .build_in(base_dir.map(std::path::Path::new))
+        .map_err(input_error)
+}
+
+/// Validates a case; returns its case file as JSON (defaults not filled in).
+#[pyfunction]
+#[pyo3(signature = (text, format, base_dir=None))]
+fn check_case(text: &str, format: &str, base_dir: Option<&str>) -> PyResult<String> {
+    build(text, format, base_dir)?;
+    to_json(&case_file(text, format)?)
+}
+
+/// The built-in case `name` as TOML text.
+#[pyfunction]
+fn builtin_toml(name: &str) -> PyResult<String> {
+    Ok(coax_bemt::case::builtin(name).map_err(input_error)?.to_toml())
+}
+
+/// The names of the built-in cases.
+#[pyfunction]
+fn builtin_names() -> Vec<String> {
+    coax_bemt::case::BUILTIN.iter().map(|(n, _, _)| n.to_string()).collect()
+}
+
+/// A trimmed point as `trim --json` prints it.
+#[pyfunction]
+#[pyo3(signature = (text, format, base_dir=None, ct=None, z_over_d=None))]
+fn trim(
+    py: Python<'_>,
+    text: &str,
+    format: &str,
+    base_dir: Option<&str>,
+    ct: Option<f64>,
+    z_over_d: Option<f64>,
+) -> PyResult<String> {
+    let case = build(text, format, base_dir)?;
+    let j = py.detach(|| case.trim_json(ct, z_over_d)).map_err(solve_error)?;
+    to_json(&j)
+}
+
+/// The case's sweeps as `sweep --json` prints them.
+#[pyfunction]
+#[pyo3(signature = (text, format, base_dir=None, sections=false))]
+fn sweep(py: Python<'_>, text: &str, format: &str, base_dir: Option<&str>, sections: bool) -> PyResult<String> {
+    let case = build(text, format, base_dir)?;
+    let j = py.detach(|| case.sweep_json(sections)).map_err(solve_error)?;
+    to_json(&j)
+}
+
+/// The upper rotor alone, as `single --json` prints it.
+#[pyfunction]
+#[pyo3(signature = (text, format, base_dir=None, pitch_deg=None, ct=None))]
+fn single(
+    py: Python<'_>,
+    text: &str,
+    format: &str,
+    base_dir: Option<&str>,
+    pitch_deg: Option<f64>,
+    ct: Option<f64>,
+) -> PyResult<String> {
+    let case = build(text, format, base_dir)?;
+    let j = py.detach(|| case.single_json(pitch_deg, ct)).map_err(solve_error)?;
+    to_json(&j)
+}
+
+/// The library version.
+#[pyfunction]
+fn version() -> &'static str {
+    env!("CARGO_PKG_VERSION")
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(check_case, m)?)?;
+    m.add_function(wrap_pyfunction!(builtin_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(builtin_names, m)?)?;
+    m.add_function(wrap_pyfunction!(trim, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(single, m)?)?;
+    m.add_function(wrap_pyfunction!(version, m)?)?;
+    Ok(())
+}
