@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include "coax_bemt.h"
 
 static int fail(const char *what, int code) {
@@ -48,6 +49,12 @@ int main(int argc, char **argv) {
     if (coax_trim(c, -1.0, z, &dummy) != COAX_ERROR_INPUT) return fail("negative C_T not rejected", -1);
     if (coax_trim(c + 1000, ct, z, &dummy) != COAX_ERROR_HANDLE) return fail("bad handle not rejected", -1);
     if (coax_trim(c, ct, z, NULL) != COAX_ERROR_NULL) return fail("NULL output not rejected", -1);
+    uint64_t other;
+    if (coax_case_builtin("\xff\xfe", &other) != COAX_ERROR_UTF8) return fail("non-UTF-8 not rejected", -1);
+    if (coax_case_from_toml("[rotor]\nblades = 0\n", NULL, &other) != COAX_ERROR_INPUT)
+        return fail("invalid case not rejected", -1);
+    if (strstr(coax_last_error(), "operating") == NULL && strstr(coax_last_error(), "blades") == NULL)
+        return fail("error message names no field", -1);
 
     char *json = NULL;
     rc = coax_trim_json(c, ct, z, &json);
