@@ -5,7 +5,7 @@
 
 use arbitrary::Arbitrary;
 use coax_bemt::inflow::{PaperCoupling, UpperPrefactor};
-use coax_bemt::models::{Chord, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist};
+use coax_bemt::models::{Chord, CoaxialMethod, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist};
 use coax_bemt::wake::Landgrebe;
 use coax_bemt::{CoaxialRotor, SolverSettings};
 use libfuzzer_sys::fuzz_target;
@@ -30,6 +30,7 @@ struct Input {
     z_over_d: f64,
     climb: f64,
     collectives: [f64; 2],
+    method: u8,
 }
 
 fuzz_target!(|inp: Input| {
@@ -63,6 +64,12 @@ fuzz_target!(|inp: Input| {
     settings.coupling.max_sweeps = 60;
     settings.trim.max_iterations = 6;
     settings.trim.max_evaluations = 40;
+    settings.newton.max_iterations = 10;
+    settings.method = match inp.method % 3 {
+        0 => CoaxialMethod::NestedThenNewton,
+        1 => CoaxialMethod::Newton,
+        _ => CoaxialMethod::Nested,
+    };
     if let Ok(s) = pair.solve_at_collectives(inp.collectives, inp.z_over_d, inp.climb, &settings) {
         assert!(s.upper.ct.is_finite() && s.lower.ct.is_finite() && s.upper.cp.is_finite());
         assert!(s.upper_sections.inflow.iter().all(|x| x.is_finite()));

@@ -22,6 +22,10 @@ pub struct Newton<T> {
     /// Relative forward-difference step, used only for problems without a
     /// Jacobian (default √ε).
     pub fd_step: T,
+    /// The largest system attempted (default 1602 unknowns: 800 stations
+    /// per rotor, a 20 MB Jacobian); larger ones stop at the start instead
+    /// of allocating n² entries.
+    pub max_dimension: usize,
 }
 
 impl<T: Real> Default for Newton<T> {
@@ -31,6 +35,7 @@ impl<T: Real> Default for Newton<T> {
             max_iterations: 40,
             max_backtracks: 30,
             fd_step: T::epsilon().sqrt(),
+            max_dimension: 1602,
         }
     }
 }
@@ -92,6 +97,22 @@ impl<T: Real> TrimSolver<T> for Newton<T> {
         let n = problem.dim();
         let mut x = x0.to_vec();
         let mut f = vec![T::zero(); n];
+        if n > self.max_dimension || x.len() != n {
+            let why = format!(
+                "{n} unknowns ({} given) exceed the dense solver's max_dimension {}",
+                x.len(),
+                self.max_dimension
+            );
+            return TrimOutcome {
+                residual_norm: T::zero(),
+                x,
+                residual: f,
+                iterations: 0,
+                evaluations: 0,
+                history: vec![],
+                stop: StopReason::StartFailed(why),
+            };
+        }
         let mut jacobian = vec![T::zero(); n * n];
         let mut evaluations = 0;
         let outcome = |x: Vec<T>, f: Vec<T>, it, ev, history: Vec<T>, stop| TrimOutcome {
@@ -251,5 +272,14 @@ mod tests {
         let out = Newton::default().solve(&mut NoRoot, &[0.3]);
         assert_ne!(out.stop, StopReason::Converged);
         assert!(out.iterations <= Newton::<f64>::default().max_iterations);
+        let small = Newton {
+            max_dimension: 1,
+            ..Newton::default()
+        };
+        let out = small.solve(&mut Quadratic { exact: true }, &[1.3, 1.6]);
+        assert!(
+            matches!(out.stop, StopReason::StartFailed(ref w) if w.contains("max_dimension")),
+            "{out:?}"
+        );
     }
 }
