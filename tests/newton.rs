@@ -199,3 +199,54 @@ fn a_newton_sweep_matches_the_nested_sweep() {
         );
     }
 }
+
+#[test]
+fn the_structured_newton_step_equals_the_dense_one() {
+    use coax_bemt::{CoaxialRotor, cases};
+    // Equal grids, and unequal ones (20 upper, 33 lower stations) whose
+    // Schur band is wider.
+    let equal = cases::ramasamy::<f64>(24).unwrap();
+    let a = cases::ramasamy::<f64>(20).unwrap();
+    let b = cases::ramasamy::<f64>(33).unwrap();
+    let unequal = CoaxialRotor::new(a.upper.clone(), b.lower.clone(), a.wake, a.coupling, 0.78).unwrap();
+    for (name, pair, ct, z) in [
+        ("equal", &equal, 0.012, 0.25),
+        ("equal, close", &equal, 0.014, 0.02),
+        ("unequal", &unequal, 0.012, 0.25),
+    ] {
+        let s = coax_bemt::SolverSettings {
+            method: CoaxialMethod::Nested,
+            ..Default::default()
+        };
+        let t = pair.trim(ct, z, 0.0, &s).unwrap();
+        let sol = &t.solution;
+        let mut x: Vec<f64> = sol.upper_sections.inflow.clone();
+        x.extend_from_slice(&sol.lower_sections.inflow);
+        x.push(sol.upper.collective_deg.to_radians());
+        x.push(sol.lower.collective_deg.to_radians());
+        for (i, v) in x.iter_mut().enumerate() {
+            *v *= 1.0 + 0.01 * ((i as f64) * 0.7).sin();
+        }
+        let n = x.len();
+        let mut r = MonolithicResidual::trimmed(pair, TrimTarget::TorqueBalance, ct, z, 0.0);
+        let (mut f, mut step) = (vec![0.0; n], vec![0.0; n]);
+        assert!(
+            r.evaluate_with_step(&x, &mut f, &mut step).unwrap(),
+            "{name}: structured step refused"
+        );
+        let mut jac = vec![0.0; n * n];
+        let mut f2 = vec![0.0; n];
+        assert!(r.evaluate_with_jacobian(&x, &mut f2, &mut jac).unwrap());
+        assert_eq!(f, f2);
+        assert!(coax_bemt::trim::invert_in_place(n, &mut jac));
+        let scale = step.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for i in 0..n {
+            let dense = -(0..n).map(|k| jac[i * n + k] * f[k]).sum::<f64>();
+            assert!(
+                (dense - step[i]).abs() <= 1e-9 * scale,
+                "{name}: entry {i}: dense {dense} structured {}",
+                step[i]
+            );
+        }
+    }
+}

@@ -220,6 +220,317 @@ impl<T: Real> StationResidual<T> {
     }
 }
 
+/// The Jacobian of the monolithic system in the structure the physics
+/// gives it: over the station inflows it is diagonal within each rotor
+/// plus two interpolation neighbours in the other rotor (S), plus the
+/// rank-one term that K_u(C_Tu) puts in every row (∂R/∂K_u times
+/// ∂K_u/∂x); then two collective columns and two dense trim rows.
+#[derive(Debug, Clone)]
+struct Linearization<T> {
+    nu: usize,
+    nl: usize,
+    trimmed: bool,
+    /// ∂R_k/∂λ_k.
+    diag: Vec<T>,
+    /// Up to two (column, ∂R_k/∂λ_column) entries in the other rotor.
+    neighbours: Vec<[(usize, T); 2]>,
+    /// ∂R_k/∂θ_u, ∂R_k/∂θ_l, not counting the K_u term.
+    theta: Vec<[T; 2]>,
+    /// ∂R_k/∂K_u.
+    dr_dk: Vec<T>,
+    /// ∂K_u/∂λ (zero for the lower rotor's inflows).
+    dk_dinflow: Vec<T>,
+    /// ∂K_u/∂θ_u.
+    dk_dtheta: T,
+    /// The trim rows over the inflows and over the collectives.
+    trim_inflow: [Vec<T>; 2],
+    trim_theta: [[T; 2]; 2],
+}
+
+impl<T: Real> Default for Linearization<T> {
+    fn default() -> Self {
+        let z = T::zero();
+        Self {
+            nu: 0,
+            nl: 0,
+            trimmed: false,
+            diag: Vec::new(),
+            neighbours: Vec::new(),
+            theta: Vec::new(),
+            dr_dk: Vec::new(),
+            dk_dinflow: Vec::new(),
+            dk_dtheta: z,
+            trim_inflow: [Vec::new(), Vec::new()],
+            trim_theta: [[z, z], [z, z]],
+        }
+    }
+}
+
+impl<T: Real> Linearization<T> {
+    /// Zeroes every entry for a system of `nu` + `nl` stations.
+    fn reset(&mut self, nu: usize, nl: usize, trimmed: bool) {
+        let (n, z) = (nu + nl, T::zero());
+        self.nu = nu;
+        self.nl = nl;
+        self.trimmed = trimmed;
+        for v in [&mut self.diag, &mut self.dr_dk, &mut self.dk_dinflow] {
+            v.clear();
+            v.resize(n, z);
+        }
+        self.neighbours.clear();
+        self.neighbours.resize(n, [(0, z), (0, z)]);
+        self.theta.clear();
+        self.theta.resize(n, [z, z]);
+        for v in &mut self.trim_inflow {
+            v.clear();
+            v.resize(n, z);
+        }
+        self.dk_dtheta = z;
+        self.trim_theta = [[z, z], [z, z]];
+    }
+
+    fn dim(&self) -> usize {
+        self.nu + self.nl + if self.trimmed { 2 } else { 0 }
+    }
+
+    /// The dense Jacobian, row-major.
+    fn expand(&self, jac: &mut [T]) {
+        let (m, n) = (self.nu + self.nl, self.dim());
+        jac.iter_mut().for_each(|v| *v = T::zero());
+        for k in 0..m {
+            let row = &mut jac[k * n..(k + 1) * n];
+            row[k] += self.diag[k];
+            for (c, v) in self.neighbours[k] {
+                row[c] += v;
+            }
+            for (c, d) in self.dk_dinflow.iter().enumerate() {
+                row[c] += self.dr_dk[k] * *d;
+            }
+            if self.trimmed {
+                row[m] += self.theta[k][0] + self.dr_dk[k] * self.dk_dtheta;
+                row[m + 1] += self.theta[k][1];
+            }
+        }
+        if self.trimmed {
+            for t in 0..2 {
+                let row = &mut jac[(m + t) * n..(m + t + 1) * n];
+                row[..m].copy_from_slice(&self.trim_inflow[t]);
+                row[m] = self.trim_theta[t][0];
+                row[m + 1] = self.trim_theta[t][1];
+            }
+        }
+    }
+
+    /// J·v, from the structure.
+    fn apply(&self, v: &[T], out: &mut [T]) {
+        let m = self.nu + self.nl;
+        let dk = (0..m).fold(T::zero(), |a, c| a + self.dk_dinflow[c] * v[c])
+            + if self.trimmed {
+                self.dk_dtheta * v[m]
+            } else {
+                T::zero()
+            };
+        for k in 0..m {
+            let mut acc = self.diag[k] * v[k] + self.dr_dk[k] * dk;
+            for (c, w) in self.neighbours[k] {
+                acc += w * v[c];
+            }
+            if self.trimmed {
+                acc += self.theta[k][0] * v[m] + self.theta[k][1] * v[m + 1];
+            }
+            out[k] = acc;
+        }
+        if self.trimmed {
+            for t in 0..2 {
+                out[m + t] = (0..m).fold(T::zero(), |a, c| a + self.trim_inflow[t][c] * v[c])
+                    + self.trim_theta[t][0] * v[m]
+                    + self.trim_theta[t][1] * v[m + 1];
+            }
+        }
+    }
+
+    /// The Newton step −J⁻¹f by the structure: S = [[D_u, E_ul], [E_lu,
+    /// D_l]] (D diagonal, E two entries a row) is solved through its Schur
+    /// complement on the lower rotor, M = D_l − E_lu D_u⁻¹ E_ul, a band
+    /// matrix factored without pivoting; the K_u rank-one term and the
+    /// collectives are eliminated through a 3 × 3 system (Woodbury). O(N b²)
+    /// for a band half-width b (about 2 for equal grids). `None` when a
+    /// pivot vanishes or the band is wide; the caller then factors J densely.
+    fn step(&self, f: &[T]) -> Option<Vec<T>> {
+        let (nu, nl) = (self.nu, self.nl);
+        let m = nu + nl;
+        // M's band: lower row j couples to lower k through upper neighbours.
+        let mut half = 0usize;
+        for j in 0..nl {
+            for (c, w) in self.neighbours[nu + j] {
+                if w == T::zero() {
+                    continue;
+                }
+                for (k, v) in self.neighbours[c] {
+                    if v != T::zero() {
+                        half = half.max((k - nu).abs_diff(j));
+                    }
+                }
+            }
+        }
+        if half > 16 || self.diag[..nu].iter().any(|d| !(d.abs() > T::zero())) {
+            return None;
+        }
+        let width = 2 * half + 1;
+        let mut band = vec![T::zero(); nl * width]; // band[j][half + k − j]
+        for j in 0..nl {
+            band[j * width + half] += self.diag[nu + j];
+            for (c, w) in self.neighbours[nu + j] {
+                if w == T::zero() {
+                    continue;
+                }
+                for (k, v) in self.neighbours[c] {
+                    let col = k - nu;
+                    band[j * width + (half + col) - j] -= w * v / self.diag[c];
+                }
+            }
+        }
+        // LU of the band in place (no pivoting).
+        let scale = band.iter().fold(T::zero(), |a, v| a.max(v.abs()));
+        for p in 0..nl {
+            let pivot = band[p * width + half];
+            if !(pivot.abs() > T::from_f64(1e-10) * scale) {
+                return None;
+            }
+            for i in p + 1..(p + half + 1).min(nl) {
+                let l = band[i * width + half + p - i] / pivot;
+                band[i * width + half + p - i] = l;
+                for c in p + 1..(p + half + 1).min(nl) {
+                    let u = band[p * width + half + c - p];
+                    band[i * width + half + c - i] -= l * u;
+                }
+            }
+        }
+        // S⁻¹ b for one right-hand side.
+        let solve_s = |b: &[T]| -> Vec<T> {
+            let mut y = vec![T::zero(); m];
+            // Lower right-hand side of the Schur system: b_l − E_lu D_u⁻¹ b_u.
+            let mut z: Vec<T> = (0..nl)
+                .map(|j| {
+                    let mut v = b[nu + j];
+                    for (c, w) in self.neighbours[nu + j] {
+                        v -= w * b[c] / self.diag[c];
+                    }
+                    v
+                })
+                .collect();
+            for i in 0..nl {
+                for p in i.saturating_sub(half)..i {
+                    let l = band[i * width + half + p - i];
+                    let zp = z[p];
+                    z[i] -= l * zp;
+                }
+            }
+            for i in (0..nl).rev() {
+                for c in i + 1..(i + half + 1).min(nl) {
+                    let u = band[i * width + half + c - i];
+                    let zc = z[c];
+                    z[i] -= u * zc;
+                }
+                z[i] /= band[i * width + half];
+            }
+            y[nu..m].copy_from_slice(&z);
+            for i in 0..nu {
+                let mut v = b[i];
+                for (c, w) in self.neighbours[i] {
+                    v -= w * y[c];
+                }
+                y[i] = v / self.diag[i];
+            }
+            y
+        };
+        let fl = &f[..m];
+        let a = solve_s(fl);
+        let b = solve_s(&self.dr_dk);
+        let theta_cols: Vec<Vec<T>> = if self.trimmed {
+            (0..2)
+                .map(|t| solve_s(&self.theta.iter().map(|c| c[t]).collect::<Vec<_>>()))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let dot = |u: &[T], v: &[T]| u.iter().zip(v).fold(T::zero(), |acc, (x, y)| acc + *x * *y);
+        // Unknowns of the small system: s = ∂K_u/∂x · Δx, then Δθ_u, Δθ_l.
+        // y = −a − b s − Σ C_t Δθ_t (Δλ), with
+        //   (1 + v·b) s + Σ (v·C_t − v_θ,t) Δθ_t = −v·a
+        //   (T_r·b) s + Σ (T_r·C_t − T_θ,rt) Δθ_t = f_r − T_r·a.
+        let v = &self.dk_dinflow;
+        let k = if self.trimmed { 3 } else { 1 };
+        let mut sys = vec![T::zero(); k * (k + 1)];
+        sys[0] = T::one() + dot(v, &b);
+        sys[k] = -dot(v, &a);
+        if self.trimmed {
+            let vth = [self.dk_dtheta, T::zero()];
+            for t in 0..2 {
+                sys[1 + t] = dot(v, &theta_cols[t]) - vth[t];
+            }
+            for r in 0..2 {
+                let row = (1 + r) * (k + 1);
+                sys[row] = dot(&self.trim_inflow[r], &b);
+                for t in 0..2 {
+                    sys[row + 1 + t] = dot(&self.trim_inflow[r], &theta_cols[t]) - self.trim_theta[r][t];
+                }
+                sys[row + k] = f[m + r] - dot(&self.trim_inflow[r], &a);
+            }
+        }
+        let small = solve_small(k, &mut sys)?;
+        let mut step = vec![T::zero(); self.dim()];
+        for i in 0..m {
+            let mut y = -a[i] - b[i] * small[0];
+            for t in 0..theta_cols.len() {
+                y -= theta_cols[t][i] * small[1 + t];
+            }
+            step[i] = y;
+        }
+        if self.trimmed {
+            step[m] = small[1];
+            step[m + 1] = small[2];
+        }
+        step.iter().all(|x| x.is_finite()).then_some(step)
+    }
+}
+
+/// Gaussian elimination with partial pivoting on a k × (k + 1) augmented
+/// system (k ≤ 3); `None` when singular.
+fn solve_small<T: Real>(k: usize, a: &mut [T]) -> Option<Vec<T>> {
+    let w = k + 1;
+    for p in 0..k {
+        let best = (p..k).max_by(|&i, &j| {
+            a[i * w + p]
+                .abs()
+                .partial_cmp(&a[j * w + p].abs())
+                .unwrap_or(std::cmp::Ordering::Equal)
+        })?;
+        if !(a[best * w + p].abs() > T::zero()) {
+            return None;
+        }
+        for c in 0..w {
+            a.swap(p * w + c, best * w + c);
+        }
+        for i in p + 1..k {
+            let l = a[i * w + p] / a[p * w + p];
+            for c in p..w {
+                let u = a[p * w + c];
+                a[i * w + c] -= l * u;
+            }
+        }
+    }
+    let mut x = vec![T::zero(); k];
+    for i in (0..k).rev() {
+        let mut v = a[i * w + k];
+        for c in i + 1..k {
+            v -= a[i * w + c] * x[c];
+        }
+        x[i] = v / a[i * w + i];
+    }
+    Some(x)
+}
+
 /// The monolithic residual of a coaxial pair at one separation, for
 /// [`crate::trim::Newton`] (or any [`crate::traits::TrimSolver`]).
 pub struct MonolithicResidual<'a, T: Real, P, L, W, C> {
@@ -232,6 +543,7 @@ pub struct MonolithicResidual<'a, T: Real, P, L, W, C> {
     collectives: [T; 2],
     upper: RotorLocals<T>,
     lower: RotorLocals<T>,
+    lin: Linearization<T>,
 }
 
 /// K_u and its derivatives with respect to C_Tu and θ_u.
@@ -292,6 +604,7 @@ where
             collectives,
             upper: RotorLocals::empty(),
             lower: RotorLocals::empty(),
+            lin: Linearization::default(),
         }
     }
 
@@ -352,13 +665,9 @@ where
         })
     }
 
-    /// Evaluates R (and, when `jacobian` is given, ∂R/∂x row-major).
-    fn assemble(
-        &mut self,
-        x: &[T],
-        f: &mut [T],
-        mut jacobian: Option<&mut [T]>,
-    ) -> Result<(), ResidualFailure> {
+    /// Evaluates R at `x`; with `linearize`, also ∂R/∂x into `self.lin`
+    /// in its structured form ([`Linearization`]).
+    fn assemble(&mut self, x: &[T], f: &mut [T], linearize: bool) -> Result<(), ResidualFailure> {
         let rotor = self.rotor;
         let (nu, nl) = self.sizes();
         let n = x.len();
@@ -376,23 +685,19 @@ where
         let k = self.contraction(self.upper.ct, theta_u)?;
         let mut roots_u = std::mem::take(&mut self.upper.has_root);
         let mut roots_l = std::mem::take(&mut self.lower.has_root);
+        let mut lin = std::mem::take(&mut self.lin);
         let (up, lo) = (&self.upper, &self.lower);
         let (gu, gl) = (rotor.upper.grid(), rotor.lower.grid());
         let (climb, kt) = (self.climb, rotor.far_wake_contraction());
-        let (iu, il) = (n.wrapping_sub(2), n.wrapping_sub(1)); // collective columns
-        if let Some(j) = jacobian.as_deref_mut() {
-            j.iter_mut().for_each(|v| *v = T::zero());
-        }
-        // ∂K_u/∂x: through C_Tu (every upper λ and θ_u) and the twist.
-        let dk = |col: usize| -> T {
-            if col < nu {
-                k.dthrust * up.dct_dinflow(col, gu)
-            } else if trimmed && col == iu {
-                k.dthrust * up.dct_dtheta + k.dtheta
-            } else {
-                T::zero()
+        let (iu, il) = (n.wrapping_sub(2), n.wrapping_sub(1));
+        if linearize {
+            lin.reset(nu, nl, trimmed);
+            // ∂K_u/∂x: through C_Tu (every upper λ and θ_u) and the twist.
+            for i in 0..nu {
+                lin.dk_dinflow[i] = k.dthrust * up.dct_dinflow(i, gu);
             }
-        };
+            lin.dk_dtheta = k.dthrust * up.dct_dtheta + k.dtheta;
+        }
         // Upper stations (eq. 18 or the chosen model).
         for i in 0..nu {
             let r = gu.r[i];
@@ -415,42 +720,33 @@ where
             let s = station_residual(lam_u[i], &c, loading, up.tip[i]);
             f[i] = s.value;
             roots_u[i] = !(s.radicand < T::zero());
-            let Some(jac) = jacobian.as_deref_mut() else {
+            if !linearize {
                 continue;
-            };
+            }
             let d = rotor.coupling.upper_station_partials(&input);
-            let row = &mut jac[i * n..(i + 1) * n];
             // Own inflow: directly, through T/F, and as the own induced input.
             let (ti, fi) = (loading, up.tip[i]);
             let ds_dl = up.dq_dinflow[i] / r / fi - ti / (fi * fi) * up.dtip_dinflow[i];
-            row[i] += T::one() + s.along(&d.own_induced) + s.dr_ds * ds_dl;
-            if trimmed {
-                row[iu] += s.dr_ds * up.dq_dtheta[i] / r / fi;
-            }
+            lin.diag[i] = T::one() + s.along(&d.own_induced) + s.dr_ds * ds_dl;
+            lin.theta[i][0] = s.dr_ds * up.dq_dtheta[i] / r / fi;
             // The lower rotor's data at r_l.
             let (a_load, a_inflow, a_tip) = (
                 s.along(&d.lower_loading),
                 s.along(&d.lower_inflow),
                 s.along(&d.lower_tip_loss),
             );
-            for (j, wj) in [(w.j0, w.w0), (w.j1, w.w1)] {
+            for (slot, (j, wj)) in [(w.j0, w.w0), (w.j1, w.w1)].into_iter().enumerate() {
+                let mut v = a_inflow * wj + a_tip * wj * lo.dtip_dinflow[j];
                 if in_span {
-                    row[nu + j] += a_load * wj / r_l * lo.dq_dinflow[j];
-                    if trimmed {
-                        row[il] += a_load * wj / r_l * lo.dq_dtheta[j];
-                    }
+                    v += a_load * wj / r_l * lo.dq_dinflow[j];
+                    lin.theta[i][1] += a_load * wj / r_l * lo.dq_dtheta[j];
                 }
-                row[nu + j] += a_inflow * wj + a_tip * wj * lo.dtip_dinflow[j];
+                lin.neighbours[i][slot] = (nu + j, v);
             }
             // K_u: directly and through r_l = K_u r.
             let dload_dr = (dq_at - q_at / r_l) / r_l;
-            let g_k = s.along(&d.contraction)
+            lin.dr_dk[i] = s.along(&d.contraction)
                 + r * (a_load * dload_dr + a_inflow * w.slope(lam_l) + a_tip * w.slope(&lo.tip));
-            if g_k != T::zero() {
-                for (col, v) in row.iter_mut().enumerate() {
-                    *v += g_k * dk(col);
-                }
-            }
         }
         // Lower stations (eq. 19 or the chosen model).
         let wake_edge = k.value * gu.tip_radius;
@@ -488,17 +784,15 @@ where
             let s = station_residual(lam_l[j], &c, loading, lo.tip[j]);
             f[nu + j] = s.value;
             roots_l[j] = !(s.radicand < T::zero());
-            let Some(jac) = jacobian.as_deref_mut() else {
+            if !linearize {
                 continue;
-            };
+            }
+            let row = nu + j;
             let d = rotor.coupling.lower_station_partials(&input);
-            let row = &mut jac[(nu + j) * n..(nu + j + 1) * n];
             let (tj, fj) = (loading, lo.tip[j]);
             let ds_dl = lo.dq_dinflow[j] / r / fj - tj / (fj * fj) * lo.dtip_dinflow[j];
-            row[nu + j] += T::one() + s.dr_ds * ds_dl;
-            if trimmed {
-                row[il] += s.dr_ds * lo.dq_dtheta[j] / r / fj;
-            }
+            lin.diag[row] = T::one() + s.dr_ds * ds_dl;
+            lin.theta[row][1] = s.dr_ds * lo.dq_dtheta[j] / r / fj;
             let mut g_k = s.along(&d.contraction);
             if inside {
                 let (a_load, a_ind, a_tip) = (
@@ -506,24 +800,19 @@ where
                     s.along(&d.upper_induced),
                     s.along(&d.upper_tip_loss),
                 );
-                for (m, wm) in [(w.j0, w.w0), (w.j1, w.w1)] {
+                for (slot, (m, wm)) in [(w.j0, w.w0), (w.j1, w.w1)].into_iter().enumerate() {
+                    let mut v = a_ind * wm + a_tip * wm * up.dtip_dinflow[m];
                     if in_span {
-                        row[m] += a_load * wm / r_u * up.dq_dinflow[m];
-                        if trimmed {
-                            row[iu] += a_load * wm / r_u * up.dq_dtheta[m];
-                        }
+                        v += a_load * wm / r_u * up.dq_dinflow[m];
+                        lin.theta[row][0] += a_load * wm / r_u * up.dq_dtheta[m];
                     }
-                    row[m] += a_ind * wm + a_tip * wm * up.dtip_dinflow[m];
+                    lin.neighbours[row][slot] = (m, v);
                 }
                 let dload_dr = (dq_at - q_at / r_u) / r_u;
                 let dru_dk = -r / (k.value * k.value);
                 g_k += dru_dk * (a_load * dload_dr + a_ind * w.slope(lam_u) + a_tip * w.slope(&up.tip));
             }
-            if g_k != T::zero() {
-                for (col, v) in row.iter_mut().enumerate() {
-                    *v += g_k * dk(col);
-                }
-            }
+            lin.dr_dk[row] = g_k;
         }
         self.upper.has_root = roots_u;
         self.lower.has_root = roots_l;
@@ -536,34 +825,31 @@ where
                 TrimTarget::ThrustRatio(ratio) => up.ct - ratio * lo.ct,
             };
             f[il] = up.ct + lo.ct - ct_required;
-            if let Some(jac) = jacobian {
-                let (a, b) = (iu * n, il * n);
+            if linearize {
                 for i in 0..nu {
                     let dct = up.dq_dinflow[i] * gu.dr;
-                    jac[a + i] = match target {
+                    lin.trim_inflow[0][i] = match target {
                         TrimTarget::TorqueBalance => up.dcp_dinflow[i],
                         TrimTarget::ThrustRatio(_) => dct,
                     };
-                    jac[b + i] = dct;
+                    lin.trim_inflow[1][i] = dct;
                 }
                 for j in 0..nl {
                     let dct = lo.dq_dinflow[j] * gl.dr;
-                    jac[a + nu + j] = match target {
+                    lin.trim_inflow[0][nu + j] = match target {
                         TrimTarget::TorqueBalance => -lo.dcp_dinflow[j],
                         TrimTarget::ThrustRatio(ratio) => -ratio * dct,
                     };
-                    jac[b + nu + j] = dct;
+                    lin.trim_inflow[1][nu + j] = dct;
                 }
-                let (du, dl) = match target {
-                    TrimTarget::TorqueBalance => (up.dcp_dtheta, -lo.dcp_dtheta),
-                    TrimTarget::ThrustRatio(ratio) => (up.dct_dtheta, -ratio * lo.dct_dtheta),
+                lin.trim_theta[0] = match target {
+                    TrimTarget::TorqueBalance => [up.dcp_dtheta, -lo.dcp_dtheta],
+                    TrimTarget::ThrustRatio(ratio) => [up.dct_dtheta, -ratio * lo.dct_dtheta],
                 };
-                jac[a + iu] = du;
-                jac[a + il] = dl;
-                jac[b + iu] = up.dct_dtheta;
-                jac[b + il] = lo.dct_dtheta;
+                lin.trim_theta[1] = [up.dct_dtheta, lo.dct_dtheta];
             }
         }
+        self.lin = lin;
         Ok(())
     }
 
@@ -572,7 +858,7 @@ where
     /// coupling iteration would leave it at its fixed point.
     pub fn state(&mut self, x: &[T]) -> Result<CoaxialState<T>, ResidualFailure> {
         let mut f = vec![T::zero(); x.len()];
-        self.assemble(x, &mut f, None)?;
+        self.assemble(x, &mut f, false)?;
         let (nu, nl) = self.sizes();
         let [theta_u, _] = self.collectives(x);
         let contraction = self.contraction(self.upper.ct, theta_u)?.value;
@@ -635,7 +921,7 @@ where
     }
 
     fn evaluate(&mut self, x: &[T], f: &mut [T]) -> Result<(), ResidualFailure> {
-        self.assemble(x, f, None)
+        self.assemble(x, f, false)
     }
 
     /// Rounding of the station sums: 256 ε √n times a typical inflow (0.1).
@@ -649,7 +935,28 @@ where
         f: &mut [T],
         jacobian: &mut [T],
     ) -> Result<bool, ResidualFailure> {
-        self.assemble(x, f, Some(jacobian)).map(|_| true)
+        self.assemble(x, f, true)?;
+        self.lin.expand(jacobian);
+        Ok(true)
+    }
+
+    /// The Newton step by the Jacobian's structure ([`Linearization::step`]),
+    /// accepted only when J·step + F is at rounding level; otherwise
+    /// `Ok(false)`, and the solver factors the dense Jacobian.
+    fn evaluate_with_step(&mut self, x: &[T], f: &mut [T], step: &mut [T]) -> Result<bool, ResidualFailure> {
+        self.assemble(x, f, true)?;
+        let Some(s) = self.lin.step(f) else {
+            return Ok(false);
+        };
+        let mut r = vec![T::zero(); f.len()];
+        self.lin.apply(&s, &mut r);
+        let norm = |v: &[T]| v.iter().fold(T::zero(), |a, x| a + *x * *x).sqrt();
+        r.iter_mut().zip(f.iter()).for_each(|(a, b)| *a += *b);
+        if !(norm(&r) <= T::from_f64(1e-9) * norm(f) + T::epsilon() * T::from_f64(1e-3)) {
+            return Ok(false);
+        }
+        step.copy_from_slice(&s);
+        Ok(true)
     }
 }
 

@@ -36,6 +36,18 @@ pub trait Residual<T: Real> {
     ) -> Result<bool, ResidualFailure> {
         Ok(false)
     }
+    /// Evaluates F into `f` and the Newton step −J⁻¹F into `step` by the
+    /// problem's own linear algebra (a structured Jacobian solved in O(n),
+    /// say) and returns `Ok(true)`. The default returns `Ok(false)` without
+    /// writing; Newton then uses [`Residual::evaluate_with_jacobian`].
+    fn evaluate_with_step(
+        &mut self,
+        _x: &[T],
+        _f: &mut [T],
+        _step: &mut [T],
+    ) -> Result<bool, ResidualFailure> {
+        Ok(false)
+    }
 }
 
 /// Why a trim solver stopped.

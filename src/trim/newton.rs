@@ -41,17 +41,29 @@ impl<T: Real> Default for Newton<T> {
 }
 
 impl<T: Real> Newton<T> {
-    /// F and J at x: the problem's Jacobian, or forward differences.
+    /// F at x and either the Newton step (the problem's own, `have_step`)
+    /// or J: the problem's Jacobian, or forward differences.
+    #[allow(clippy::too_many_arguments)]
     fn linearize<R: Residual<T>>(
         &self,
         problem: &mut R,
         x: &[T],
         f: &mut [T],
         jacobian: &mut [T],
+        step: &mut [T],
+        have_step: &mut bool,
         evaluations: &mut usize,
     ) -> bool {
         let n = x.len();
         *evaluations += 1;
+        match problem.evaluate_with_step(x, f, step) {
+            Ok(true) => {
+                *have_step = true;
+                return all_finite(f) && all_finite(step);
+            }
+            Ok(false) => *have_step = false,
+            Err(_) => return false,
+        }
         match problem.evaluate_with_jacobian(x, f, jacobian) {
             Ok(true) => return all_finite(f) && all_finite(jacobian),
             Ok(false) => {}
@@ -128,7 +140,17 @@ impl<T: Real> TrimSolver<T> for Newton<T> {
             let stop = StopReason::StartFailed("non-finite start".into());
             return outcome(x, f, 0, 0, vec![], stop);
         }
-        if !self.linearize(problem, &x, &mut f, &mut jacobian, &mut evaluations) {
+        let mut step = vec![T::zero(); n];
+        let mut have_step = false;
+        if !self.linearize(
+            problem,
+            &x,
+            &mut f,
+            &mut jacobian,
+            &mut step,
+            &mut have_step,
+            &mut evaluations,
+        ) {
             let stop = StopReason::StartFailed("the residual could not be evaluated at the start".into());
             return outcome(x, f, 0, evaluations, vec![], stop);
         }
@@ -140,27 +162,41 @@ impl<T: Real> TrimSolver<T> for Newton<T> {
             if norm < tolerance {
                 return outcome(x, f, iteration, evaluations, history, StopReason::Converged);
             }
-            let Some(step) = Self::newton_step(n, &jacobian, &f) else {
-                return outcome(
-                    x,
-                    f,
-                    iteration,
-                    evaluations,
-                    history,
-                    StopReason::SingularJacobian,
-                );
-            };
+            if !have_step {
+                let Some(s) = Self::newton_step(n, &jacobian, &f) else {
+                    let stop = StopReason::SingularJacobian;
+                    return outcome(x, f, iteration, evaluations, history, stop);
+                };
+                step.copy_from_slice(&s);
+            }
             let mut t = T::one();
             let mut accepted = false;
-            for _ in 0..=self.max_backtracks {
+            // With the problem's own (structured) step, the full step's
+            // trial linearizes at once: accepted, it is the next iterate's
+            // F and step; rejected, little is lost.
+            let mut linearized = false;
+            let (mut step_new, mut have_new) = (vec![T::zero(); if have_step { n } else { 0 }], false);
+            for attempt in 0..=self.max_backtracks {
                 for i in 0..n {
                     xn[i] = x[i] + t * step[i];
                 }
-                evaluations += 1;
-                if problem.evaluate(&xn, &mut fnew).is_ok()
-                    && all_finite(&fnew)
-                    && norm2(&fnew) < (T::one() - T::from_f64(1e-4) * t) * norm
-                {
+                let ok = if attempt == 0 && have_step {
+                    linearized = self.linearize(
+                        problem,
+                        &xn,
+                        &mut fnew,
+                        &mut jacobian,
+                        &mut step_new,
+                        &mut have_new,
+                        &mut evaluations,
+                    );
+                    linearized
+                } else {
+                    evaluations += 1;
+                    linearized = false;
+                    problem.evaluate(&xn, &mut fnew).is_ok() && all_finite(&fnew)
+                };
+                if ok && norm2(&fnew) < (T::one() - T::from_f64(1e-4) * t) * norm {
                     accepted = true;
                     break;
                 }
@@ -170,7 +206,23 @@ impl<T: Real> TrimSolver<T> for Newton<T> {
                 return outcome(x, f, iteration, evaluations, history, StopReason::NoProgress);
             }
             x.copy_from_slice(&xn);
-            if !self.linearize(problem, &x, &mut f, &mut jacobian, &mut evaluations) {
+            if linearized && have_new {
+                f.copy_from_slice(&fnew);
+                step.copy_from_slice(&step_new);
+                have_step = true;
+            } else if linearized {
+                // The trial fell back to the dense Jacobian (now in `jacobian`).
+                f.copy_from_slice(&fnew);
+                have_step = false;
+            } else if !self.linearize(
+                problem,
+                &x,
+                &mut f,
+                &mut jacobian,
+                &mut step,
+                &mut have_step,
+                &mut evaluations,
+            ) {
                 // The point evaluated a moment ago; keep its residual.
                 f.copy_from_slice(&fnew);
                 return outcome(x, f, iteration + 1, evaluations, history, StopReason::NoProgress);
