@@ -61,7 +61,10 @@ fn builtin_toml(name: &str) -> PyResult<String> {
 /// The names of the built-in cases.
 #[pyfunction]
 fn builtin_names() -> Vec<String> {
-    coax_bemt::case::BUILTIN.iter().map(|(n, _, _)| n.to_string()).collect()
+    coax_bemt::case::BUILTIN
+        .iter()
+        .map(|(n, _, _)| n.to_string())
+        .collect()
 }
 
 /// A trimmed point as `trim --json` prints it.
@@ -83,7 +86,13 @@ fn trim(
 /// The case's sweeps as `sweep --json` prints them.
 #[pyfunction]
 #[pyo3(signature = (text, format, base_dir=None, sections=false))]
-fn sweep(py: Python<'_>, text: &str, format: &str, base_dir: Option<&str>, sections: bool) -> PyResult<String> {
+fn sweep(
+    py: Python<'_>,
+    text: &str,
+    format: &str,
+    base_dir: Option<&str>,
+    sections: bool,
+) -> PyResult<String> {
     let case = build(text, format, base_dir)?;
     let j = py.detach(|| case.sweep_json(sections)).map_err(solve_error)?;
     to_json(&j)
@@ -101,7 +110,9 @@ fn single(
     ct: Option<f64>,
 ) -> PyResult<String> {
     let case = build(text, format, base_dir)?;
-    let j = py.detach(|| case.single_json(pitch_deg, ct)).map_err(solve_error)?;
+    let j = py
+        .detach(|| case.single_json(pitch_deg, ct))
+        .map_err(solve_error)?;
     to_json(&j)
 }
 
