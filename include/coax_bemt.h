@@ -15,6 +15,7 @@
 #ifndef COAX_BEMT_H
 #define COAX_BEMT_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #ifdef __cplusplus
@@ -70,7 +71,7 @@ typedef struct CoaxTrimResult {
     CoaxRotorResult lower;
     uint32_t trim_iterations;
     uint32_t coupling_sweeps;
-    uint32_t solved_by;    /* 0 nested, 1 Newton, 2 Newton fallback */
+    uint32_t solved_by;    /* 0 nested, 1 Newton, 2 Newton fallback, 3 not solved (coax_sweep) */
     uint32_t undefined;    /* COAX_UNDEFINED_* bits */
 } CoaxTrimResult;
 
@@ -100,10 +101,16 @@ int coax_case_free(uint64_t case_handle);
 /* A trimmed point (in the case's trim mode) at ct and z_over_d. */
 int coax_trim(uint64_t case_handle, double ct, double z_over_d, CoaxTrimResult *out);
 int coax_trim_json(uint64_t case_handle, double ct, double z_over_d, char **out_json);
+/* The case's Z/d list at one C_T: one result per separation into out
+ * (room for `capacity`; *out_count = the number of separations, so call
+ * with capacity 0 to size the buffer). Unsolved points have solved_by = 3
+ * and make the call return COAX_ERROR_NO_CONVERGENCE after the rest. */
+int coax_sweep(uint64_t case_handle, double ct, CoaxTrimResult *out, size_t capacity, size_t *out_count);
 /* The case's sweeps (its Z/d list at each of its C_T). */
 int coax_sweep_json(uint64_t case_handle, int sections, char **out_json);
-/* The upper rotor alone at a collective (degrees). */
+/* The upper rotor alone at a collective (degrees), or trimmed to a C_T. */
 int coax_single(uint64_t case_handle, double pitch_deg, CoaxSingleResult *out);
+int coax_single_at_thrust(uint64_t case_handle, double ct, CoaxSingleResult *out);
 int coax_single_json(uint64_t case_handle, double pitch_deg, char **out_json);
 
 int coax_string_free(char *s);

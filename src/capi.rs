@@ -124,7 +124,8 @@ pub struct CoaxTrimResult {
     pub trim_iterations: u32,
     /// Coupling sweeps (0 for a Newton solve).
     pub coupling_sweeps: u32,
-    /// 0: nested solve, 1: Newton, 2: Newton after the nested solve failed.
+    /// 0: nested solve, 1: Newton, 2: Newton after the nested solve
+    /// failed; 3: not solved (a failed point of [`coax_sweep`]).
     pub solved_by: u32,
     /// `COAX_UNDEFINED_*` bits of the values that are undefined.
     pub undefined: u32,
@@ -511,6 +512,74 @@ pub unsafe extern "C" fn coax_sweep_json(case: u64, sections: c_int, out_json: *
     })
 }
 
+/// The case's Z/d list at thrust `ct`, one [`CoaxTrimResult`] per
+/// separation in the case's order, warm-started point to point. `out` has
+/// room for `capacity` results; `*out_count` receives the number of
+/// separations (when it exceeds `capacity`, nothing is written and the
+/// call is `COAX_ERROR_INPUT`, so a caller can size the buffer by calling
+/// with capacity 0). A separation that could not be trimmed has
+/// `solved_by` = 3 and every other field 0; the call then returns
+/// `COAX_ERROR_NO_CONVERGENCE` after filling the rest, with the failures in
+/// `coax_last_error()`.
+///
+/// # Safety
+/// `out` is valid for writes of `capacity` results (or null when
+/// `capacity` is 0); `out_count` is valid for a write.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn coax_sweep(
+    case: u64,
+    ct: f64,
+    out: *mut CoaxTrimResult,
+    capacity: usize,
+    out_count: *mut usize,
+) -> c_int {
+    guard(|| {
+        let c = lookup(case)?;
+        let n = c.z_over_d.len();
+        // SAFETY: forwarded caller contract on `out_count`.
+        unsafe { write_out(out_count, n, "out_count") }?;
+        if n > capacity {
+            return Err(failure(
+                COAX_ERROR_INPUT,
+                format!("capacity: {capacity} results, the case has {n} separations"),
+            ));
+        }
+        if out.is_null() {
+            return Err(failure(COAX_ERROR_NULL, "out: null pointer"));
+        }
+        let sweep = c.sweep(ct, |_, _| {})?;
+        let json = crate::report::SweepJson::new(std::slice::from_ref(&sweep), c.dimensions.as_ref(), false);
+        let mut failures = Vec::new();
+        for (i, &z) in c.z_over_d.iter().enumerate() {
+            let r = match json.points.iter().find(|p| p.z_over_d == z) {
+                Some(p) => trim_result(p),
+                None => {
+                    failures.push(format!("Z/d = {z}"));
+                    CoaxTrimResult {
+                        z_over_d: z,
+                        ct_required: ct,
+                        solved_by: 3,
+                        ..CoaxTrimResult::default()
+                    }
+                }
+            };
+            // SAFETY: `out` is non-null and valid for `capacity` ≥ n writes
+            // by the caller's contract; i < n.
+            unsafe { out.add(i).write(r) };
+        }
+        if failures.is_empty() {
+            Ok(())
+        } else {
+            let why: Vec<String> = sweep
+                .failures
+                .iter()
+                .map(|f| format!("Z/d = {}: {}", f.z_over_d, f.error))
+                .collect();
+            Err(failure(COAX_ERROR_NO_CONVERGENCE, why.join("; ")))
+        }
+    })
+}
+
 fn single_result(j: &SingleJson) -> CoaxSingleResult {
     CoaxSingleResult {
         theta_deg: j.theta_deg,
@@ -537,6 +606,20 @@ pub unsafe extern "C" fn coax_single(case: u64, pitch_deg: f64, out: *mut CoaxSi
     guard(|| {
         let c = lookup(case)?;
         let j = c.single_json(Some(pitch_deg), None)?;
+        // SAFETY: forwarded caller contract on `out`.
+        unsafe { write_out(out, single_result(&j), "out") }
+    })
+}
+
+/// The case's upper rotor alone, trimmed to thrust coefficient `ct`.
+///
+/// # Safety
+/// `out` is valid for a write of a `CoaxSingleResult`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn coax_single_at_thrust(case: u64, ct: f64, out: *mut CoaxSingleResult) -> c_int {
+    guard(|| {
+        let c = lookup(case)?;
+        let j = c.single_json(None, Some(ct))?;
         // SAFETY: forwarded caller contract on `out`.
         unsafe { write_out(out, single_result(&j), "out") }
     })

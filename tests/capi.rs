@@ -247,6 +247,7 @@ fn a_c_program_trims_the_builtin_case_and_agrees_with_the_cli() {
             "ct_lower" => cli["lower"]["ct"].as_f64().unwrap(),
             "cp_upper" => cli["upper"]["cp"].as_f64().unwrap(),
             "cp_lower" => cli["lower"]["cp"].as_f64().unwrap(),
+            "sweep_points" => 16.0, // the built-in case's Z/d list
             other => panic!("unexpected key {other}"),
         }
     };
@@ -257,6 +258,6 @@ fn a_c_program_trims_the_builtin_case_and_agrees_with_the_cli() {
         assert!(close(v, want(k)), "{k}: C {v} vs CLI {}", want(k));
         seen += 1;
     }
-    assert_eq!(seen, 9);
+    assert_eq!(seen, 10);
     let _ = std::fs::remove_dir_all(Path::new(&dir));
 }

@@ -56,6 +56,27 @@ int main(int argc, char **argv) {
     if (strstr(coax_last_error(), "operating") == NULL && strstr(coax_last_error(), "blades") == NULL)
         return fail("error message names no field", -1);
 
+    /* The built-in case's Z/d list at this C_T, sized by a first call. */
+    size_t count = 0;
+    if (coax_sweep(c, ct, NULL, 0, &count) != COAX_ERROR_INPUT || count < 2) return fail("sizing coax_sweep", -1);
+    CoaxTrimResult *points = malloc(count * sizeof *points);
+    if (!points) return 1;
+    rc = coax_sweep(c, ct, points, count, &count);
+    if (rc != COAX_OK) return fail("coax_sweep", rc);
+    for (size_t i = 0; i < count; i++) {
+        if (fabs(points[i].upper.cp - points[i].lower.cp) > 1e-8 ||
+            fabs(points[i].upper.ct + points[i].lower.ct - ct) > 1e-8) {
+            fprintf(stderr, "sweep point %zu not trimmed\n", i);
+            return 1;
+        }
+    }
+    printf("sweep_points %zu\n", count);
+    free(points);
+    CoaxSingleResult one;
+    rc = coax_single_at_thrust(c, 0.007, &one);
+    if (rc != COAX_OK) return fail("coax_single_at_thrust", rc);
+    if (fabs(one.ct - 0.007) > 1e-8) return fail("single rotor not trimmed", -1);
+
     char *json = NULL;
     rc = coax_trim_json(c, ct, z, &json);
     if (rc != COAX_OK) return fail("coax_trim_json", rc);
