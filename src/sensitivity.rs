@@ -255,6 +255,9 @@ fn tangents(
     s.coupling.ct = Dual64::from_re(0.0);
     s.coupling.cp = Dual64::from_re(0.0);
     s.coupling.max_sweeps = 5000;
+    // The tangent of the coupling iteration itself: no Newton fallback,
+    // whose dense LU runs in f64 and would drop the dual parts.
+    s.method = crate::models::CoaxialMethod::Nested;
     let sol = pair.solve_at_collectives(theta, z, Dual64::from_re(climb), &s)?;
     let (u, l) = (&sol.upper, &sol.lower);
     let fm = sol.fm_coax_eq23.map(|f| f.eps).unwrap_or(0.0);
