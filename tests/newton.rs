@@ -250,3 +250,79 @@ fn the_structured_newton_step_equals_the_dense_one() {
         }
     }
 }
+
+/// The 128 corners of the property tests' envelope (docs/ROBUSTNESS.md),
+/// 20 stations: how many each method trims. Every `Ok` must be trimmed.
+#[test]
+fn the_fallback_trims_envelope_corners_the_nested_solve_cannot() {
+    use coax_bemt::inflow::PaperCoupling;
+    use coax_bemt::models::{
+        Chord, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist,
+    };
+    use coax_bemt::wake::Landgrebe;
+    use coax_bemt::{CoaxialRotor, SolverSettings};
+    let mut counts = [0usize; 3];
+    let mut rescued = Vec::new();
+    for bits in 0..128u32 {
+        let pick = |k: u32, a: f64, b: f64| if bits >> k & 1 == 0 { a } else { b };
+        let geometry = RotorGeometry::new(RotorSpec {
+            blades: pick(0, 2.0, 6.0) as usize,
+            root_cutout: pick(1, 0.05, 0.3),
+            tip_radius: 1.0,
+            chord: Chord::Constant(pick(2, 0.03, 0.15)),
+            twist: Twist::Linear(pick(3, -20.0, 0.0)),
+            stations: 20,
+        })
+        .unwrap();
+        let polar = LinearPolar {
+            lift_slope: 5.73,
+            drag: [0.0087, -0.0216, 0.4],
+        };
+        let rotor = RotorModel::new(geometry, polar, PrandtlTipLoss);
+        let pair = CoaxialRotor::new(
+            rotor.clone(),
+            rotor,
+            Landgrebe::default(),
+            PaperCoupling::default(),
+            0.78,
+        )
+        .unwrap();
+        let (ct, z, climb) = (pick(4, 0.002, 0.02), pick(5, 0.02, 2.0), pick(6, 0.0, 0.05));
+        let mut ok = [false; 3];
+        for (m, method) in [
+            CoaxialMethod::Nested,
+            CoaxialMethod::NestedThenNewton,
+            CoaxialMethod::Newton,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let s = SolverSettings {
+                method,
+                ..SolverSettings::default()
+            };
+            if let Ok(t) = pair.trim(ct, z, climb, &s) {
+                let (u, l) = (&t.solution.upper, &t.solution.lower);
+                assert!(
+                    (u.cp - l.cp).abs() < 1e-8 && (u.ct + l.ct - ct).abs() < 1e-8,
+                    "corner {bits}"
+                );
+                assert!(t.solution.is_finite());
+                ok[m] = true;
+                counts[m] += 1;
+            }
+        }
+        if ok[1] && !ok[0] {
+            rescued.push(bits);
+        }
+        // The fallback never loses a point the nested solve trims.
+        assert!(!ok[0] || ok[1], "corner {bits}");
+    }
+    eprintln!(
+        "trimmed of 128: nested {}, nested then Newton {}, Newton {}; rescued corners {rescued:?}",
+        counts[0], counts[1], counts[2]
+    );
+    assert!(counts[1] > counts[0], "the fallback rescues some corner");
+    // Regression snapshot (measured when the fallback landed): every corner.
+    assert_eq!(counts[1], 128);
+}
