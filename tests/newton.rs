@@ -61,6 +61,20 @@ fn nested(c: &Case) -> coax_bemt::models::CoaxialTrim<f64> {
     c.coaxial.trim(0.012, 0.25, 0.0, &s).unwrap()
 }
 
+/// The monolithic unknowns of a trimmed point, moved off the solution by up
+/// to 1 % so that every term of the Jacobian is exercised.
+fn off_solution(t: &coax_bemt::models::CoaxialTrim<f64>) -> Vec<f64> {
+    let sol = &t.solution;
+    let mut x: Vec<f64> = sol.upper_sections.inflow.clone();
+    x.extend_from_slice(&sol.lower_sections.inflow);
+    x.push(sol.upper.collective_deg.to_radians());
+    x.push(sol.lower.collective_deg.to_radians());
+    for (i, v) in x.iter_mut().enumerate() {
+        *v *= 1.0 + 0.01 * ((i as f64) * 0.7).sin();
+    }
+    x
+}
+
 /// The largest |J − J_fd| / (|J_fd| + 1e-4 max|J|), J_fd by central
 /// differences (h = 1e-7; their rounding is ≈ ε |R| / h ≈ 1e-10).
 fn jacobian_error<R: Residual<f64>>(r: &mut R, x: &[f64]) -> f64 {
@@ -88,16 +102,7 @@ fn jacobian_error<R: Residual<f64>>(r: &mut R, x: &[f64]) -> f64 {
 #[test]
 fn exact_jacobian_matches_central_differences_for_every_model() {
     for (name, c) in combinations() {
-        let t = nested(&c);
-        let sol = &t.solution;
-        let mut x: Vec<f64> = sol.upper_sections.inflow.clone();
-        x.extend_from_slice(&sol.lower_sections.inflow);
-        x.push(sol.upper.collective_deg.to_radians());
-        x.push(sol.lower.collective_deg.to_radians());
-        // Off the solution by up to 1 %, so that every term is exercised.
-        for (i, v) in x.iter_mut().enumerate() {
-            *v *= 1.0 + 0.01 * ((i as f64) * 0.7).sin();
-        }
+        let x = off_solution(&nested(&c));
         let mut r = MonolithicResidual::trimmed(&c.coaxial, TrimTarget::TorqueBalance, 0.012, 0.25, 0.0);
         let e = jacobian_error(&mut r, &x);
         eprintln!("{name:40} worst Jacobian error {e:.2e}");
@@ -218,15 +223,7 @@ fn the_structured_newton_step_equals_the_dense_one() {
             method: CoaxialMethod::Nested,
             ..Default::default()
         };
-        let t = pair.trim(ct, z, 0.0, &s).unwrap();
-        let sol = &t.solution;
-        let mut x: Vec<f64> = sol.upper_sections.inflow.clone();
-        x.extend_from_slice(&sol.lower_sections.inflow);
-        x.push(sol.upper.collective_deg.to_radians());
-        x.push(sol.lower.collective_deg.to_radians());
-        for (i, v) in x.iter_mut().enumerate() {
-            *v *= 1.0 + 0.01 * ((i as f64) * 0.7).sin();
-        }
+        let x = off_solution(&pair.trim(ct, z, 0.0, &s).unwrap());
         let n = x.len();
         let mut r = MonolithicResidual::trimmed(pair, TrimTarget::TorqueBalance, ct, z, 0.0);
         let (mut f, mut step) = (vec![0.0; n], vec![0.0; n]);

@@ -14,6 +14,26 @@ pub use station::{
 
 use crate::traits::{Real, StationCoefficients};
 
+/// The coupling trait's partial-derivative methods for a model that is
+/// generic over every `Real` (a unit struct): exact, by running the model's
+/// own formulas in `Tangent` numbers.
+macro_rules! exact_partials_by_tangents {
+    () => {
+        fn upper_station_partials(
+            &self,
+            s: &crate::traits::UpperStationInput<T>,
+        ) -> crate::traits::UpperStationPartials<T> {
+            crate::traits::upper_partials_by_tangents(self, s)
+        }
+        fn lower_station_partials(
+            &self,
+            s: &crate::traits::LowerStationInput<T>,
+        ) -> crate::traits::LowerStationPartials<T> {
+            crate::traits::lower_partials_by_tangents(self, s)
+        }
+    };
+}
+
 /// Isolated rotor, standard momentum theory with far-wake area ratio ½
 /// (SPEC §5): λ = ½ λ_c + ½ √(λ_c² + T/F), i.e. dC_T = 4 F λ (λ − λ_c) r dr.
 pub fn isolated_coefficients<T: Real>(climb: T) -> StationCoefficients<T> {
@@ -38,18 +58,7 @@ impl<T: Real> crate::traits::CoaxialCoupling<T> for IndependentCoupling {
         isolated_coefficients(s.climb)
     }
 
-    fn upper_station_partials(
-        &self,
-        s: &crate::traits::UpperStationInput<T>,
-    ) -> crate::traits::UpperStationPartials<T> {
-        crate::traits::upper_partials_by_tangents(self, s)
-    }
-    fn lower_station_partials(
-        &self,
-        s: &crate::traits::LowerStationInput<T>,
-    ) -> crate::traits::LowerStationPartials<T> {
-        crate::traits::lower_partials_by_tangents(self, s)
-    }
+    exact_partials_by_tangents!();
 }
 
 /// Leishman's one-way coaxial BEMT (Leishman & Ananthan 2006; Leishman,
@@ -81,18 +90,7 @@ impl<T: Real> crate::traits::CoaxialCoupling<T> for LeishmanCoupling {
         }
     }
 
-    fn upper_station_partials(
-        &self,
-        s: &crate::traits::UpperStationInput<T>,
-    ) -> crate::traits::UpperStationPartials<T> {
-        crate::traits::upper_partials_by_tangents(self, s)
-    }
-    fn lower_station_partials(
-        &self,
-        s: &crate::traits::LowerStationInput<T>,
-    ) -> crate::traits::LowerStationPartials<T> {
-        crate::traits::lower_partials_by_tangents(self, s)
-    }
+    exact_partials_by_tangents!();
 }
 
 /// Both rotors in one plane, as one rotor of twice the blades sharing the
@@ -121,16 +119,5 @@ impl<T: Real> crate::traits::CoaxialCoupling<T> for CoplanarCoupling {
         Some(T::one())
     }
 
-    fn upper_station_partials(
-        &self,
-        s: &crate::traits::UpperStationInput<T>,
-    ) -> crate::traits::UpperStationPartials<T> {
-        crate::traits::upper_partials_by_tangents(self, s)
-    }
-    fn lower_station_partials(
-        &self,
-        s: &crate::traits::LowerStationInput<T>,
-    ) -> crate::traits::LowerStationPartials<T> {
-        crate::traits::lower_partials_by_tangents(self, s)
-    }
+    exact_partials_by_tangents!();
 }

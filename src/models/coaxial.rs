@@ -146,20 +146,28 @@ where
         CoaxialState::unloaded(self.upper.grid().len(), self.lower.grid().len(), climb)
     }
 
+    /// What the wake model sees at separation Z/d with the upper rotor at
+    /// thrust `ct_upper` and collective `collective_upper` (SPEC §7).
+    pub fn wake_input(&self, z_over_d: T, ct_upper: T, collective_upper: T) -> WakeInput<T> {
+        let g = self.upper.grid();
+        WakeInput {
+            separation_over_radius: T::from_f64(2.0) * z_over_d,
+            upper_thrust: ct_upper,
+            upper_solidity: self.upper.solidity(),
+            upper_twist_deg: g.equivalent_linear_twist_deg(collective_upper),
+            upper_blades: g.blades,
+        }
+    }
+
     /// K_u from the wake model at the upper rotor's thrust `ct_upper` (SPEC §7),
     /// unless the coupling model fixes it.
     pub fn contraction(&self, z_over_d: T, ct_upper: T, collective_upper: T) -> Result<T, SolveError> {
         if let Some(k) = self.coupling.fixed_contraction() {
             return Ok(k);
         }
-        let g = self.upper.grid();
-        let k = self.wake.upper_to_lower_contraction(&WakeInput {
-            separation_over_radius: T::from_f64(2.0) * z_over_d,
-            upper_thrust: ct_upper,
-            upper_solidity: self.upper.solidity(),
-            upper_twist_deg: g.equivalent_linear_twist_deg(collective_upper),
-            upper_blades: g.blades,
-        });
+        let k = self
+            .wake
+            .upper_to_lower_contraction(&self.wake_input(z_over_d, ct_upper, collective_upper));
         if k.is_finite() && k > T::zero() {
             Ok(k)
         } else {
@@ -650,6 +658,22 @@ where
         }
     }
 
+    /// A trimmed point with its loss factors.
+    fn trimmed(
+        ct_required: T,
+        solution: CoaxialSolution<T>,
+        reference: &ReferenceRotors<T>,
+        trim: TrimReport<T>,
+    ) -> CoaxialTrim<T> {
+        CoaxialTrim {
+            ct_required,
+            losses: Self::loss_factors(ct_required, &solution, reference),
+            solution,
+            reference: reference.clone(),
+            trim,
+        }
+    }
+
     /// The monolithic Newton trim of one point.
     #[allow(clippy::too_many_arguments)]
     fn trim_newton<S: TrimSolver<T>>(
@@ -675,7 +699,6 @@ where
         let collectives = problem.collectives(&x);
         let state = Self::monolithic_state(&mut problem, &x)?;
         let solution = Self::finite(self.solution(z_over_d, climb, collectives, &state, Self::no_sweeps()))?;
-        let losses = Self::loss_factors(ct_required, &solution, reference);
         let trim = TrimReport {
             solved_by,
             iterations: out.iterations,
@@ -685,16 +708,7 @@ where
             coupling_sweeps: 0,
             coupling_history: Vec::new(),
         };
-        Ok((
-            CoaxialTrim {
-                ct_required,
-                solution,
-                losses,
-                reference: reference.clone(),
-                trim,
-            },
-            state,
-        ))
+        Ok((Self::trimmed(ct_required, solution, reference, trim), state))
     }
 
     /// The nested trim of one point: the coupling iteration inside the
@@ -757,7 +771,6 @@ where
         )?;
         let sweeps = problem.sweeps + report.sweeps;
         let solution = Self::finite(self.solution(z_over_d, climb, collectives, &state, report))?;
-        let losses = Self::loss_factors(ct_required, &solution, reference);
         let trim = TrimReport {
             solved_by: SolvedBy::Nested,
             iterations: out.iterations,
@@ -767,16 +780,7 @@ where
             coupling_sweeps: sweeps,
             coupling_history: history,
         };
-        Ok((
-            CoaxialTrim {
-                ct_required,
-                solution,
-                losses,
-                reference: reference.clone(),
-                trim,
-            },
-            state,
-        ))
+        Ok((Self::trimmed(ct_required, solution, reference, trim), state))
     }
 
     /// Trims the pair to torque balance and total thrust C_T,req at Z/d and

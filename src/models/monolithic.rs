@@ -32,7 +32,7 @@ use crate::models::geometry::StationGrid;
 use crate::models::rotor::RotorModel;
 use crate::traits::{
     CoaxialCoupling, LowerStationInput, Polar, Real, Residual, ResidualFailure, StationCoefficients, TipLoss,
-    TipLossInput, UpperStationInput, WakeContraction, WakeInput,
+    TipLossInput, UpperStationInput, WakeContraction,
 };
 
 /// Linear interpolation between stations as weights: the value is
@@ -642,13 +642,7 @@ where
             });
         }
         let g = rotor.upper.grid();
-        let input = WakeInput {
-            separation_over_radius: T::from_f64(2.0) * self.z_over_d,
-            upper_thrust: ct_upper,
-            upper_solidity: rotor.upper.solidity(),
-            upper_twist_deg: g.equivalent_linear_twist_deg(theta_upper),
-            upper_blades: g.blades,
-        };
+        let input = rotor.wake_input(self.z_over_d, ct_upper, theta_upper);
         let value = rotor.wake.upper_to_lower_contraction(&input);
         if !(value.is_finite() && value > T::zero()) {
             return Err(ResidualFailure {
@@ -966,55 +960,6 @@ mod tests {
     use crate::models::SolverSettings;
     use crate::traits::{StopReason, TrimSolver};
     use crate::trim::Newton;
-
-    /// The largest |J − J_fd| / (|J_fd| + 1e-4 max|J|) over all entries,
-    /// J_fd by central differences of the residual itself (step 1e-7).
-    fn jacobian_error<R: Residual<f64>>(r: &mut R, x: &[f64]) -> f64 {
-        let n = x.len();
-        let mut f = vec![0.0; n];
-        let mut jac = vec![0.0; n * n];
-        assert!(r.evaluate_with_jacobian(x, &mut f, &mut jac).unwrap());
-        let scale = jac.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
-        let mut worst = 0.0f64;
-        for col in 0..n {
-            let h = 1e-7;
-            let mut xp = x.to_vec();
-            xp[col] += h;
-            r.evaluate(&xp, &mut fp).unwrap();
-            xp[col] -= 2.0 * h;
-            r.evaluate(&xp, &mut fm).unwrap();
-            for row in 0..n {
-                let fd = (fp[row] - fm[row]) / (2.0 * h);
-                // Central differences carry rounding of about ε |R| / h
-                // ≈ 1e-10 absolute (|R| ≤ 0.1 at h = 1e-7) beside their
-                // relative truncation error.
-                let e = (jac[row * n + col] - fd).abs() / (fd.abs() + 1e-4 * scale);
-                worst = worst.max(e);
-            }
-        }
-        worst
-    }
-
-    #[test]
-    fn jacobian_matches_central_differences() {
-        let pair = crate::cases::ramasamy::<f64>(20).unwrap();
-        let s = SolverSettings::<f64>::default();
-        let trim = pair.trim(0.014, 0.25, 0.0, &s).unwrap();
-        let sol = &trim.solution;
-        let mut x: Vec<f64> = sol.upper_sections.inflow.clone();
-        x.extend_from_slice(&sol.lower_sections.inflow);
-        x.push(sol.upper.collective_deg.to_radians());
-        x.push(sol.lower.collective_deg.to_radians());
-        // Off the solution, so that every term is exercised.
-        for (i, v) in x.iter_mut().enumerate() {
-            *v *= 1.0 + 0.01 * ((i as f64) * 0.7).sin();
-        }
-        let mut r = MonolithicResidual::trimmed(&pair, TrimTarget::TorqueBalance, 0.014, 0.25, 0.0);
-        let e = jacobian_error(&mut r, &x);
-        assert!(e < 1e-6, "worst relative Jacobian error {e:e}");
-        eprintln!("worst relative Jacobian error {e:e}");
-    }
 
     #[test]
     fn newton_reaches_the_nested_solution() {
