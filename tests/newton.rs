@@ -7,7 +7,7 @@ use coax_bemt::case::{Case, CaseFile};
 use coax_bemt::models::{CoaxialMethod, MonolithicResidual, SolvedBy, TrimTarget};
 use coax_bemt::traits::Residual;
 
-const POLAR: &str = "../shared/data/airfoils/naca0012v2.txt";
+const POLAR: &str = "validation/data/airfoils/naca0012v2.txt";
 
 /// The built-in Ramasamy case at 24 stations with the given model keys
 /// spliced in (TOML lines under `[rotor]` and `[coupling]`).
