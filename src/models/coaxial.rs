@@ -417,8 +417,8 @@ where
         let newton = || -> Result<CoaxialSolution<T>, SolveError> {
             let mut problem = MonolithicResidual::at_collectives(self, collectives, z_over_d, climb);
             let x0 = self.isolated_start(collectives, climb, settings, &problem)?;
-            let (x, _) = Self::run_newton(&mut problem, &x0, settings)?;
-            let state = Self::monolithic_state(&mut problem, &x)?;
+            let out = Self::run_newton(&mut problem, &x0, settings)?;
+            let state = Self::monolithic_state(&mut problem, &out.x)?;
             Self::finite(self.solution(z_over_d, climb, collectives, &state, Self::no_sweeps()))
         };
         match settings.method {
@@ -477,7 +477,7 @@ where
         problem: &mut R,
         x0: &[T],
         settings: &SolverSettings<T, S>,
-    ) -> Result<(Vec<T>, crate::traits::TrimOutcome<T>), SolveError> {
+    ) -> Result<crate::traits::TrimOutcome<T>, SolveError> {
         let out = settings.newton.solve(problem, x0);
         if out.stop != StopReason::Converged {
             return Err(SolveError::TrimNotConverged {
@@ -489,7 +489,7 @@ where
                 tolerance: settings.newton.tolerance.max(problem.noise_floor()).to_f64(),
             });
         }
-        Ok((out.x.clone(), out))
+        Ok(out)
     }
 
     fn monolithic_state(
@@ -592,57 +592,32 @@ where
         reference: &ReferenceRotors<T>,
         settings: &SolverSettings<T, S>,
     ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
-        let start = |warm: Option<&([T; 2], CoaxialState<T>)>| match warm {
-            Some((x, s)) => TrimStart::Warm(*x, Box::new(s.clone())),
-            None => TrimStart::Cold,
+        type Attempt<'s, T> =
+            &'s dyn Fn(TrimStart<T>) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError>;
+        let warm_then_cold = |attempt: Attempt<'_, T>| match warm {
+            Some((x, s)) => {
+                attempt(TrimStart::Warm(*x, Box::new(s.clone()))).or_else(|_| attempt(TrimStart::Cold))
+            }
+            None => attempt(TrimStart::Cold),
         };
         let nested = || {
-            let first = self.trim_nested(
-                target,
-                ct_required,
-                z_over_d,
-                climb,
-                start(warm),
-                reference,
-                settings,
-            );
-            match (first, warm) {
-                (Err(_), Some(_)) => self.trim_nested(
-                    target,
-                    ct_required,
-                    z_over_d,
-                    climb,
-                    TrimStart::Cold,
-                    reference,
-                    settings,
-                ),
-                (r, _) => r,
-            }
+            warm_then_cold(&|start| {
+                self.trim_nested(target, ct_required, z_over_d, climb, start, reference, settings)
+            })
         };
         let newton = |by: SolvedBy| {
-            let first = self.trim_newton(
-                target,
-                ct_required,
-                z_over_d,
-                climb,
-                start(warm),
-                reference,
-                settings,
-                by,
-            );
-            match (first, warm) {
-                (Err(_), Some(_)) => self.trim_newton(
+            warm_then_cold(&|start| {
+                self.trim_newton(
                     target,
                     ct_required,
                     z_over_d,
                     climb,
-                    TrimStart::Cold,
+                    start,
                     reference,
                     settings,
                     by,
-                ),
-                (r, _) => r,
-            }
+                )
+            })
         };
         match settings.method {
             CoaxialMethod::Nested => nested(),
@@ -695,9 +670,9 @@ where
                 self.isolated_start(x, climb, settings, &problem)?
             }
         };
-        let (x, out) = Self::run_newton(&mut problem, &x0, settings)?;
-        let collectives = problem.collectives(&x);
-        let state = Self::monolithic_state(&mut problem, &x)?;
+        let out = Self::run_newton(&mut problem, &x0, settings)?;
+        let collectives = problem.collectives(&out.x);
+        let state = Self::monolithic_state(&mut problem, &out.x)?;
         let solution = Self::finite(self.solution(z_over_d, climb, collectives, &state, Self::no_sweeps()))?;
         let trim = TrimReport {
             solved_by,
