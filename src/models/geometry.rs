@@ -133,16 +133,60 @@ fn check_table<T: Real>(field: &str, r: &[T], values: &[T], value_name: &str) ->
 
 /// Linear interpolation in a table, held at the end values beyond it.
 pub(crate) fn interp_held<T: Real>(xs: &[T], ys: &[T], x: T) -> T {
+    weights(xs, x).value(ys)
+}
+
+/// Linear interpolation between stations as weights: the value is
+/// `w0 y[j0] + w1 y[j1]` and its derivative in x is `(y[j1] − y[j0]) dw`
+/// (held ends: w1 = 0, dw = 0); [`interp_held`] is its value.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Weights<T> {
+    /// The two stations.
+    pub(crate) j0: usize,
+    pub(crate) j1: usize,
+    /// Their weights.
+    pub(crate) w0: T,
+    pub(crate) w1: T,
+    /// d(w1)/dx (0 where held).
+    pub(crate) dw: T,
+}
+
+pub(crate) fn weights<T: Real>(xs: &[T], x: T) -> Weights<T> {
     let n = xs.len();
+    let held = |j| Weights {
+        j0: j,
+        j1: j,
+        w0: T::one(),
+        w1: T::zero(),
+        dw: T::zero(),
+    };
     if x <= xs[0] {
-        return ys[0];
+        return held(0);
     }
     if x >= xs[n - 1] {
-        return ys[n - 1];
+        return held(n - 1);
     }
     let j = xs.partition_point(|&xi| xi <= x).clamp(1, n - 1);
-    let t = (x - xs[j - 1]) / (xs[j] - xs[j - 1]);
-    ys[j - 1] + t * (ys[j] - ys[j - 1])
+    let width = xs[j] - xs[j - 1];
+    let t = (x - xs[j - 1]) / width;
+    Weights {
+        j0: j - 1,
+        j1: j,
+        w0: T::one() - t,
+        w1: t,
+        dw: T::one() / width,
+    }
+}
+
+impl<T: Real> Weights<T> {
+    /// The interpolated value of `y`.
+    pub(crate) fn value(&self, y: &[T]) -> T {
+        y[self.j0] + self.w1 * (y[self.j1] - y[self.j0])
+    }
+    /// Its derivative in x.
+    pub(crate) fn slope(&self, y: &[T]) -> T {
+        (y[self.j1] - y[self.j0]) * self.dw
+    }
 }
 
 impl<T: Real> RotorGeometry<T> {

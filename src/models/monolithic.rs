@@ -28,61 +28,12 @@
 
 use crate::inflow::{RotorInflow, angle_of_attack};
 use crate::models::coaxial::{CoaxialRotor, CoaxialState, TrimTarget};
-use crate::models::geometry::StationGrid;
+use crate::models::geometry::{StationGrid, weights};
 use crate::models::rotor::RotorModel;
 use crate::traits::{
     CoaxialCoupling, LowerStationInput, Polar, Real, Residual, ResidualFailure, StationCoefficients, TipLoss,
     TipLossInput, UpperStationInput, WakeContraction,
 };
-
-/// Linear interpolation between stations as weights: the value is
-/// `w0 y[j0] + w1 y[j1]` and its derivative in x is `(y[j1] − y[j0]) dw`
-/// (held ends: w1 = 0, dw = 0), matching [`crate::models::geometry`]'s
-/// held interpolation.
-#[derive(Debug, Clone, Copy)]
-struct Weights<T> {
-    j0: usize,
-    j1: usize,
-    w0: T,
-    w1: T,
-    dw: T,
-}
-
-fn weights<T: Real>(xs: &[T], x: T) -> Weights<T> {
-    let n = xs.len();
-    let held = |j| Weights {
-        j0: j,
-        j1: j,
-        w0: T::one(),
-        w1: T::zero(),
-        dw: T::zero(),
-    };
-    if x <= xs[0] {
-        return held(0);
-    }
-    if x >= xs[n - 1] {
-        return held(n - 1);
-    }
-    let j = xs.partition_point(|&xi| xi <= x).clamp(1, n - 1);
-    let width = xs[j] - xs[j - 1];
-    let t = (x - xs[j - 1]) / width;
-    Weights {
-        j0: j - 1,
-        j1: j,
-        w0: T::one() - t,
-        w1: t,
-        dw: T::one() / width,
-    }
-}
-
-impl<T: Real> Weights<T> {
-    fn value(&self, y: &[T]) -> T {
-        y[self.j0] + self.w1 * (y[self.j1] - y[self.j0])
-    }
-    fn slope(&self, y: &[T]) -> T {
-        (y[self.j1] - y[self.j0]) * self.dw
-    }
-}
 
 /// One rotor's station quantities at given inflows and collective, with
 /// their derivatives (each station's depend only on its own λ and θ).
