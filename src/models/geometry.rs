@@ -137,18 +137,19 @@ pub(crate) fn interp_held<T: Real>(xs: &[T], ys: &[T], x: T) -> T {
 }
 
 /// Linear interpolation between stations as weights: the value is
-/// `w0 y[j0] + w1 y[j1]` and its derivative in x is `(y[j1] − y[j0]) dw`
-/// (held ends: w1 = 0, dw = 0); [`interp_held`] is its value.
+/// `(1 − t) y[j0] + t y[j1]` and its derivative in x is
+/// `(y[j1] − y[j0]) / width` (held ends: t = 0, width = 0, slope 0);
+/// [`interp_held`] is its value. The inverse width is not formed, so the
+/// value costs one division, as a plain interpolation does.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Weights<T> {
     /// The two stations.
     pub(crate) j0: usize,
     pub(crate) j1: usize,
-    /// Their weights.
-    pub(crate) w0: T,
-    pub(crate) w1: T,
-    /// d(w1)/dx (0 where held).
-    pub(crate) dw: T,
+    /// The weight of `j1`.
+    pub(crate) t: T,
+    /// x[j1] − x[j0] (0 where held).
+    width: T,
 }
 
 pub(crate) fn weights<T: Real>(xs: &[T], x: T) -> Weights<T> {
@@ -156,9 +157,8 @@ pub(crate) fn weights<T: Real>(xs: &[T], x: T) -> Weights<T> {
     let held = |j| Weights {
         j0: j,
         j1: j,
-        w0: T::one(),
-        w1: T::zero(),
-        dw: T::zero(),
+        t: T::zero(),
+        width: T::zero(),
     };
     if x <= xs[0] {
         return held(0);
@@ -168,24 +168,30 @@ pub(crate) fn weights<T: Real>(xs: &[T], x: T) -> Weights<T> {
     }
     let j = xs.partition_point(|&xi| xi <= x).clamp(1, n - 1);
     let width = xs[j] - xs[j - 1];
-    let t = (x - xs[j - 1]) / width;
     Weights {
         j0: j - 1,
         j1: j,
-        w0: T::one() - t,
-        w1: t,
-        dw: T::one() / width,
+        t: (x - xs[j - 1]) / width,
+        width,
     }
 }
 
 impl<T: Real> Weights<T> {
     /// The interpolated value of `y`.
     pub(crate) fn value(&self, y: &[T]) -> T {
-        y[self.j0] + self.w1 * (y[self.j1] - y[self.j0])
+        y[self.j0] + self.t * (y[self.j1] - y[self.j0])
     }
     /// Its derivative in x.
     pub(crate) fn slope(&self, y: &[T]) -> T {
-        (y[self.j1] - y[self.j0]) * self.dw
+        if self.width > T::zero() {
+            (y[self.j1] - y[self.j0]) / self.width
+        } else {
+            T::zero()
+        }
+    }
+    /// The two stations with their weights.
+    pub(crate) fn pairs(&self) -> [(usize, T); 2] {
+        [(self.j0, T::one() - self.t), (self.j1, self.t)]
     }
 }
 

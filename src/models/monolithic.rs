@@ -680,7 +680,7 @@ where
                 s.along(&d.lower_inflow),
                 s.along(&d.lower_tip_loss),
             );
-            for (slot, (j, wj)) in [(w.j0, w.w0), (w.j1, w.w1)].into_iter().enumerate() {
+            for (slot, (j, wj)) in w.pairs().into_iter().enumerate() {
                 let mut v = a_inflow * wj + a_tip * wj * lo.dtip_dinflow[j];
                 if in_span {
                     v += a_load * wj / r_l * lo.dq_dinflow[j];
@@ -745,7 +745,7 @@ where
                     s.along(&d.upper_induced),
                     s.along(&d.upper_tip_loss),
                 );
-                for (slot, (m, wm)) in [(w.j0, w.w0), (w.j1, w.w1)].into_iter().enumerate() {
+                for (slot, (m, wm)) in w.pairs().into_iter().enumerate() {
                     let mut v = a_ind * wm + a_tip * wm * up.dtip_dinflow[m];
                     if in_span {
                         v += a_load * wm / r_u * up.dq_dinflow[m];
