@@ -485,6 +485,13 @@ impl TipLoss<f64> for TipLossChoice {
             Self::None => 0.0,
         }
     }
+    fn factor_and_slope(&self, input: &TipLossInput<f64>) -> (f64, f64) {
+        match self {
+            Self::Prandtl => PrandtlTipLoss.factor_and_slope(input),
+            Self::PrandtlTipRoot => PrandtlTipRootLoss.factor_and_slope(input),
+            Self::None => (1.0, 0.0),
+        }
+    }
 }
 
 /// The wake model a case selects.

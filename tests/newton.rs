@@ -323,3 +323,58 @@ fn the_fallback_trims_envelope_corners_the_nested_solve_cannot() {
     // Regression snapshot (measured when the fallback landed): every corner.
     assert_eq!(counts[1], 128);
 }
+
+/// The isolated rotor's bordered Newton system (issue 6): its exact
+/// Jacobian against central differences, its O(N) step against the dense
+/// inverse, and its trim against the Broyden trim over full station solves
+/// (the method of `CoaxialMethod::Nested`), for every tip-loss model, both
+/// polar kinds, hover and climb.
+#[test]
+fn the_isolated_newton_trim_agrees_with_the_broyden_trim() {
+    use coax_bemt::models::IsolatedSystem;
+    let mut worst = [0.0f64; 4];
+    for (name, c) in combinations() {
+        let rotor = &c.coaxial.upper;
+        for (ct, climb) in [(0.006, 0.0), (0.003, 0.0), (0.007, 0.04)] {
+            let mut s = c.settings;
+            s.method = CoaxialMethod::Nested;
+            let broyden = rotor.trim_isolated(ct, climb, &s).unwrap();
+            s.method = CoaxialMethod::default();
+            let newton = rotor.trim_isolated(ct, climb, &s).unwrap();
+            let dtheta = (newton.performance.collective_deg - broyden.performance.collective_deg).abs();
+            let dct = (newton.performance.ct - ct).abs();
+            let dcp = ((newton.performance.cp - broyden.performance.cp) / broyden.performance.cp).abs();
+            // Broyden stops at |C_T − C_T,req| < 1e-8: its collective is
+            // that far off, about 1e-8 / (dC_T/dθ ≈ 0.03) rad ≈ 2e-5°.
+            assert!(dtheta < 1e-4, "{name} {ct} {climb}: Δθ {dtheta}°");
+            assert!(dct < 1e-11, "{name}: |C_T − C_T,req| = {dct}");
+            assert!(dcp < 1e-5, "{name}: C_P relative {dcp}");
+            worst[0] = worst[0].max(dtheta);
+            worst[1] = worst[1].max(dcp);
+            // Off the solution: the Jacobian and the bordered step.
+            let mut x: Vec<f64> = newton.sections.inflow.iter().map(|v| v * 1.05).collect();
+            x.push(newton.performance.collective_deg.to_radians() + 0.01);
+            let mut r = IsolatedSystem::new(rotor, ct, climb);
+            let e = jacobian_error(&mut r, &x);
+            assert!(e < 1e-5, "{name}: Jacobian error {e}");
+            worst[2] = worst[2].max(e);
+            let n = x.len();
+            let (mut f, mut step) = (vec![0.0; n], vec![0.0; n]);
+            assert!(r.evaluate_with_step(&x, &mut f, &mut step).unwrap());
+            let mut jac = vec![0.0; n * n];
+            r.evaluate_with_jacobian(&x, &mut f, &mut jac).unwrap();
+            assert!(coax_bemt::trim::invert_in_place(n, &mut jac));
+            let scale = step.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for i in 0..n {
+                let dense = -(0..n).map(|k| jac[i * n + k] * f[k]).sum::<f64>();
+                let d = (dense - step[i]).abs() / scale;
+                assert!(d <= 1e-9, "{name}: entry {i}: dense {dense} bordered {}", step[i]);
+                worst[3] = worst[3].max(d);
+            }
+        }
+    }
+    eprintln!(
+        "isolated Newton vs Broyden: worst Δθ {:.1e}°, C_P {:.1e}; Jacobian error {:.1e}; step {:.1e}",
+        worst[0], worst[1], worst[2], worst[3]
+    );
+}

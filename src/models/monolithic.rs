@@ -110,8 +110,7 @@ where
         out.q[k] = q;
         out.dq_dinflow[k] = dq_dl;
         out.dq_dtheta[k] = dq_dt;
-        out.tip[k] = rotor.tip_loss.factor(&input);
-        out.dtip_dinflow[k] = rotor.tip_loss.inflow_slope(&input);
+        (out.tip[k], out.dtip_dinflow[k]) = rotor.tip_loss.factor_and_slope(&input);
         out.alpha[k] = alpha;
         out.has_root[k] = true;
         out.dcp_dinflow[k] = (q + lam * dq_dl) * g.dr + dprofile_dl;
@@ -902,6 +901,160 @@ where
         }
         step.copy_from_slice(&s);
         Ok(true)
+    }
+}
+
+/// The isolated rotor trimmed to a thrust as one Newton system (SPEC §5):
+/// unknowns x = [λ_1 … λ_N, θ_0], equations R_i = λ_i − D − P √(max(0,
+/// E + T_i/F_i)) with the isolated coefficients, and C_T − C_T,req. Its
+/// Jacobian is diagonal in the inflows, bordered by the collective's
+/// column and the thrust row, so the Newton step costs O(N)
+/// ([`IsolatedSystem::bordered_step`]).
+pub struct IsolatedSystem<'a, T: Real, P, L> {
+    rotor: &'a RotorModel<T, P, L>,
+    ct_required: T,
+    climb: T,
+    locals: RotorLocals<T>,
+    /// ∂R_i/∂λ_i and ∂R_i/∂θ_0.
+    diag: Vec<T>,
+    column: Vec<T>,
+}
+
+impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
+    /// The system of `rotor` trimmed to `ct_required` at climb ratio `climb`.
+    pub fn new(rotor: &'a RotorModel<T, P, L>, ct_required: T, climb: T) -> Self {
+        Self {
+            rotor,
+            ct_required,
+            climb,
+            locals: RotorLocals::empty(),
+            diag: Vec::new(),
+            column: Vec::new(),
+        }
+    }
+
+    /// Evaluates R at `x`; with `linearize`, also the diagonal and the
+    /// collective column (the thrust row is in `self.locals`).
+    fn assemble(&mut self, x: &[T], f: &mut [T], linearize: bool) -> Result<(), ResidualFailure> {
+        let n = self.rotor.grid().len();
+        let theta = x[n];
+        if !(theta.abs() <= T::pi() * T::from_f64(0.5)) {
+            return Err(ResidualFailure {
+                reason: "collective beyond ±90°".into(),
+            });
+        }
+        rotor_locals(self.rotor, &x[..n], theta, &mut self.locals);
+        let (g, loc) = (self.rotor.grid(), &mut self.locals);
+        let c = crate::inflow::isolated_coefficients(self.climb);
+        if linearize {
+            self.diag.clear();
+            self.diag.resize(n, T::zero());
+            self.column.clear();
+            self.column.resize(n, T::zero());
+        }
+        for i in 0..n {
+            let (r, fi) = (g.r[i], loc.tip[i]);
+            let loading = loc.q[i] / r;
+            let s = station_residual(x[i], &c, loading, fi);
+            f[i] = s.value;
+            loc.has_root[i] = !(s.radicand < T::zero());
+            if linearize {
+                let ds_dl = loc.dq_dinflow[i] / r / fi - loading / (fi * fi) * loc.dtip_dinflow[i];
+                self.diag[i] = T::one() + s.dr_ds * ds_dl;
+                self.column[i] = s.dr_ds * loc.dq_dtheta[i] / r / fi;
+            }
+        }
+        f[n] = loc.ct - self.ct_required;
+        Ok(())
+    }
+
+    /// The Newton step of the bordered diagonal system
+    /// [[diag(d), c], [tᵀ, t_θ]] Δx = −f: Δθ = (Σ t_i f_i/d_i − f_N) /
+    /// (t_θ − Σ t_i c_i/d_i), Δλ_i = −(f_i + c_i Δθ)/d_i. `None` when a
+    /// pivot vanishes.
+    fn bordered_step(&self, f: &[T], step: &mut [T]) -> Option<()> {
+        let n = self.diag.len();
+        let dr = self.rotor.grid().dr;
+        let (mut num, mut den) = (-f[n], self.locals.dct_dtheta);
+        #[allow(clippy::needless_range_loop)] // i indexes four per-station arrays
+        for i in 0..n {
+            let d = self.diag[i];
+            if !(d.abs() > T::zero()) {
+                return None;
+            }
+            let t = self.locals.dq_dinflow[i] * dr;
+            num += t * f[i] / d;
+            den -= t * self.column[i] / d;
+        }
+        if !(den.abs() > T::zero()) {
+            return None;
+        }
+        let dtheta = num / den;
+        for (i, s) in step[..n].iter_mut().enumerate() {
+            *s = -(f[i] + self.column[i] * dtheta) / self.diag[i];
+        }
+        step[n] = dtheta;
+        step.iter().all(|v| v.is_finite()).then_some(())
+    }
+
+    /// The rotor's stations at `x` as the isolated solve leaves them.
+    pub fn state(&mut self, x: &[T]) -> Result<RotorInflow<T>, ResidualFailure> {
+        let mut f = vec![T::zero(); x.len()];
+        self.assemble(x, &mut f, false)?;
+        let n = self.rotor.grid().len();
+        let loc = &self.locals;
+        Ok(RotorInflow {
+            inflow: x[..n].to_vec(),
+            tip_loss: loc.tip.clone(),
+            loading: loc.q.clone(),
+            alpha: loc.alpha.clone(),
+            has_root: loc.has_root.clone(),
+            ct: loc.ct,
+            cp_induced: loc.cp_induced,
+            cp_profile: loc.cp_profile,
+            stations_without_root: loc.has_root.iter().filter(|h| !**h).count(),
+            stations_unconverged: 0,
+        })
+    }
+}
+
+impl<T: Real, P: Polar<T>, L: TipLoss<T>> Residual<T> for IsolatedSystem<'_, T, P, L> {
+    fn dim(&self) -> usize {
+        self.rotor.grid().len() + 1
+    }
+
+    fn evaluate(&mut self, x: &[T], f: &mut [T]) -> Result<(), ResidualFailure> {
+        self.assemble(x, f, false)
+    }
+
+    /// Rounding of the station sums: 256 ε √n times a typical inflow (0.1).
+    fn noise_floor(&self) -> T {
+        T::from_f64(25.6) * T::epsilon() * T::from_usize(self.dim()).sqrt()
+    }
+
+    fn evaluate_with_jacobian(
+        &mut self,
+        x: &[T],
+        f: &mut [T],
+        jacobian: &mut [T],
+    ) -> Result<bool, ResidualFailure> {
+        self.assemble(x, f, true)?;
+        let n = self.diag.len();
+        let w = n + 1;
+        jacobian.iter_mut().for_each(|v| *v = T::zero());
+        let dr = self.rotor.grid().dr;
+        for i in 0..n {
+            jacobian[i * w + i] = self.diag[i];
+            jacobian[i * w + n] = self.column[i];
+            jacobian[n * w + i] = self.locals.dq_dinflow[i] * dr;
+        }
+        jacobian[n * w + n] = self.locals.dct_dtheta;
+        Ok(true)
+    }
+
+    fn evaluate_with_step(&mut self, x: &[T], f: &mut [T], step: &mut [T]) -> Result<bool, ResidualFailure> {
+        self.assemble(x, f, true)?;
+        Ok(self.bordered_step(f, step).is_some())
     }
 }
 

@@ -4,8 +4,9 @@
 use crate::error::{InputError, SolveError};
 use crate::inflow::{RotorInflow, isolated_coefficients, solve_rotor_stations};
 use crate::models::geometry::{RotorGeometry, StationGrid, finite};
+use crate::models::monolithic::IsolatedSystem;
 use crate::models::results::{IsolatedSolution, RotorPerformance, Sections};
-use crate::models::settings::SolverSettings;
+use crate::models::settings::{CoaxialMethod, SolverSettings};
 use crate::traits::{Polar, Real, Residual, ResidualFailure, StopReason, TipLoss, TrimSolver};
 
 /// A rotor ready to solve: validated geometry, its station grid, a polar and
@@ -205,7 +206,9 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         // each station, stay the same).
         let geometry = self.geometry.with_blades(blades)?;
         let grid = geometry.grid();
-        let solidity = geometry.thrust_weighted_solidity();
+        // σ is proportional to N_b: scale the thrust-weighted solidity
+        // rather than integrate it again (1000 Simpson points).
+        let solidity = self.solidity * T::from_usize(blades) / T::from_usize(self.geometry.blades());
         Ok(Self {
             geometry,
             grid,
@@ -285,6 +288,52 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
     ) -> Result<IsolatedSolution<T>, SolveError> {
         check_thrust(ct)?;
         check_climb(climb)?;
+        if settings.method != CoaxialMethod::Nested
+            && let Some(solution) = self.trim_isolated_newton(ct, climb, settings)
+        {
+            return Ok(solution);
+        }
+        self.trim_isolated_broyden(ct, climb, settings)
+    }
+
+    /// [`RotorModel::trim_isolated`] by Newton on the bordered diagonal
+    /// system ([`IsolatedSystem`]): every station's inflow and the
+    /// collective at once, from one station pass at the first-guess
+    /// collective with F taken at λ_c. `None` unless it converged.
+    fn trim_isolated_newton<S>(
+        &self,
+        ct: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Option<IsolatedSolution<T>> {
+        let theta0 = collective_guess(self.polar_at(self.grid.len() * 3 / 4), self.solidity, ct, climb);
+        let mut state = RotorInflow::unloaded(self.grid.len(), climb);
+        let one_pass = crate::inflow::StationTolerance {
+            max_iterations: 0,
+            ..settings.station
+        };
+        self.solve_isolated_into(theta0, climb, &one_pass, &mut state);
+        let mut x0 = state.inflow;
+        x0.push(theta0);
+        let mut problem = IsolatedSystem::new(self, ct, climb);
+        let out = settings.newton.solve(&mut problem, &x0);
+        if out.stop != StopReason::Converged {
+            return None;
+        }
+        let theta = out.x[self.grid.len()];
+        let state = problem.state(&out.x).ok()?;
+        self.isolated_result(theta, climb, &state, out.iterations, (state.ct - ct).abs())
+            .ok()
+    }
+
+    /// [`RotorModel::trim_isolated`] by the trim solver of the settings
+    /// (Broyden by default) over full station solves.
+    fn trim_isolated_broyden<S: TrimSolver<T>>(
+        &self,
+        ct: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<IsolatedSolution<T>, SolveError> {
         let mut problem = IsolatedTrim {
             rotor: self,
             ct,

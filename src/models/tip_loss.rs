@@ -53,6 +53,10 @@ impl<T: Real> TipLoss<T> for PrandtlTipLoss {
     fn inflow_slope(&self, input: &TipLossInput<T>) -> T {
         self.factor(&seeded_inflow(input)).slope
     }
+    fn factor_and_slope(&self, input: &TipLossInput<T>) -> (T, T) {
+        let f = self.factor(&seeded_inflow(input));
+        (f.value, f.slope)
+    }
 }
 
 /// A tip-loss input in [`Tangent`] numbers with λ seeded (for ∂F/∂λ).
@@ -101,6 +105,18 @@ mod tests {
     }
 
     #[test]
+    fn factor_and_slope_is_factor_and_inflow_slope() {
+        for (r, inflow) in [(0.3, 0.05), (0.9, 0.05), (0.99, -0.02), (1.0, 0.05), (0.5, 0.0)] {
+            let i = input(r, inflow);
+            for model in [&PrandtlTipLoss as &dyn TipLoss<f64>, &PrandtlTipRootLoss] {
+                let (f, d) = model.factor_and_slope(&i);
+                assert_eq!(f, model.factor(&i));
+                assert_eq!(d, model.inflow_slope(&i));
+            }
+        }
+    }
+
+    #[test]
     fn prandtl_stays_positive_at_the_tip() {
         let f = PrandtlTipLoss.factor(&input(1.0, 0.05));
         assert!(f > 0.0 && f.is_finite());
@@ -135,6 +151,10 @@ impl<T: Real> TipLoss<T> for PrandtlTipRootLoss {
     }
     fn inflow_slope(&self, input: &TipLossInput<T>) -> T {
         self.factor(&seeded_inflow(input)).slope
+    }
+    fn factor_and_slope(&self, input: &TipLossInput<T>) -> (T, T) {
+        let f = self.factor(&seeded_inflow(input));
+        (f.value, f.slope)
     }
 }
 

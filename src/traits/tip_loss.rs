@@ -40,6 +40,12 @@ pub trait TipLoss<T: Real> {
             input.inflow,
         )
     }
+    /// F and ∂F/∂λ together, for Jacobian assembly. The default calls
+    /// [`TipLoss::factor`] and [`TipLoss::inflow_slope`]; the built-in
+    /// models evaluate once in [`crate::traits::Tangent`] numbers.
+    fn factor_and_slope(&self, input: &TipLossInput<T>) -> (T, T) {
+        (self.factor(input), self.inflow_slope(input))
+    }
 }
 
 impl<T: Real, L: TipLoss<T> + ?Sized> TipLoss<T> for &L {
@@ -52,6 +58,9 @@ impl<T: Real, L: TipLoss<T> + ?Sized> TipLoss<T> for &L {
     fn inflow_slope(&self, input: &TipLossInput<T>) -> T {
         (**self).inflow_slope(input)
     }
+    fn factor_and_slope(&self, input: &TipLossInput<T>) -> (T, T) {
+        (**self).factor_and_slope(input)
+    }
 }
 
 impl<T: Real, L: TipLoss<T> + ?Sized> TipLoss<T> for Box<L> {
@@ -63,5 +72,8 @@ impl<T: Real, L: TipLoss<T> + ?Sized> TipLoss<T> for Box<L> {
     }
     fn inflow_slope(&self, input: &TipLossInput<T>) -> T {
         (**self).inflow_slope(input)
+    }
+    fn factor_and_slope(&self, input: &TipLossInput<T>) -> (T, T) {
+        (**self).factor_and_slope(input)
     }
 }

@@ -49,7 +49,7 @@ impl<T: Real> Newton<T> {
         problem: &mut R,
         x: &[T],
         f: &mut [T],
-        jacobian: &mut [T],
+        jacobian: &mut Vec<T>,
         step: &mut [T],
         have_step: &mut bool,
         evaluations: &mut usize,
@@ -63,6 +63,12 @@ impl<T: Real> Newton<T> {
             }
             Ok(false) => *have_step = false,
             Err(_) => return false,
+        }
+        // The dense Jacobian is allocated only when the structured step is
+        // not available (n² entries).
+        if jacobian.len() != n * n {
+            jacobian.clear();
+            jacobian.resize(n * n, T::zero());
         }
         match problem.evaluate_with_jacobian(x, f, jacobian) {
             Ok(true) => return all_finite(f) && all_finite(jacobian),
@@ -125,7 +131,7 @@ impl<T: Real> TrimSolver<T> for Newton<T> {
                 stop: StopReason::StartFailed(why),
             };
         }
-        let mut jacobian = vec![T::zero(); n * n];
+        let mut jacobian = Vec::new();
         let mut evaluations = 0;
         let outcome = |x: Vec<T>, f: Vec<T>, it, ev, history: Vec<T>, stop| TrimOutcome {
             residual_norm: norm2(&f),
