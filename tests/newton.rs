@@ -228,7 +228,7 @@ fn the_structured_newton_step_equals_the_dense_one() {
         let mut r = MonolithicResidual::trimmed(pair, TrimTarget::TorqueBalance, ct, z, 0.0);
         let (mut f, mut step) = (vec![0.0; n], vec![0.0; n]);
         assert!(
-            r.evaluate_with_step(&x, &mut f, &mut step).unwrap(),
+            r.evaluate_with_step(&x, &mut f, &mut step, 0.0).unwrap(),
             "{name}: structured step refused"
         );
         let mut jac = vec![0.0; n * n];
@@ -360,7 +360,7 @@ fn the_isolated_newton_trim_agrees_with_the_broyden_trim() {
             worst[2] = worst[2].max(e);
             let n = x.len();
             let (mut f, mut step) = (vec![0.0; n], vec![0.0; n]);
-            assert!(r.evaluate_with_step(&x, &mut f, &mut step).unwrap());
+            assert!(r.evaluate_with_step(&x, &mut f, &mut step, 0.0).unwrap());
             let mut jac = vec![0.0; n * n];
             r.evaluate_with_jacobian(&x, &mut f, &mut jac).unwrap();
             assert!(coax_bemt::trim::invert_in_place(n, &mut jac));

@@ -306,6 +306,7 @@ impl<T: Real> Linearization<T> {
     /// collectives are eliminated through a 3 × 3 system (Woodbury). O(N b²)
     /// for a band half-width b (about 2 for equal grids). `None` when a
     /// pivot vanishes or the band is wide; the caller then factors J densely.
+    #[allow(clippy::needless_range_loop)] // lanes index rows of y pairwise
     fn step(&self, f: &[T]) -> Option<Vec<T>> {
         let (nu, nl) = (self.nu, self.nl);
         let m = nu + nl;
@@ -323,8 +324,15 @@ impl<T: Real> Linearization<T> {
                 }
             }
         }
-        if half > 16 || self.diag[..nu].iter().any(|d| !(d.abs() > T::zero())) {
+        if half > 16 {
             return None;
+        }
+        let mut inv_d = Vec::with_capacity(nu);
+        for d in &self.diag[..nu] {
+            if !(d.abs() > T::zero()) {
+                return None;
+            }
+            inv_d.push(T::one() / *d);
         }
         let width = 2 * half + 1;
         let mut band = vec![T::zero(); nl * width]; // band[j][half + k − j]
@@ -336,19 +344,22 @@ impl<T: Real> Linearization<T> {
                 }
                 for (k, v) in self.neighbours[c] {
                     let col = k - nu;
-                    band[j * width + (half + col) - j] -= w * v / self.diag[c];
+                    band[j * width + (half + col) - j] -= w * v * inv_d[c];
                 }
             }
         }
-        // LU of the band in place (no pivoting).
+        // LU of the band in place (no pivoting); the pivots' inverses kept.
         let scale = band.iter().fold(T::zero(), |a, v| a.max(v.abs()));
+        let mut inv_pivot = Vec::with_capacity(nl);
         for p in 0..nl {
             let pivot = band[p * width + half];
             if !(pivot.abs() > T::from_f64(1e-10) * scale) {
                 return None;
             }
+            let ip = T::one() / pivot;
+            inv_pivot.push(ip);
             for i in p + 1..(p + half + 1).min(nl) {
-                let l = band[i * width + half + p - i] / pivot;
+                let l = band[i * width + half + p - i] * ip;
                 band[i * width + half + p - i] = l;
                 for c in p + 1..(p + half + 1).min(nl) {
                     let u = band[p * width + half + c - p];
@@ -356,86 +367,89 @@ impl<T: Real> Linearization<T> {
                 }
             }
         }
-        // S⁻¹ b for one right-hand side.
-        let solve_s = |b: &[T]| -> Vec<T> {
-            let mut y = vec![T::zero(); m];
-            // Lower right-hand side of the Schur system: b_l − E_lu D_u⁻¹ b_u.
-            let mut z: Vec<T> = (0..nl)
-                .map(|j| {
-                    let mut v = b[nu + j];
-                    for (c, w) in self.neighbours[nu + j] {
-                        v -= w * b[c] / self.diag[c];
-                    }
-                    v
-                })
-                .collect();
-            for i in 0..nl {
-                for p in i.saturating_sub(half)..i {
-                    let l = band[i * width + half + p - i];
-                    let zp = z[p];
-                    z[i] -= l * zp;
+        // S⁻¹ for all right-hand sides at once: F, ∂R/∂K_u and (trimmed)
+        // the two collective columns, as the lanes of y.
+        let lanes = if self.trimmed { 4 } else { 2 };
+        let mut y: Vec<[T; 4]> = (0..m)
+            .map(|i| [f[i], self.dr_dk[i], self.theta[i][0], self.theta[i][1]])
+            .collect();
+        // Lower right-hand side of the Schur system: b_l − E_lu D_u⁻¹ b_u.
+        for j in nu..m {
+            for (c, w) in self.neighbours[j] {
+                let sc = w * inv_d[c];
+                for r in 0..lanes {
+                    let v = y[c][r];
+                    y[j][r] -= sc * v;
                 }
             }
-            for i in (0..nl).rev() {
-                for c in i + 1..(i + half + 1).min(nl) {
-                    let u = band[i * width + half + c - i];
-                    let zc = z[c];
-                    z[i] -= u * zc;
+        }
+        for i in 0..nl {
+            for p in i.saturating_sub(half)..i {
+                let l = band[i * width + half + p - i];
+                for r in 0..lanes {
+                    let v = y[nu + p][r];
+                    y[nu + i][r] -= l * v;
                 }
-                z[i] /= band[i * width + half];
             }
-            y[nu..m].copy_from_slice(&z);
-            for i in 0..nu {
-                let mut v = b[i];
-                for (c, w) in self.neighbours[i] {
-                    v -= w * y[c];
+        }
+        for i in (0..nl).rev() {
+            for c in i + 1..(i + half + 1).min(nl) {
+                let u = band[i * width + half + c - i];
+                for r in 0..lanes {
+                    let v = y[nu + c][r];
+                    y[nu + i][r] -= u * v;
                 }
-                y[i] = v / self.diag[i];
             }
-            y
-        };
-        let fl = &f[..m];
-        let a = solve_s(fl);
-        let b = solve_s(&self.dr_dk);
-        let theta_cols: Vec<Vec<T>> = if self.trimmed {
-            (0..2)
-                .map(|t| solve_s(&self.theta.iter().map(|c| c[t]).collect::<Vec<_>>()))
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let dot = |u: &[T], v: &[T]| u.iter().zip(v).fold(T::zero(), |acc, (x, y)| acc + *x * *y);
+            for r in 0..lanes {
+                y[nu + i][r] *= inv_pivot[i];
+            }
+        }
+        for i in 0..nu {
+            for (c, w) in self.neighbours[i] {
+                for r in 0..lanes {
+                    let v = y[c][r];
+                    y[i][r] -= w * v;
+                }
+            }
+            for r in 0..lanes {
+                y[i][r] *= inv_d[i];
+            }
+        }
+        // Lane sums Σ_i u_i y_i[lane].
+        let dot = |u: &[T], lane: usize| (0..m).fold(T::zero(), |acc, i| acc + u[i] * y[i][lane]);
         // Unknowns of the small system: s = ∂K_u/∂x · Δx, then Δθ_u, Δθ_l.
-        // y = −a − b s − Σ C_t Δθ_t (Δλ), with
+        // With a = S⁻¹F (lane 0), b = S⁻¹ ∂R/∂K_u (lane 1) and C_t the
+        // collective columns (lanes 2, 3): Δλ = −a − b s − Σ C_t Δθ_t, and
         //   (1 + v·b) s + Σ (v·C_t − v_θ,t) Δθ_t = −v·a
         //   (T_r·b) s + Σ (T_r·C_t − T_θ,rt) Δθ_t = f_r − T_r·a.
         let v = &self.dk_dinflow;
         let k = if self.trimmed { 3 } else { 1 };
         let mut sys = vec![T::zero(); k * (k + 1)];
-        sys[0] = T::one() + dot(v, &b);
-        sys[k] = -dot(v, &a);
+        sys[0] = T::one() + dot(v, 1);
+        sys[k] = -dot(v, 0);
         if self.trimmed {
             let vth = [self.dk_dtheta, T::zero()];
             for t in 0..2 {
-                sys[1 + t] = dot(v, &theta_cols[t]) - vth[t];
+                sys[1 + t] = dot(v, 2 + t) - vth[t];
             }
             for r in 0..2 {
                 let row = (1 + r) * (k + 1);
-                sys[row] = dot(&self.trim_inflow[r], &b);
+                let tr = &self.trim_inflow[r];
+                sys[row] = dot(tr, 1);
                 for t in 0..2 {
-                    sys[row + 1 + t] = dot(&self.trim_inflow[r], &theta_cols[t]) - self.trim_theta[r][t];
+                    sys[row + 1 + t] = dot(tr, 2 + t) - self.trim_theta[r][t];
                 }
-                sys[row + k] = f[m + r] - dot(&self.trim_inflow[r], &a);
+                sys[row + k] = f[m + r] - dot(tr, 0);
             }
         }
         let small = solve_small(k, &mut sys)?;
         let mut step = vec![T::zero(); self.dim()];
         for i in 0..m {
-            let mut y = -a[i] - b[i] * small[0];
-            for t in 0..theta_cols.len() {
-                y -= theta_cols[t][i] * small[1 + t];
+            let mut d = -y[i][0] - y[i][1] * small[0];
+            if self.trimmed {
+                d -= y[i][2] * small[1] + y[i][3] * small[2];
             }
-            step[i] = y;
+            step[i] = d;
         }
         if self.trimmed {
             step[m] = small[1];
@@ -494,6 +508,8 @@ pub struct MonolithicResidual<'a, T: Real, P, L, W, C> {
     upper: RotorLocals<T>,
     lower: RotorLocals<T>,
     lin: Linearization<T>,
+    /// The point the locals were last assembled at (empty: none).
+    assembled_at: Vec<T>,
 }
 
 /// K_u and its derivatives with respect to C_Tu and θ_u.
@@ -555,6 +571,7 @@ where
             upper: RotorLocals::empty(),
             lower: RotorLocals::empty(),
             lin: Linearization::default(),
+            assembled_at: Vec::new(),
         }
     }
 
@@ -623,6 +640,7 @@ where
                 reason: "collective beyond ±90°".into(),
             });
         }
+        self.assembled_at.clear();
         let (lam_u, lam_l) = (&x[..nu], &x[nu..nu + nl]);
         rotor_locals(&rotor.upper, lam_u, theta_u, &mut self.upper);
         rotor_locals(&rotor.lower, lam_l, theta_l, &mut self.lower);
@@ -794,6 +812,7 @@ where
             }
         }
         self.lin = lin;
+        self.assembled_at.extend_from_slice(x);
         Ok(())
     }
 
@@ -801,8 +820,11 @@ where
     /// the integrated coefficients of both rotors, and K_u), as the
     /// coupling iteration would leave it at its fixed point.
     pub fn state(&mut self, x: &[T]) -> Result<CoaxialState<T>, ResidualFailure> {
-        let mut f = vec![T::zero(); x.len()];
-        self.assemble(x, &mut f, false)?;
+        // The solver's last evaluation is usually at `x` already.
+        if self.assembled_at != x {
+            let mut f = vec![T::zero(); x.len()];
+            self.assemble(x, &mut f, false)?;
+        }
         let (nu, nl) = self.sizes();
         let [theta_u, _] = self.collectives(x);
         let contraction = self.contraction(self.upper.ct, theta_u)?.value;
@@ -887,8 +909,17 @@ where
     /// The Newton step by the Jacobian's structure ([`Linearization::step`]),
     /// accepted only when J·step + F is at rounding level; otherwise
     /// `Ok(false)`, and the solver factors the dense Jacobian.
-    fn evaluate_with_step(&mut self, x: &[T], f: &mut [T], step: &mut [T]) -> Result<bool, ResidualFailure> {
+    fn evaluate_with_step(
+        &mut self,
+        x: &[T],
+        f: &mut [T],
+        step: &mut [T],
+        needed_above: T,
+    ) -> Result<bool, ResidualFailure> {
         self.assemble(x, f, true)?;
+        if crate::trim::norm2(f) < needed_above {
+            return Ok(true);
+        }
         let Some(s) = self.lin.step(f) else {
             return Ok(false);
         };
@@ -918,6 +949,8 @@ pub struct IsolatedSystem<'a, T: Real, P, L> {
     /// ∂R_i/∂λ_i and ∂R_i/∂θ_0.
     diag: Vec<T>,
     column: Vec<T>,
+    /// The point the locals were last assembled at (empty: none).
+    assembled_at: Vec<T>,
 }
 
 impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
@@ -930,6 +963,7 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
             locals: RotorLocals::empty(),
             diag: Vec::new(),
             column: Vec::new(),
+            assembled_at: Vec::new(),
         }
     }
 
@@ -943,6 +977,7 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
                 reason: "collective beyond ±90°".into(),
             });
         }
+        self.assembled_at.clear();
         rotor_locals(self.rotor, &x[..n], theta, &mut self.locals);
         let (g, loc) = (self.rotor.grid(), &mut self.locals);
         let c = crate::inflow::isolated_coefficients(self.climb);
@@ -965,6 +1000,7 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
             }
         }
         f[n] = loc.ct - self.ct_required;
+        self.assembled_at.extend_from_slice(x);
         Ok(())
     }
 
@@ -999,8 +1035,11 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
 
     /// The rotor's stations at `x` as the isolated solve leaves them.
     pub fn state(&mut self, x: &[T]) -> Result<RotorInflow<T>, ResidualFailure> {
-        let mut f = vec![T::zero(); x.len()];
-        self.assemble(x, &mut f, false)?;
+        // The solver's last evaluation is usually at `x` already.
+        if self.assembled_at != x {
+            let mut f = vec![T::zero(); x.len()];
+            self.assemble(x, &mut f, false)?;
+        }
         let n = self.rotor.grid().len();
         let loc = &self.locals;
         Ok(RotorInflow {
@@ -1052,9 +1091,15 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> Residual<T> for IsolatedSystem<'_, T, 
         Ok(true)
     }
 
-    fn evaluate_with_step(&mut self, x: &[T], f: &mut [T], step: &mut [T]) -> Result<bool, ResidualFailure> {
+    fn evaluate_with_step(
+        &mut self,
+        x: &[T],
+        f: &mut [T],
+        step: &mut [T],
+        needed_above: T,
+    ) -> Result<bool, ResidualFailure> {
         self.assemble(x, f, true)?;
-        Ok(self.bordered_step(f, step).is_some())
+        Ok(crate::trim::norm2(f) < needed_above || self.bordered_step(f, step).is_some())
     }
 }
 

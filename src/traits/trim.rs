@@ -38,13 +38,17 @@ pub trait Residual<T: Real> {
     }
     /// Evaluates F into `f` and the Newton step −J⁻¹F into `step` by the
     /// problem's own linear algebra (a structured Jacobian solved in O(n),
-    /// say) and returns `Ok(true)`. The default returns `Ok(false)` without
-    /// writing; Newton then uses [`Residual::evaluate_with_jacobian`].
+    /// say) and returns `Ok(true)`. The step is wanted only where
+    /// ‖F‖₂ ≥ `needed_above` (the solver stops below it): there a problem
+    /// may leave `step` unwritten and still return `Ok(true)`; pass zero to
+    /// always get it. The default returns `Ok(false)` without writing;
+    /// Newton then uses [`Residual::evaluate_with_jacobian`].
     fn evaluate_with_step(
         &mut self,
         _x: &[T],
         _f: &mut [T],
         _step: &mut [T],
+        _needed_above: T,
     ) -> Result<bool, ResidualFailure> {
         Ok(false)
     }

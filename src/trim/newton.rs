@@ -56,7 +56,8 @@ impl<T: Real> Newton<T> {
     ) -> bool {
         let n = x.len();
         *evaluations += 1;
-        match problem.evaluate_with_step(x, f, step) {
+        let needed_above = self.tolerance.max(problem.noise_floor());
+        match problem.evaluate_with_step(x, f, step, needed_above) {
             Ok(true) => {
                 *have_step = true;
                 return all_finite(f) && all_finite(step);
