@@ -71,7 +71,7 @@ typedef struct CoaxTrimResult {
     CoaxRotorResult lower;
     uint32_t trim_iterations;
     uint32_t coupling_sweeps;
-    uint32_t solved_by;    /* 0 nested, 1 Newton, 2 Newton fallback, 3 not solved (coax_sweep) */
+    uint32_t solved_by;    /* 0 nested, 1 Newton, 2 Newton fallback, 3 not solved (coax_sweep), 4 nested fallback */
     uint32_t undefined;    /* COAX_UNDEFINED_* bits */
 } CoaxTrimResult;
 

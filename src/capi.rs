@@ -456,6 +456,7 @@ fn trim_result(j: &TrimJson) -> CoaxTrimResult {
             SolvedBy::Nested => 0,
             SolvedBy::Newton => 1,
             SolvedBy::NewtonFallback => 2,
+            SolvedBy::NestedFallback => 4,
         },
         undefined,
     }

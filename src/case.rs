@@ -326,10 +326,12 @@ pub enum TrimModeName {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TrimSolverName {
-    /// Safeguarded Broyden around the coupling iteration (SPEC §8-9), with
-    /// the monolithic Newton solve as the fallback where it fails.
+    /// The paper's method: safeguarded Broyden around the coupling
+    /// iteration (SPEC §8-9), with the monolithic Newton solve as the
+    /// fallback where it fails. Without `solver`, a case uses the
+    /// monolithic Newton solve with this one as its fallback.
     Broyden,
-    /// The monolithic Newton solve: every station inflow and both
+    /// The monolithic Newton solve only: every station inflow and both
     /// collectives at once, with the exact Jacobian.
     Newton,
 }
@@ -897,9 +899,10 @@ impl CaseFile {
             };
         }
         let t = self.trim.clone().unwrap_or_default();
-        settings.method = match t.solver.unwrap_or(TrimSolverName::Broyden) {
-            TrimSolverName::Broyden => CoaxialMethod::NestedThenNewton,
-            TrimSolverName::Newton => CoaxialMethod::Newton,
+        settings.method = match t.solver {
+            None => CoaxialMethod::NewtonThenNested,
+            Some(TrimSolverName::Broyden) => CoaxialMethod::NestedThenNewton,
+            Some(TrimSolverName::Newton) => CoaxialMethod::Newton,
         };
         let trim = match t.mode.unwrap_or(TrimModeName::TorqueBalance) {
             TrimModeName::TorqueBalance => TrimMode::Trim(TrimTarget::TorqueBalance),

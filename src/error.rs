@@ -60,8 +60,9 @@ pub enum SolveError {
         /// Sweeps done when it happened.
         sweeps: usize,
     },
-    /// The nested solve failed and so did the monolithic Newton fallback.
-    #[error("{nested}; the monolithic Newton fallback failed too: {newton}")]
+    /// Both solves failed: the nested solve (coupling iteration and trim)
+    /// and the monolithic Newton solve, whichever ran first.
+    #[error("both solves failed: nested: {nested}; monolithic Newton: {newton}")]
     FallbackFailed {
         /// Why the nested solve (coupling iteration and trim) failed.
         nested: Box<SolveError>,

@@ -375,9 +375,11 @@ fn figures(case: &Case, sweep: &Sweep<f64>) -> Result<Vec<(String, LinePlot)>, F
         "coupling sweep (all trim evaluations)",
         "C_T (-)",
     );
-    // The Z/d = 0.08 trim is the first of the radial-distribution points.
-    let far = case.point(ct, 1.0)?;
-    for (z, p) in [(0.08, &points[0]), (1.0, &far)] {
+    // Only the paper's nested solve has coupling sweeps to plot.
+    let mut nested = case.clone();
+    nested.settings.method = coax_bemt::models::CoaxialMethod::Nested;
+    let (near, far) = (nested.point(ct, 0.08)?, nested.point(ct, 1.0)?);
+    for (z, p) in [(0.08, &near), (1.0, &far)] {
         let h = &p.trim.coupling_history;
         conv = conv
             .with(Series::solid(

@@ -192,20 +192,27 @@ fn run_writes_the_report_folder() {
 }
 
 #[test]
-fn trim_solver_newton_in_a_case_file_solves_by_newton_and_agrees() {
+fn trim_solver_in_a_case_file_picks_the_solve_and_they_agree() {
     let dir = temp_dir("newton");
-    let path = dir.join("newton.toml");
-    let text = format!("{}\n[trim]\nsolver = \"newton\"\n", ramasamy_text());
-    std::fs::write(&path, text).unwrap();
     let args = ["--z-over-d", "0.25", "--ct", "0.014", "--json"];
-    let newton = json(&run(&[&["trim", path.to_str().unwrap()][..], &args[..]].concat()));
-    let nested = json(&run(&[&["trim", "ramasamy"][..], &args[..]].concat()));
+    let with_solver = |name: &str| {
+        let path = dir.join(format!("{name}.toml"));
+        let text = format!("{}\n[trim]\nsolver = \"{name}\"\n", ramasamy_text());
+        std::fs::write(&path, text).unwrap();
+        json(&run(&[&["trim", path.to_str().unwrap()][..], &args[..]].concat()))
+    };
+    let newton = with_solver("newton");
+    let nested = with_solver("broyden");
+    let default = json(&run(&[&["trim", "ramasamy"][..], &args[..]].concat()));
     assert_eq!(newton["solved_by"], "newton");
+    assert_eq!(default["solved_by"], "newton");
     assert_eq!(nested["solved_by"], "nested");
     assert_eq!(newton["coupling_sweeps"], 0);
+    assert!(nested["coupling_sweeps"].as_u64().unwrap() > 10);
     for k in ["theta_upper_deg", "theta_lower_deg"] {
         let (a, b) = (newton[k].as_f64().unwrap(), nested[k].as_f64().unwrap());
         assert!((a - b).abs() < 1e-4, "{k}: {a} vs {b}");
+        assert_eq!(newton[k], default[k]);
     }
 }
 

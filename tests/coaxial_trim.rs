@@ -196,10 +196,23 @@ fn outputs_are_consistent_with_their_definitions() {
     assert!((p.solution.thrust_ratio.unwrap() - l.ct / u.ct).abs() < 1e-14);
     let kint = (u.cp_induced + l.cp_induced) / (2.0 * p.reference.cp_induced_half_thrust);
     assert!((p.losses.kappa_int.unwrap() - kint).abs() < 1e-14);
-    // The convergence history ends at the solution.
-    let last = p.trim.coupling_history.last().unwrap();
-    assert_eq!((last.ct_upper, last.ct_lower), (u.ct, l.ct));
+    // The trim history ends below the tolerance; the default (Newton)
+    // solve has no coupling sweeps.
     assert_eq!(p.trim.residual_history.len(), p.trim.iterations + 1);
+    assert!(*p.trim.residual_history.last().unwrap() < 1e-11);
+    assert!(p.trim.coupling_history.is_empty());
+    // The nested solve's coupling history ends at its solution.
+    let s = SolverSettings {
+        method: coax_bemt::models::CoaxialMethod::Nested,
+        ..SolverSettings::default()
+    };
+    let q = pair.trim(0.014, 0.15, 0.0, &s).unwrap();
+    let last = q.trim.coupling_history.last().unwrap();
+    assert_eq!(
+        (last.ct_upper, last.ct_lower),
+        (q.solution.upper.ct, q.solution.lower.ct)
+    );
+    assert_eq!(q.trim.residual_history.len(), q.trim.iterations + 1);
     // Everything serializes, and no number is missing.
     let json = serde_json::to_string(&p).unwrap();
     assert!(!json.contains("null"), "a number is missing or non-finite");

@@ -65,9 +65,10 @@ fuzz_target!(|inp: Input| {
     settings.trim.max_iterations = 6;
     settings.trim.max_evaluations = 40;
     settings.newton.max_iterations = 10;
-    settings.method = match inp.method % 3 {
+    settings.method = match inp.method % 4 {
         0 => CoaxialMethod::NestedThenNewton,
         1 => CoaxialMethod::Newton,
+        2 => CoaxialMethod::NewtonThenNested,
         _ => CoaxialMethod::Nested,
     };
     if let Ok(s) = pair.solve_at_collectives(inp.collectives, inp.z_over_d, inp.climb, &settings) {

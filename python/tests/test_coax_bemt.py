@@ -85,10 +85,10 @@ def test_sweep_and_single():
     assert isinstance(one["sections"]["r"], np.ndarray)
 
 
-def test_newton_solver_from_python():
-    case = coax_bemt.Case.builtin("ramasamy").with_changes(trim={"solver": "newton"})
-    r = case.trim(ct=0.014, z_over_d=0.25)
-    ref = coax_bemt.trim("ramasamy", ct=0.014, z_over_d=0.25)
+def test_solver_choice_from_python():
+    case = coax_bemt.Case.builtin("ramasamy").with_changes(trim={"solver": "broyden"})
+    ref = case.trim(ct=0.014, z_over_d=0.25)
+    r = coax_bemt.trim("ramasamy", ct=0.014, z_over_d=0.25)
     assert r["solved_by"] == "newton" and ref["solved_by"] == "nested"
     assert abs(r["theta_upper_deg"] - ref["theta_upper_deg"]) < 1e-4
 

@@ -416,7 +416,7 @@ where
         };
         let newton = || -> Result<CoaxialSolution<T>, SolveError> {
             let mut problem = MonolithicResidual::at_collectives(self, collectives, z_over_d, climb);
-            let x0 = self.isolated_start(collectives, climb, settings, &problem)?;
+            let x0 = self.isolated_start(collectives, climb, settings, &problem, None)?;
             let out = Self::run_newton(&mut problem, &x0, settings)?;
             let state = Self::monolithic_state(&mut problem, &out.x)?;
             Self::finite(self.solution(z_over_d, climb, collectives, &state, Self::no_sweeps()))
@@ -434,6 +434,16 @@ where
                     }
                 }),
             },
+            CoaxialMethod::NewtonThenNested => match newton() {
+                Ok(s) => Ok((s, SolvedBy::Newton)),
+                Err(e @ SolveError::Input(_)) => Err(e),
+                Err(first) => nested().map(|s| (s, SolvedBy::NestedFallback)).map_err(|second| {
+                    SolveError::FallbackFailed {
+                        nested: Box::new(second),
+                        newton: Box::new(first),
+                    }
+                }),
+            },
         }
     }
 
@@ -447,21 +457,31 @@ where
     }
 
     /// A cold start for the monolithic solve: each rotor's isolated
-    /// inflow at its collective (SPEC §5), then the collectives.
+    /// inflow at its collective (SPEC §5), then the collectives. `known` is
+    /// the upper rotor's isolated inflow at `collectives[0]` when the caller
+    /// has it (the reference rotor at C_T,req/2).
     fn isolated_start<S, R>(
         &self,
         collectives: [T; 2],
         climb: T,
         settings: &SolverSettings<T, S>,
         problem: &R,
+        known: Option<&[T]>,
     ) -> Result<Vec<T>, SolveError>
     where
         R: Residual<T>,
     {
-        let upper = self.upper.solve_isolated(collectives[0], climb, settings)?;
-        let mut x = upper.sections.inflow.clone();
+        let mut x = match known.filter(|v| v.len() == self.upper.grid().len()) {
+            Some(inflow) => inflow.to_vec(),
+            None => {
+                self.upper
+                    .solve_isolated(collectives[0], climb, settings)?
+                    .sections
+                    .inflow
+            }
+        };
         if self.lower.geometry() == self.upper.geometry() && collectives[0] == collectives[1] {
-            x.extend_from_slice(&upper.sections.inflow);
+            x.extend_from_within(..);
         } else {
             let lower = self.lower.solve_isolated(collectives[1], climb, settings)?;
             x.extend_from_slice(&lower.sections.inflow);
@@ -522,6 +542,7 @@ where
             cp_induced_half_thrust: single.performance.cp_induced,
             fm_half_thrust: single.performance.fm,
             collective_half_thrust_deg: single.performance.collective_deg,
+            inflow_half_thrust: single.sections.inflow,
         })
     }
 
@@ -580,7 +601,8 @@ where
     /// One trimmed point by the method the settings ask for: a warm start
     /// (from the previous point of a sweep) is tried first, then a cold
     /// one; with [`CoaxialMethod::NestedThenNewton`] a failed nested solve
-    /// goes on to Newton.
+    /// goes on to Newton, with [`CoaxialMethod::NewtonThenNested`] (the
+    /// default) a failed Newton solve goes on to the nested one.
     #[allow(clippy::too_many_arguments)]
     fn trim_point<S: TrimSolver<T>>(
         &self,
@@ -630,6 +652,19 @@ where
                     newton: Box::new(second),
                 }),
             },
+            CoaxialMethod::NewtonThenNested => match newton(SolvedBy::Newton) {
+                Ok(r) => Ok(r),
+                Err(e @ SolveError::Input(_)) => Err(e),
+                Err(first) => nested()
+                    .map(|(mut t, s)| {
+                        t.trim.solved_by = SolvedBy::NestedFallback;
+                        (t, s)
+                    })
+                    .map_err(|second| SolveError::FallbackFailed {
+                        nested: Box::new(second),
+                        newton: Box::new(first),
+                    }),
+            },
         }
     }
 
@@ -667,7 +702,8 @@ where
             TrimStart::Warm(x, s) => problem.unknowns(&s, x),
             TrimStart::Cold => {
                 let x = self.cold_collectives(ct_required, climb, reference, settings)?;
-                self.isolated_start(x, climb, settings, &problem)?
+                let known = Some(&reference.inflow_half_thrust[..]);
+                self.isolated_start(x, climb, settings, &problem, known)?
             }
         };
         let out = Self::run_newton(&mut problem, &x0, settings)?;

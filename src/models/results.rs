@@ -230,6 +230,10 @@ pub struct ReferenceRotors<T> {
     pub fm_half_thrust: Option<T>,
     /// Collective of the N_b-blade rotor at C_T,req/2, degrees.
     pub collective_half_thrust_deg: T,
+    /// Inflow λ at each station of the N_b-blade rotor at C_T,req/2: the
+    /// cold start of the monolithic solve. Not serialized.
+    #[serde(skip, default = "Vec::new")]
+    pub inflow_half_thrust: Vec<T>,
 }
 
 /// Coaxial loss and interference factors (SPEC §10, eqs. 26-27).
@@ -282,6 +286,8 @@ pub enum SolvedBy {
     Newton,
     /// The monolithic Newton solve, after the nested solve failed.
     NewtonFallback,
+    /// The nested solve, after the monolithic Newton solve failed.
+    NestedFallback,
 }
 
 /// A coaxial pair trimmed to torque balance and total thrust.

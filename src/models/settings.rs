@@ -46,15 +46,24 @@ impl<T: Real> CouplingTolerance<T> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum CoaxialMethod {
-    /// The reference: the coupling iteration (SPEC §8) inside the trim
-    /// solver `S` (SPEC §9), nothing else.
+    /// The paper's method: the coupling iteration (SPEC §8) inside the
+    /// trim solver `S` (SPEC §9), nothing else. Isolated trims by `S` over
+    /// full station solves. The only method that records the coupling
+    /// iteration's convergence history (Fig. 8).
     Nested,
-    /// The reference, and where it fails (the coupling does not settle, or
-    /// the trim stops), the monolithic Newton solve from a cold start.
-    #[default]
+    /// The paper's method, and where it fails (the coupling does not
+    /// settle, or the trim stops), the monolithic Newton solve from a cold
+    /// start.
     NestedThenNewton,
     /// The monolithic Newton solve only ([`crate::models::MonolithicResidual`]).
     Newton,
+    /// The default: the monolithic Newton solve, and where it fails the
+    /// paper's nested solve. Both solve the same discrete equations (the
+    /// coupling iteration's fixed point, SPEC §6-8); Newton reaches it in
+    /// 2-5 iterations with the exact Jacobian instead of about a hundred
+    /// coupling sweeps, and to a tighter residual (docs/MODEL.md).
+    #[default]
+    NewtonThenNested,
 }
 
 /// Every tolerance of a solve. `S` is the trim solver.

@@ -300,6 +300,7 @@ pub fn sweep_csv(sweeps: &[Sweep<f64>]) -> String {
                 SolvedBy::Nested => "nested",
                 SolvedBy::Newton => "newton",
                 SolvedBy::NewtonFallback => "newton-fallback",
+                SolvedBy::NestedFallback => "nested-fallback",
             }
             .to_string(),
         ];
