@@ -902,8 +902,21 @@ where
             failures: Vec::new(),
         };
         let mut warm: Option<([T; 2], CoaxialState<T>)> = None;
+        // The point before `warm` and its Z/d, for the Newton start's
+        // linear predictor.
+        let mut before: Option<(T, [T; 2], CoaxialState<T>)> = None;
+        let mut warm_z = T::zero();
+        let newton_first = matches!(
+            settings.method,
+            CoaxialMethod::Newton | CoaxialMethod::NewtonThenNested
+        );
         for (index, &z) in z_over_d.iter().enumerate() {
-            let result = self.trim_point(target, ct_required, z, climb, warm.as_ref(), &reference, settings);
+            let predicted = match (&warm, &before) {
+                (Some(w), Some(b)) if newton_first => predict_start(b, (warm_z, w), z),
+                _ => None,
+            };
+            let start = predicted.as_ref().or(warm.as_ref());
+            let result = self.trim_point(target, ct_required, z, climb, start, &reference, settings);
             observe(index, result.is_ok());
             match result {
                 Ok((point, state)) => {
@@ -911,7 +924,9 @@ where
                         point.solution.upper.collective_deg.to_radians(),
                         point.solution.lower.collective_deg.to_radians(),
                     ];
+                    before = warm.take().map(|(x, s)| (warm_z, x, s));
                     warm = Some((x, state));
+                    warm_z = z;
                     sweep.points.push(point);
                 }
                 Err(e) => sweep.failures.push(SweepFailure {
@@ -922,6 +937,34 @@ where
         }
         Ok(sweep)
     }
+}
+
+/// A sweep point's start from the two points before it: the collectives
+/// and both rotors' inflows extrapolated linearly in Z/d (a secant
+/// predictor; the other state fields are the last point's). `None` unless
+/// the new point lies beyond the last one, at most twice their spacing on.
+fn predict_start<T: Real>(
+    before: &(T, [T; 2], CoaxialState<T>),
+    last: (T, &([T; 2], CoaxialState<T>)),
+    z: T,
+) -> Option<([T; 2], CoaxialState<T>)> {
+    let (z0, x0, s0) = before;
+    let (z1, (x1, s1)) = last;
+    let w = (z - z1) / (z1 - *z0);
+    if !(w > T::zero() && w <= T::from_f64(2.0)) {
+        return None;
+    }
+    let ahead = |a: T, b: T| b + w * (b - a);
+    let mut state = s1.clone();
+    for (new, old) in [
+        (&mut state.upper.inflow, &s0.upper.inflow),
+        (&mut state.lower.inflow, &s0.lower.inflow),
+    ] {
+        for (v, o) in new.iter_mut().zip(old) {
+            *v = ahead(*o, *v);
+        }
+    }
+    Some(([ahead(x0[0], x1[0]), ahead(x0[1], x1[1])], state))
 }
 
 /// The trim residual F = [C_Qu − C_Ql, C_Tu + C_Tl − C_T,req] (eq. 22).

@@ -153,6 +153,13 @@ pub(crate) struct Weights<T> {
 }
 
 pub(crate) fn weights<T: Real>(xs: &[T], x: T) -> Weights<T> {
+    weights_from(xs, x, &mut 0)
+}
+
+/// [`weights`] for increasing `x` along a loop: the search for the
+/// interval starts at `*hint` (the last call's) and walks up, so a whole
+/// grid costs O(n); any hint gives the same weights.
+pub(crate) fn weights_from<T: Real>(xs: &[T], x: T, hint: &mut usize) -> Weights<T> {
     let n = xs.len();
     let held = |j| Weights {
         j0: j,
@@ -166,7 +173,16 @@ pub(crate) fn weights<T: Real>(xs: &[T], x: T) -> Weights<T> {
     if x >= xs[n - 1] {
         return held(n - 1);
     }
-    let j = xs.partition_point(|&xi| xi <= x).clamp(1, n - 1);
+    // The first j with xs[j] > x (1 ≤ j ≤ n − 1 here).
+    let mut j = (*hint).clamp(1, n - 1);
+    if xs[j - 1] > x {
+        j = xs.partition_point(|&xi| xi <= x).clamp(1, n - 1);
+    } else {
+        while j < n - 1 && xs[j] <= x {
+            j += 1;
+        }
+    }
+    *hint = j;
     let width = xs[j] - xs[j - 1];
     Weights {
         j0: j - 1,
@@ -450,6 +466,19 @@ impl<T: Real> StationGrid<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn weights_from_a_hint_are_the_weights() {
+        let xs = [0.1, 0.2, 0.35, 0.5, 0.8, 0.9];
+        let mut hint = 0;
+        // Increasing, then jumping back, then beyond either end.
+        for x in [
+            0.05, 0.1, 0.15, 0.2, 0.21, 0.6, 0.85, 0.9, 0.3, 0.31, 0.95, 0.12, 0.5,
+        ] {
+            let (a, b) = (weights(&xs, x), weights_from(&xs, x, &mut hint));
+            assert_eq!((a.j0, a.j1, a.t, a.width), (b.j0, b.j1, b.t, b.width), "x = {x}");
+        }
+    }
 
     fn spec() -> RotorSpec<f64> {
         RotorSpec {

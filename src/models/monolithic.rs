@@ -28,7 +28,7 @@
 
 use crate::inflow::{RotorInflow, angle_of_attack};
 use crate::models::coaxial::{CoaxialRotor, CoaxialState, TrimTarget};
-use crate::models::geometry::{StationGrid, weights};
+use crate::models::geometry::{StationGrid, weights_from};
 use crate::models::rotor::RotorModel;
 use crate::traits::{
     CoaxialCoupling, LowerStationInput, Polar, Real, Residual, ResidualFailure, StationCoefficients, TipLoss,
@@ -69,7 +69,7 @@ where
     let g = rotor.grid();
     let polars = rotor.section_polars();
     let n = g.len();
-    out.has_root.clear();
+    // Every entry is written below: size the buffers, do not clear them.
     out.has_root.resize(n, true);
     for v in [
         &mut out.q,
@@ -80,7 +80,6 @@ where
         &mut out.alpha,
         &mut out.dcp_dinflow,
     ] {
-        v.clear();
         v.resize(n, T::zero());
     }
     let half = T::from_f64(0.5);
@@ -368,8 +367,9 @@ impl<T: Real> Linearization<T> {
             }
         }
         // S⁻¹ for all right-hand sides at once: F, ∂R/∂K_u and (trimmed)
-        // the two collective columns, as the lanes of y.
-        let lanes = if self.trimmed { 4 } else { 2 };
+        // the two collective columns, as the four lanes of y (zero
+        // collective lanes when not trimmed; fixed width so the loops
+        // vectorize).
         let mut y: Vec<[T; 4]> = (0..m)
             .map(|i| [f[i], self.dr_dk[i], self.theta[i][0], self.theta[i][1]])
             .collect();
@@ -377,7 +377,7 @@ impl<T: Real> Linearization<T> {
         for j in nu..m {
             for (c, w) in self.neighbours[j] {
                 let sc = w * inv_d[c];
-                for r in 0..lanes {
+                for r in 0..4 {
                     let v = y[c][r];
                     y[j][r] -= sc * v;
                 }
@@ -386,7 +386,7 @@ impl<T: Real> Linearization<T> {
         for i in 0..nl {
             for p in i.saturating_sub(half)..i {
                 let l = band[i * width + half + p - i];
-                for r in 0..lanes {
+                for r in 0..4 {
                     let v = y[nu + p][r];
                     y[nu + i][r] -= l * v;
                 }
@@ -395,23 +395,23 @@ impl<T: Real> Linearization<T> {
         for i in (0..nl).rev() {
             for c in i + 1..(i + half + 1).min(nl) {
                 let u = band[i * width + half + c - i];
-                for r in 0..lanes {
+                for r in 0..4 {
                     let v = y[nu + c][r];
                     y[nu + i][r] -= u * v;
                 }
             }
-            for r in 0..lanes {
+            for r in 0..4 {
                 y[nu + i][r] *= inv_pivot[i];
             }
         }
         for i in 0..nu {
             for (c, w) in self.neighbours[i] {
-                for r in 0..lanes {
+                for r in 0..4 {
                     let v = y[c][r];
                     y[i][r] -= w * v;
                 }
             }
-            for r in 0..lanes {
+            for r in 0..4 {
                 y[i][r] *= inv_d[i];
             }
         }
@@ -660,11 +660,12 @@ where
             }
             lin.dk_dtheta = k.dthrust * up.dct_dtheta + k.dtheta;
         }
+        let mut hint = 0;
         // Upper stations (eq. 18 or the chosen model).
         for i in 0..nu {
             let r = gu.r[i];
             let r_l = k.value * r;
-            let w = weights(&gl.r, r_l);
+            let w = weights_from(&gl.r, r_l, &mut hint);
             let in_span = !(r_l < gl.root_radius || r_l > gl.tip_radius);
             let q_at = if in_span { w.value(&lo.q) } else { T::zero() };
             let dq_at = if in_span { w.slope(&lo.q) } else { T::zero() };
@@ -710,13 +711,14 @@ where
             lin.dr_dk[i] = s.along(&d.contraction)
                 + r * (a_load * dload_dr + a_inflow * w.slope(lam_l) + a_tip * w.slope(&lo.tip));
         }
+        let mut hint = 0;
         // Lower stations (eq. 19 or the chosen model).
         let wake_edge = k.value * gu.tip_radius;
         for j in 0..nl {
             let r = gl.r[j];
             let inside = r <= wake_edge;
             let r_u = r / k.value;
-            let w = weights(&gu.r, r_u);
+            let w = weights_from(&gu.r, r_u, &mut hint);
             let in_span = inside && !(r_u < gu.root_radius || r_u > gu.tip_radius);
             let q_at = if in_span { w.value(&up.q) } else { T::zero() };
             let dq_at = if in_span { w.slope(&up.q) } else { T::zero() };
