@@ -258,7 +258,7 @@ fn the_fallback_trims_envelope_corners_the_nested_solve_cannot() {
     };
     use coax_bemt::wake::Landgrebe;
     use coax_bemt::{CoaxialRotor, SolverSettings};
-    let mut counts = [0usize; 3];
+    let mut counts = [0usize; 4];
     let mut rescued = Vec::new();
     for bits in 0..128u32 {
         let pick = |k: u32, a: f64, b: f64| if bits >> k & 1 == 0 { a } else { b };
@@ -285,11 +285,12 @@ fn the_fallback_trims_envelope_corners_the_nested_solve_cannot() {
         )
         .unwrap();
         let (ct, z, climb) = (pick(4, 0.002, 0.02), pick(5, 0.02, 2.0), pick(6, 0.0, 0.05));
-        let mut ok = [false; 3];
+        let mut ok = [false; 4];
         for (m, method) in [
             CoaxialMethod::Nested,
             CoaxialMethod::NestedThenNewton,
             CoaxialMethod::Newton,
+            CoaxialMethod::NewtonThenNested,
         ]
         .into_iter()
         .enumerate()
@@ -312,16 +313,20 @@ fn the_fallback_trims_envelope_corners_the_nested_solve_cannot() {
         if ok[1] && !ok[0] {
             rescued.push(bits);
         }
-        // The fallback never loses a point the nested solve trims.
+        // A fallback never loses a point its first solve trims, and the
+        // default trims whatever either solve trims.
         assert!(!ok[0] || ok[1], "corner {bits}");
+        assert!(!(ok[0] || ok[2]) || ok[3], "corner {bits}");
     }
     eprintln!(
-        "trimmed of 128: nested {}, nested then Newton {}, Newton {}; rescued corners {rescued:?}",
-        counts[0], counts[1], counts[2]
+        "trimmed of 128: nested {}, nested then Newton {}, Newton {}, Newton then nested (default) {}; \
+         rescued corners {rescued:?}",
+        counts[0], counts[1], counts[2], counts[3]
     );
     assert!(counts[1] > counts[0], "the fallback rescues some corner");
-    // Regression snapshot (measured when the fallback landed): every corner.
+    // Regression snapshot (measured when the fallbacks landed): every corner.
     assert_eq!(counts[1], 128);
+    assert_eq!(counts[3], 128);
 }
 
 /// The isolated rotor's bordered Newton system (issue 6): its exact

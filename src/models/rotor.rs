@@ -298,8 +298,10 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
 
     /// [`RotorModel::trim_isolated`] by Newton on the bordered diagonal
     /// system ([`IsolatedSystem`]): every station's inflow and the
-    /// collective at once, from one station pass at the first-guess
-    /// collective with F taken at λ_c. `None` unless it converged.
+    /// collective at once, from the stations solved at the first-guess
+    /// collective (then only θ is off, and Newton takes about 3 steps at
+    /// any station count; from F taken at λ_c instead, 400 stations needed
+    /// dozens of step halvings). `None` unless it converged.
     fn trim_isolated_newton<S>(
         &self,
         ct: T,
@@ -308,11 +310,7 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
     ) -> Option<IsolatedSolution<T>> {
         let theta0 = collective_guess(self.polar_at(self.grid.len() * 3 / 4), self.solidity, ct, climb);
         let mut state = RotorInflow::unloaded(self.grid.len(), climb);
-        let one_pass = crate::inflow::StationTolerance {
-            max_iterations: 0,
-            ..settings.station
-        };
-        self.solve_isolated_into(theta0, climb, &one_pass, &mut state);
+        self.solve_isolated_into(theta0, climb, &settings.station, &mut state);
         let mut x0 = state.inflow;
         x0.push(theta0);
         let mut problem = IsolatedSystem::new(self, ct, climb);
