@@ -104,7 +104,7 @@ def test_errors_are_python_exceptions_with_the_librarys_message():
     with pytest.raises(coax_bemt.InputError, match="neither a file nor a built-in"):
         coax_bemt.trim("no-such-case")
     # A point that cannot be solved (A = B = 0: the coupling does not
-    # settle and the Newton fallback stops too): an exception, not a crash.
+    # settle and Newton stops too): an exception, not a crash.
     degenerate = coax_bemt.Case.builtin("ramasamy").with_changes(coupling={"a": 0.0, "b": 0.0})
-    with pytest.raises(coax_bemt.ConvergenceError, match="Newton fallback failed too"):
+    with pytest.raises(coax_bemt.ConvergenceError, match="both solves failed"):
         degenerate.trim(ct=0.014, z_over_d=0.25)

@@ -688,10 +688,9 @@ where
             }
             let d = rotor.coupling.upper_station_partials(&input);
             // Own inflow: directly, through T/F, and as the own induced input.
-            let (ti, fi) = (loading, up.tip[i]);
-            let ds_dl = up.dq_dinflow[i] / r / fi - ti / (fi * fi) * up.dtip_dinflow[i];
-            lin.diag[i] = T::one() + s.along(&d.own_induced) + s.dr_ds * ds_dl;
-            lin.theta[i][0] = s.dr_ds * up.dq_dtheta[i] / r / fi;
+            let (dl, dt) = up.own_slopes(i, r, &s);
+            lin.diag[i] = T::one() + s.along(&d.own_induced) + dl;
+            lin.theta[i][0] = dt;
             // The lower rotor's data at r_l.
             let (a_load, a_inflow, a_tip) = (
                 s.along(&d.lower_loading),
@@ -753,10 +752,9 @@ where
             }
             let row = nu + j;
             let d = rotor.coupling.lower_station_partials(&input);
-            let (tj, fj) = (loading, lo.tip[j]);
-            let ds_dl = lo.dq_dinflow[j] / r / fj - tj / (fj * fj) * lo.dtip_dinflow[j];
-            lin.diag[row] = T::one() + s.dr_ds * ds_dl;
-            lin.theta[row][1] = s.dr_ds * lo.dq_dtheta[j] / r / fj;
+            let (dl, dt) = lo.own_slopes(j, r, &s);
+            lin.diag[row] = T::one() + dl;
+            lin.theta[row][1] = dt;
             let mut g_k = s.along(&d.contraction);
             if inside {
                 let (a_load, a_ind, a_tip) = (
@@ -830,21 +828,9 @@ where
         let (nu, nl) = self.sizes();
         let [theta_u, _] = self.collectives(x);
         let contraction = self.contraction(self.upper.ct, theta_u)?.value;
-        let pack = |loc: &RotorLocals<T>, inflow: &[T]| RotorInflow {
-            inflow: inflow.to_vec(),
-            tip_loss: loc.tip.clone(),
-            loading: loc.q.clone(),
-            alpha: loc.alpha.clone(),
-            has_root: loc.has_root.clone(),
-            ct: loc.ct,
-            cp_induced: loc.cp_induced,
-            cp_profile: loc.cp_profile,
-            stations_without_root: loc.has_root.iter().filter(|h| !**h).count(),
-            stations_unconverged: 0,
-        };
         Ok(CoaxialState {
-            upper: pack(&self.upper, &x[..nu]),
-            lower: pack(&self.lower, &x[nu..nu + nl]),
+            upper: self.upper.to_inflow(&x[..nu]),
+            lower: self.lower.to_inflow(&x[nu..nu + nl]),
             contraction,
         })
     }
@@ -866,6 +852,31 @@ impl<T: Real> RotorLocals<T> {
             cp_induced: T::zero(),
             cp_profile: T::zero(),
             dcp_dtheta: T::zero(),
+        }
+    }
+
+    /// ∂R_k/∂λ_k and ∂R_k/∂θ through the station's own loading T = q/r
+    /// and tip loss F, with the momentum coefficients held: R depends on
+    /// them through S = E + T/F.
+    fn own_slopes(&self, k: usize, r: T, s: &StationResidual<T>) -> (T, T) {
+        let (t, f) = (self.q[k] / r, self.tip[k]);
+        let ds_dl = self.dq_dinflow[k] / r / f - t / (f * f) * self.dtip_dinflow[k];
+        (s.dr_ds * ds_dl, s.dr_ds * self.dq_dtheta[k] / r / f)
+    }
+
+    /// The stations at `inflow` as a converged solve leaves them.
+    fn to_inflow(&self, inflow: &[T]) -> RotorInflow<T> {
+        RotorInflow {
+            inflow: inflow.to_vec(),
+            tip_loss: self.tip.clone(),
+            loading: self.q.clone(),
+            alpha: self.alpha.clone(),
+            has_root: self.has_root.clone(),
+            ct: self.ct,
+            cp_induced: self.cp_induced,
+            cp_profile: self.cp_profile,
+            stations_without_root: self.has_root.iter().filter(|h| !**h).count(),
+            stations_unconverged: 0,
         }
     }
 
@@ -996,9 +1007,9 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
             f[i] = s.value;
             loc.has_root[i] = !(s.radicand < T::zero());
             if linearize {
-                let ds_dl = loc.dq_dinflow[i] / r / fi - loading / (fi * fi) * loc.dtip_dinflow[i];
-                self.diag[i] = T::one() + s.dr_ds * ds_dl;
-                self.column[i] = s.dr_ds * loc.dq_dtheta[i] / r / fi;
+                let (dl, dt) = loc.own_slopes(i, r, &s);
+                self.diag[i] = T::one() + dl;
+                self.column[i] = dt;
             }
         }
         f[n] = loc.ct - self.ct_required;
@@ -1042,20 +1053,7 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
             let mut f = vec![T::zero(); x.len()];
             self.assemble(x, &mut f, false)?;
         }
-        let n = self.rotor.grid().len();
-        let loc = &self.locals;
-        Ok(RotorInflow {
-            inflow: x[..n].to_vec(),
-            tip_loss: loc.tip.clone(),
-            loading: loc.q.clone(),
-            alpha: loc.alpha.clone(),
-            has_root: loc.has_root.clone(),
-            ct: loc.ct,
-            cp_induced: loc.cp_induced,
-            cp_profile: loc.cp_profile,
-            stations_without_root: loc.has_root.iter().filter(|h| !**h).count(),
-            stations_unconverged: 0,
-        })
+        Ok(self.locals.to_inflow(&x[..self.rotor.grid().len()]))
     }
 }
 
