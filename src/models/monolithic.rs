@@ -128,6 +128,7 @@ where
 
 /// A station's momentum residual R = λ − D − P √(max(0, S)), S = E + T/F,
 /// and the pieces of its derivative.
+#[derive(Clone, Copy)]
 struct StationResidual<T> {
     value: T,
     /// √S where S > 0, else 0.
@@ -194,6 +195,31 @@ struct Linearization<T> {
     /// The trim rows over the inflows and over the collectives.
     trim_inflow: [Vec<T>; 2],
     trim_theta: [[T; 2]; 2],
+    /// Work space of [`Linearization::step`], kept between steps.
+    scratch: StepScratch<T>,
+}
+
+/// The structured step's work space: inverse diagonals and pivots, the
+/// Schur band, the right-hand sides and the residual check.
+#[derive(Debug, Clone)]
+struct StepScratch<T> {
+    inv_d: Vec<T>,
+    band: Vec<T>,
+    inv_pivot: Vec<T>,
+    y: Vec<[T; 4]>,
+    check: Vec<T>,
+}
+
+impl<T> Default for StepScratch<T> {
+    fn default() -> Self {
+        Self {
+            inv_d: Vec::new(),
+            band: Vec::new(),
+            inv_pivot: Vec::new(),
+            y: Vec::new(),
+            check: Vec::new(),
+        }
+    }
 }
 
 impl<T: Real> Default for Linearization<T> {
@@ -211,6 +237,7 @@ impl<T: Real> Default for Linearization<T> {
             dk_dtheta: z,
             trim_inflow: [Vec::new(), Vec::new()],
             trim_theta: [[z, z], [z, z]],
+            scratch: StepScratch::default(),
         }
     }
 }
@@ -305,8 +332,17 @@ impl<T: Real> Linearization<T> {
     /// collectives are eliminated through a 3 × 3 system (Woodbury). O(N b²)
     /// for a band half-width b (about 2 for equal grids). `None` when a
     /// pivot vanishes or the band is wide; the caller then factors J densely.
+    /// The step into `out`, in the kept work space; false when refused.
+    fn step(&mut self, f: &[T], out: &mut [T]) -> bool {
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let ok = self.step_in(f, out, &mut scratch).is_some();
+        self.scratch = scratch;
+        ok
+    }
+
+    /// [`Linearization::step`] with its work space.
     #[allow(clippy::needless_range_loop)] // lanes index rows of y pairwise
-    fn step(&self, f: &[T]) -> Option<Vec<T>> {
+    fn step_in(&self, f: &[T], out: &mut [T], sc: &mut StepScratch<T>) -> Option<()> {
         let (nu, nl) = (self.nu, self.nl);
         let m = nu + nl;
         // M's band: lower row j couples to lower k through upper neighbours.
@@ -326,7 +362,8 @@ impl<T: Real> Linearization<T> {
         if half > 16 {
             return None;
         }
-        let mut inv_d = Vec::with_capacity(nu);
+        let inv_d = &mut sc.inv_d;
+        inv_d.clear();
         for d in &self.diag[..nu] {
             if !(d.abs() > T::zero()) {
                 return None;
@@ -334,7 +371,9 @@ impl<T: Real> Linearization<T> {
             inv_d.push(T::one() / *d);
         }
         let width = 2 * half + 1;
-        let mut band = vec![T::zero(); nl * width]; // band[j][half + k − j]
+        let band = &mut sc.band; // band[j][half + k − j]
+        band.clear();
+        band.resize(nl * width, T::zero());
         for j in 0..nl {
             band[j * width + half] += self.diag[nu + j];
             for (c, w) in self.neighbours[nu + j] {
@@ -349,7 +388,8 @@ impl<T: Real> Linearization<T> {
         }
         // LU of the band in place (no pivoting); the pivots' inverses kept.
         let scale = band.iter().fold(T::zero(), |a, v| a.max(v.abs()));
-        let mut inv_pivot = Vec::with_capacity(nl);
+        let inv_pivot = &mut sc.inv_pivot;
+        inv_pivot.clear();
         for p in 0..nl {
             let pivot = band[p * width + half];
             if !(pivot.abs() > T::from_f64(1e-10) * scale) {
@@ -370,9 +410,9 @@ impl<T: Real> Linearization<T> {
         // the two collective columns, as the four lanes of y (zero
         // collective lanes when not trimmed; fixed width so the loops
         // vectorize).
-        let mut y: Vec<[T; 4]> = (0..m)
-            .map(|i| [f[i], self.dr_dk[i], self.theta[i][0], self.theta[i][1]])
-            .collect();
+        let y = &mut sc.y;
+        y.clear();
+        y.extend((0..m).map(|i| [f[i], self.dr_dk[i], self.theta[i][0], self.theta[i][1]]));
         // Lower right-hand side of the Schur system: b_l − E_lu D_u⁻¹ b_u.
         for j in nu..m {
             for (c, w) in self.neighbours[j] {
@@ -443,7 +483,7 @@ impl<T: Real> Linearization<T> {
             }
         }
         let small = solve_small(k, &mut sys)?;
-        let mut step = vec![T::zero(); self.dim()];
+        let step = out;
         for i in 0..m {
             let mut d = -y[i][0] - y[i][1] * small[0];
             if self.trimmed {
@@ -455,7 +495,21 @@ impl<T: Real> Linearization<T> {
             step[m] = small[1];
             step[m + 1] = small[2];
         }
-        step.iter().all(|x| x.is_finite()).then_some(step)
+        step.iter().all(|x| x.is_finite()).then_some(())
+    }
+
+    /// Whether `step` solves J·step = −f to rounding: ‖J·step + f‖ ≤
+    /// 1e-9 ‖f‖ (+ a floor at ε/1000).
+    fn solves(&mut self, step: &[T], f: &[T]) -> bool {
+        let mut r = std::mem::take(&mut self.scratch.check);
+        r.clear();
+        r.resize(f.len(), T::zero());
+        self.apply(step, &mut r);
+        r.iter_mut().zip(f.iter()).for_each(|(a, b)| *a += *b);
+        let norm = |v: &[T]| v.iter().fold(T::zero(), |a, x| a + *x * *x).sqrt();
+        let ok = norm(&r) <= T::from_f64(1e-9) * norm(f) + T::epsilon() * T::from_f64(1e-3);
+        self.scratch.check = r;
+        ok
     }
 }
 
@@ -510,9 +564,39 @@ pub struct MonolithicResidual<'a, T: Real, P, L, W, C> {
     lin: Linearization<T>,
     /// The point the locals were last assembled at (empty: none).
     assembled_at: Vec<T>,
+    /// What [`MonolithicResidual::residual`] kept for the linearization:
+    /// each station's data, and K_u with its slopes.
+    upper_at: Vec<UpperAt<T>>,
+    lower_at: Vec<LowerAt<T>>,
+    contraction_at: Option<Contraction<T>>,
+}
+
+/// An upper station as the residual pass saw it.
+#[derive(Clone, Copy)]
+struct UpperAt<T> {
+    input: UpperStationInput<T>,
+    residual: StationResidual<T>,
+    /// Interpolation into the lower rotor at r_l = K_u r.
+    weights: crate::models::geometry::Weights<T>,
+    in_span: bool,
+    /// The lower rotor's loading density there.
+    q_at: T,
+}
+
+/// A lower station as the residual pass saw it.
+#[derive(Clone, Copy)]
+struct LowerAt<T> {
+    input: LowerStationInput<T>,
+    residual: StationResidual<T>,
+    /// Interpolation into the upper rotor at r_u = r / K_u.
+    weights: crate::models::geometry::Weights<T>,
+    in_span: bool,
+    /// The upper rotor's loading density there.
+    q_at: T,
 }
 
 /// K_u and its derivatives with respect to C_Tu and θ_u.
+#[derive(Clone, Copy)]
 struct Contraction<T> {
     value: T,
     dthrust: T,
@@ -572,6 +656,9 @@ where
             lower: RotorLocals::empty(),
             lin: Linearization::default(),
             assembled_at: Vec::new(),
+            upper_at: Vec::new(),
+            lower_at: Vec::new(),
+            contraction_at: None,
         }
     }
 
@@ -629,10 +716,19 @@ where
     /// Evaluates R at `x`; with `linearize`, also ∂R/∂x into `self.lin`
     /// in its structured form ([`Linearization`]).
     fn assemble(&mut self, x: &[T], f: &mut [T], linearize: bool) -> Result<(), ResidualFailure> {
+        self.residual(x, f)?;
+        if linearize {
+            self.linearize(x);
+        }
+        Ok(())
+    }
+
+    /// Evaluates R at `x`, keeping each station's coupling input, momentum
+    /// residual and interpolation weights for [`Self::linearize`].
+    fn residual(&mut self, x: &[T], f: &mut [T]) -> Result<(), ResidualFailure> {
         let rotor = self.rotor;
         let (nu, nl) = self.sizes();
         let n = x.len();
-        let trimmed = self.trim.is_some();
         let [theta_u, theta_l] = self.collectives(x);
         let right_angle = T::pi() * T::from_f64(0.5);
         if !(theta_u.abs() <= right_angle && theta_l.abs() <= right_angle) {
@@ -647,19 +743,15 @@ where
         let k = self.contraction(self.upper.ct, theta_u)?;
         let mut roots_u = std::mem::take(&mut self.upper.has_root);
         let mut roots_l = std::mem::take(&mut self.lower.has_root);
-        let mut lin = std::mem::take(&mut self.lin);
+        let (mut upper_at, mut lower_at) = (
+            std::mem::take(&mut self.upper_at),
+            std::mem::take(&mut self.lower_at),
+        );
+        upper_at.clear();
+        lower_at.clear();
         let (up, lo) = (&self.upper, &self.lower);
         let (gu, gl) = (rotor.upper.grid(), rotor.lower.grid());
         let (climb, kt) = (self.climb, rotor.far_wake_contraction());
-        let (iu, il) = (n.wrapping_sub(2), n.wrapping_sub(1));
-        if linearize {
-            lin.reset(nu, nl, trimmed);
-            // ∂K_u/∂x: through C_Tu (every upper λ and θ_u) and the twist.
-            for i in 0..nu {
-                lin.dk_dinflow[i] = k.dthrust * up.dct_dinflow(i, gu);
-            }
-            lin.dk_dtheta = k.dthrust * up.dct_dtheta + k.dtheta;
-        }
         let mut hint = 0;
         // Upper stations (eq. 18 or the chosen model).
         for i in 0..nu {
@@ -668,7 +760,6 @@ where
             let w = weights_from(&gl.r, r_l, &mut hint);
             let in_span = !(r_l < gl.root_radius || r_l > gl.tip_radius);
             let q_at = if in_span { w.value(&lo.q) } else { T::zero() };
-            let dq_at = if in_span { w.slope(&lo.q) } else { T::zero() };
             let input = UpperStationInput {
                 climb,
                 contraction: k.value,
@@ -679,36 +770,16 @@ where
                 lower_tip_loss: w.value(&lo.tip),
             };
             let c = rotor.coupling.upper_station(&input);
-            let loading = up.q[i] / r;
-            let s = station_residual(lam_u[i], &c, loading, up.tip[i]);
+            let s = station_residual(lam_u[i], &c, up.q[i] / r, up.tip[i]);
             f[i] = s.value;
             roots_u[i] = !(s.radicand < T::zero());
-            if !linearize {
-                continue;
-            }
-            let d = rotor.coupling.upper_station_partials(&input);
-            // Own inflow: directly, through T/F, and as the own induced input.
-            let (dl, dt) = up.own_slopes(i, r, &s);
-            lin.diag[i] = T::one() + s.along(&d.own_induced) + dl;
-            lin.theta[i][0] = dt;
-            // The lower rotor's data at r_l.
-            let (a_load, a_inflow, a_tip) = (
-                s.along(&d.lower_loading),
-                s.along(&d.lower_inflow),
-                s.along(&d.lower_tip_loss),
-            );
-            for (slot, (j, wj)) in w.pairs().into_iter().enumerate() {
-                let mut v = a_inflow * wj + a_tip * wj * lo.dtip_dinflow[j];
-                if in_span {
-                    v += a_load * wj / r_l * lo.dq_dinflow[j];
-                    lin.theta[i][1] += a_load * wj / r_l * lo.dq_dtheta[j];
-                }
-                lin.neighbours[i][slot] = (nu + j, v);
-            }
-            // K_u: directly and through r_l = K_u r.
-            let dload_dr = (dq_at - q_at / r_l) / r_l;
-            lin.dr_dk[i] = s.along(&d.contraction)
-                + r * (a_load * dload_dr + a_inflow * w.slope(lam_l) + a_tip * w.slope(&lo.tip));
+            upper_at.push(UpperAt {
+                input,
+                residual: s,
+                weights: w,
+                in_span,
+                q_at,
+            });
         }
         let mut hint = 0;
         // Lower stations (eq. 19 or the chosen model).
@@ -720,7 +791,6 @@ where
             let w = weights_from(&gu.r, r_u, &mut hint);
             let in_span = inside && !(r_u < gu.root_radius || r_u > gu.tip_radius);
             let q_at = if in_span { w.value(&up.q) } else { T::zero() };
-            let dq_at = if in_span { w.slope(&up.q) } else { T::zero() };
             let input = if inside {
                 LowerStationInput {
                     climb,
@@ -743,20 +813,93 @@ where
                 }
             };
             let c = rotor.coupling.lower_station(&input);
-            let loading = lo.q[j] / r;
-            let s = station_residual(lam_l[j], &c, loading, lo.tip[j]);
+            let s = station_residual(lam_l[j], &c, lo.q[j] / r, lo.tip[j]);
             f[nu + j] = s.value;
             roots_l[j] = !(s.radicand < T::zero());
-            if !linearize {
-                continue;
+            lower_at.push(LowerAt {
+                input,
+                residual: s,
+                weights: w,
+                in_span,
+                q_at,
+            });
+        }
+        self.upper.has_root = roots_u;
+        self.lower.has_root = roots_l;
+        self.upper_at = upper_at;
+        self.lower_at = lower_at;
+        self.contraction_at = Some(k);
+        let (up, lo) = (&self.upper, &self.lower);
+        // The trim equations.
+        if let Some((target, ct_required)) = self.trim {
+            let (cpu, cpl) = (up.cp_induced + up.cp_profile, lo.cp_induced + lo.cp_profile);
+            f[n - 2] = match target {
+                TrimTarget::TorqueBalance => cpu - cpl,
+                TrimTarget::ThrustRatio(ratio) => up.ct - ratio * lo.ct,
+            };
+            f[n - 1] = up.ct + lo.ct - ct_required;
+        }
+        self.assembled_at.extend_from_slice(x);
+        Ok(())
+    }
+
+    /// ∂R/∂x at the point [`Self::residual`] last evaluated (`x`), into
+    /// `self.lin`, from the data it kept.
+    fn linearize(&mut self, x: &[T]) {
+        let rotor = self.rotor;
+        let (nu, nl) = self.sizes();
+        let trimmed = self.trim.is_some();
+        let Some(k) = self.contraction_at else {
+            return;
+        };
+        let (lam_u, lam_l) = (&x[..nu], &x[nu..nu + nl]);
+        let mut lin = std::mem::take(&mut self.lin);
+        let (up, lo) = (&self.upper, &self.lower);
+        let (gu, gl) = (rotor.upper.grid(), rotor.lower.grid());
+        lin.reset(nu, nl, trimmed);
+        // ∂K_u/∂x: through C_Tu (every upper λ and θ_u) and the twist.
+        for i in 0..nu {
+            lin.dk_dinflow[i] = k.dthrust * up.dct_dinflow(i, gu);
+        }
+        lin.dk_dtheta = k.dthrust * up.dct_dtheta + k.dtheta;
+        for (i, at) in self.upper_at.iter().enumerate() {
+            let (r, s, w) = (gu.r[i], &at.residual, &at.weights);
+            let r_l = k.value * r;
+            let d = rotor.coupling.upper_station_partials(&at.input);
+            // Own inflow: directly, through T/F, and as the own induced input.
+            let (dl, dt) = up.own_slopes(i, r, s);
+            lin.diag[i] = T::one() + s.along(&d.own_induced) + dl;
+            lin.theta[i][0] = dt;
+            // The lower rotor's data at r_l.
+            let (a_load, a_inflow, a_tip) = (
+                s.along(&d.lower_loading),
+                s.along(&d.lower_inflow),
+                s.along(&d.lower_tip_loss),
+            );
+            for (slot, (j, wj)) in w.pairs().into_iter().enumerate() {
+                let mut v = a_inflow * wj + a_tip * wj * lo.dtip_dinflow[j];
+                if at.in_span {
+                    v += a_load * wj / r_l * lo.dq_dinflow[j];
+                    lin.theta[i][1] += a_load * wj / r_l * lo.dq_dtheta[j];
+                }
+                lin.neighbours[i][slot] = (nu + j, v);
             }
+            // K_u: directly and through r_l = K_u r.
+            let dq_at = if at.in_span { w.slope(&lo.q) } else { T::zero() };
+            let dload_dr = (dq_at - at.q_at / r_l) / r_l;
+            lin.dr_dk[i] = s.along(&d.contraction)
+                + r * (a_load * dload_dr + a_inflow * w.slope(lam_l) + a_tip * w.slope(&lo.tip));
+        }
+        for (j, at) in self.lower_at.iter().enumerate() {
+            let (r, s, w) = (gl.r[j], &at.residual, &at.weights);
+            let r_u = r / k.value;
             let row = nu + j;
-            let d = rotor.coupling.lower_station_partials(&input);
-            let (dl, dt) = lo.own_slopes(j, r, &s);
+            let d = rotor.coupling.lower_station_partials(&at.input);
+            let (dl, dt) = lo.own_slopes(j, r, s);
             lin.diag[row] = T::one() + dl;
             lin.theta[row][1] = dt;
             let mut g_k = s.along(&d.contraction);
-            if inside {
+            if at.input.inside_upper_wake {
                 let (a_load, a_ind, a_tip) = (
                     s.along(&d.upper_loading),
                     s.along(&d.upper_induced),
@@ -764,56 +907,44 @@ where
                 );
                 for (slot, (m, wm)) in w.pairs().into_iter().enumerate() {
                     let mut v = a_ind * wm + a_tip * wm * up.dtip_dinflow[m];
-                    if in_span {
+                    if at.in_span {
                         v += a_load * wm / r_u * up.dq_dinflow[m];
                         lin.theta[row][0] += a_load * wm / r_u * up.dq_dtheta[m];
                     }
                     lin.neighbours[row][slot] = (m, v);
                 }
-                let dload_dr = (dq_at - q_at / r_u) / r_u;
+                let dq_at = if at.in_span { w.slope(&up.q) } else { T::zero() };
+                let dload_dr = (dq_at - at.q_at / r_u) / r_u;
                 let dru_dk = -r / (k.value * k.value);
                 g_k += dru_dk * (a_load * dload_dr + a_ind * w.slope(lam_u) + a_tip * w.slope(&up.tip));
             }
             lin.dr_dk[row] = g_k;
         }
-        self.upper.has_root = roots_u;
-        self.lower.has_root = roots_l;
-        let (up, lo) = (&self.upper, &self.lower);
-        // The trim equations.
-        if let Some((target, ct_required)) = self.trim {
-            let (cpu, cpl) = (up.cp_induced + up.cp_profile, lo.cp_induced + lo.cp_profile);
-            f[iu] = match target {
-                TrimTarget::TorqueBalance => cpu - cpl,
-                TrimTarget::ThrustRatio(ratio) => up.ct - ratio * lo.ct,
-            };
-            f[il] = up.ct + lo.ct - ct_required;
-            if linearize {
-                for i in 0..nu {
-                    let dct = up.dq_dinflow[i] * gu.dr;
-                    lin.trim_inflow[0][i] = match target {
-                        TrimTarget::TorqueBalance => up.dcp_dinflow[i],
-                        TrimTarget::ThrustRatio(_) => dct,
-                    };
-                    lin.trim_inflow[1][i] = dct;
-                }
-                for j in 0..nl {
-                    let dct = lo.dq_dinflow[j] * gl.dr;
-                    lin.trim_inflow[0][nu + j] = match target {
-                        TrimTarget::TorqueBalance => -lo.dcp_dinflow[j],
-                        TrimTarget::ThrustRatio(ratio) => -ratio * dct,
-                    };
-                    lin.trim_inflow[1][nu + j] = dct;
-                }
-                lin.trim_theta[0] = match target {
-                    TrimTarget::TorqueBalance => [up.dcp_dtheta, -lo.dcp_dtheta],
-                    TrimTarget::ThrustRatio(ratio) => [up.dct_dtheta, -ratio * lo.dct_dtheta],
+        // The trim rows.
+        if let Some((target, _)) = self.trim {
+            for i in 0..nu {
+                let dct = up.dq_dinflow[i] * gu.dr;
+                lin.trim_inflow[0][i] = match target {
+                    TrimTarget::TorqueBalance => up.dcp_dinflow[i],
+                    TrimTarget::ThrustRatio(_) => dct,
                 };
-                lin.trim_theta[1] = [up.dct_dtheta, lo.dct_dtheta];
+                lin.trim_inflow[1][i] = dct;
             }
+            for j in 0..nl {
+                let dct = lo.dq_dinflow[j] * gl.dr;
+                lin.trim_inflow[0][nu + j] = match target {
+                    TrimTarget::TorqueBalance => -lo.dcp_dinflow[j],
+                    TrimTarget::ThrustRatio(ratio) => -ratio * dct,
+                };
+                lin.trim_inflow[1][nu + j] = dct;
+            }
+            lin.trim_theta[0] = match target {
+                TrimTarget::TorqueBalance => [up.dcp_dtheta, -lo.dcp_dtheta],
+                TrimTarget::ThrustRatio(ratio) => [up.dct_dtheta, -ratio * lo.dct_dtheta],
+            };
+            lin.trim_theta[1] = [up.dct_dtheta, lo.dct_dtheta];
         }
         self.lin = lin;
-        self.assembled_at.extend_from_slice(x);
-        Ok(())
     }
 
     /// The coupling state at `x` (inflow, tip loss, loading, α, roots and
@@ -929,22 +1060,15 @@ where
         step: &mut [T],
         needed_above: T,
     ) -> Result<bool, ResidualFailure> {
-        self.assemble(x, f, true)?;
+        // A converged point needs neither the Jacobian nor the step.
+        self.residual(x, f)?;
         if crate::trim::norm2(f) < needed_above {
             return Ok(true);
         }
-        let Some(s) = self.lin.step(f) else {
-            return Ok(false);
-        };
-        let mut r = vec![T::zero(); f.len()];
-        self.lin.apply(&s, &mut r);
-        let norm = |v: &[T]| v.iter().fold(T::zero(), |a, x| a + *x * *x).sqrt();
-        r.iter_mut().zip(f.iter()).for_each(|(a, b)| *a += *b);
-        if !(norm(&r) <= T::from_f64(1e-9) * norm(f) + T::epsilon() * T::from_f64(1e-3)) {
-            return Ok(false);
-        }
-        step.copy_from_slice(&s);
-        Ok(true)
+        self.linearize(x);
+        // The step is used only when it solves the linear system to
+        // rounding (else `Ok(false)`: the solver factors J densely).
+        Ok(self.lin.step(f, step) && self.lin.solves(step, f))
     }
 }
 

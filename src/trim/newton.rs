@@ -165,6 +165,8 @@ impl<T: Real> TrimSolver<T> for Newton<T> {
         let mut norm = norm2(&f);
         let mut history = vec![norm];
         let (mut xn, mut fnew) = (vec![T::zero(); n], vec![T::zero(); n]);
+        // The trial point's own step (with the problem's structured step).
+        let mut step_new = vec![T::zero(); n];
         for iteration in 0..self.max_iterations {
             if norm < tolerance {
                 return outcome(x, f, iteration, evaluations, history, StopReason::Converged);
@@ -182,7 +184,7 @@ impl<T: Real> TrimSolver<T> for Newton<T> {
             // trial linearizes at once: accepted, it is the next iterate's
             // F and step; rejected, little is lost.
             let mut linearized = false;
-            let (mut step_new, mut have_new) = (vec![T::zero(); if have_step { n } else { 0 }], false);
+            let mut have_new = false;
             for attempt in 0..=self.max_backtracks {
                 for i in 0..n {
                     xn[i] = x[i] + t * step[i];
