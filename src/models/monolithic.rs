@@ -413,83 +413,83 @@ impl<T: Real> Linearization<T> {
         let y = &mut sc.y;
         y.clear();
         y.extend((0..m).map(|i| [f[i], self.dr_dk[i], self.theta[i][0], self.theta[i][1]]));
+        // Row updates y_j −= a y_c on all four lanes.
+        fn axpy<T: Real>(y: &mut [[T; 4]], j: usize, a: T, c: usize) {
+            let yc = y[c];
+            for (v, u) in y[j].iter_mut().zip(yc) {
+                *v -= a * u;
+            }
+        }
+        fn scale_row<T: Real>(row: &mut [T; 4], a: T) {
+            for v in row.iter_mut() {
+                *v *= a;
+            }
+        }
         // Lower right-hand side of the Schur system: b_l − E_lu D_u⁻¹ b_u.
         for j in nu..m {
             for (c, w) in self.neighbours[j] {
-                let sc = w * inv_d[c];
-                for r in 0..4 {
-                    let v = y[c][r];
-                    y[j][r] -= sc * v;
-                }
+                axpy(y, j, w * inv_d[c], c);
             }
         }
         for i in 0..nl {
             for p in i.saturating_sub(half)..i {
-                let l = band[i * width + half + p - i];
-                for r in 0..4 {
-                    let v = y[nu + p][r];
-                    y[nu + i][r] -= l * v;
-                }
+                axpy(y, nu + i, band[i * width + half + p - i], nu + p);
             }
         }
         for i in (0..nl).rev() {
             for c in i + 1..(i + half + 1).min(nl) {
-                let u = band[i * width + half + c - i];
-                for r in 0..4 {
-                    let v = y[nu + c][r];
-                    y[nu + i][r] -= u * v;
-                }
+                axpy(y, nu + i, band[i * width + half + c - i], nu + c);
             }
-            for r in 0..4 {
-                y[nu + i][r] *= inv_pivot[i];
-            }
+            scale_row(&mut y[nu + i], inv_pivot[i]);
         }
         for i in 0..nu {
             for (c, w) in self.neighbours[i] {
-                for r in 0..4 {
-                    let v = y[c][r];
-                    y[i][r] -= w * v;
+                axpy(y, i, w, c);
+            }
+            scale_row(&mut y[i], inv_d[i]);
+        }
+        // Lane sums Σ_i u_i y_i[lane] for u = ∂K_u/∂λ and the two trim
+        // rows, in one pass.
+        let mut sums = [[T::zero(); 4]; 3];
+        for (i, yi) in y.iter().enumerate() {
+            let us = [self.dk_dinflow[i], self.trim_inflow[0][i], self.trim_inflow[1][i]];
+            for (acc, u) in sums.iter_mut().zip(us) {
+                for (a, v) in acc.iter_mut().zip(yi) {
+                    *a += u * *v;
                 }
             }
-            for r in 0..4 {
-                y[i][r] *= inv_d[i];
-            }
         }
-        // Lane sums Σ_i u_i y_i[lane].
-        let dot = |u: &[T], lane: usize| (0..m).fold(T::zero(), |acc, i| acc + u[i] * y[i][lane]);
+        let dot = |row: usize, lane: usize| sums[row][lane];
         // Unknowns of the small system: s = ∂K_u/∂x · Δx, then Δθ_u, Δθ_l.
         // With a = S⁻¹F (lane 0), b = S⁻¹ ∂R/∂K_u (lane 1) and C_t the
         // collective columns (lanes 2, 3): Δλ = −a − b s − Σ C_t Δθ_t, and
         //   (1 + v·b) s + Σ (v·C_t − v_θ,t) Δθ_t = −v·a
         //   (T_r·b) s + Σ (T_r·C_t − T_θ,rt) Δθ_t = f_r − T_r·a.
-        let v = &self.dk_dinflow;
         let k = if self.trimmed { 3 } else { 1 };
         let mut sys = vec![T::zero(); k * (k + 1)];
-        sys[0] = T::one() + dot(v, 1);
-        sys[k] = -dot(v, 0);
+        sys[0] = T::one() + dot(0, 1);
+        sys[k] = -dot(0, 0);
         if self.trimmed {
             let vth = [self.dk_dtheta, T::zero()];
             for t in 0..2 {
-                sys[1 + t] = dot(v, 2 + t) - vth[t];
+                sys[1 + t] = dot(0, 2 + t) - vth[t];
             }
             for r in 0..2 {
                 let row = (1 + r) * (k + 1);
-                let tr = &self.trim_inflow[r];
-                sys[row] = dot(tr, 1);
+                sys[row] = dot(1 + r, 1);
                 for t in 0..2 {
-                    sys[row + 1 + t] = dot(tr, 2 + t) - self.trim_theta[r][t];
+                    sys[row + 1 + t] = dot(1 + r, 2 + t) - self.trim_theta[r][t];
                 }
-                sys[row + k] = f[m + r] - dot(tr, 0);
+                sys[row + k] = f[m + r] - dot(1 + r, 0);
             }
         }
         let small = solve_small(k, &mut sys)?;
         let step = out;
-        for i in 0..m {
-            let mut d = -y[i][0] - y[i][1] * small[0];
+        for (d, yi) in step.iter_mut().zip(y.iter()) {
+            *d = -yi[0] - yi[1] * small[0];
             if self.trimmed {
-                d -= y[i][2] * small[1] + y[i][3] * small[2];
+                *d -= yi[2] * small[1] + yi[3] * small[2];
             }
-            step[i] = d;
         }
         if self.trimmed {
             step[m] = small[1];
