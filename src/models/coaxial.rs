@@ -4,7 +4,7 @@
 use crate::error::{InputError, SolveError};
 use crate::inflow::{RotorInflow, solve_rotor_stations};
 use crate::models::geometry::{StationGrid, finite, interp_held, positive};
-use crate::models::monolithic::MonolithicResidual;
+use crate::models::monolithic::{MonolithicResidual, MonolithicWorkspace};
 use crate::models::results::SolvedBy;
 use crate::models::results::{
     CoaxialSolution, CoaxialTrim, CouplingReport, CouplingSample, LossFactors, ReferenceRotors,
@@ -17,6 +17,7 @@ use crate::traits::{
     CoaxialCoupling, LowerStationInput, Polar, Real, Residual, ResidualFailure, StopReason, TipLoss,
     TrimSolver, UpperStationInput, WakeContraction, WakeInput,
 };
+use std::cell::Cell;
 
 /// A coaxial pair: two rotors, a wake-contraction model, a coupling model and
 /// the far-wake contraction K_t.
@@ -103,11 +104,11 @@ impl<T: Real> TrimTarget<T> {
 
 /// Where a coaxial trim starts.
 #[derive(Debug, Clone)]
-enum TrimStart<T> {
+enum TrimStart<'s, T> {
     /// From the isolated rotors trimmed to C_T,req/2 (SPEC §9).
     Cold,
     /// From a previous point: collectives and coupling state.
-    Warm([T; 2], Box<CoaxialState<T>>),
+    Warm([T; 2], &'s CoaxialState<T>),
 }
 
 impl<T, P, L, W, C> CoaxialRotor<T, P, L, W, C>
@@ -613,13 +614,12 @@ where
         warm: Option<&([T; 2], CoaxialState<T>)>,
         reference: &ReferenceRotors<T>,
         settings: &SolverSettings<T, S>,
+        workspace: &Cell<MonolithicWorkspace<T>>,
     ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
         type Attempt<'s, T> =
-            &'s dyn Fn(TrimStart<T>) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError>;
+            &'s dyn for<'w> Fn(TrimStart<'w, T>) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError>;
         let warm_then_cold = |attempt: Attempt<'_, T>| match warm {
-            Some((x, s)) => {
-                attempt(TrimStart::Warm(*x, Box::new(s.clone()))).or_else(|_| attempt(TrimStart::Cold))
-            }
+            Some((x, s)) => attempt(TrimStart::Warm(*x, s)).or_else(|_| attempt(TrimStart::Cold)),
             None => attempt(TrimStart::Cold),
         };
         let nested = || {
@@ -638,6 +638,7 @@ where
                     reference,
                     settings,
                     by,
+                    workspace,
                 )
             })
         };
@@ -692,23 +693,52 @@ where
         ct_required: T,
         z_over_d: T,
         climb: T,
-        start: TrimStart<T>,
+        start: TrimStart<'_, T>,
+        reference: &ReferenceRotors<T>,
+        settings: &SolverSettings<T, S>,
+        solved_by: SolvedBy,
+        workspace: &Cell<MonolithicWorkspace<T>>,
+    ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
+        let mut problem = MonolithicResidual::trimmed(self, target, ct_required, z_over_d, climb)
+            .with_workspace(workspace.take());
+        let result = self.trim_newton_in(
+            &mut problem,
+            ct_required,
+            z_over_d,
+            climb,
+            start,
+            reference,
+            settings,
+            solved_by,
+        );
+        workspace.set(problem.into_workspace());
+        result
+    }
+
+    /// [`Self::trim_newton`] on its residual.
+    #[allow(clippy::too_many_arguments)]
+    fn trim_newton_in<S: TrimSolver<T>>(
+        &self,
+        problem: &mut MonolithicResidual<'_, T, P, L, W, C>,
+        ct_required: T,
+        z_over_d: T,
+        climb: T,
+        start: TrimStart<'_, T>,
         reference: &ReferenceRotors<T>,
         settings: &SolverSettings<T, S>,
         solved_by: SolvedBy,
     ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
-        let mut problem = MonolithicResidual::trimmed(self, target, ct_required, z_over_d, climb);
         let x0 = match start {
-            TrimStart::Warm(x, s) => problem.unknowns(&s, x),
+            TrimStart::Warm(x, s) => problem.unknowns(s, x),
             TrimStart::Cold => {
                 let x = self.cold_collectives(ct_required, climb, reference, settings)?;
                 let known = Some(&reference.inflow_half_thrust[..]);
-                self.isolated_start(x, climb, settings, &problem, known)?
+                self.isolated_start(x, climb, settings, &*problem, known)?
             }
         };
-        let out = Self::run_newton(&mut problem, &x0, settings)?;
+        let out = Self::run_newton(problem, &x0, settings)?;
         let collectives = problem.collectives(&out.x);
-        let state = Self::monolithic_state(&mut problem, &out.x)?;
+        let state = Self::monolithic_state(problem, &out.x)?;
         let solution = Self::finite(self.solution(z_over_d, climb, collectives, &state, Self::no_sweeps()))?;
         let trim = TrimReport {
             solved_by,
@@ -731,12 +761,12 @@ where
         ct_required: T,
         z_over_d: T,
         climb: T,
-        start: TrimStart<T>,
+        start: TrimStart<'_, T>,
         reference: &ReferenceRotors<T>,
         settings: &SolverSettings<T, S>,
     ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
         let (x0, state) = match start {
-            TrimStart::Warm(x, s) => (x, *s),
+            TrimStart::Warm(x, s) => (x, s.clone()),
             TrimStart::Cold => (
                 self.cold_collectives(ct_required, climb, reference, settings)?,
                 self.unloaded_state(climb),
@@ -821,8 +851,17 @@ where
         check_thrust(ct_required)?;
         Self::check_point(z_over_d, climb)?;
         let reference = self.reference_rotors(ct_required, climb, settings)?;
-        self.trim_point(target, ct_required, z_over_d, climb, None, &reference, settings)
-            .map(|(t, _)| t)
+        self.trim_point(
+            target,
+            ct_required,
+            z_over_d,
+            climb,
+            None,
+            &reference,
+            settings,
+            &Cell::default(),
+        )
+        .map(|(t, _)| t)
     }
 
     /// The pair at prescribed collectives (no trim), reported like a trimmed
@@ -901,6 +940,8 @@ where
             points: Vec::with_capacity(z_over_d.len()),
             failures: Vec::new(),
         };
+        // One Newton work space for every point.
+        let workspace = Cell::new(MonolithicWorkspace::default());
         let mut warm: Option<([T; 2], CoaxialState<T>)> = None;
         // The point before `warm` and its Z/d, for the Newton start's
         // linear predictor.
@@ -916,7 +957,16 @@ where
                 _ => None,
             };
             let start = predicted.as_ref().or(warm.as_ref());
-            let result = self.trim_point(target, ct_required, z, climb, start, &reference, settings);
+            let result = self.trim_point(
+                target,
+                ct_required,
+                z,
+                climb,
+                start,
+                &reference,
+                settings,
+                &workspace,
+            );
             observe(index, result.is_ok());
             match result {
                 Ok((point, state)) => {

@@ -13,7 +13,7 @@ mod tip_loss;
 
 pub use coaxial::{CoaxialRotor, CoaxialState, TrimTarget, loading_density_at};
 pub use geometry::{Chord, RotorGeometry, RotorSpec, StationGrid, Twist};
-pub use monolithic::{IsolatedSystem, MonolithicResidual};
+pub use monolithic::{IsolatedSystem, MonolithicResidual, MonolithicWorkspace};
 pub use polar::LinearPolar;
 pub use results::{
     CoaxialSolution, CoaxialTrim, CouplingReport, CouplingSample, IsolatedSolution, LossFactors,

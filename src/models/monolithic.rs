@@ -571,6 +571,32 @@ pub struct MonolithicResidual<'a, T: Real, P, L, W, C> {
     contraction_at: Option<Contraction<T>>,
 }
 
+/// The work space of a [`MonolithicResidual`] (station locals, the
+/// structured Jacobian and its step's scratch, the kept station data),
+/// handed from one residual to the next so that a sweep allocates it once
+/// ([`MonolithicResidual::with_workspace`], [`MonolithicResidual::into_workspace`]).
+pub struct MonolithicWorkspace<T: Real> {
+    upper: RotorLocals<T>,
+    lower: RotorLocals<T>,
+    lin: Linearization<T>,
+    assembled_at: Vec<T>,
+    upper_at: Vec<UpperAt<T>>,
+    lower_at: Vec<LowerAt<T>>,
+}
+
+impl<T: Real> Default for MonolithicWorkspace<T> {
+    fn default() -> Self {
+        Self {
+            upper: RotorLocals::empty(),
+            lower: RotorLocals::empty(),
+            lin: Linearization::default(),
+            assembled_at: Vec::new(),
+            upper_at: Vec::new(),
+            lower_at: Vec::new(),
+        }
+    }
+}
+
 /// An upper station as the residual pass saw it.
 #[derive(Clone, Copy)]
 struct UpperAt<T> {
@@ -659,6 +685,36 @@ where
             upper_at: Vec::new(),
             lower_at: Vec::new(),
             contraction_at: None,
+        }
+    }
+
+    /// The same residual working in `workspace`'s buffers (kept from an
+    /// earlier residual; nothing of its content is used).
+    pub fn with_workspace(mut self, workspace: MonolithicWorkspace<T>) -> Self {
+        let MonolithicWorkspace {
+            upper,
+            lower,
+            lin,
+            mut assembled_at,
+            upper_at,
+            lower_at,
+        } = workspace;
+        assembled_at.clear();
+        (self.upper, self.lower, self.lin) = (upper, lower, lin);
+        (self.assembled_at, self.upper_at, self.lower_at) = (assembled_at, upper_at, lower_at);
+        self.contraction_at = None;
+        self
+    }
+
+    /// The buffers, for the next residual ([`Self::with_workspace`]).
+    pub fn into_workspace(self) -> MonolithicWorkspace<T> {
+        MonolithicWorkspace {
+            upper: self.upper,
+            lower: self.lower,
+            lin: self.lin,
+            assembled_at: self.assembled_at,
+            upper_at: self.upper_at,
+            lower_at: self.lower_at,
         }
     }
 
