@@ -523,6 +523,13 @@ where
         })
     }
 
+    /// How many lower stations lie inside the upper wake of contraction
+    /// `k` (r ≤ K_u r_tip, as in the lower rotor's residual).
+    fn stations_in_upper_wake(&self, k: T) -> usize {
+        let edge = k * self.upper.grid().tip_radius;
+        self.lower.grid().r.iter().filter(|r| **r <= edge).count()
+    }
+
     /// The isolated reference rotors of SPEC §10 at C_T,req and climb λ_c.
     pub fn reference_rotors<S: TrimSolver<T>>(
         &self,
@@ -611,7 +618,7 @@ where
         ct_required: T,
         z_over_d: T,
         climb: T,
-        warm: Option<&([T; 2], CoaxialState<T>)>,
+        warm: Option<([T; 2], &CoaxialState<T>)>,
         reference: &ReferenceRotors<T>,
         settings: &SolverSettings<T, S>,
         workspace: &Cell<MonolithicWorkspace<T>>,
@@ -619,7 +626,7 @@ where
         type Attempt<'s, T> =
             &'s dyn for<'w> Fn(TrimStart<'w, T>) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError>;
         let warm_then_cold = |attempt: Attempt<'_, T>| match warm {
-            Some((x, s)) => attempt(TrimStart::Warm(*x, s)).or_else(|_| attempt(TrimStart::Cold)),
+            Some((x, s)) => attempt(TrimStart::Warm(x, s)).or_else(|_| attempt(TrimStart::Cold)),
             None => attempt(TrimStart::Cold),
         };
         let nested = || {
@@ -942,21 +949,32 @@ where
         };
         // One Newton work space for every point.
         let workspace = Cell::new(MonolithicWorkspace::default());
-        let mut warm: Option<([T; 2], CoaxialState<T>)> = None;
-        // The point before `warm` and its Z/d, for the Newton start's
-        // linear predictor.
-        let mut before: Option<(T, [T; 2], CoaxialState<T>)> = None;
-        let mut warm_z = T::zero();
+        // The last solved points (Z/d, collectives, state), oldest first,
+        // at most `PREDICTOR_POINTS`: the last is the warm start, all of
+        // them the Newton start's predictor.
+        let mut solved: Vec<SolvedPoint<T>> = Vec::with_capacity(PREDICTOR_POINTS);
         let newton_first = matches!(
             settings.method,
             CoaxialMethod::Newton | CoaxialMethod::NewtonThenNested
         );
         for (index, &z) in z_over_d.iter().enumerate() {
-            let predicted = match (&warm, &before) {
-                (Some(w), Some(b)) if newton_first => predict_start(b, (warm_z, w), z),
-                _ => None,
+            let predicted = if newton_first {
+                // Extrapolate only across points whose upper wake covers
+                // the same lower stations as the last one's: where the wake
+                // edge crossed a station, the inflows have a kink.
+                let covered = |p: &SolvedPoint<T>| self.stations_in_upper_wake(p.2.contraction);
+                let last = solved.last().map(covered);
+                let smooth = solved
+                    .iter()
+                    .rev()
+                    .take_while(|p| Some(covered(p)) == last)
+                    .count();
+                predict_start(&solved[solved.len() - smooth..], z)
+            } else {
+                None
             };
-            let start = predicted.as_ref().or(warm.as_ref());
+            let warm = solved.last().map(|(_, x, s)| (*x, s));
+            let start = predicted.as_ref().map(|(x, s)| (*x, s)).or(warm);
             let result = self.trim_point(
                 target,
                 ct_required,
@@ -974,9 +992,10 @@ where
                         point.solution.upper.collective_deg.to_radians(),
                         point.solution.lower.collective_deg.to_radians(),
                     ];
-                    before = warm.take().map(|(x, s)| (warm_z, x, s));
-                    warm = Some((x, state));
-                    warm_z = z;
+                    if solved.len() == PREDICTOR_POINTS {
+                        solved.remove(0);
+                    }
+                    solved.push((z, x, state));
                     sweep.points.push(point);
                 }
                 Err(e) => sweep.failures.push(SweepFailure {
@@ -989,32 +1008,57 @@ where
     }
 }
 
-/// A sweep point's start from the two points before it: the collectives
-/// and both rotors' inflows extrapolated linearly in Z/d (a secant
-/// predictor; the other state fields are the last point's). `None` unless
-/// the new point lies beyond the last one, at most twice their spacing on.
+/// Points a sweep's Newton start extrapolates from.
+const PREDICTOR_POINTS: usize = 3;
+
+/// A solved sweep point: Z/d, collectives, coupling state.
+type SolvedPoint<T> = (T, [T; 2], CoaxialState<T>);
+
+/// A sweep point's start from the points solved before it (oldest first):
+/// the collectives and both rotors' inflows extrapolated in Z/d by the
+/// Lagrange polynomial through them (quadratic through three points,
+/// linear through two; the other state fields are the last point's).
+/// `None` with fewer than two points, or unless the points and the new
+/// one run one way, the new one at most twice the last spacing on.
 fn predict_start<T: Real>(
-    before: &(T, [T; 2], CoaxialState<T>),
-    last: (T, &([T; 2], CoaxialState<T>)),
+    solved: &[(T, [T; 2], CoaxialState<T>)],
     z: T,
 ) -> Option<([T; 2], CoaxialState<T>)> {
-    let (z0, x0, s0) = before;
-    let (z1, (x1, s1)) = last;
-    let w = (z - z1) / (z1 - *z0);
-    if !(w > T::zero() && w <= T::from_f64(2.0)) {
+    let n = solved.len();
+    if n < 2 {
         return None;
     }
-    let ahead = |a: T, b: T| b + w * (b - a);
-    let mut state = s1.clone();
-    for (new, old) in [
-        (&mut state.upper.inflow, &s0.upper.inflow),
-        (&mut state.lower.inflow, &s0.lower.inflow),
-    ] {
-        for (v, o) in new.iter_mut().zip(old) {
-            *v = ahead(*o, *v);
-        }
+    let nodes: Vec<T> = solved.iter().map(|p| p.0).collect();
+    let last_step = nodes[n - 1] - nodes[n - 2];
+    let ahead = (z - nodes[n - 1]) / last_step;
+    if !(ahead > T::zero() && ahead <= T::from_f64(2.0)) {
+        return None;
     }
-    Some(([ahead(x0[0], x1[0]), ahead(x0[1], x1[1])], state))
+    if nodes.windows(2).any(|w| !((w[1] - w[0]) * last_step > T::zero())) {
+        return None;
+    }
+    let weights: Vec<T> = (0..n)
+        .map(|k| {
+            (0..n)
+                .filter(|&m| m != k)
+                .fold(T::one(), |a, m| a * (z - nodes[m]) / (nodes[k] - nodes[m]))
+        })
+        .collect();
+    let combine = |get: &dyn Fn(&SolvedPoint<T>) -> T| {
+        solved
+            .iter()
+            .zip(&weights)
+            .fold(T::zero(), |a, (p, w)| a + *w * get(p))
+    };
+    let collectives = [combine(&|p| p.1[0]), combine(&|p| p.1[1])];
+    let mut state = solved[n - 1].2.clone();
+    for (i, v) in state.upper.inflow.iter_mut().enumerate() {
+        *v = combine(&|p| p.2.upper.inflow[i]);
+    }
+    for (i, v) in state.lower.inflow.iter_mut().enumerate() {
+        *v = combine(&|p| p.2.lower.inflow[i]);
+    }
+    Some((collectives, state))
 }
 
 /// The trim residual F = [C_Qu − C_Ql, C_Tu + C_Tl − C_T,req] (eq. 22).
