@@ -493,6 +493,27 @@ where
         Ok(x)
     }
 
+    /// The monolithic solve's cold start when both rotors have the same
+    /// geometry: each rotor at the inflow and collective of the 2N_b-blade
+    /// reference rotor trimmed to the total thrust C_T,req. It is nearer the
+    /// coaxial solution than the N_b-blade rotor at C_T,req/2 (whose inflow
+    /// is well below the lower rotor's in the upper wake): on the built-in
+    /// case Newton takes 4 iterations from it at C_T,req 0.004 and 0.014,
+    /// Z/d 0.05, 0.25 and 1, against 4-5 from the half-thrust rotor.
+    /// `None` otherwise (then [`Self::isolated_start`]).
+    fn doubled_start(&self, reference: &ReferenceRotors<T>) -> Option<Vec<T>> {
+        let inflow = &reference.inflow_double_blades;
+        if self.lower.geometry() != self.upper.geometry() || inflow.len() != self.upper.grid().len() {
+            return None;
+        }
+        let theta = reference.collective_double_blades_deg.to_radians();
+        let mut x = Vec::with_capacity(2 * inflow.len() + 2);
+        x.extend_from_slice(inflow);
+        x.extend_from_slice(inflow);
+        x.extend_from_slice(&[theta, theta]);
+        Some(x)
+    }
+
     /// Newton on the monolithic system; an error unless it converged.
     fn run_newton<S, R: Residual<T>>(
         problem: &mut R,
@@ -551,6 +572,8 @@ where
             fm_half_thrust: single.performance.fm,
             collective_half_thrust_deg: single.performance.collective_deg,
             inflow_half_thrust: single.sections.inflow,
+            collective_double_blades_deg: doubled.performance.collective_deg,
+            inflow_double_blades: doubled.sections.inflow,
         })
     }
 
@@ -737,11 +760,14 @@ where
     ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
         let x0 = match start {
             TrimStart::Warm(x, s) => problem.unknowns(s, x),
-            TrimStart::Cold => {
-                let x = self.cold_collectives(ct_required, climb, reference, settings)?;
-                let known = Some(&reference.inflow_half_thrust[..]);
-                self.isolated_start(x, climb, settings, &*problem, known)?
-            }
+            TrimStart::Cold => match self.doubled_start(reference) {
+                Some(x) => x,
+                None => {
+                    let x = self.cold_collectives(ct_required, climb, reference, settings)?;
+                    let known = Some(&reference.inflow_half_thrust[..]);
+                    self.isolated_start(x, climb, settings, &*problem, known)?
+                }
+            },
         };
         let out = Self::run_newton(problem, &x0, settings)?;
         let collectives = problem.collectives(&out.x);

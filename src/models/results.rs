@@ -234,6 +234,13 @@ pub struct ReferenceRotors<T> {
     /// cold start of the monolithic solve. Not serialized.
     #[serde(skip, default = "Vec::new")]
     pub inflow_half_thrust: Vec<T>,
+    /// Collective of the 2N_b-blade rotor at C_T,req, degrees.
+    pub collective_double_blades_deg: T,
+    /// Inflow λ at each station of the 2N_b-blade rotor at C_T,req: the
+    /// monolithic solve's cold start (closer to the coaxial solution than
+    /// the N_b-blade rotor at C_T,req/2). Not serialized.
+    #[serde(skip, default = "Vec::new")]
+    pub inflow_double_blades: Vec<T>,
 }
 
 /// Coaxial loss and interference factors (SPEC §10, eqs. 26-27).
