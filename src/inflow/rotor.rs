@@ -1,7 +1,7 @@
 //! One rotor's stations solved for given coefficients, and the integrated
 //! thrust and power (SPEC §3).
 
-use super::station::{StationSetup, StationTolerance, angle_of_attack, solve_station};
+use super::station::{StationIteration, StationSetup, StationTolerance, angle_of_attack};
 use crate::models::geometry::StationGrid;
 use crate::traits::{Polar, Real, StationCoefficients, TipLoss};
 
@@ -114,37 +114,110 @@ pub fn solve_rotor_stations<T, P, L, C>(
     let half = T::from_f64(0.5);
     let (mut ct, mut cpi, mut cp0) = (T::zero(), T::zero(), T::zero());
     let (mut no_root, mut unconverged) = (0, 0);
-    for i in 0..grid.len() {
-        let r = grid.r[i];
-        let polar = polars.at(i);
-        let setup = StationSetup {
-            r,
-            solidity: grid.solidity[i],
-            pitch: grid.pitch(i, collective),
-            blades: grid.blades,
-            root_radius: grid.root_radius,
-            tip_radius: grid.tip_radius,
-        };
-        let previous = state.inflow[i];
-        let coeffs = coefficients(i, previous);
-        let sol = solve_station(polar, tip, &setup, &coeffs, previous, tol);
-        let alpha = angle_of_attack(setup.pitch, sol.inflow, r);
-        let q = half * setup.solidity * polar.cl(alpha) * r * r;
-        let dct = q * grid.dr;
-        ct += dct;
-        cpi += sol.inflow * dct;
-        cp0 += half * setup.solidity * polar.cd(alpha) * r * r * r * grid.dr;
-        state.inflow[i] = sol.inflow;
-        state.tip_loss[i] = sol.tip_loss;
-        state.loading[i] = q;
-        state.alpha[i] = alpha;
-        state.has_root[i] = sol.has_root;
-        no_root += usize::from(!sol.has_root);
-        unconverged += usize::from(!sol.converged);
+    let setup = |i: usize| StationSetup {
+        r: grid.r[i],
+        solidity: grid.solidity[i],
+        pitch: grid.pitch(i, collective),
+        blades: grid.blades,
+        root_radius: grid.root_radius,
+        tip_radius: grid.tip_radius,
+    };
+    // Stations in groups of LANES, their fixed-point iterations in
+    // lockstep: each station's iteration is one long dependent chain (tip
+    // loss, root, secant), so interleaving independent stations lets the
+    // processor overlap them. Every station takes exactly the steps it
+    // would alone.
+    const LANES: usize = 8;
+    let n = grid.len();
+    for first in (0..n).step_by(LANES) {
+        let lanes = LANES.min(n - first);
+        let mut group = [None; LANES];
+        for (lane, slot) in group.iter_mut().enumerate().take(lanes) {
+            let i = first + lane;
+            let s = setup(i);
+            let coeffs = coefficients(i, state.inflow[i]);
+            let it = StationIteration::start(polars.at(i), tip, &s, &coeffs, state.inflow[i], tol);
+            *slot = Some((s, coeffs, it));
+        }
+        while group.iter().flatten().any(|(_, _, it)| !it.is_done()) {
+            for (lane, (s, coeffs, it)) in group.iter_mut().flatten().enumerate() {
+                it.step(polars.at(first + lane), tip, s, coeffs, tol);
+            }
+        }
+        for (lane, (s, _, it)) in group.iter().flatten().enumerate() {
+            let i = first + lane;
+            let (r, polar, sol) = (s.r, polars.at(i), it.solution());
+            let alpha = angle_of_attack(s.pitch, sol.inflow, r);
+            let q = half * s.solidity * polar.cl(alpha) * r * r;
+            let dct = q * grid.dr;
+            ct += dct;
+            cpi += sol.inflow * dct;
+            cp0 += half * s.solidity * polar.cd(alpha) * r * r * r * grid.dr;
+            state.inflow[i] = sol.inflow;
+            state.tip_loss[i] = sol.tip_loss;
+            state.loading[i] = q;
+            state.alpha[i] = alpha;
+            state.has_root[i] = sol.has_root;
+            no_root += usize::from(!sol.has_root);
+            unconverged += usize::from(!sol.converged);
+        }
     }
     state.ct = ct;
     state.cp_induced = cpi;
     state.cp_profile = cp0;
     state.stations_without_root = no_root;
     state.stations_unconverged = unconverged;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::inflow::{isolated_coefficients, solve_station};
+    use crate::models::{Chord, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist};
+
+    #[test]
+    fn lockstep_stations_equal_stations_solved_alone() {
+        // 13 stations: one full group of eight and a partial one; warm
+        // starts that differ station by station.
+        let rotor = RotorModel::new(
+            RotorGeometry::new(RotorSpec {
+                blades: 3,
+                root_cutout: 0.15,
+                tip_radius: 1.0,
+                chord: Chord::Constant(0.07),
+                twist: Twist::Linear(-10.0),
+                stations: 13,
+            })
+            .unwrap(),
+            LinearPolar {
+                lift_slope: 5.73,
+                drag: [0.01, 0.0, 0.0],
+            },
+            PrandtlTipLoss,
+        );
+        let (grid, polars, tol) = (rotor.grid(), rotor.section_polars(), StationTolerance::default());
+        let (theta, climb) = (0.2, 0.01);
+        let c = isolated_coefficients(climb);
+        let mut state = RotorInflow::unloaded(grid.len(), climb);
+        for (i, v) in state.inflow.iter_mut().enumerate() {
+            *v = 0.01 * i as f64;
+        }
+        let starts = state.inflow.clone();
+        solve_rotor_stations(grid, polars, &PrandtlTipLoss, theta, &tol, &mut state, |_, _| c);
+        for i in 0..grid.len() {
+            let s = StationSetup {
+                r: grid.r[i],
+                solidity: grid.solidity[i],
+                pitch: grid.pitch(i, theta),
+                blades: grid.blades,
+                root_radius: grid.root_radius,
+                tip_radius: grid.tip_radius,
+            };
+            let alone = solve_station(polars.at(i), &PrandtlTipLoss, &s, &c, starts[i], &tol);
+            assert_eq!(state.inflow[i], alone.inflow, "station {i}");
+            assert_eq!(state.tip_loss[i], alone.tip_loss, "station {i}");
+            assert_eq!(state.has_root[i], alone.has_root, "station {i}");
+        }
+        assert_eq!(state.stations_unconverged, 0);
+    }
 }

@@ -150,6 +150,133 @@ pub fn solve_bracketed<T: Real, P: Polar<T>>(
     (c.offset + T::from_f64(0.5) * (lo + hi), true)
 }
 
+/// The momentum root at tip-loss factor `f`: closed form for a linear lift
+/// curve (SPEC §5), bracketed otherwise.
+fn station_root<T: Real, P: Polar<T>>(
+    polar: &P,
+    s: &StationSetup<T>,
+    c: &StationCoefficients<T>,
+    f: T,
+) -> (T, bool) {
+    match polar.linear_lift() {
+        Some(l) => solve_linear_lift(s, c, l.slope, l.zero_lift_angle, f),
+        None => solve_bracketed(polar, s, c, f),
+    }
+}
+
+/// The station's tip-loss factor F at `inflow`.
+fn station_tip_loss<T: Real, L: TipLoss<T>>(tip: &L, s: &StationSetup<T>, inflow: T) -> T {
+    tip.factor(&TipLossInput {
+        r: s.r,
+        inflow,
+        blades: s.blades,
+        root_radius: s.root_radius,
+        tip_radius: s.tip_radius,
+    })
+}
+
+/// One station's λ-F fixed-point iteration (SPEC §4), a step at a time, so
+/// that a rotor's stations can run in lockstep ([`solve_station`] runs one
+/// to the end): the secant iteration on g(λ) = G(λ) − λ, G(λ) the root at
+/// F(λ); a step that the secant cannot take (flat or non-finite) is a plain
+/// fixed-point step, so the iteration never leaves the fixed-point map.
+#[derive(Debug, Clone, Copy)]
+pub struct StationIteration<T> {
+    x_prev: T,
+    g_prev: T,
+    x: T,
+    inflow: T,
+    tip_loss: T,
+    has_root: bool,
+    steps: usize,
+    /// `Some(converged)` once finished.
+    done: Option<bool>,
+}
+
+impl<T: Real> StationIteration<T> {
+    /// The first pass: F at `start` (a warm start; λ_c or 0 when cold) and
+    /// the root there. Finished at once for a constant F or with no
+    /// iterations asked (then F lags one pass behind λ, for outer
+    /// iterations that converge λ and F together).
+    pub fn start<P: Polar<T>, L: TipLoss<T>>(
+        polar: &P,
+        tip: &L,
+        s: &StationSetup<T>,
+        c: &StationCoefficients<T>,
+        start: T,
+        tol: &StationTolerance<T>,
+    ) -> Self {
+        let f = station_tip_loss(tip, s, start);
+        let (inflow, has_root) = station_root(polar, s, c, f);
+        let done = (tip.is_constant() || tol.max_iterations == 0).then_some(true);
+        Self {
+            x_prev: start,
+            g_prev: inflow - start,
+            x: inflow,
+            inflow,
+            tip_loss: f,
+            has_root,
+            steps: 0,
+            done,
+        }
+    }
+
+    /// True once converged or capped.
+    pub fn is_done(&self) -> bool {
+        self.done.is_some()
+    }
+
+    /// One secant step (nothing once done).
+    pub fn step<P: Polar<T>, L: TipLoss<T>>(
+        &mut self,
+        polar: &P,
+        tip: &L,
+        s: &StationSetup<T>,
+        c: &StationCoefficients<T>,
+        tol: &StationTolerance<T>,
+    ) {
+        if self.done.is_some() {
+            return;
+        }
+        if self.steps == tol.max_iterations {
+            self.tip_loss = station_tip_loss(tip, s, self.inflow);
+            self.done = Some(false);
+            return;
+        }
+        self.steps += 1;
+        let x = self.x;
+        let f = station_tip_loss(tip, s, x);
+        let (gx, root) = station_root(polar, s, c, f);
+        self.tip_loss = f;
+        self.has_root = root;
+        self.inflow = gx;
+        let g = gx - x;
+        if g.abs() <= tol.inflow * (T::one() + gx.abs()) {
+            self.done = Some(true);
+            return;
+        }
+        let slope = g - self.g_prev;
+        let secant = x - g * (x - self.x_prev) / slope;
+        self.x_prev = x;
+        self.g_prev = g;
+        self.x = if slope != T::zero() && secant.is_finite() {
+            secant
+        } else {
+            gx
+        };
+    }
+
+    /// The solution so far.
+    pub fn solution(&self) -> StationSolution<T> {
+        StationSolution {
+            inflow: self.inflow,
+            tip_loss: self.tip_loss,
+            has_root: self.has_root,
+            converged: self.done == Some(true),
+        }
+    }
+}
+
 /// Solves one station for fixed coefficients: the momentum equation for a
 /// given F, iterated with F(λ) to a fixed point (SPEC §4). `start` is the
 /// inflow used to evaluate the first F (a warm start; λ_c or 0 when cold).
@@ -161,67 +288,11 @@ pub fn solve_station<T: Real, P: Polar<T>, L: TipLoss<T>>(
     start: T,
     tol: &StationTolerance<T>,
 ) -> StationSolution<T> {
-    let lift = polar.linear_lift();
-    let solve = |f: T| match &lift {
-        Some(l) => solve_linear_lift(s, c, l.slope, l.zero_lift_angle, f),
-        None => solve_bracketed(polar, s, c, f),
-    };
-    let factor = |inflow: T| {
-        tip.factor(&TipLossInput {
-            r: s.r,
-            inflow,
-            blades: s.blades,
-            root_radius: s.root_radius,
-            tip_radius: s.tip_radius,
-        })
-    };
-    let mut f = factor(start);
-    let (mut inflow, mut has_root) = solve(f);
-    // No iterations asked: F lags one pass behind λ, for outer iterations
-    // (the coupling sweeps) that converge λ and F together.
-    if tip.is_constant() || tol.max_iterations == 0 {
-        return StationSolution {
-            inflow,
-            tip_loss: f,
-            has_root,
-            converged: true,
-        };
+    let mut it = StationIteration::start(polar, tip, s, c, start, tol);
+    while !it.is_done() {
+        it.step(polar, tip, s, c, tol);
     }
-    // Secant iteration on g(λ) = G(λ) − λ, G(λ) the root at F(λ); a step
-    // that the secant cannot take (flat or non-finite) is a plain
-    // fixed-point step, so the iteration never leaves the fixed-point map.
-    let (mut x_prev, mut g_prev) = (start, inflow - start);
-    let mut x = inflow;
-    for _ in 0..tol.max_iterations {
-        f = factor(x);
-        let (gx, root) = solve(f);
-        has_root = root;
-        let g = gx - x;
-        inflow = gx;
-        if g.abs() <= tol.inflow * (T::one() + gx.abs()) {
-            return StationSolution {
-                inflow,
-                tip_loss: f,
-                has_root,
-                converged: true,
-            };
-        }
-        let slope = g - g_prev;
-        let secant = x - g * (x - x_prev) / slope;
-        x_prev = x;
-        g_prev = g;
-        x = if slope != T::zero() && secant.is_finite() {
-            secant
-        } else {
-            gx
-        };
-    }
-    StationSolution {
-        inflow,
-        tip_loss: factor(inflow),
-        has_root,
-        converged: false,
-    }
+    it.solution()
 }
 
 #[cfg(test)]
