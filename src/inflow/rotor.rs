@@ -204,7 +204,7 @@ mod tests {
         }
         let starts = state.inflow.clone();
         solve_rotor_stations(grid, polars, &PrandtlTipLoss, theta, &tol, &mut state, |_, _| c);
-        for i in 0..grid.len() {
+        for (i, &start) in starts.iter().enumerate() {
             let s = StationSetup {
                 r: grid.r[i],
                 solidity: grid.solidity[i],
@@ -213,7 +213,7 @@ mod tests {
                 root_radius: grid.root_radius,
                 tip_radius: grid.tip_radius,
             };
-            let alone = solve_station(polars.at(i), &PrandtlTipLoss, &s, &c, starts[i], &tol);
+            let alone = solve_station(polars.at(i), &PrandtlTipLoss, &s, &c, start, &tol);
             assert_eq!(state.inflow[i], alone.inflow, "station {i}");
             assert_eq!(state.tip_loss[i], alone.tip_loss, "station {i}");
             assert_eq!(state.has_root[i], alone.has_root, "station {i}");
