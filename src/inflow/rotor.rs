@@ -1,7 +1,7 @@
 //! One rotor's stations solved for given coefficients, and the integrated
 //! thrust and power (SPEC §3).
 
-use super::station::{StationIteration, StationSetup, StationTolerance, angle_of_attack};
+use super::station::{StationIteration, StationTolerance, angle_of_attack};
 use crate::models::geometry::StationGrid;
 use crate::traits::{Polar, Real, StationCoefficients, TipLoss};
 
@@ -114,14 +114,6 @@ pub fn solve_rotor_stations<T, P, L, C>(
     let half = T::from_f64(0.5);
     let (mut ct, mut cpi, mut cp0) = (T::zero(), T::zero(), T::zero());
     let (mut no_root, mut unconverged) = (0, 0);
-    let setup = |i: usize| StationSetup {
-        r: grid.r[i],
-        solidity: grid.solidity[i],
-        pitch: grid.pitch(i, collective),
-        blades: grid.blades,
-        root_radius: grid.root_radius,
-        tip_radius: grid.tip_radius,
-    };
     // Stations in groups of LANES, their fixed-point iterations in
     // lockstep: each station's iteration is one long dependent chain (tip
     // loss, root, secant), so interleaving independent stations lets the
@@ -134,7 +126,7 @@ pub fn solve_rotor_stations<T, P, L, C>(
         let mut group = [None; LANES];
         for (lane, slot) in group.iter_mut().enumerate().take(lanes) {
             let i = first + lane;
-            let s = setup(i);
+            let s = grid.station_setup(i, collective);
             let coeffs = coefficients(i, state.inflow[i]);
             let it = StationIteration::start(polars.at(i), tip, &s, &coeffs, state.inflow[i], tol);
             *slot = Some((s, coeffs, it));
@@ -205,14 +197,7 @@ mod tests {
         let starts = state.inflow.clone();
         solve_rotor_stations(grid, polars, &PrandtlTipLoss, theta, &tol, &mut state, |_, _| c);
         for (i, &start) in starts.iter().enumerate() {
-            let s = StationSetup {
-                r: grid.r[i],
-                solidity: grid.solidity[i],
-                pitch: grid.pitch(i, theta),
-                blades: grid.blades,
-                root_radius: grid.root_radius,
-                tip_radius: grid.tip_radius,
-            };
+            let s = grid.station_setup(i, theta);
             let alone = solve_station(polars.at(i), &PrandtlTipLoss, &s, &c, start, &tol);
             assert_eq!(state.inflow[i], alone.inflow, "station {i}");
             assert_eq!(state.tip_loss[i], alone.tip_loss, "station {i}");

@@ -455,6 +455,17 @@ impl<T: Real> StationGrid<T> {
     pub fn pitch(&self, i: usize, collective: T) -> T {
         collective * self.pitch_scale[i] + self.pitch_offset[i]
     }
+    /// Station `i`'s fixed data at collective θ_0 (radians).
+    pub fn station_setup(&self, i: usize, collective: T) -> crate::inflow::StationSetup<T> {
+        crate::inflow::StationSetup {
+            r: self.r[i],
+            solidity: self.solidity[i],
+            pitch: self.pitch(i, collective),
+            blades: self.blades,
+            root_radius: self.root_radius,
+            tip_radius: self.tip_radius,
+        }
+    }
     /// The linear twist θ_tw (degrees per unit r) that Landgrebe's model sees:
     /// the least-squares slope of θ(r) over the stations at this collective
     /// (exactly the `twist` of a linear law).
