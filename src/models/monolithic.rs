@@ -549,6 +549,12 @@ fn solve_small<T: Real>(k: usize, a: &mut [T]) -> Option<Vec<T>> {
     Some(x)
 }
 
+/// Rounding of the station sums of a system of `n` unknowns: 256 ε √n
+/// times a typical inflow (0.1). The noise floor of both Newton systems.
+fn station_sums_noise_floor<T: Real>(n: usize) -> T {
+    T::from_f64(25.6) * T::epsilon() * T::from_usize(n).sqrt()
+}
+
 /// The monolithic residual of a coaxial pair at one separation, for
 /// [`crate::trim::Newton`] (or any [`crate::traits::TrimSolver`]).
 pub struct MonolithicResidual<'a, T: Real, P, L, W, C> {
@@ -1090,9 +1096,8 @@ where
         self.assemble(x, f, false)
     }
 
-    /// Rounding of the station sums: 256 ε √n times a typical inflow (0.1).
     fn noise_floor(&self) -> T {
-        T::from_f64(25.6) * T::epsilon() * T::from_usize(self.dim()).sqrt()
+        station_sums_noise_floor(self.dim())
     }
 
     fn evaluate_with_jacobian(
@@ -1246,9 +1251,8 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> Residual<T> for IsolatedSystem<'_, T, 
         self.assemble(x, f, false)
     }
 
-    /// Rounding of the station sums: 256 ε √n times a typical inflow (0.1).
     fn noise_floor(&self) -> T {
-        T::from_f64(25.6) * T::epsilon() * T::from_usize(self.dim()).sqrt()
+        station_sums_noise_floor(self.dim())
     }
 
     fn evaluate_with_jacobian(
