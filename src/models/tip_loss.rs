@@ -51,12 +51,31 @@ impl<T: Real> TipLoss<T> for PrandtlTipLoss {
         prandtl_factor_from_exponent(num / phi_r).max(T::from_f64(PRANDTL_FLOOR))
     }
     fn inflow_slope(&self, input: &TipLossInput<T>) -> T {
-        self.factor(&seeded_inflow(input)).slope
+        self.factor_and_slope(input).1
     }
     fn factor_and_slope(&self, input: &TipLossInput<T>) -> (T, T) {
-        let f = self.factor(&seeded_inflow(input));
-        (f.value, f.slope)
+        let num = prandtl_exponent_numerator(input.blades, input.tip_radius, input.r);
+        let phi_r = input.inflow.abs();
+        if !(num > T::zero()) {
+            return (T::from_f64(PRANDTL_FLOOR), T::zero());
+        }
+        if !(phi_r * T::from_f64(PRANDTL_EXPONENT_CUT) > num) {
+            return (T::one(), T::zero());
+        }
+        let f = num / phi_r;
+        let u = (-f).exp();
+        let factor = T::from_f64(2.0) / T::pi() * u.acos();
+        if !(factor > T::from_f64(PRANDTL_FLOOR)) {
+            return (T::from_f64(PRANDTL_FLOOR), T::zero());
+        }
+        (factor, prandtl_slope(u, f, input.inflow))
     }
+}
+
+/// ∂F/∂λ of Prandtl's factor from u = e^{−f} and f = c/|λ|:
+/// dF/dλ = (2/π) (−1/√(1 − u²)) du/dλ, du/dλ = u f sgn(λ)/|λ| = u f/λ.
+fn prandtl_slope<T: Real>(u: T, f: T, inflow: T) -> T {
+    -T::from_f64(2.0) / T::pi() * u * f / (inflow * (T::one() - u * u).sqrt())
 }
 
 /// A tip-loss input in [`Tangent`] numbers with λ seeded (for ∂F/∂λ).
@@ -114,6 +133,21 @@ mod tests {
                 assert_eq!(d, model.inflow_slope(&i));
             }
         }
+    }
+
+    #[test]
+    fn prandtl_closed_form_slope_is_the_dual_number_slope() {
+        // The closed-form ∂F/∂λ against F evaluated in tangent numbers
+        // (an independent differentiation of the same formula), including
+        // negative inflow, and zero where F is cut to 1.
+        for (r, inflow) in [(0.3, 0.05), (0.9, 0.05), (0.99, -0.02), (0.97, 0.2), (0.6, 0.011)] {
+            let i = input(r, inflow);
+            let (f, d) = PrandtlTipLoss.factor_and_slope(&i);
+            let dual = PrandtlTipLoss.factor(&seeded_inflow(&i));
+            assert_eq!(f, dual.value);
+            assert!((d - dual.slope).abs() <= 1e-12 * dual.slope.abs(), "{d} vs {}", dual.slope);
+        }
+        assert_eq!(PrandtlTipLoss.factor_and_slope(&input(0.5, 1e-4)), (1.0, 0.0));
     }
 
     #[test]
