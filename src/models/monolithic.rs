@@ -85,20 +85,31 @@ where
     let half = T::from_f64(0.5);
     let (mut ct, mut dct, mut cpi, mut cp0, mut dcp) =
         (T::zero(), T::zero(), T::zero(), T::zero(), T::zero());
-    #[allow(clippy::needless_range_loop)] // k indexes eight per-station arrays
+    // Every per-station slice cut to n, so that the loop's index checks
+    // fold into these.
+    let (radii, solidity, scale, offset) = (
+        &g.r[..n],
+        &g.solidity[..n],
+        &g.pitch_scale[..n],
+        &g.pitch_offset[..n],
+    );
+    let (inflow, by_station) = (&inflow[..n], &polars.by_station[..n]);
+    let (q_out, dq_dl_out, dq_dt_out) = (&mut out.q[..n], &mut out.dq_dinflow[..n], &mut out.dq_dtheta[..n]);
+    let (tip_out, dtip_out, alpha_out) = (&mut out.tip[..n], &mut out.dtip_dinflow[..n], &mut out.alpha[..n]);
+    let (dcp_out, roots_out) = (&mut out.dcp_dinflow[..n], &mut out.has_root[..n]);
     for k in 0..n {
-        let (r, sigma, lam) = (g.r[k], g.solidity[k], inflow[k]);
-        let polar = polars.at(k);
-        let alpha = angle_of_attack(g.pitch(k, theta), lam, r);
+        let (r, sigma, lam, pitch_scale) = (radii[k], solidity[k], inflow[k], scale[k]);
+        let polar = &polars.polars[by_station[k]];
+        let alpha = angle_of_attack(theta * pitch_scale + offset[k], lam, r);
         let (cl, cl1) = (polar.cl(alpha), polar.cl_slope(alpha));
         let (cd, cd1) = (polar.cd(alpha), polar.cd_slope(alpha));
         // q = ½σ c_l r², ∂α/∂λ = −1/r, ∂α/∂θ = pitch_scale.
         let q = half * sigma * cl * r * r;
         let dq_dl = -half * sigma * cl1 * r;
-        let dq_dt = half * sigma * cl1 * r * r * g.pitch_scale[k];
+        let dq_dt = half * sigma * cl1 * r * r * pitch_scale;
         let profile = half * sigma * cd * r * r * r * g.dr;
         let dprofile_dl = -half * sigma * cd1 * r * r * g.dr;
-        let dprofile_dt = half * sigma * cd1 * r * r * r * g.dr * g.pitch_scale[k];
+        let dprofile_dt = half * sigma * cd1 * r * r * r * g.dr * pitch_scale;
         let input = TipLossInput {
             r,
             inflow: lam,
@@ -106,13 +117,13 @@ where
             root_radius: g.root_radius,
             tip_radius: g.tip_radius,
         };
-        out.q[k] = q;
-        out.dq_dinflow[k] = dq_dl;
-        out.dq_dtheta[k] = dq_dt;
-        (out.tip[k], out.dtip_dinflow[k]) = rotor.tip_loss.factor_and_slope(&input);
-        out.alpha[k] = alpha;
-        out.has_root[k] = true;
-        out.dcp_dinflow[k] = (q + lam * dq_dl) * g.dr + dprofile_dl;
+        q_out[k] = q;
+        dq_dl_out[k] = dq_dl;
+        dq_dt_out[k] = dq_dt;
+        (tip_out[k], dtip_out[k]) = rotor.tip_loss.factor_and_slope(&input);
+        alpha_out[k] = alpha;
+        roots_out[k] = true;
+        dcp_out[k] = (q + lam * dq_dl) * g.dr + dprofile_dl;
         ct += q * g.dr;
         dct += dq_dt * g.dr;
         cpi += lam * q * g.dr;
@@ -203,6 +214,8 @@ struct Linearization<T> {
 /// Schur band, the right-hand sides and the residual check.
 #[derive(Debug, Clone)]
 struct StepScratch<T> {
+    /// Half-width of the factored band.
+    half: usize,
     inv_d: Vec<T>,
     band: Vec<T>,
     inv_pivot: Vec<T>,
@@ -213,6 +226,7 @@ struct StepScratch<T> {
 impl<T> Default for StepScratch<T> {
     fn default() -> Self {
         Self {
+            half: 0,
             inv_d: Vec::new(),
             band: Vec::new(),
             inv_pivot: Vec::new(),
@@ -335,16 +349,24 @@ impl<T: Real> Linearization<T> {
     /// The step into `out`, in the kept work space; false when refused.
     fn step(&mut self, f: &[T], out: &mut [T]) -> bool {
         let mut scratch = std::mem::take(&mut self.scratch);
-        let ok = self.step_in(f, out, &mut scratch).is_some();
+        let ok = self.factor_in(&mut scratch).is_some() && self.substitute_in(f, out, &mut scratch).is_some();
         self.scratch = scratch;
         ok
     }
 
-    /// [`Linearization::step`] with its work space.
-    #[allow(clippy::needless_range_loop)] // lanes index rows of y pairwise
-    fn step_in(&self, f: &[T], out: &mut [T], sc: &mut StepScratch<T>) -> Option<()> {
+    /// The step −J⁻¹f with the factors that the last [`Linearization::step`]
+    /// left (J as linearized then): the chord (simplified Newton) step.
+    fn chord_step(&mut self, f: &[T], out: &mut [T]) -> bool {
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let ok = self.substitute_in(f, out, &mut scratch).is_some();
+        self.scratch = scratch;
+        ok
+    }
+
+    /// The factors of [`Linearization::step`]: D_u⁻¹ and the LU of the
+    /// Schur band M, into the work space.
+    fn factor_in(&self, sc: &mut StepScratch<T>) -> Option<()> {
         let (nu, nl) = (self.nu, self.nl);
-        let m = nu + nl;
         // M's band: lower row j couples to lower k through upper neighbours.
         let mut half = 0usize;
         for j in 0..nl {
@@ -406,11 +428,30 @@ impl<T: Real> Linearization<T> {
                 }
             }
         }
+        sc.half = half;
+        Some(())
+    }
+
+    /// The substitutions of [`Linearization::step`] with the factors in
+    /// the work space, for the right-hand side `f`.
+    #[allow(clippy::needless_range_loop)] // lanes index rows of y pairwise
+    fn substitute_in(&self, f: &[T], out: &mut [T], sc: &mut StepScratch<T>) -> Option<()> {
+        let (nu, nl) = (self.nu, self.nl);
+        let m = nu + nl;
+        let StepScratch {
+            half,
+            inv_d,
+            band,
+            inv_pivot,
+            y,
+            ..
+        } = sc;
+        let half = *half;
+        let width = 2 * half + 1;
         // S⁻¹ for all right-hand sides at once: F, ∂R/∂K_u and (trimmed)
         // the two collective columns, as the four lanes of y (zero
         // collective lanes when not trimmed; fixed width so the loops
         // vectorize).
-        let y = &mut sc.y;
         y.clear();
         y.extend((0..m).map(|i| [f[i], self.dr_dk[i], self.theta[i][0], self.theta[i][1]]));
         // Row updates y_j −= a y_c on all four lanes.
@@ -555,6 +596,21 @@ fn station_sums_noise_floor<T: Real>(n: usize) -> T {
     T::from_f64(25.6) * T::epsilon() * T::from_usize(n).sqrt()
 }
 
+/// Whether a chord step (the Jacobian's factors reused from the point
+/// where the residual norm was `at`; now it is `norm`) is predicted to
+/// bring the norm below `tolerance`. From `at` one Newton step led here,
+/// so ‖R‖ ≈ c at² measures the curvature c; a chord step from J at a
+/// distance of about ‖Δx‖ ≈ at gives ‖R′‖ ≈ 2 c at ‖R‖ = 2 ‖R‖² / at.
+/// The test asks that with a further factor 2 of margin, and that the
+/// residual fell by 1000 since `at` (quadratic convergence, not a lucky
+/// step). On the sweeps and trims measured, the prediction came within
+/// a factor 2 of the outcome; a step that misses is still one the solver
+/// checks for descent, and the next is a chord step only if predicted to
+/// converge in its turn.
+fn chord_step_converges<T: Real>(at: T, norm: T, tolerance: T) -> bool {
+    norm <= T::from_f64(1e-3) * at && T::from_f64(4.0) * norm * norm < tolerance * at
+}
+
 /// The monolithic residual of a coaxial pair at one separation, for
 /// [`crate::trim::Newton`] (or any [`crate::traits::TrimSolver`]).
 pub struct MonolithicResidual<'a, T: Real, P, L, W, C> {
@@ -575,6 +631,9 @@ pub struct MonolithicResidual<'a, T: Real, P, L, W, C> {
     upper_at: Vec<UpperAt<T>>,
     lower_at: Vec<LowerAt<T>>,
     contraction_at: Option<Contraction<T>>,
+    /// ‖R‖ where the factors in `lin` were formed (`None`: no factors, or
+    /// `lin` linearized since without them).
+    factored_at_norm: Option<T>,
 }
 
 /// The work space of a [`MonolithicResidual`] (station locals, the
@@ -691,6 +750,7 @@ where
             upper_at: Vec::new(),
             lower_at: Vec::new(),
             contraction_at: None,
+            factored_at_norm: None,
         }
     }
 
@@ -709,6 +769,7 @@ where
         (self.upper, self.lower, self.lin) = (upper, lower, lin);
         (self.assembled_at, self.upper_at, self.lower_at) = (assembled_at, upper_at, lower_at);
         self.contraction_at = None;
+        self.factored_at_norm = None;
         self
     }
 
@@ -781,6 +842,7 @@ where
         self.residual(x, f)?;
         if linearize {
             self.linearize(x);
+            self.factored_at_norm = None;
         }
         Ok(())
     }
@@ -1123,13 +1185,29 @@ where
     ) -> Result<bool, ResidualFailure> {
         // A converged point needs neither the Jacobian nor the step.
         self.residual(x, f)?;
-        if crate::trim::norm2(f) < needed_above {
+        let norm = crate::trim::norm2(f);
+        if norm < needed_above {
+            return Ok(true);
+        }
+        // Deep in Newton's quadratic convergence, the step may reuse the
+        // Jacobian's factors (a chord step), when that step is predicted
+        // to converge: see [`chord_step_converges`].
+        if let Some(at) = self.factored_at_norm
+            && chord_step_converges(at, norm, needed_above)
+            && self.lin.chord_step(f, step)
+            && self.lin.solves(step, f)
+        {
             return Ok(true);
         }
         self.linearize(x);
+        self.factored_at_norm = None;
         // The step is used only when it solves the linear system to
         // rounding (else `Ok(false)`: the solver factors J densely).
-        Ok(self.lin.step(f, step) && self.lin.solves(step, f))
+        let ok = self.lin.step(f, step) && self.lin.solves(step, f);
+        if ok {
+            self.factored_at_norm = Some(norm);
+        }
+        Ok(ok)
     }
 }
 
@@ -1314,5 +1392,47 @@ mod tests {
         );
         assert!((th[1].to_degrees() - sol.lower.collective_deg).abs() < 1e-5);
         eprintln!("{:?}", out.history);
+    }
+
+    #[test]
+    fn chord_step_is_the_step_with_the_kept_factors() {
+        // Factor at one point; a chord step for another right-hand side is
+        // exactly the full step's substitution with those factors, and it
+        // solves J·step = −f for the J linearized at the first point.
+        let pair = crate::cases::ramasamy::<f64>(20).unwrap();
+        let mut r = MonolithicResidual::trimmed(&pair, TrimTarget::TorqueBalance, 0.014, 0.25, 0.0);
+        let refs = pair
+            .reference_rotors(0.014, 0.0, &SolverSettings::default())
+            .unwrap();
+        let mut x: Vec<f64> = refs.inflow_half_thrust.clone();
+        x.extend_from_slice(&refs.inflow_half_thrust);
+        let theta = refs.collective_half_thrust_deg.to_radians();
+        x.extend([theta, theta]);
+        let n = x.len();
+        let (mut f, mut step) = (vec![0.0; n], vec![0.0; n]);
+        assert!(r.evaluate_with_step(&x, &mut f, &mut step, 0.0).unwrap());
+        let g: Vec<f64> = f
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v * (1.0 + 0.1 * (i % 7) as f64))
+            .collect();
+        let (mut chord, mut full) = (vec![0.0; n], vec![0.0; n]);
+        assert!(r.lin.chord_step(&g, &mut chord));
+        assert!(r.lin.step(&g, &mut full));
+        assert_eq!(chord, full);
+        assert!(r.lin.solves(&chord, &g));
+    }
+
+    #[test]
+    fn chord_prediction_takes_a_chord_step_only_deep_in_quadratic_convergence() {
+        // Residual norms from a Ramasamy sweep's Newton histories: from a
+        // Jacobian at 4.4e-5 a residual of 3.6e-10 is one chord step from
+        // 1e-11 (2 · 3.6e-10² / 4.4e-5 = 6e-15); from 5.8e-4, 3.3e-7 is
+        // not (3.7e-10), and neither is any residual that fell by less
+        // than 1000.
+        assert!(chord_step_converges(4.4e-5, 3.6e-10, 1e-11));
+        assert!(!chord_step_converges(5.8e-4, 3.25e-7, 1e-11));
+        assert!(!chord_step_converges(1e-9, 1e-11, 1e-11));
+        assert!(!chord_step_converges(1e-8, 2e-11, 1e-11));
     }
 }

@@ -145,7 +145,11 @@ mod tests {
             let (f, d) = PrandtlTipLoss.factor_and_slope(&i);
             let dual = PrandtlTipLoss.factor(&seeded_inflow(&i));
             assert_eq!(f, dual.value);
-            assert!((d - dual.slope).abs() <= 1e-12 * dual.slope.abs(), "{d} vs {}", dual.slope);
+            assert!(
+                (d - dual.slope).abs() <= 1e-12 * dual.slope.abs(),
+                "{d} vs {}",
+                dual.slope
+            );
         }
         assert_eq!(PrandtlTipLoss.factor_and_slope(&input(0.5, 1e-4)), (1.0, 0.0));
     }
