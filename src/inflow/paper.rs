@@ -4,7 +4,7 @@ use crate::error::InputError;
 use crate::models::geometry::finite;
 use crate::traits::{
     CoaxialCoupling, LowerStationInput, LowerStationPartials, Real, StationCoefficients, Tangent,
-    UpperStationInput, UpperStationPartials, lower_partials_by_tangents, upper_partials_by_tangents,
+    UpperStationInput, UpperStationPartials,
 };
 use serde::{Deserialize, Serialize};
 
@@ -47,8 +47,9 @@ impl<T: Real> Default for PaperCoupling<T> {
 }
 
 impl<T: Real> PaperCoupling<T> {
-    /// The same model in [`Tangent`] numbers (for exact partials).
-    fn lifted(&self) -> PaperCoupling<Tangent<T>> {
+    /// The same model in [`Tangent`] numbers: its partials by forward-mode
+    /// differentiation, the check on the closed-form ones.
+    pub fn lifted(&self) -> PaperCoupling<Tangent<T>> {
         PaperCoupling {
             lower_on_upper: Tangent::constant(self.lower_on_upper),
             upper_on_lower: Tangent::constant(self.upper_on_lower),
@@ -116,18 +117,84 @@ impl<T: Real> CoaxialCoupling<T> for PaperCoupling<T> {
         }
     }
 
+    /// ∂(P, D, E) of eq. 18 in closed form (differentiated by hand; a unit
+    /// test checks them against the same formulas in tangent numbers):
+    /// with λ_il = λ_l − λ_c − λ_iu/K_u² and D = (1 − P) λ_c − (K_u² − A) λ_il,
+    /// ∂D/∂λ_iu = (K_u² − A)/K_u², ∂D/∂λ_l = −(K_u² − A), ∂E/∂T_l = 1, and
+    /// ∂/∂K_u: ∂P (zero for P = K_t², −2K_t²/K_u³ for P = K_l²),
+    /// ∂D = −∂P λ_c − 2 K_u λ_il − (K_u² − A) 2 λ_iu/K_u³.
     fn upper_station_partials(&self, s: &UpperStationInput<T>) -> UpperStationPartials<T> {
-        upper_partials_by_tangents(&self.lifted(), s)
+        let zero = T::zero();
+        let only = |prefactor, offset, radicand| StationCoefficients {
+            prefactor,
+            offset,
+            radicand,
+        };
+        let ku = s.contraction;
+        let ku2 = ku * ku;
+        let weight = ku2 - self.lower_on_upper;
+        let lower_induced = lower_induced_inside_wake(s.lower_inflow, s.climb, s.own_induced_previous, ku);
+        let dprefactor_dk = match self.upper_prefactor {
+            UpperPrefactor::Kt2 => zero,
+            UpperPrefactor::Kl2 => lower_prefactor_contraction_slope(ku, s.far_wake_contraction),
+        };
+        let two = T::from_f64(2.0);
+        UpperStationPartials {
+            own_induced: only(zero, weight / ku2, zero),
+            lower_loading: only(zero, zero, T::one()),
+            lower_inflow: only(zero, -weight, zero),
+            lower_tip_loss: only(zero, zero, zero),
+            contraction: only(
+                dprefactor_dk,
+                -dprefactor_dk * s.climb
+                    - two * ku * lower_induced
+                    - weight * two * s.own_induced_previous / (ku2 * ku),
+                zero,
+            ),
+        }
     }
 
+    /// ∂(P, D, E) of eq. 19 in closed form (checked as the upper ones):
+    /// P = K_l² = (K_t/K_u)², ∂P/∂K_u = −2K_t²/K_u³; D = (1 − P) λ_c − B λ_iu
+    /// inside the wake (∂D/∂λ_iu = −B), (1 − P) λ_c outside; ∂D/∂K_u =
+    /// −∂P/∂K_u λ_c; ∂E/∂T_u' = 1 inside.
     fn lower_station_partials(&self, s: &LowerStationInput<T>) -> LowerStationPartials<T> {
-        lower_partials_by_tangents(&self.lifted(), s)
+        let zero = T::zero();
+        let only = |prefactor, offset, radicand| StationCoefficients {
+            prefactor,
+            offset,
+            radicand,
+        };
+        let dprefactor_dk = lower_prefactor_contraction_slope(s.contraction, s.far_wake_contraction);
+        let contraction = only(dprefactor_dk, -dprefactor_dk * s.climb, zero);
+        if s.inside_upper_wake {
+            LowerStationPartials {
+                upper_loading: only(zero, zero, T::one()),
+                upper_induced: only(zero, -self.upper_on_lower, zero),
+                upper_tip_loss: only(zero, zero, zero),
+                contraction,
+            }
+        } else {
+            LowerStationPartials {
+                upper_loading: only(zero, zero, zero),
+                upper_induced: only(zero, zero, zero),
+                upper_tip_loss: only(zero, zero, zero),
+                contraction,
+            }
+        }
     }
+}
+
+/// ∂(K_l²)/∂K_u with K_l = K_t/K_u: −2 K_t²/K_u³.
+fn lower_prefactor_contraction_slope<T: Real>(contraction: T, far_wake_contraction: T) -> T {
+    let kl = lower_contraction(contraction, far_wake_contraction);
+    -T::from_f64(2.0) * kl * kl / contraction
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::traits::{lower_partials_by_tangents, upper_partials_by_tangents};
 
     #[test]
     fn upper_station_by_hand() {
@@ -152,6 +219,61 @@ mod tests {
         };
         let kl = 0.78 / 0.9;
         assert!((literal.upper_station(&s).prefactor - kl * kl).abs() < 1e-15);
+    }
+
+    #[test]
+    fn closed_form_partials_are_the_tangent_number_partials() {
+        // Both prefactor variants, both lower branches, hover and climb,
+        // against the same formulas run in tangent numbers.
+        let close = |a: &StationCoefficients<f64>, b: &StationCoefficients<f64>| {
+            let near = |x: f64, y: f64| (x - y).abs() <= 1e-14 * (1.0 + y.abs());
+            near(a.prefactor, b.prefactor) && near(a.offset, b.offset) && near(a.radicand, b.radicand)
+        };
+        for upper_prefactor in [UpperPrefactor::Kt2, UpperPrefactor::Kl2] {
+            let c = PaperCoupling {
+                upper_prefactor,
+                ..PaperCoupling::<f64>::default()
+            };
+            for climb in [0.0, 0.03] {
+                let u = UpperStationInput {
+                    climb,
+                    contraction: 0.87,
+                    far_wake_contraction: 0.78,
+                    own_induced_previous: 0.05,
+                    lower_loading: 0.003,
+                    lower_inflow: 0.09,
+                    lower_tip_loss: 0.9,
+                };
+                let (a, b) = (
+                    c.upper_station_partials(&u),
+                    upper_partials_by_tangents(&c.lifted(), &u),
+                );
+                assert!(close(&a.own_induced, &b.own_induced), "{a:?} vs {b:?}");
+                assert!(close(&a.lower_loading, &b.lower_loading), "{a:?} vs {b:?}");
+                assert!(close(&a.lower_inflow, &b.lower_inflow), "{a:?} vs {b:?}");
+                assert!(close(&a.lower_tip_loss, &b.lower_tip_loss), "{a:?} vs {b:?}");
+                assert!(close(&a.contraction, &b.contraction), "{a:?} vs {b:?}");
+                for inside_upper_wake in [true, false] {
+                    let l = LowerStationInput {
+                        climb,
+                        contraction: 0.87,
+                        far_wake_contraction: 0.78,
+                        inside_upper_wake,
+                        upper_loading: 0.004,
+                        upper_induced: 0.06,
+                        upper_tip_loss: 0.9,
+                    };
+                    let (a, b) = (
+                        c.lower_station_partials(&l),
+                        lower_partials_by_tangents(&c.lifted(), &l),
+                    );
+                    assert!(close(&a.upper_loading, &b.upper_loading), "{a:?} vs {b:?}");
+                    assert!(close(&a.upper_induced, &b.upper_induced), "{a:?} vs {b:?}");
+                    assert!(close(&a.upper_tip_loss, &b.upper_tip_loss), "{a:?} vs {b:?}");
+                    assert!(close(&a.contraction, &b.contraction), "{a:?} vs {b:?}");
+                }
+            }
+        }
     }
 
     #[test]
