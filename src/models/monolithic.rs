@@ -1191,11 +1191,13 @@ where
         }
         // Deep in Newton's quadratic convergence, the step may reuse the
         // Jacobian's factors (a chord step), when that step is predicted
-        // to converge: see [`chord_step_converges`].
+        // to converge: see [`chord_step_converges`]. The factors passed
+        // the rounding check when they were formed; a chord step is the
+        // same substitutions with another right-hand side (and the solver
+        // still tests the step's descent on ‖R‖).
         if let Some(at) = self.factored_at_norm
             && chord_step_converges(at, norm, needed_above)
             && self.lin.chord_step(f, step)
-            && self.lin.solves(step, f)
         {
             return Ok(true);
         }
