@@ -103,13 +103,17 @@ where
         let alpha = angle_of_attack(theta * pitch_scale + offset[k], lam, r);
         let (cl, cl1) = (polar.cl(alpha), polar.cl_slope(alpha));
         let (cd, cd1) = (polar.cd(alpha), polar.cd_slope(alpha));
-        // q = ½σ c_l r², ∂α/∂λ = −1/r, ∂α/∂θ = pitch_scale.
-        let q = half * sigma * cl * r * r;
-        let dq_dl = -half * sigma * cl1 * r;
-        let dq_dt = half * sigma * cl1 * r * r * pitch_scale;
-        let profile = half * sigma * cd * r * r * r * g.dr;
-        let dprofile_dl = -half * sigma * cd1 * r * r * g.dr;
-        let dprofile_dt = half * sigma * cd1 * r * r * r * g.dr * pitch_scale;
+        // q = ½σ c_l r², ∂α/∂λ = −1/r, ∂α/∂θ = pitch_scale; the profile
+        // power ½σ c_d r³ dr.
+        let lift_scale = half * sigma * r; // ∂q/∂c_l = lift_scale r
+        let q_scale = lift_scale * r;
+        let profile_scale = q_scale * r * g.dr;
+        let q = q_scale * cl;
+        let dq_dl = -lift_scale * cl1;
+        let dq_dt = q_scale * cl1 * pitch_scale;
+        let profile = profile_scale * cd;
+        let dprofile_dl = -q_scale * g.dr * cd1;
+        let dprofile_dt = profile_scale * cd1 * pitch_scale;
         let input = TipLossInput {
             r,
             inflow: lam,
