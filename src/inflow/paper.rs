@@ -3,8 +3,8 @@
 use crate::error::InputError;
 use crate::models::geometry::finite;
 use crate::traits::{
-    CoaxialCoupling, LowerStationInput, LowerStationPartials, Real, StationCoefficients, Tangent,
-    UpperStationInput, UpperStationPartials,
+    CoaxialCoupling, LowerStationInput, LowerStationPartials, Real, StationCoefficients, UpperStationInput,
+    UpperStationPartials,
 };
 use serde::{Deserialize, Serialize};
 
@@ -47,9 +47,11 @@ impl<T: Real> Default for PaperCoupling<T> {
 }
 
 impl<T: Real> PaperCoupling<T> {
-    /// The same model in [`Tangent`] numbers: its partials by forward-mode
+    /// The same model in tangent numbers: its partials by forward-mode
     /// differentiation, the check on the closed-form ones.
-    pub fn lifted(&self) -> PaperCoupling<Tangent<T>> {
+    #[cfg(test)]
+    fn lifted(&self) -> PaperCoupling<crate::traits::Tangent<T>> {
+        use crate::traits::Tangent;
         PaperCoupling {
             lower_on_upper: Tangent::constant(self.lower_on_upper),
             upper_on_lower: Tangent::constant(self.upper_on_lower),

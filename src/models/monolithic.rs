@@ -87,12 +87,7 @@ where
         (T::zero(), T::zero(), T::zero(), T::zero(), T::zero());
     // Every per-station slice cut to n, so that the loop's index checks
     // fold into these.
-    let (radii, solidity, scale, offset) = (
-        &g.r[..n],
-        &g.solidity[..n],
-        &g.pitch_scale[..n],
-        &g.pitch_offset[..n],
-    );
+    let (radii, solidity, scale) = (&g.r[..n], &g.solidity[..n], &g.pitch_scale[..n]);
     let (inflow, by_station) = (&inflow[..n], &polars.by_station[..n]);
     let (q_out, dq_dl_out, dq_dt_out) = (&mut out.q[..n], &mut out.dq_dinflow[..n], &mut out.dq_dtheta[..n]);
     let (tip_out, dtip_out, alpha_out) = (&mut out.tip[..n], &mut out.dtip_dinflow[..n], &mut out.alpha[..n]);
@@ -100,7 +95,7 @@ where
     for k in 0..n {
         let (r, sigma, lam, pitch_scale) = (radii[k], solidity[k], inflow[k], scale[k]);
         let polar = &polars.polars[by_station[k]];
-        let alpha = angle_of_attack(theta * pitch_scale + offset[k], lam, r);
+        let alpha = angle_of_attack(g.pitch(k, theta), lam, r);
         let (cl, cl1) = (polar.cl(alpha), polar.cl_slope(alpha));
         let (cd, cd1) = (polar.cd(alpha), polar.cd_slope(alpha));
         // q = ½σ c_l r², ∂α/∂λ = −1/r, ∂α/∂θ = pitch_scale; the profile
