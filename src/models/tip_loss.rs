@@ -33,38 +33,51 @@ fn prandtl_exponent_numerator<T: Real>(blades: T, tip_radius: T, r: T) -> T {
     T::from_f64(0.5) * blades * (tip_radius - r)
 }
 
-/// Prandtl's factor from its exponent f ≥ 0: (2/π) arccos(e^{−f}).
-fn prandtl_factor_from_exponent<T: Real>(f: T) -> T {
-    T::from_f64(2.0) / T::pi() * (-f).exp().acos()
+/// Prandtl's exponent f = num/|λ| (num the exponent times |λ|), or
+/// `Err(F)` where the formula's limits fix the factor: the floor where
+/// num ≤ 0 (a station on the tip), 1 beyond the exponent cut (including
+/// λ = 0, SPEC §4).
+fn prandtl_exponent<T: Real>(num: T, inflow: T) -> Result<T, T> {
+    let phi_r = inflow.abs(); // r |φ| = |λ|
+    if !(num > T::zero()) {
+        return Err(T::from_f64(PRANDTL_FLOOR));
+    }
+    if !(phi_r * T::from_f64(PRANDTL_EXPONENT_CUT) > num) {
+        return Err(T::one());
+    }
+    Ok(num / phi_r)
+}
+
+/// Prandtl's factor from u = e^{−f}: (2/π) arccos(u).
+fn prandtl_factor_from_decay<T: Real>(u: T) -> T {
+    T::from_f64(2.0) / T::pi() * u.acos()
+}
+
+/// Prandtl's factor at `num` and `inflow` ([`prandtl_exponent`]), held at
+/// the floor.
+fn prandtl_factor<T: Real>(num: T, inflow: T) -> T {
+    match prandtl_exponent(num, inflow) {
+        Ok(f) => prandtl_factor_from_decay((-f).exp()).max(T::from_f64(PRANDTL_FLOOR)),
+        Err(fixed) => fixed,
+    }
 }
 
 impl<T: Real> TipLoss<T> for PrandtlTipLoss {
     fn factor(&self, input: &TipLossInput<T>) -> T {
         let num = prandtl_exponent_numerator(input.blades, input.tip_radius, input.r);
-        let phi_r = input.inflow.abs(); // r |φ| = |λ|
-        if !(num > T::zero()) {
-            return T::from_f64(PRANDTL_FLOOR);
-        }
-        if !(phi_r * T::from_f64(PRANDTL_EXPONENT_CUT) > num) {
-            return T::one();
-        }
-        prandtl_factor_from_exponent(num / phi_r).max(T::from_f64(PRANDTL_FLOOR))
+        prandtl_factor(num, input.inflow)
     }
     fn inflow_slope(&self, input: &TipLossInput<T>) -> T {
         self.factor_and_slope(input).1
     }
     fn factor_and_slope(&self, input: &TipLossInput<T>) -> (T, T) {
         let num = prandtl_exponent_numerator(input.blades, input.tip_radius, input.r);
-        let phi_r = input.inflow.abs();
-        if !(num > T::zero()) {
-            return (T::from_f64(PRANDTL_FLOOR), T::zero());
-        }
-        if !(phi_r * T::from_f64(PRANDTL_EXPONENT_CUT) > num) {
-            return (T::one(), T::zero());
-        }
-        let f = num / phi_r;
+        let f = match prandtl_exponent(num, input.inflow) {
+            Ok(f) => f,
+            Err(fixed) => return (fixed, T::zero()),
+        };
         let u = (-f).exp();
-        let factor = T::from_f64(2.0) / T::pi() * u.acos();
+        let factor = prandtl_factor_from_decay(u);
         if !(factor > T::from_f64(PRANDTL_FLOOR)) {
             return (T::from_f64(PRANDTL_FLOOR), T::zero());
         }
@@ -177,15 +190,7 @@ impl<T: Real> TipLoss<T> for PrandtlTipRootLoss {
         // f_r |λ| = (N_b/2)(r − r_root) r / r_root.
         let num =
             T::from_f64(0.5) * input.blades * (input.r - input.root_radius) * input.r / input.root_radius;
-        let phi_r = input.inflow.abs();
-        let root = if !(num > T::zero()) {
-            T::from_f64(PRANDTL_FLOOR)
-        } else if !(phi_r * T::from_f64(PRANDTL_EXPONENT_CUT) > num) {
-            T::one()
-        } else {
-            prandtl_factor_from_exponent(num / phi_r).max(T::from_f64(PRANDTL_FLOOR))
-        };
-        tip * root
+        tip * prandtl_factor(num, input.inflow)
     }
     fn inflow_slope(&self, input: &TipLossInput<T>) -> T {
         self.factor(&seeded_inflow(input)).slope
