@@ -131,9 +131,22 @@ pub fn solve_rotor_stations<T, P, L, C>(
             let it = StationIteration::start(polars.at(i), tip, &s, &coeffs, state.inflow[i], tol);
             *slot = Some((s, coeffs, it));
         }
-        while group.iter().flatten().any(|(_, _, it)| !it.is_done()) {
+        // Each round evaluates the tip loss of every unfinished lane first,
+        // then their roots: the evaluations are independent of one another.
+        loop {
+            let mut factors = [T::zero(); LANES];
+            let mut pending = false;
+            for (lane, (s, _, it)) in group.iter().flatten().enumerate() {
+                if let Some(x) = it.pending(tol) {
+                    factors[lane] = tip.factor(&s.tip_loss_input(x));
+                    pending = true;
+                }
+            }
+            if !pending {
+                break;
+            }
             for (lane, (s, coeffs, it)) in group.iter_mut().flatten().enumerate() {
-                it.step(polars.at(first + lane), tip, s, coeffs, tol);
+                it.advance(polars.at(first + lane), s, coeffs, tol, factors[lane]);
             }
         }
         for (lane, (s, _, it)) in group.iter().flatten().enumerate() {

@@ -164,15 +164,22 @@ fn station_root<T: Real, P: Polar<T>>(
     }
 }
 
+impl<T: Real> StationSetup<T> {
+    /// The tip-loss model's input at this station and `inflow`.
+    pub fn tip_loss_input(&self, inflow: T) -> TipLossInput<T> {
+        TipLossInput {
+            r: self.r,
+            inflow,
+            blades: self.blades,
+            root_radius: self.root_radius,
+            tip_radius: self.tip_radius,
+        }
+    }
+}
+
 /// The station's tip-loss factor F at `inflow`.
 fn station_tip_loss<T: Real, L: TipLoss<T>>(tip: &L, s: &StationSetup<T>, inflow: T) -> T {
-    tip.factor(&TipLossInput {
-        r: s.r,
-        inflow,
-        blades: s.blades,
-        root_radius: s.root_radius,
-        tip_radius: s.tip_radius,
-    })
+    tip.factor(&s.tip_loss_input(inflow))
 }
 
 /// One station's λ-F fixed-point iteration (SPEC §4), a step at a time, so
@@ -226,7 +233,8 @@ impl<T: Real> StationIteration<T> {
         self.done.is_some()
     }
 
-    /// One secant step (nothing once done).
+    /// One secant step (nothing once done): [`StationIteration::pending`],
+    /// the tip loss there, and [`StationIteration::advance`].
     pub fn step<P: Polar<T>, L: TipLoss<T>>(
         &mut self,
         polar: &P,
@@ -235,17 +243,45 @@ impl<T: Real> StationIteration<T> {
         c: &StationCoefficients<T>,
         tol: &StationTolerance<T>,
     ) {
+        if let Some(x) = self.pending(tol) {
+            let f = station_tip_loss(tip, s, x);
+            self.advance(polar, s, c, tol, f);
+        }
+    }
+
+    /// The inflow at which the next step needs the tip-loss factor, or
+    /// `None` once done. Splitting a step here lets a rotor evaluate the
+    /// tip loss of all its lanes before any of their roots, so that the
+    /// independent evaluations overlap.
+    pub fn pending(&self, tol: &StationTolerance<T>) -> Option<T> {
+        match (self.done, self.steps == tol.max_iterations) {
+            (Some(_), _) => None,
+            (None, true) => Some(self.inflow),
+            (None, false) => Some(self.x),
+        }
+    }
+
+    /// The rest of a step, given the tip-loss factor `f` at
+    /// [`StationIteration::pending`]: the root at `f` and the secant update
+    /// (nothing once done).
+    pub fn advance<P: Polar<T>>(
+        &mut self,
+        polar: &P,
+        s: &StationSetup<T>,
+        c: &StationCoefficients<T>,
+        tol: &StationTolerance<T>,
+        f: T,
+    ) {
         if self.done.is_some() {
             return;
         }
         if self.steps == tol.max_iterations {
-            self.tip_loss = station_tip_loss(tip, s, self.inflow);
+            self.tip_loss = f;
             self.done = Some(false);
             return;
         }
         self.steps += 1;
         let x = self.x;
-        let f = station_tip_loss(tip, s, x);
         let (gx, root) = station_root(polar, s, c, f);
         self.tip_loss = f;
         self.has_root = root;
