@@ -3,12 +3,15 @@
 use coax_bemt::models::{
     Chord, CoaxialMethod, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist,
 };
+use coax_bemt::traits::{TipLoss, TipLossInput};
 use coax_bemt::{SolverSettings, cases};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use std::cell::RefCell;
 use std::hint::black_box;
 
-fn single_hover_40(c: &mut Criterion) {
-    let rotor = RotorModel::new(
+/// The rotor of `single_hover_40`, with tip-loss model `tip`.
+fn hover_rotor<L: TipLoss<f64>>(tip: L) -> RotorModel<f64, LinearPolar<f64>, L> {
+    RotorModel::new(
         RotorGeometry::new(RotorSpec {
             blades: 2,
             root_cutout: 0.1,
@@ -22,8 +25,12 @@ fn single_hover_40(c: &mut Criterion) {
             lift_slope: 5.73,
             drag: [0.011, 0.0, 0.0],
         },
-        PrandtlTipLoss,
-    );
+        tip,
+    )
+}
+
+fn single_hover_40(c: &mut Criterion) {
+    let rotor = hover_rotor(PrandtlTipLoss);
     let s = SolverSettings::default();
     let theta = 8f64.to_radians();
     c.bench_function("single_hover_40", |b| {
@@ -35,6 +42,52 @@ fn single_hover_40(c: &mut Criterion) {
                 .ct
         })
     });
+}
+
+/// A tip-loss model that records every input it is asked for.
+struct Recording(RefCell<Vec<TipLossInput<f64>>>);
+
+impl TipLoss<f64> for Recording {
+    fn factor(&self, input: &TipLossInput<f64>) -> f64 {
+        self.0.borrow_mut().push(*input);
+        PrandtlTipLoss.factor(input)
+    }
+}
+
+/// The floor under `single_hover_40`: the tip-loss evaluations that solve
+/// makes (recorded from it), replayed as one independent batch so that
+/// nothing waits on anything, plus the exp and acos of the same inputs
+/// alone. What the solve costs beyond this is the roots, the iteration and
+/// the outputs.
+fn single_hover_40_floor(c: &mut Criterion) {
+    let recording = Recording(RefCell::new(Vec::new()));
+    let rotor = hover_rotor(&recording);
+    let s = SolverSettings::default();
+    rotor.solve_isolated(8f64.to_radians(), 0.0, &s).unwrap();
+    let inputs = recording.0.into_inner();
+    let exponents: Vec<f64> = inputs
+        .iter()
+        .filter(|i| i.inflow != 0.0)
+        .map(|i| 0.5 * i.blades * (i.tip_radius - i.r) / i.inflow.abs())
+        .collect();
+    let mut g = c.benchmark_group("single_hover_40_floor");
+    g.bench_function(format!("tip_loss_{}_evaluations", inputs.len()), |b| {
+        b.iter(|| {
+            black_box(&inputs)
+                .iter()
+                .map(|i| PrandtlTipLoss.factor(i))
+                .sum::<f64>()
+        })
+    });
+    g.bench_function(format!("exp_acos_{}", exponents.len()), |b| {
+        b.iter(|| {
+            black_box(&exponents)
+                .iter()
+                .map(|f| (-f).exp().acos())
+                .sum::<f64>()
+        })
+    });
+    g.finish();
 }
 
 fn coax_trim_ramasamy_50(c: &mut Criterion) {
@@ -128,6 +181,7 @@ fn scaling_stations(c: &mut Criterion) {
 criterion_group!(
     benches,
     single_hover_40,
+    single_hover_40_floor,
     coax_trim_ramasamy_50,
     coax_sweep_ramasamy_50x50,
     coax_sweep_parallel,
