@@ -1,5 +1,6 @@
 //! Criterion benches of issue 6. Run with `cargo bench --bench bemt`.
 
+use coax_bemt::inflow::{isolated_coefficients, solve_linear_lift};
 use coax_bemt::models::{
     Chord, CoaxialMethod, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist,
 };
@@ -56,15 +57,26 @@ impl TipLoss<f64> for Recording {
 
 /// The floor under `single_hover_40`: the tip-loss evaluations that solve
 /// makes (recorded from it), replayed as one independent batch so that
-/// nothing waits on anything, plus the exp and acos of the same inputs
-/// alone. What the solve costs beyond this is the roots, the iteration and
-/// the outputs.
+/// nothing waits on anything; the exp and acos of the same inputs alone;
+/// and the closed-form station roots at the same tip-loss factors. What
+/// the solve costs beyond these is the iteration and the outputs.
 fn single_hover_40_floor(c: &mut Criterion) {
     let recording = Recording(RefCell::new(Vec::new()));
     let rotor = hover_rotor(&recording);
     let s = SolverSettings::default();
-    rotor.solve_isolated(8f64.to_radians(), 0.0, &s).unwrap();
-    let inputs = recording.0.into_inner();
+    let theta = 8f64.to_radians();
+    rotor.solve_isolated(theta, 0.0, &s).unwrap();
+    let inputs = recording.0.take();
+    let grid = rotor.grid();
+    let roots: Vec<_> = inputs
+        .iter()
+        .filter(|i| i.inflow != 0.0)
+        .map(|i| {
+            let station = grid.r.iter().position(|r| *r == i.r).unwrap();
+            (grid.station_setup(station, theta), PrandtlTipLoss.factor(i))
+        })
+        .collect();
+    let coefficients = isolated_coefficients(0.0);
     let exponents: Vec<f64> = inputs
         .iter()
         .filter(|i| i.inflow != 0.0)
@@ -84,6 +96,14 @@ fn single_hover_40_floor(c: &mut Criterion) {
             black_box(&exponents)
                 .iter()
                 .map(|f| (-f).exp().acos())
+                .sum::<f64>()
+        })
+    });
+    g.bench_function(format!("roots_{}", roots.len()), |b| {
+        b.iter(|| {
+            black_box(&roots)
+                .iter()
+                .map(|(setup, f)| solve_linear_lift(setup, &coefficients, 5.73, 0.0, *f).0)
                 .sum::<f64>()
         })
     });
