@@ -83,9 +83,11 @@ pub fn momentum_residual<T: Real, P: Polar<T>>(
 }
 
 /// Closed-form root for a linear lift curve (SPEC §6): with
-/// T(λ) = k (θ_e r − λ), k = ½ σ a, θ_e = θ − α_0, the equation is
-/// x² + b x − C = 0, b = P² k / F, C = P² (E + k (θ_e r − D)/F).
-/// Returns (λ, has_root); without an admissible root (C < 0), λ = D.
+/// T(λ) = k (θ_e r − λ), k = ½ σ a, θ_e = θ − α_0, the equation
+/// x² + (P² k/F) x − P² (E + k (θ_e r − D)/F) = 0, multiplied through by F
+/// so that no division by F is formed: F x² + b x − C = 0, b = P² k,
+/// C = P² (F E + k (θ_e r − D)). Returns (λ, has_root); without an
+/// admissible root (C < 0), λ = D.
 pub fn solve_linear_lift<T: Real>(
     s: &StationSetup<T>,
     c: &StationCoefficients<T>,
@@ -95,15 +97,15 @@ pub fn solve_linear_lift<T: Real>(
 ) -> (T, bool) {
     let p2 = c.prefactor * c.prefactor;
     let k = T::from_f64(0.5) * s.solidity * slope;
-    let b = p2 * k / tip_loss;
-    let cc = p2 * (c.radicand + k * ((s.pitch - zero_lift_angle) * s.r - c.offset) / tip_loss);
+    let b = p2 * k;
+    let cc = p2 * (tip_loss * c.radicand + k * ((s.pitch - zero_lift_angle) * s.r - c.offset));
     if cc < T::zero() {
         return (c.offset, false);
     }
-    // x = −b/2 + √(b²/4 + C), written without cancellation.
-    let half_b = T::from_f64(0.5) * b;
-    let den = half_b + (half_b * half_b + cc).sqrt();
-    let x = if den > T::zero() { cc / den } else { T::zero() };
+    // x = (−b + √(b² + 4 F C))/(2F), written without cancellation.
+    let two_c = cc + cc;
+    let den = b + (b * b + T::from_f64(2.0) * tip_loss * two_c).sqrt();
+    let x = if den > T::zero() { two_c / den } else { T::zero() };
     (c.offset + x, true)
 }
 
