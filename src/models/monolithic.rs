@@ -148,13 +148,16 @@ struct StationResidual<T> {
     radicand: T,
 }
 
+/// The station's residual with its own loading over tip loss,
+/// T/F = q/(r F), formed with one division.
 fn station_residual<T: Real>(
     inflow: T,
     c: &StationCoefficients<T>,
-    loading: T,
+    q: T,
+    r: T,
     tip: T,
 ) -> StationResidual<T> {
-    let s = c.radicand + loading / tip;
+    let s = c.radicand + q / (r * tip);
     if s > T::zero() {
         let root = s.sqrt();
         StationResidual {
@@ -893,7 +896,7 @@ where
                 lower_tip_loss: w.value(&lo.tip),
             };
             let c = rotor.coupling.upper_station(&input);
-            let s = station_residual(lam_u[i], &c, up.q[i] / r, up.tip[i]);
+            let s = station_residual(lam_u[i], &c, up.q[i], r, up.tip[i]);
             f[i] = s.value;
             roots_u[i] = !(s.radicand < T::zero());
             upper_at.push(UpperAt {
@@ -936,7 +939,7 @@ where
                 }
             };
             let c = rotor.coupling.lower_station(&input);
-            let s = station_residual(lam_l[j], &c, lo.q[j] / r, lo.tip[j]);
+            let s = station_residual(lam_l[j], &c, lo.q[j], r, lo.tip[j]);
             f[nu + j] = s.value;
             roots_l[j] = !(s.radicand < T::zero());
             lower_at.push(LowerAt {
@@ -999,23 +1002,26 @@ where
                 s.along(&d.lower_inflow),
                 s.along(&d.lower_tip_loss),
             );
+            let inv_rl = T::one() / r_l;
+            let a_load_rl = a_load * inv_rl; // the loading enters as q/r_l
             for (slot, (j, wj)) in w.pairs().into_iter().enumerate() {
                 let mut v = a_inflow * wj + a_tip * wj * lo.dtip_dinflow[j];
                 if at.in_span {
-                    v += a_load * wj / r_l * lo.dq_dinflow[j];
-                    lin.theta[i][1] += a_load * wj / r_l * lo.dq_dtheta[j];
+                    v += a_load_rl * wj * lo.dq_dinflow[j];
+                    lin.theta[i][1] += a_load_rl * wj * lo.dq_dtheta[j];
                 }
                 lin.neighbours[i][slot] = (nu + j, v);
             }
             // K_u: directly and through r_l = K_u r.
             let dq_at = if at.in_span { w.slope(&lo.q) } else { T::zero() };
-            let dload_dr = (dq_at - at.q_at / r_l) / r_l;
+            let dload_dr = (dq_at - at.q_at * inv_rl) * inv_rl;
             lin.dr_dk[i] = s.along(&d.contraction)
                 + r * (a_load * dload_dr + a_inflow * w.slope(lam_l) + a_tip * w.slope(&lo.tip));
         }
+        let inv_k = T::one() / k.value;
         for (j, at) in self.lower_at.iter().enumerate() {
             let (r, s, w) = (gl.r[j], &at.residual, &at.weights);
-            let r_u = r / k.value;
+            let r_u = r * inv_k;
             let row = nu + j;
             let d = rotor.coupling.lower_station_partials(&at.input);
             let (dl, dt) = lo.own_slopes(j, r, s);
@@ -1028,17 +1034,19 @@ where
                     s.along(&d.upper_induced),
                     s.along(&d.upper_tip_loss),
                 );
+                let inv_ru = k.value / r; // 1/r_u
+                let a_load_ru = a_load * inv_ru; // the loading enters as q/r_u
                 for (slot, (m, wm)) in w.pairs().into_iter().enumerate() {
                     let mut v = a_ind * wm + a_tip * wm * up.dtip_dinflow[m];
                     if at.in_span {
-                        v += a_load * wm / r_u * up.dq_dinflow[m];
-                        lin.theta[row][0] += a_load * wm / r_u * up.dq_dtheta[m];
+                        v += a_load_ru * wm * up.dq_dinflow[m];
+                        lin.theta[row][0] += a_load_ru * wm * up.dq_dtheta[m];
                     }
                     lin.neighbours[row][slot] = (m, v);
                 }
                 let dq_at = if at.in_span { w.slope(&up.q) } else { T::zero() };
-                let dload_dr = (dq_at - at.q_at / r_u) / r_u;
-                let dru_dk = -r / (k.value * k.value);
+                let dload_dr = (dq_at - at.q_at * inv_ru) * inv_ru;
+                let dru_dk = -r_u * inv_k; // ∂(r/K_u)/∂K_u
                 g_k += dru_dk * (a_load * dload_dr + a_ind * w.slope(lam_u) + a_tip * w.slope(&up.tip));
             }
             lin.dr_dk[row] = g_k;
@@ -1113,9 +1121,11 @@ impl<T: Real> RotorLocals<T> {
     /// and tip loss F, with the momentum coefficients held: R depends on
     /// them through S = E + T/F.
     fn own_slopes(&self, k: usize, r: T, s: &StationResidual<T>) -> (T, T) {
-        let (t, f) = (self.q[k] / r, self.tip[k]);
-        let ds_dl = self.dq_dinflow[k] / r / f - t / (f * f) * self.dtip_dinflow[k];
-        (s.dr_ds * ds_dl, s.dr_ds * self.dq_dtheta[k] / r / f)
+        // ∂(q/(r F))/∂λ = (F ∂q/∂λ − q ∂F/∂λ)/(r F²), with one division.
+        let f = self.tip[k];
+        let inv = T::one() / (r * f * f);
+        let ds_dl = (f * self.dq_dinflow[k] - self.q[k] * self.dtip_dinflow[k]) * inv;
+        (s.dr_ds * ds_dl, s.dr_ds * self.dq_dtheta[k] * f * inv)
     }
 
     /// The stations at `inflow` as a converged solve leaves them.
@@ -1266,8 +1276,7 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
         }
         for i in 0..n {
             let (r, fi) = (g.r[i], loc.tip[i]);
-            let loading = loc.q[i] / r;
-            let s = station_residual(x[i], &c, loading, fi);
+            let s = station_residual(x[i], &c, loc.q[i], r, fi);
             f[i] = s.value;
             loc.has_root[i] = !(s.radicand < T::zero());
             if linearize {
