@@ -200,22 +200,42 @@ mod tests {
             },
             PrandtlTipLoss,
         );
-        let (grid, polars, tol) = (rotor.grid(), rotor.section_polars(), StationTolerance::default());
+        let (grid, polars) = (rotor.grid(), rotor.section_polars());
         let (theta, climb) = (0.2, 0.01);
         let c = isolated_coefficients(climb);
-        let mut state = RotorInflow::unloaded(grid.len(), climb);
-        for (i, v) in state.inflow.iter_mut().enumerate() {
-            *v = 0.01 * i as f64;
+        // Converged, and capped at two steps (the outboard stations stop
+        // unconverged, with F taken at the inflow they return).
+        let converged = StationTolerance::default();
+        let capped = StationTolerance {
+            max_iterations: 2,
+            ..converged
+        };
+        for tol in [converged, capped] {
+            let mut state = RotorInflow::unloaded(grid.len(), climb);
+            for (i, v) in state.inflow.iter_mut().enumerate() {
+                *v = 0.01 * i as f64;
+            }
+            let starts = state.inflow.clone();
+            solve_rotor_stations(grid, polars, &PrandtlTipLoss, theta, &tol, &mut state, |_, _| c);
+            let mut unconverged = 0;
+            for (i, &start) in starts.iter().enumerate() {
+                let s = grid.station_setup(i, theta);
+                let alone = solve_station(polars.at(i), &PrandtlTipLoss, &s, &c, start, &tol);
+                assert_eq!(state.inflow[i], alone.inflow, "station {i}");
+                assert_eq!(state.tip_loss[i], alone.tip_loss, "station {i}");
+                assert_eq!(state.has_root[i], alone.has_root, "station {i}");
+                if !alone.converged {
+                    unconverged += 1;
+                    let f = PrandtlTipLoss.factor(&s.tip_loss_input(state.inflow[i]));
+                    assert_eq!(state.tip_loss[i], f, "station {i}: F at the returned inflow");
+                }
+            }
+            assert_eq!(state.stations_unconverged, unconverged);
+            if tol == converged {
+                assert_eq!(unconverged, 0);
+            } else {
+                assert!(unconverged > 0, "the cap must bind at some station");
+            }
         }
-        let starts = state.inflow.clone();
-        solve_rotor_stations(grid, polars, &PrandtlTipLoss, theta, &tol, &mut state, |_, _| c);
-        for (i, &start) in starts.iter().enumerate() {
-            let s = grid.station_setup(i, theta);
-            let alone = solve_station(polars.at(i), &PrandtlTipLoss, &s, &c, start, &tol);
-            assert_eq!(state.inflow[i], alone.inflow, "station {i}");
-            assert_eq!(state.tip_loss[i], alone.tip_loss, "station {i}");
-            assert_eq!(state.has_root[i], alone.has_root, "station {i}");
-        }
-        assert_eq!(state.stations_unconverged, 0);
     }
 }
