@@ -1,7 +1,7 @@
 //! One rotor's stations solved for given coefficients, and the integrated
 //! thrust and power (SPEC §3).
 
-use super::station::{StationIteration, StationTolerance, angle_of_attack};
+use super::station::{StationIteration, StationTolerance, angle_of_attack, station_tip_loss};
 use crate::models::geometry::StationGrid;
 use crate::traits::{Polar, Real, StationCoefficients, TipLoss};
 
@@ -138,7 +138,7 @@ pub fn solve_rotor_stations<T, P, L, C>(
             let mut pending = false;
             for (lane, (s, _, it)) in group.iter().flatten().enumerate() {
                 if let Some(x) = it.pending(tol) {
-                    factors[lane] = tip.factor(&s.tip_loss_input(x));
+                    factors[lane] = station_tip_loss(tip, s, x);
                     pending = true;
                 }
             }

@@ -180,7 +180,7 @@ impl<T: Real> StationSetup<T> {
 }
 
 /// The station's tip-loss factor F at `inflow`.
-fn station_tip_loss<T: Real, L: TipLoss<T>>(tip: &L, s: &StationSetup<T>, inflow: T) -> T {
+pub(crate) fn station_tip_loss<T: Real, L: TipLoss<T>>(tip: &L, s: &StationSetup<T>, inflow: T) -> T {
     tip.factor(&s.tip_loss_input(inflow))
 }
 
