@@ -17,9 +17,9 @@ pub type PaperCoaxial<T> = CoaxialRotor<T, LinearPolar<T>, PrandtlTipLoss, Landg
 pub fn ramasamy_geometry<T: Real>(stations: usize) -> RotorSpec<T> {
     RotorSpec {
         blades: 3,
-        root_cutout: T::from_f64(0.191),
+        root_cutout: T::constant(0.191),
         tip_radius: T::one(),
-        chord: Chord::Constant(T::from_f64(2.29 / (2.17 * 12.0))),
+        chord: Chord::Constant(T::constant(2.29 / (2.17 * 12.0))),
         twist: Twist::Linear(T::zero()),
         stations,
     }
@@ -29,8 +29,8 @@ pub fn ramasamy_geometry<T: Real>(stations: usize) -> RotorSpec<T> {
 /// c_d = 0.0087 − 0.0216 α + 0.400 α².
 pub fn ramasamy_polar<T: Real>() -> LinearPolar<T> {
     LinearPolar {
-        lift_slope: T::from_f64(5.73),
-        drag: [T::from_f64(0.0087), T::from_f64(-0.0216), T::from_f64(0.400)],
+        lift_slope: T::constant(5.73),
+        drag: [T::constant(0.0087), T::constant(-0.0216), T::constant(0.400)],
     }
 }
 
@@ -44,6 +44,6 @@ pub fn ramasamy<T: Real>(stations: usize) -> Result<PaperCoaxial<T>, InputError>
         rotor,
         Landgrebe::default(),
         PaperCoupling::default(),
-        T::from_f64(0.78),
+        T::constant(0.78),
     )
 }

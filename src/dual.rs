@@ -9,7 +9,7 @@ use crate::traits::Real;
 use num_dual::{Dual64, DualNum};
 
 impl Real for Dual64 {
-    fn from_f64(v: f64) -> Self {
+    fn constant(v: f64) -> Self {
         Dual64::from_re(v)
     }
     fn to_f64(self) -> f64 {
@@ -29,9 +29,6 @@ impl Real for Dual64 {
     }
     fn acos(self) -> Self {
         DualNum::acos(&self)
-    }
-    fn abs(self) -> Self {
-        if self.re < 0.0 { -self } else { self }
     }
     fn powf(self, n: Self) -> Self {
         DualNum::powd(&self, n)

@@ -55,27 +55,27 @@ fn design() -> impl Strategy<Value = Design> {
 
 fn pair<T: Real>(d: &Design, stations: usize) -> Pair<T> {
     let chord = if d.chord_tip == d.chord_root {
-        Chord::Constant(T::from_f64(d.chord_root))
+        Chord::Constant(T::constant(d.chord_root))
     } else {
         Chord::Linear {
-            root: T::from_f64(d.chord_root),
-            tip: T::from_f64(d.chord_tip),
+            root: T::constant(d.chord_root),
+            tip: T::constant(d.chord_tip),
         }
     };
     let rotor = || {
         RotorModel::new(
             RotorGeometry::new(RotorSpec {
                 blades: d.blades,
-                root_cutout: T::from_f64(d.root_cutout),
+                root_cutout: T::constant(d.root_cutout),
                 tip_radius: T::one(),
                 chord: chord.clone(),
-                twist: Twist::Linear(T::from_f64(d.twist_deg)),
+                twist: Twist::Linear(T::constant(d.twist_deg)),
                 stations,
             })
             .expect("the envelope holds valid rotors"),
             LinearPolar {
-                lift_slope: T::from_f64(5.73),
-                drag: [T::from_f64(0.0087), T::from_f64(-0.0216), T::from_f64(0.4)],
+                lift_slope: T::constant(5.73),
+                drag: [T::constant(0.0087), T::constant(-0.0216), T::constant(0.4)],
             },
             PrandtlTipLoss,
         )
@@ -85,7 +85,7 @@ fn pair<T: Real>(d: &Design, stations: usize) -> Pair<T> {
         rotor(),
         Landgrebe::default(),
         PaperCoupling::default(),
-        T::from_f64(0.78),
+        T::constant(0.78),
     )
     .unwrap()
 }

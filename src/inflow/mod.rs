@@ -37,7 +37,7 @@ macro_rules! exact_partials_by_tangents {
 /// Isolated rotor, standard momentum theory with far-wake area ratio ½
 /// (SPEC §5): λ = ½ λ_c + ½ √(λ_c² + T/F), i.e. dC_T = 4 F λ (λ − λ_c) r dr.
 pub fn isolated_coefficients<T: Real>(climb: T) -> StationCoefficients<T> {
-    let half = T::from_f64(0.5);
+    let half = T::constant(0.5);
     StationCoefficients {
         prefactor: half,
         offset: half * climb,

@@ -39,8 +39,8 @@ pub struct PaperCoupling<T> {
 impl<T: Real> Default for PaperCoupling<T> {
     fn default() -> Self {
         Self {
-            lower_on_upper: T::from_f64(0.5),
-            upper_on_lower: T::from_f64(0.12),
+            lower_on_upper: T::constant(0.5),
+            upper_on_lower: T::constant(0.12),
             upper_prefactor: UpperPrefactor::Kt2,
         }
     }
@@ -140,7 +140,7 @@ impl<T: Real> CoaxialCoupling<T> for PaperCoupling<T> {
             UpperPrefactor::Kt2 => zero,
             UpperPrefactor::Kl2 => lower_prefactor_contraction_slope(ku, s.far_wake_contraction),
         };
-        let two = T::from_f64(2.0);
+        let two = T::constant(2.0);
         UpperStationPartials {
             own_induced: only(zero, weight / ku2, zero),
             lower_loading: only(zero, zero, T::one()),
@@ -190,7 +190,7 @@ impl<T: Real> CoaxialCoupling<T> for PaperCoupling<T> {
 /// ∂(K_l²)/∂K_u with K_l = K_t/K_u: −2 K_t²/K_u³.
 fn lower_prefactor_contraction_slope<T: Real>(contraction: T, far_wake_contraction: T) -> T {
     let kl = lower_contraction(contraction, far_wake_contraction);
-    -T::from_f64(2.0) * kl * kl / contraction
+    -T::constant(2.0) * kl * kl / contraction
 }
 
 #[cfg(test)]

@@ -111,7 +111,7 @@ pub fn solve_rotor_stations<T, P, L, C>(
     L: TipLoss<T>,
     C: FnMut(usize, T) -> StationCoefficients<T>,
 {
-    let half = T::from_f64(0.5);
+    let half = T::constant(0.5);
     let (mut ct, mut cpi, mut cp0) = (T::zero(), T::zero(), T::zero());
     let (mut no_root, mut unconverged) = (0, 0);
     // Stations in groups of LANES, their fixed-point iterations in

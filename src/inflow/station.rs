@@ -34,7 +34,7 @@ pub struct StationTolerance<T> {
 impl<T: Real> Default for StationTolerance<T> {
     fn default() -> Self {
         Self {
-            inflow: (T::epsilon() * T::from_f64(64.0)).max(T::from_f64(1e-14)),
+            inflow: (T::epsilon() * T::constant(64.0)).max(T::constant(1e-14)),
             max_iterations: 100,
         }
     }
@@ -66,7 +66,7 @@ pub fn angle_of_attack<T: Real>(pitch: T, inflow: T, r: T) -> T {
 
 /// Blade-element loading T = dC_T/(r dr) = ½ σ c_l(α) r (SPEC §3, §6).
 pub fn blade_element_loading<T: Real, P: Polar<T>>(polar: &P, s: &StationSetup<T>, inflow: T) -> T {
-    T::from_f64(0.5) * s.solidity * polar.cl(angle_of_attack(s.pitch, inflow, s.r)) * s.r
+    T::constant(0.5) * s.solidity * polar.cl(angle_of_attack(s.pitch, inflow, s.r)) * s.r
 }
 
 /// Residual of the momentum equation in x = λ − D ≥ 0:
@@ -96,7 +96,7 @@ pub fn solve_linear_lift<T: Real>(
     tip_loss: T,
 ) -> (T, bool) {
     let p2 = c.prefactor * c.prefactor;
-    let k = T::from_f64(0.5) * s.solidity * slope;
+    let k = T::constant(0.5) * s.solidity * slope;
     let b = p2 * k;
     let cc = p2 * (tip_loss * c.radicand + k * ((s.pitch - zero_lift_angle) * s.r - c.offset));
     if cc < T::zero() {
@@ -104,7 +104,7 @@ pub fn solve_linear_lift<T: Real>(
     }
     // x = (−b + √(b² + 4 F C))/(2F), written without cancellation.
     let two_c = cc + cc;
-    let den = b + (b * b + T::from_f64(2.0) * tip_loss * two_c).sqrt();
+    let den = b + (b * b + T::constant(2.0) * tip_loss * two_c).sqrt();
     let x = if den > T::zero() { two_c / den } else { T::zero() };
     (c.offset + x, true)
 }
@@ -127,19 +127,19 @@ pub fn solve_bracketed<T: Real, P: Polar<T>>(
         return (c.offset, true);
     }
     // Start from the root with the loading frozen at x = 0.
-    let mut hi = (-h0).sqrt().max(T::from_f64(1e-6));
+    let mut hi = (-h0).sqrt().max(T::constant(1e-6));
     let mut lo = T::zero();
     let mut expansions = 0;
     while !(h(hi) > T::zero()) {
         lo = hi;
-        hi *= T::from_f64(2.0);
+        hi *= T::constant(2.0);
         expansions += 1;
         if expansions > 200 || !hi.is_finite() {
             return (c.offset, false);
         }
     }
     for _ in 0..200 {
-        let mid = T::from_f64(0.5) * (lo + hi);
+        let mid = T::constant(0.5) * (lo + hi);
         if !(mid > lo && mid < hi) {
             break;
         }
@@ -149,7 +149,7 @@ pub fn solve_bracketed<T: Real, P: Polar<T>>(
             lo = mid;
         }
     }
-    (c.offset + T::from_f64(0.5) * (lo + hi), true)
+    (c.offset + T::constant(0.5) * (lo + hi), true)
 }
 
 /// The momentum root at tip-loss factor `f`: closed form for a linear lift

@@ -152,7 +152,7 @@ where
     pub fn wake_input(&self, z_over_d: T, ct_upper: T, collective_upper: T) -> WakeInput<T> {
         let g = self.upper.grid();
         WakeInput {
-            separation_over_radius: T::from_f64(2.0) * z_over_d,
+            separation_over_radius: T::constant(2.0) * z_over_d,
             upper_thrust: ct_upper,
             upper_solidity: self.upper.solidity(),
             upper_twist_deg: g.equivalent_linear_twist_deg(collective_upper),
@@ -560,7 +560,7 @@ where
     ) -> Result<ReferenceRotors<T>, SolveError> {
         check_thrust(ct_required)?;
         check_climb(climb)?;
-        let half = T::from_f64(0.5);
+        let half = T::constant(0.5);
         let single = self.upper.trim_isolated(half * ct_required, climb, settings)?;
         let doubled = self
             .upper
@@ -587,7 +587,7 @@ where
         let pi_single = reference.cp_induced_half_thrust;
         let ratio_u = positive_ratio(sol.upper.cp_induced, pi_single);
         let ratio_l = positive_ratio(sol.lower.cp_induced, pi_single);
-        let half_ct = (T::from_f64(0.5) * ct_required).pow_three_halves();
+        let half_ct = (T::constant(0.5) * ct_required).pow_three_halves();
         let kappa = |ratio: Option<T>, ct: T| {
             if ct > T::zero() {
                 ratio.and_then(|r| positive_ratio(r * half_ct, ct.pow_three_halves()))
@@ -597,7 +597,7 @@ where
         };
         LossFactors {
             kappa_sep: positive_ratio(pi_coax, reference.cp_induced_double_blades),
-            kappa_int: positive_ratio(pi_coax, T::from_f64(2.0) * pi_single),
+            kappa_int: positive_ratio(pi_coax, T::constant(2.0) * pi_single),
             induced_power_ratio_upper: ratio_u,
             induced_power_ratio_lower: ratio_l,
             kappa_upper: kappa(ratio_u, sol.upper.ct),
@@ -619,7 +619,7 @@ where
         let tl = if self.lower.geometry() == self.upper.geometry() {
             tu
         } else {
-            let half = T::from_f64(0.5) * ct_required;
+            let half = T::constant(0.5) * ct_required;
             self.lower
                 .trim_isolated(half, climb, settings)?
                 .performance
@@ -1057,7 +1057,7 @@ fn predict_start<T: Real>(
     let nodes: Vec<T> = solved.iter().map(|p| p.0).collect();
     let last_step = nodes[n - 1] - nodes[n - 2];
     let ahead = (z - nodes[n - 1]) / last_step;
-    if !(ahead > T::zero() && ahead <= T::from_f64(2.0)) {
+    if !(ahead > T::zero() && ahead <= T::constant(2.0)) {
         return None;
     }
     if nodes.windows(2).any(|w| !((w[1] - w[0]) * last_step > T::zero())) {
@@ -1119,7 +1119,7 @@ where
     /// Four times the coupling's C_T tolerance in force: F's noise from
     /// stopping the coupling iteration (only above 1e-8 in f32).
     fn noise_floor(&self) -> T {
-        T::from_f64(4.0) * self.settings.coupling.effective(self.ct_required, T::zero()).0
+        T::constant(4.0) * self.settings.coupling.effective(self.ct_required, T::zero()).0
     }
 
     fn evaluate(&mut self, x: &[T], f: &mut [T]) -> Result<(), ResidualFailure> {

@@ -339,27 +339,27 @@ impl<T: Real> RotorGeometry<T> {
 
     /// Local solidity σ(r) = N_b c(r) / π (SPEC §2).
     pub fn local_solidity(&self, r: T) -> T {
-        T::from_usize(self.spec.blades) * self.chord_at(r) / T::pi()
+        T::from_count(self.spec.blades) * self.chord_at(r) / T::PI()
     }
 
     /// Thrust-weighted solidity 3 ∫₀^{r_tip} σ(r) r² dr (SPEC §2), by
     /// composite Simpson (exact for constant and linear chord).
     pub fn thrust_weighted_solidity(&self) -> T {
         let n = 1000;
-        let h = self.spec.tip_radius / T::from_usize(n);
+        let h = self.spec.tip_radius / T::from_count(n);
         let f = |r: T| self.local_solidity(r) * r * r;
         let mut sum = f(T::zero()) + f(self.spec.tip_radius);
         for i in 1..n {
             let w = if i % 2 == 1 { 4.0 } else { 2.0 };
-            sum += T::from_f64(w) * f(h * T::from_usize(i));
+            sum += T::constant(w) * f(h * T::from_count(i));
         }
-        T::from_f64(3.0) * sum * h / T::from_f64(3.0)
+        T::constant(3.0) * sum * h / T::constant(3.0)
     }
 
     /// Twist θ(r) − θ_0 in radians, for the additive twist laws; and the
     /// multiplicative factor on θ_0. Pitch: θ(r) = θ_0 · scale + offset.
     fn pitch_law(&self, r: T) -> (T, T) {
-        let three_quarters = T::from_f64(0.75);
+        let three_quarters = T::constant(0.75);
         match &self.spec.twist {
             Twist::Linear(tw) => (T::one(), (*tw * (r - three_quarters)).to_radians()),
             Twist::Ideal => (three_quarters / r, T::zero()),
@@ -375,14 +375,14 @@ impl<T: Real> RotorGeometry<T> {
     pub fn grid(&self) -> StationGrid<T> {
         let n = self.spec.stations;
         let (r0, r1) = (self.spec.root_cutout, self.spec.tip_radius);
-        let dr = (r1 - r0) / T::from_usize(n);
-        let half = T::from_f64(0.5);
+        let dr = (r1 - r0) / T::from_count(n);
+        let half = T::constant(0.5);
         let mut grid = StationGrid {
             r: Vec::with_capacity(n),
             dr,
             root_radius: r0,
             tip_radius: r1,
-            blades: T::from_usize(self.spec.blades),
+            blades: T::from_count(self.spec.blades),
             solidity: Vec::with_capacity(n),
             pitch_scale: Vec::with_capacity(n),
             pitch_offset: Vec::with_capacity(n),
@@ -390,7 +390,7 @@ impl<T: Real> RotorGeometry<T> {
             twist_slope_offset_deg: T::zero(),
         };
         for i in 0..n {
-            let r = r0 + (T::from_usize(i) + half) * dr;
+            let r = r0 + (T::from_count(i) + half) * dr;
             let (scale, offset) = self.pitch_law(r);
             grid.r.push(r);
             grid.solidity.push(self.local_solidity(r));
@@ -398,7 +398,7 @@ impl<T: Real> RotorGeometry<T> {
             grid.pitch_offset.push(offset);
         }
         // Least-squares slope of θ(r) over the stations, for Landgrebe's θ_tw.
-        let mean = |v: &[T]| v.iter().fold(T::zero(), |a, &b| a + b) / T::from_usize(n);
+        let mean = |v: &[T]| v.iter().fold(T::zero(), |a, &b| a + b) / T::from_count(n);
         let rm = mean(&grid.r);
         let slope = |v: &[T]| {
             let vm = mean(v);

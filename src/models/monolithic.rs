@@ -82,7 +82,7 @@ where
     ] {
         v.resize(n, T::zero());
     }
-    let half = T::from_f64(0.5);
+    let half = T::constant(0.5);
     let (mut ct, mut dct, mut cpi, mut cp0, mut dcp) =
         (T::zero(), T::zero(), T::zero(), T::zero(), T::zero());
     // Every per-station slice cut to n, so that the loop's index checks
@@ -163,7 +163,7 @@ fn station_residual<T: Real>(
         StationResidual {
             value: inflow - c.offset - c.prefactor * root,
             root,
-            dr_ds: -c.prefactor / (T::from_f64(2.0) * root),
+            dr_ds: -c.prefactor / (T::constant(2.0) * root),
             radicand: s,
         }
     } else {
@@ -416,7 +416,7 @@ impl<T: Real> Linearization<T> {
         inv_pivot.clear();
         for p in 0..nl {
             let pivot = band[p * width + half];
-            if !(pivot.abs() > T::from_f64(1e-10) * scale) {
+            if !(pivot.abs() > T::constant(1e-10) * scale) {
                 return None;
             }
             let ip = T::one() / pivot;
@@ -550,7 +550,7 @@ impl<T: Real> Linearization<T> {
         self.apply(step, &mut r);
         r.iter_mut().zip(f.iter()).for_each(|(a, b)| *a += *b);
         let norm = |v: &[T]| v.iter().fold(T::zero(), |a, x| a + *x * *x).sqrt();
-        let ok = norm(&r) <= T::from_f64(1e-9) * norm(f) + T::epsilon() * T::from_f64(1e-3);
+        let ok = norm(&r) <= T::constant(1e-9) * norm(f) + T::epsilon() * T::constant(1e-3);
         self.scratch.check = r;
         ok
     }
@@ -595,7 +595,7 @@ fn solve_small<T: Real>(k: usize, a: &mut [T]) -> Option<Vec<T>> {
 /// Rounding of the station sums of a system of `n` unknowns: 256 ε √n
 /// times a typical inflow (0.1). The noise floor of both Newton systems.
 fn station_sums_noise_floor<T: Real>(n: usize) -> T {
-    T::from_f64(25.6) * T::epsilon() * T::from_usize(n).sqrt()
+    T::constant(25.6) * T::epsilon() * T::from_count(n).sqrt()
 }
 
 /// Whether a chord step (the Jacobian's factors reused from the point
@@ -610,7 +610,7 @@ fn station_sums_noise_floor<T: Real>(n: usize) -> T {
 /// checks for descent, and the next is a chord step only if predicted to
 /// converge in its turn.
 fn chord_step_converges<T: Real>(at: T, norm: T, tolerance: T) -> bool {
-    norm <= T::from_f64(1e-3) * at && T::from_f64(4.0) * norm * norm < tolerance * at
+    norm <= T::constant(1e-3) * at && T::constant(4.0) * norm * norm < tolerance * at
 }
 
 /// The monolithic residual of a coaxial pair at one separation, for
@@ -856,7 +856,7 @@ where
         let (nu, nl) = self.sizes();
         let n = x.len();
         let [theta_u, theta_l] = self.collectives(x);
-        let right_angle = T::pi() * T::from_f64(0.5);
+        let right_angle = T::PI() * T::constant(0.5);
         if !(theta_u.abs() <= right_angle && theta_l.abs() <= right_angle) {
             return Err(ResidualFailure {
                 reason: "collective beyond ±90°".into(),
@@ -1259,7 +1259,7 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
     fn assemble(&mut self, x: &[T], f: &mut [T], linearize: bool) -> Result<(), ResidualFailure> {
         let n = self.rotor.grid().len();
         let theta = x[n];
-        if !(theta.abs() <= T::pi() * T::from_f64(0.5)) {
+        if !(theta.abs() <= T::PI() * T::constant(0.5)) {
             return Err(ResidualFailure {
                 reason: "collective beyond ±90°".into(),
             });

@@ -48,6 +48,6 @@ impl<T: Real> Polar<T> for LinearPolar<T> {
         self.lift_slope
     }
     fn cd_slope(&self, alpha: T) -> T {
-        self.drag[1] + T::from_f64(2.0) * self.drag[2] * alpha
+        self.drag[1] + T::constant(2.0) * self.drag[2] * alpha
     }
 }

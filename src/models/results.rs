@@ -23,7 +23,7 @@ pub fn positive_ratio<T: Real>(num: T, den: T) -> Option<T> {
 /// (C_T < 0 or C_P ≤ 0).
 pub fn figure_of_merit<T: Real>(ct: T, cp: T) -> Option<T> {
     if ct >= T::zero() {
-        positive_ratio(ct.pow_three_halves(), T::from_f64(2.0).sqrt() * cp)
+        positive_ratio(ct.pow_three_halves(), T::constant(2.0).sqrt() * cp)
     } else {
         None
     }
@@ -39,7 +39,7 @@ pub fn coaxial_figure_of_merit_eq24<T: Real>(ct_u: T, ct_l: T, cp_u: T, cp_l: T)
     if ct_u >= T::zero() && ct_l >= T::zero() {
         positive_ratio(
             ct_u.pow_three_halves() + ct_l.pow_three_halves(),
-            T::from_f64(2.0).sqrt() * (cp_u + cp_l),
+            T::constant(2.0).sqrt() * (cp_u + cp_l),
         )
     } else {
         None

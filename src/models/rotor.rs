@@ -45,13 +45,13 @@ pub const MIN_THRUST: f64 = 1e-6;
 /// Rejects a required thrust that is not finite and in [1e-6, 0.2].
 pub(crate) fn check_thrust<T: Real>(ct: T) -> Result<(), InputError> {
     finite("ct", ct)?;
-    if !(ct >= T::from_f64(MIN_THRUST)) {
+    if !(ct >= T::constant(MIN_THRUST)) {
         return Err(InputError::new(
             "ct",
             format!("must be ≥ {MIN_THRUST} (and > 0), got {}", ct.to_f64()),
         ));
     }
-    if ct > T::from_f64(0.2) {
+    if ct > T::constant(0.2) {
         return Err(InputError::new(
             "ct",
             format!(
@@ -66,7 +66,7 @@ pub(crate) fn check_thrust<T: Real>(ct: T) -> Result<(), InputError> {
 /// Rejects a non-finite collective or one beyond ±90°.
 pub(crate) fn check_collective<T: Real>(field: &str, theta: T) -> Result<(), InputError> {
     finite(field, theta)?;
-    if theta.abs() > T::pi() / T::from_f64(2.0) {
+    if theta.abs() > T::PI() / T::constant(2.0) {
         return Err(InputError::new(
             field,
             format!("must lie within ±90°, got {}°", theta.to_degrees().to_f64()),
@@ -82,11 +82,11 @@ pub fn collective_guess<T: Real, P: Polar<T>>(polar: &P, solidity: T, ct: T, cli
     let a = polar
         .linear_lift()
         .map(|l| l.slope)
-        .unwrap_or(T::from_f64(2.0) * T::pi());
-    let half = T::from_f64(0.5);
-    let lambda = half * climb + (climb * climb / T::from_f64(4.0) + half * ct.max(T::zero())).sqrt();
-    let theta = T::from_f64(6.0) * ct / (solidity * a) + T::from_f64(1.5) * lambda;
-    theta.min(T::from_f64(0.6)).max(-T::from_f64(0.6))
+        .unwrap_or(T::constant(2.0) * T::PI());
+    let half = T::constant(0.5);
+    let lambda = half * climb + (climb * climb / T::constant(4.0) + half * ct.max(T::zero())).sqrt();
+    let theta = T::constant(6.0) * ct / (solidity * a) + T::constant(1.5) * lambda;
+    theta.min(T::constant(0.6)).max(-T::constant(0.6))
 }
 
 impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
@@ -208,7 +208,7 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         let grid = geometry.grid();
         // σ is proportional to N_b: scale the thrust-weighted solidity
         // rather than integrate it again (1000 Simpson points).
-        let solidity = self.solidity * T::from_usize(blades) / T::from_usize(self.geometry.blades());
+        let solidity = self.solidity * T::from_count(blades) / T::from_count(self.geometry.blades());
         Ok(Self {
             geometry,
             grid,
@@ -379,7 +379,7 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> Residual<T> for IsolatedTrim<'_, T, P,
 
     /// Rounding of a sum of station thrusts: 64 ε C_T (only above 1e-8 in f32).
     fn noise_floor(&self) -> T {
-        T::from_f64(64.0) * T::epsilon() * self.ct
+        T::constant(64.0) * T::epsilon() * self.ct
     }
     fn evaluate(&mut self, x: &[T], f: &mut [T]) -> Result<(), ResidualFailure> {
         if check_collective("collective", x[0]).is_err() {

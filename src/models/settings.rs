@@ -23,8 +23,8 @@ pub struct CouplingTolerance<T> {
 impl<T: Real> Default for CouplingTolerance<T> {
     fn default() -> Self {
         Self {
-            ct: T::from_f64(7e-10),
-            cp: T::from_f64(7e-11),
+            ct: T::constant(7e-10),
+            cp: T::constant(7e-11),
             max_sweeps: 500,
             station_iterations: 0,
         }
@@ -37,7 +37,7 @@ impl<T: Real> CouplingTolerance<T> {
     /// where the precision cannot reach them (f32 cannot reach 7e-10 on a
     /// C_T of 0.01).
     pub fn effective(&self, ct: T, cp: T) -> (T, T) {
-        let floor = T::epsilon() * T::from_f64(16.0);
+        let floor = T::epsilon() * T::constant(16.0);
         (self.ct.max(floor * ct.abs()), self.cp.max(floor * cp.abs()))
     }
 }

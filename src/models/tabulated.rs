@@ -62,7 +62,7 @@ fn monotone_slopes<T: Real>(x: &[T], y: &[T]) -> Vec<T> {
         m[i] = if a * b > T::zero() {
             // Weighted harmonic mean (Fritsch-Butland), which keeps monotonicity.
             let (h0, h1) = (x[i] - x[i - 1], x[i + 1] - x[i]);
-            let (w1, w2) = (T::from_f64(2.0) * h1 + h0, h1 + T::from_f64(2.0) * h0);
+            let (w1, w2) = (T::constant(2.0) * h1 + h0, h1 + T::constant(2.0) * h0);
             (w1 + w2) / (w1 / a + w2 / b)
         } else {
             T::zero()
@@ -76,8 +76,8 @@ fn hermite<T: Real>(x0: T, x1: T, y0: T, y1: T, m0: T, m1: T, x: T) -> T {
     let h = x1 - x0;
     let t = (x - x0) / h;
     let (t2, t3) = (t * t, t * t * t);
-    let two = T::from_f64(2.0);
-    let three = T::from_f64(3.0);
+    let two = T::constant(2.0);
+    let three = T::constant(3.0);
     (two * t3 - three * t2 + T::one()) * y0
         + (t3 - two * t2 + t) * h * m0
         + (-two * t3 + three * t2) * y1
@@ -116,9 +116,9 @@ impl<T: Real> TabulatedPolar<T> {
                 )));
             }
         }
-        let alpha: Vec<T> = alpha_deg.iter().map(|a| T::from_f64(a.to_radians())).collect();
-        let cl: Vec<T> = cl.iter().map(|&v| T::from_f64(v)).collect();
-        let cd: Vec<T> = cd.iter().map(|&v| T::from_f64(v)).collect();
+        let alpha: Vec<T> = alpha_deg.iter().map(|a| T::constant(a.to_radians())).collect();
+        let cl: Vec<T> = cl.iter().map(|&v| T::constant(v)).collect();
+        let cd: Vec<T> = cd.iter().map(|&v| T::constant(v)).collect();
         let cl_slope = monotone_slopes(&alpha, &cl);
         let cd_slope = monotone_slopes(&alpha, &cd);
         Ok(Self {
@@ -148,7 +148,7 @@ impl<T: Real> TabulatedPolar<T> {
     pub fn blend(&self, other: &Self, w: T) -> Self {
         let mut grid: Vec<T> = self.alpha.iter().chain(&other.alpha).copied().collect();
         grid.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
-        let gap = T::from_f64(1e-5).to_radians();
+        let gap = T::constant(1e-5).to_radians();
         let mut alpha: Vec<T> = Vec::with_capacity(grid.len());
         for a in grid {
             if alpha.last().is_none_or(|&l| a - l > gap) {

@@ -30,7 +30,7 @@ const PRANDTL_FLOOR: f64 = 1e-6;
 
 /// Prandtl's exponent times |λ|: (N_b/2)(r_tip − r), SPEC §4.
 fn prandtl_exponent_numerator<T: Real>(blades: T, tip_radius: T, r: T) -> T {
-    T::from_f64(0.5) * blades * (tip_radius - r)
+    T::constant(0.5) * blades * (tip_radius - r)
 }
 
 /// Prandtl's exponent f = num/|λ| (num the exponent times |λ|), or
@@ -40,9 +40,9 @@ fn prandtl_exponent_numerator<T: Real>(blades: T, tip_radius: T, r: T) -> T {
 fn prandtl_exponent<T: Real>(num: T, inflow: T) -> Result<T, T> {
     let phi_r = inflow.abs(); // r |φ| = |λ|
     if !(num > T::zero()) {
-        return Err(T::from_f64(PRANDTL_FLOOR));
+        return Err(T::constant(PRANDTL_FLOOR));
     }
-    if !(phi_r * T::from_f64(PRANDTL_EXPONENT_CUT) > num) {
+    if !(phi_r * T::constant(PRANDTL_EXPONENT_CUT) > num) {
         return Err(T::one());
     }
     Ok(num / phi_r)
@@ -50,14 +50,14 @@ fn prandtl_exponent<T: Real>(num: T, inflow: T) -> Result<T, T> {
 
 /// Prandtl's factor from u = e^{−f}: (2/π) arccos(u).
 fn prandtl_factor_from_decay<T: Real>(u: T) -> T {
-    T::from_f64(2.0) / T::pi() * u.acos()
+    T::constant(2.0) / T::PI() * u.acos()
 }
 
 /// Prandtl's factor at `num` and `inflow` ([`prandtl_exponent`]), held at
 /// the floor.
 fn prandtl_factor<T: Real>(num: T, inflow: T) -> T {
     match prandtl_exponent(num, inflow) {
-        Ok(f) => prandtl_factor_from_decay((-f).exp()).max(T::from_f64(PRANDTL_FLOOR)),
+        Ok(f) => prandtl_factor_from_decay((-f).exp()).max(T::constant(PRANDTL_FLOOR)),
         Err(fixed) => fixed,
     }
 }
@@ -78,8 +78,8 @@ impl<T: Real> TipLoss<T> for PrandtlTipLoss {
         };
         let u = (-f).exp();
         let factor = prandtl_factor_from_decay(u);
-        if !(factor > T::from_f64(PRANDTL_FLOOR)) {
-            return (T::from_f64(PRANDTL_FLOOR), T::zero());
+        if !(factor > T::constant(PRANDTL_FLOOR)) {
+            return (T::constant(PRANDTL_FLOOR), T::zero());
         }
         (factor, prandtl_slope(u, f, input.inflow))
     }
@@ -88,7 +88,7 @@ impl<T: Real> TipLoss<T> for PrandtlTipLoss {
 /// ∂F/∂λ of Prandtl's factor from u = e^{−f} and f = c/|λ|:
 /// dF/dλ = (2/π) (−1/√(1 − u²)) du/dλ, du/dλ = u f sgn(λ)/|λ| = u f/λ.
 fn prandtl_slope<T: Real>(u: T, f: T, inflow: T) -> T {
-    -T::from_f64(2.0) / T::pi() * u * f / (inflow * (T::one() - u * u).sqrt())
+    -T::constant(2.0) / T::PI() * u * f / (inflow * (T::one() - u * u).sqrt())
 }
 
 /// A tip-loss input in [`Tangent`] numbers with λ seeded (for ∂F/∂λ).
@@ -189,7 +189,7 @@ impl<T: Real> TipLoss<T> for PrandtlTipRootLoss {
         }
         // f_r |λ| = (N_b/2)(r − r_root) r / r_root.
         let num =
-            T::from_f64(0.5) * input.blades * (input.r - input.root_radius) * input.r / input.root_radius;
+            T::constant(0.5) * input.blades * (input.r - input.root_radius) * input.r / input.root_radius;
         tip * prandtl_factor(num, input.inflow)
     }
     fn inflow_slope(&self, input: &TipLossInput<T>) -> T {

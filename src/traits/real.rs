@@ -1,18 +1,26 @@
 //! The project-owned scalar trait that all physics is generic over.
 //!
-//! `Real` is deliberately small and does not build on `num_traits::Float`, so
-//! that dual numbers (num-dual's types, which do not implement `Float`) can
-//! implement it for exact derivatives. Constants enter the physics through
-//! [`Real::from_f64`]; the physics never casts a value back to `f64`.
-//! [`Real::to_f64`] exists only for reporting (error messages, tables).
+//! `Real` builds on num-traits: its supertraits are the num-traits traits
+//! that `f32`, `f64` and num-dual's `Dual64` all implement ([`Zero`],
+//! [`One`], [`Num`], [`Signed`], [`FromPrimitive`], [`FloatConst`]), so that
+//! code written against num-traits meets the library's physics. It does not
+//! build on `num_traits::Float`, which dual numbers do not implement; the
+//! few transcendental functions the physics needs are its own methods.
+//! Constants enter the physics through [`Real::constant`]; the physics never
+//! casts a value back to `f64`. [`Real::to_f64`] exists only for reporting
+//! (error messages, tables).
 
+use num_traits::{FloatConst, FromPrimitive, Num, One, Signed, Zero};
 use std::fmt::Debug;
-use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+use std::ops::{AddAssign, DivAssign, MulAssign, SubAssign};
 
-/// A real scalar: `f32`, `f64`, or (later) a dual number.
+/// A real scalar: `f32`, `f64`, a dual number (feature `derivatives`), or
+/// the crate's own [`crate::traits::Tangent`].
 ///
 /// Comparisons (`PartialOrd`) compare values; for dual numbers that is the
-/// real part, which is what control flow (branches, convergence tests) needs.
+/// real part, which is what control flow (branches, convergence tests)
+/// needs. Zero, one and π come from num-traits (`T::zero()`, `T::one()`,
+/// `T::PI()`), the absolute value from [`Signed::abs`].
 pub trait Real:
     Copy
     + Debug
@@ -20,18 +28,19 @@ pub trait Real:
     + Send
     + Sync
     + 'static
-    + Add<Output = Self>
-    + Sub<Output = Self>
-    + Mul<Output = Self>
-    + Div<Output = Self>
-    + Neg<Output = Self>
+    + Zero
+    + One
+    + Num
+    + Signed
+    + FromPrimitive
+    + FloatConst
     + AddAssign
     + SubAssign
     + MulAssign
     + DivAssign
 {
     /// A constant: the value `v` with no derivative part.
-    fn from_f64(v: f64) -> Self;
+    fn constant(v: f64) -> Self;
     /// The value, for reporting only (never used inside the physics).
     fn to_f64(self) -> f64;
     /// Machine epsilon of the underlying precision.
@@ -44,36 +53,22 @@ pub trait Real:
     fn ln(self) -> Self;
     /// Arc cosine.
     fn acos(self) -> Self;
-    /// Absolute value.
-    fn abs(self) -> Self;
     /// Power with a real exponent.
     fn powf(self, n: Self) -> Self;
     /// Whether the value is neither infinite nor NaN.
     fn is_finite(self) -> bool;
 
-    /// Zero.
-    fn zero() -> Self {
-        Self::from_f64(0.0)
-    }
-    /// One.
-    fn one() -> Self {
-        Self::from_f64(1.0)
-    }
-    /// π.
-    fn pi() -> Self {
-        Self::from_f64(std::f64::consts::PI)
-    }
     /// A count as a constant.
-    fn from_usize(n: usize) -> Self {
-        Self::from_f64(n as f64)
+    fn from_count(n: usize) -> Self {
+        Self::constant(n as f64)
     }
     /// Degrees to radians.
     fn to_radians(self) -> Self {
-        self * Self::pi() / Self::from_f64(180.0)
+        self * Self::PI() / Self::constant(180.0)
     }
     /// Radians to degrees.
     fn to_degrees(self) -> Self {
-        self * Self::from_f64(180.0) / Self::pi()
+        self * Self::constant(180.0) / Self::PI()
     }
     /// The larger of two values (by value).
     fn max(self, other: Self) -> Self {
@@ -93,7 +88,7 @@ macro_rules! impl_real_for_float {
     ($t:ty) => {
         impl Real for $t {
             #[inline]
-            fn from_f64(v: f64) -> Self {
+            fn constant(v: f64) -> Self {
                 v as $t
             }
             #[inline]
@@ -121,10 +116,6 @@ macro_rules! impl_real_for_float {
                 <$t>::acos(self)
             }
             #[inline]
-            fn abs(self) -> Self {
-                <$t>::abs(self)
-            }
-            #[inline]
             fn powf(self, n: Self) -> Self {
                 <$t>::powf(self, n)
             }
@@ -147,10 +138,25 @@ mod tests {
         (a * a + b * b).sqrt()
     }
 
+    /// Code written against num-traits alone (no `Real`).
+    fn sum_of_squares<T: Num + Copy>(v: &[T]) -> T {
+        v.iter().fold(T::zero(), |a, &x| a + x * x)
+    }
+
     #[test]
     fn generic_code_runs_in_both_precisions() {
         assert_eq!(hypot(3.0_f64, 4.0), 5.0);
         assert_eq!(hypot(3.0_f32, 4.0), 5.0);
+    }
+
+    #[test]
+    fn num_traits_code_meets_the_physics_scalar() {
+        fn through_real<T: Real>(a: T, b: T) -> T {
+            sum_of_squares(&[a, b]).sqrt()
+        }
+        assert_eq!(through_real(3.0_f64, 4.0), 5.0);
+        assert_eq!(<f64 as Real>::from_count(3), 3.0);
+        assert_eq!(<f64 as FloatConst>::PI(), std::f64::consts::PI);
     }
 
     #[test]

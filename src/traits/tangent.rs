@@ -6,7 +6,8 @@
 //! differentiate whole solves.
 
 use super::Real;
-use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+use num_traits::{FloatConst, FromPrimitive, Num, One, Signed, Zero};
+use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Rem, Sub, SubAssign};
 
 /// `value + slope ε`, ε² = 0. Comparisons compare values.
 #[derive(Debug, Clone, Copy)]
@@ -126,9 +127,108 @@ assign_op!(SubAssign, sub_assign, -);
 assign_op!(MulAssign, mul_assign, *);
 assign_op!(DivAssign, div_assign, /);
 
+impl<T: Real> Rem for Tangent<T> {
+    type Output = Self;
+    /// a − b trunc(a/b): slope a′ − b′ trunc(a/b) (where a/b is not an integer).
+    fn rem(self, o: Self) -> Self {
+        let value = self.value % o.value;
+        let quotient = (self.value - value) / o.value;
+        Self {
+            value,
+            slope: self.slope - quotient * o.slope,
+        }
+    }
+}
+
+impl<T: Real> Zero for Tangent<T> {
+    fn zero() -> Self {
+        Self::constant(T::zero())
+    }
+    fn is_zero(&self) -> bool {
+        self.value.is_zero()
+    }
+}
+
+impl<T: Real> One for Tangent<T> {
+    fn one() -> Self {
+        Self::constant(T::one())
+    }
+}
+
+impl<T: Real> Num for Tangent<T> {
+    type FromStrRadixErr = T::FromStrRadixErr;
+    fn from_str_radix(s: &str, radix: u32) -> Result<Self, Self::FromStrRadixErr> {
+        T::from_str_radix(s, radix).map(Self::constant)
+    }
+}
+
+impl<T: Real> Signed for Tangent<T> {
+    fn abs(&self) -> Self {
+        if self.value < T::zero() { -*self } else { *self }
+    }
+    fn abs_sub(&self, other: &Self) -> Self {
+        if self.value > other.value {
+            *self - *other
+        } else {
+            Self::zero()
+        }
+    }
+    fn signum(&self) -> Self {
+        Self::constant(self.value.signum())
+    }
+    fn is_positive(&self) -> bool {
+        self.value.is_positive()
+    }
+    fn is_negative(&self) -> bool {
+        self.value.is_negative()
+    }
+}
+
+impl<T: Real> FromPrimitive for Tangent<T> {
+    fn from_i64(n: i64) -> Option<Self> {
+        T::from_i64(n).map(Self::constant)
+    }
+    fn from_u64(n: u64) -> Option<Self> {
+        T::from_u64(n).map(Self::constant)
+    }
+    fn from_f64(n: f64) -> Option<Self> {
+        T::from_f64(n).map(Self::constant)
+    }
+}
+
+macro_rules! float_constants {
+    ($($name:ident),*) => {
+        impl<T: Real> FloatConst for Tangent<T> {
+            $(
+                fn $name() -> Self {
+                    Self::constant(T::$name())
+                }
+            )*
+        }
+    };
+}
+float_constants!(
+    E,
+    FRAC_1_PI,
+    FRAC_1_SQRT_2,
+    FRAC_2_PI,
+    FRAC_2_SQRT_PI,
+    FRAC_PI_2,
+    FRAC_PI_3,
+    FRAC_PI_4,
+    FRAC_PI_6,
+    FRAC_PI_8,
+    LN_10,
+    LN_2,
+    LOG10_E,
+    LOG2_E,
+    PI,
+    SQRT_2
+);
+
 impl<T: Real> Real for Tangent<T> {
-    fn from_f64(v: f64) -> Self {
-        Self::constant(T::from_f64(v))
+    fn constant(v: f64) -> Self {
+        Tangent::constant(T::constant(v))
     }
     fn to_f64(self) -> f64 {
         self.value.to_f64()
@@ -138,7 +238,7 @@ impl<T: Real> Real for Tangent<T> {
     }
     fn sqrt(self) -> Self {
         let s = self.value.sqrt();
-        self.chain(s, T::from_f64(0.5) / s)
+        self.chain(s, T::constant(0.5) / s)
     }
     fn exp(self) -> Self {
         let e = self.value.exp();
@@ -150,9 +250,6 @@ impl<T: Real> Real for Tangent<T> {
     fn acos(self) -> Self {
         let d = -T::one() / (T::one() - self.value * self.value).sqrt();
         self.chain(self.value.acos(), d)
-    }
-    fn abs(self) -> Self {
-        if self.value < T::zero() { -self } else { self }
     }
     fn powf(self, n: Self) -> Self {
         // x^n = exp(n ln x): d = n x^(n−1) dx + x^n ln x dn.
@@ -179,7 +276,7 @@ pub fn derivative<T: Real>(f: impl FnOnce(Tangent<T>) -> Tangent<T>, x: T) -> T 
 /// not supply their own (truncation and rounding errors both near ε^(2/3),
 /// about 4e-11 relative in f64).
 pub fn central_difference<T: Real>(f: impl Fn(T) -> T, x: T) -> T {
-    let h = T::epsilon().powf(T::from_f64(1.0 / 3.0)) * x.abs().max(T::one());
+    let h = T::epsilon().powf(T::constant(1.0 / 3.0)) * x.abs().max(T::one());
     (f(x + h) - f(x - h)) / (h + h)
 }
 
@@ -198,15 +295,15 @@ mod tests {
         assert!(close(derivative(|t| t.acos(), x), -1.0 / (1.0 - x * x).sqrt()));
         assert!(close(derivative(|t| (-t).abs(), x), 1.0));
         assert!(close(
-            derivative(|t| Tangent::from_f64(1.0) / t, x),
+            derivative(|t| Tangent::constant(1.0) / t, x),
             -1.0 / (x * x)
         ));
         assert!(close(
-            derivative(|t| t.powf(Tangent::from_f64(2.5)), x),
+            derivative(|t| t.powf(Tangent::constant(2.5)), x),
             2.5 * x.powf(1.5)
         ));
         assert!(close(
-            derivative(|t| Tangent::from_f64(2.0).powf(t), x),
+            derivative(|t| Tangent::constant(2.0).powf(t), x),
             2f64.powf(x) * 2f64.ln()
         ));
     }

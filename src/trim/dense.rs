@@ -26,7 +26,7 @@ pub fn invert_in_place<T: Real>(n: usize, a: &mut [T]) -> bool {
             })
             .unwrap_or(col);
         let pivot = a[pivot_row * n + col];
-        if !(pivot.abs() > T::epsilon() * T::from_f64(16.0) * scale) {
+        if !(pivot.abs() > T::epsilon() * T::constant(16.0) * scale) {
             return false;
         }
         if pivot_row != col {
@@ -61,7 +61,7 @@ mod tests {
     #[test]
     fn inverts_by_hand() {
         // [[2, 1], [1, 3]]⁻¹ = [[3, −1], [−1, 2]] / 5.
-        let mut a = [2.0, 1.0, 1.0, 3.0];
+        let mut a = [2.0_f64, 1.0, 1.0, 3.0];
         assert!(invert_in_place(2, &mut a));
         let expect = [0.6, -0.2, -0.2, 0.4];
         for (x, e) in a.iter().zip(expect) {

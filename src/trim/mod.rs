@@ -36,11 +36,11 @@ impl<T: Real> Default for Broyden<T> {
     fn default() -> Self {
         let eps = T::epsilon();
         Self {
-            tolerance: T::from_f64(1e-8),
+            tolerance: T::constant(1e-8),
             max_iterations: 50,
             max_evaluations: 400,
-            max_step: T::from_f64(0.05),
-            fd_step: T::from_f64(1e-5).max(T::from_f64(10.0) * eps.sqrt()),
+            max_step: T::constant(0.05),
+            fd_step: T::constant(1e-5).max(T::constant(10.0) * eps.sqrt()),
             max_backtracks: 10,
         }
     }
@@ -208,12 +208,12 @@ impl<T: Real> TrimSolver<T> for Broyden<T> {
                 }
                 if c.eval(&xn, &mut fnew) {
                     let nn = norm2(&fnew);
-                    if nn < (T::one() - T::from_f64(1e-4) * t) * norm {
+                    if nn < (T::one() - T::constant(1e-4) * t) * norm {
                         accepted = true;
                         break;
                     }
                 }
-                t *= T::from_f64(0.5);
+                t *= T::constant(0.5);
             }
             if !accepted {
                 if fresh {
@@ -243,7 +243,7 @@ impl<T: Real> TrimSolver<T> for Broyden<T> {
             }
             // A poor Broyden direction (little progress or a failed update)
             // gets a fresh Jacobian; otherwise update.
-            let stalled = norm > T::from_f64(0.9) * previous;
+            let stalled = norm > T::constant(0.9) * previous;
             if stalled || !Self::update_inverse(n, &mut inverse, &s, &y) {
                 if !self.finite_difference_inverse(&mut c, &x, &f, &mut inverse) {
                     let ev = c.evaluations;

@@ -31,7 +31,7 @@ pub struct Newton<T> {
 impl<T: Real> Default for Newton<T> {
     fn default() -> Self {
         Self {
-            tolerance: T::from_f64(1e-11),
+            tolerance: T::constant(1e-11),
             max_iterations: 40,
             max_backtracks: 30,
             fd_step: T::epsilon().sqrt(),
@@ -102,7 +102,7 @@ impl<T: Real> Newton<T> {
         let a = Mat::<f64>::from_fn(n, n, |i, j| jacobian[i * n + j].to_f64());
         let b = Mat::<f64>::from_fn(n, 1, |i, _| -f[i].to_f64());
         let x = a.partial_piv_lu().solve(&b);
-        let step: Vec<T> = (0..n).map(|i| T::from_f64(x[(i, 0)])).collect();
+        let step: Vec<T> = (0..n).map(|i| T::constant(x[(i, 0)])).collect();
         all_finite(&step).then_some(step)
     }
 }
@@ -205,11 +205,11 @@ impl<T: Real> TrimSolver<T> for Newton<T> {
                     linearized = false;
                     problem.evaluate(&xn, &mut fnew).is_ok() && all_finite(&fnew)
                 };
-                if ok && norm2(&fnew) < (T::one() - T::from_f64(1e-4) * t) * norm {
+                if ok && norm2(&fnew) < (T::one() - T::constant(1e-4) * t) * norm {
                     accepted = true;
                     break;
                 }
-                t *= T::from_f64(0.5);
+                t *= T::constant(0.5);
             }
             if !accepted {
                 return outcome(x, f, iteration, evaluations, history, StopReason::NoProgress);

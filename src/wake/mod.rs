@@ -67,7 +67,7 @@ pub struct Landgrebe<T> {
 impl<T: Real> Default for Landgrebe<T> {
     fn default() -> Self {
         Self {
-            asymptotic_radius: T::from_f64(0.78),
+            asymptotic_radius: T::constant(0.78),
         }
     }
 }
@@ -75,18 +75,18 @@ impl<T: Real> Default for Landgrebe<T> {
 /// Axial rate of the tip vortex before the first blade passage (eq. 20):
 /// k_1 = −0.25 (C_T/σ + 0.001 θ_tw).
 pub fn landgrebe_k1<T: Real>(ct: T, solidity: T, twist_deg: T) -> T {
-    -T::from_f64(0.25) * (ct / solidity + T::from_f64(0.001) * twist_deg)
+    -T::constant(0.25) * (ct / solidity + T::constant(0.001) * twist_deg)
 }
 
 /// Axial rate after the first blade passage (eq. 20):
 /// k_2 = −(1.41 + 0.0141 θ_tw) √(C_T/2).
 pub fn landgrebe_k2<T: Real>(ct: T, twist_deg: T) -> T {
-    -(T::from_f64(1.41) + T::from_f64(0.0141) * twist_deg) * (ct / T::from_f64(2.0)).sqrt()
+    -(T::constant(1.41) + T::constant(0.0141) * twist_deg) * (ct / T::constant(2.0)).sqrt()
 }
 
 /// Contraction rate Λ = 0.145 + 27 C_T (eq. 21).
 pub fn landgrebe_rate<T: Real>(ct: T) -> T {
-    T::from_f64(0.145) + T::from_f64(27.0) * ct
+    T::constant(0.145) + T::constant(27.0) * ct
 }
 
 /// The wake age ψ at which the tip vortex has descended `z_over_r` (eq. 20
@@ -96,7 +96,7 @@ pub fn landgrebe_wake_age<T: Real>(z_over_r: T, k1: T, k2: T, blades: T) -> Opti
     if !(z_over_r > T::zero()) {
         return Some(T::zero());
     }
-    let psi_b = T::from_f64(2.0) * T::pi() / blades;
+    let psi_b = T::constant(2.0) * T::PI() / blades;
     if !(k1 > T::zero()) {
         return None;
     }
