@@ -1,9 +1,8 @@
 //! Criterion benches of issue 6. Run with `cargo bench --bench bemt`.
 
 use coax_bemt::inflow::{isolated_coefficients, solve_linear_lift};
-use coax_bemt::models::{
-    Chord, CoaxialMethod, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist,
-};
+use coax_bemt::models::{Chord, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist};
+use coax_bemt::solve::CoaxialMethod;
 use coax_bemt::traits::{TipLoss, TipLossInput};
 use coax_bemt::{SolverSettings, cases};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};

@@ -20,8 +20,8 @@
 
 use crate::SolveError;
 use crate::case::{Case, CaseError, CaseFile};
-use crate::models::SolvedBy;
 use crate::report::{SingleJson, TrimJson};
+use crate::solve::SolvedBy;
 use std::cell::RefCell;
 use std::collections::{HashMap, HashSet};
 use std::ffi::{CStr, CString, c_char, c_int};

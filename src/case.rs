@@ -4,15 +4,17 @@
 //! override any of them (a table such as `airfoil` is replaced as a whole).
 //! Unknown keys are rejected. See the README for the full format.
 
+use crate::checks::{finite, positive};
 use crate::error::InputError;
+use crate::formulation::TrimTarget;
+use crate::formulation::nested::CouplingTolerance;
 use crate::inflow::{CoplanarCoupling, IndependentCoupling, LeishmanCoupling, PaperCoupling, UpperPrefactor};
-use crate::models::geometry::{finite, positive};
+use crate::models::PrandtlTipRootLoss;
 use crate::models::{
-    Chord, CoaxialRotor, CouplingTolerance, LinearPolar, NoTipLoss, PrandtlTipLoss, RotorGeometry,
-    RotorModel, RotorSpec, SolverSettings, Twist,
+    Chord, CoaxialRotor, LinearPolar, NoTipLoss, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist,
 };
-use crate::models::{CoaxialMethod, PrandtlTipRootLoss, TrimTarget};
 use crate::models::{ReynoldsTables, TableError, TabulatedPolar};
+use crate::solve::{CoaxialMethod, SolverSettings};
 use crate::traits::{
     CoaxialCoupling, LowerStationInput, LowerStationPartials, StationCoefficients, UpperStationInput,
     UpperStationPartials, WakeSlopes,
@@ -867,7 +869,7 @@ impl CaseFile {
             } else {
                 format!("operating.ct[{i}]")
             };
-            crate::models::check_thrust(x).map_err(|e| InputError::new(field, e.problem))?;
+            crate::checks::check_thrust(x).map_err(|e| InputError::new(field, e.problem))?;
         }
         let z_over_d = op.z_over_d.to_vec();
         check_list("operating.z_over_d", &z_over_d, None)?;
@@ -998,11 +1000,7 @@ impl Case {
 
     /// One point: trimmed to `ct` (or at the prescribed collectives, where
     /// `ct` is ignored) at separation `z_over_d`.
-    pub fn point(
-        &self,
-        ct: f64,
-        z_over_d: f64,
-    ) -> Result<crate::models::CoaxialTrim<f64>, crate::SolveError> {
+    pub fn point(&self, ct: f64, z_over_d: f64) -> Result<crate::solve::CoaxialTrim<f64>, crate::SolveError> {
         match self.trim {
             TrimMode::Trim(target) => {
                 self.coaxial
@@ -1020,7 +1018,7 @@ impl Case {
         &self,
         ct: f64,
         observe: impl FnMut(usize, bool),
-    ) -> Result<crate::models::Sweep<f64>, crate::SolveError> {
+    ) -> Result<crate::solve::Sweep<f64>, crate::SolveError> {
         match self.trim {
             TrimMode::Trim(target) => self.coaxial.sweep_observed(
                 target,
@@ -1032,7 +1030,7 @@ impl Case {
             ),
             TrimMode::Collectives(c) => {
                 let mut observe = observe;
-                let mut sweep = crate::models::Sweep {
+                let mut sweep = crate::solve::Sweep {
                     ct_required: ct,
                     climb_ratio: self.climb_ratio,
                     points: vec![],
@@ -1049,7 +1047,7 @@ impl Case {
                         }
                         Err(e) => {
                             observe(i, false);
-                            sweep.failures.push(crate::models::SweepFailure {
+                            sweep.failures.push(crate::solve::SweepFailure {
                                 z_over_d: z,
                                 error: e.to_string(),
                             });

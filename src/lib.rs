@@ -6,9 +6,17 @@
 //! Landgrebe wake contraction, eqs. 20-21; a Broyden trim to torque balance
 //! and thrust, eq. 22), as `SPEC.md` fixes it.
 //!
-//! The physics is generic over [`Real`] (f32, f64; dual numbers later) and
-//! built from plug-in traits ([`traits`]): polar, tip loss, wake contraction,
+//! The physics is generic over [`Real`] (f32, f64, dual numbers) and built
+//! from plug-in traits ([`traits`]): polar, tip loss, wake contraction,
 //! coaxial coupling and trim solver.
+//!
+//! The crate is layered, each layer using only those before it:
+//! [`traits`] (the contracts) ← [`models`] and [`wake`] (the plug-ins and
+//! their assembly into rotors) ← [`inflow`] (the station equation, one
+//! rotor's pass, the coupling models, the pair map) ← [`formulation`] (the
+//! nested and monolithic systems) and [`trim`] (the solvers, free of
+//! aerodynamics) ← [`solve`] (trim a point, sweep, fallback, starts,
+//! reference rotors) ← the front ends ([`case`], [`report`], the C ABI).
 //!
 //! ```
 //! use coax_bemt::{cases, SolverSettings};
@@ -31,22 +39,27 @@
 pub mod capi;
 pub mod case;
 pub mod cases;
+mod checks;
 #[cfg(feature = "derivatives")]
 mod dual;
 pub mod error;
 pub mod fit;
+pub mod formulation;
 pub mod inflow;
 pub mod models;
 pub mod report;
 #[cfg(feature = "derivatives")]
 pub mod sensitivity;
+pub mod solve;
 pub mod traits;
 pub mod trim;
 pub mod validation;
 pub mod wake;
 
+pub use checks::MIN_THRUST;
 pub use error::{InputError, SolveError};
-pub use models::{CoaxialRotor, RotorModel, SolverSettings};
+pub use models::{CoaxialRotor, RotorModel};
+pub use solve::{CoaxialMethod, CoaxialTrim, SolverSettings, Sweep};
 pub use traits::Real;
 #[doc = include_str!("../README.md")]
 #[cfg(doctest)]

@@ -3,9 +3,9 @@
 use clap::{Parser, Subcommand};
 use coax_bemt::SolveError;
 use coax_bemt::case::{self, Case, CaseError};
-use coax_bemt::models::{CoaxialTrim, Sweep};
 use coax_bemt::report::svg::{LinePlot, Series};
 use coax_bemt::report::{self, SweepJson};
+use coax_bemt::solve::{CoaxialTrim, Sweep};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -343,11 +343,11 @@ fn figures(case: &Case, sweep: &Sweep<f64>) -> Result<Vec<(String, LinePlot)>, F
     // Figs. 16/19: radial distributions at three separations.
     let at = [0.08, 0.15, 0.5];
     let points: Vec<CoaxialTrim<f64>> = at.iter().map(|&z| case.point(ct, z)).collect::<Result<_, _>>()?;
-    let radial = |title: &str, y: &str, pick: &dyn Fn(&coax_bemt::models::Sections<f64>) -> Vec<f64>| {
+    let radial = |title: &str, y: &str, pick: &dyn Fn(&coax_bemt::solve::Sections<f64>) -> Vec<f64>| {
         let mut plot = LinePlot::new(format!("{title}, {tag}"), "r/R (-)", y);
         for (p, z) in points.iter().zip(at) {
             let s = &p.solution;
-            let zip = |sec: &coax_bemt::models::Sections<f64>| sec.r.iter().copied().zip(pick(sec)).collect();
+            let zip = |sec: &coax_bemt::solve::Sections<f64>| sec.r.iter().copied().zip(pick(sec)).collect();
             plot = plot
                 .with(Series::solid(format!("upper, Z/d = {z}"), zip(&s.upper_sections)))
                 .with(Series::dashed(
@@ -377,7 +377,7 @@ fn figures(case: &Case, sweep: &Sweep<f64>) -> Result<Vec<(String, LinePlot)>, F
     );
     // Only the paper's nested solve has coupling sweeps to plot.
     let mut nested = case.clone();
-    nested.settings.method = coax_bemt::models::CoaxialMethod::Nested;
+    nested.settings.method = coax_bemt::solve::CoaxialMethod::Nested;
     let (near, far) = (nested.point(ct, 0.08)?, nested.point(ct, 1.0)?);
     for (z, p) in [(0.08, &near), (1.0, &far)] {
         let h = &p.trim.coupling_history;

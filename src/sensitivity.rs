@@ -15,9 +15,9 @@ use crate::case::{AirfoilInput, ChordInput, TwistInput};
 use crate::error::{InputError, SolveError};
 use crate::inflow::PaperCoupling;
 use crate::models::{
-    Chord, CoaxialRotor, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, SolverSettings,
-    Twist,
+    Chord, CoaxialRotor, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist,
 };
+use crate::solve::SolverSettings;
 use crate::wake::Landgrebe;
 use num_dual::Dual64;
 use serde::{Deserialize, Serialize};
@@ -257,7 +257,7 @@ fn tangents(
     s.coupling.max_sweeps = 5000;
     // The tangent of the coupling iteration itself: no Newton fallback,
     // whose dense LU runs in f64 and would drop the dual parts.
-    s.method = crate::models::CoaxialMethod::Nested;
+    s.method = crate::solve::CoaxialMethod::Nested;
     let sol = pair.solve_at_collectives(theta, z, Dual64::from_re(climb), &s)?;
     let (u, l) = (&sol.upper, &sol.lower);
     let fm = sol.fm_coax_eq23.map(|f| f.eps).unwrap_or(0.0);

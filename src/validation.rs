@@ -7,9 +7,10 @@ use crate::error::SolveError;
 use crate::fit::{FitResult, levenberg_marquardt};
 use crate::inflow::{IndependentCoupling, PaperCoupling, UpperPrefactor};
 use crate::models::{
-    Chord, CoaxialRotor, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, SolverSettings,
-    TabulatedPolar, Twist,
+    Chord, CoaxialRotor, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, TabulatedPolar,
+    Twist,
 };
+use crate::solve::SolverSettings;
 use crate::traits::CoaxialCoupling;
 use crate::wake::Landgrebe;
 use serde::{Deserialize, Serialize};
@@ -437,7 +438,7 @@ pub fn tmotor_rotor(coaxial: bool) -> (TmotorRotor, f64) {
         sections[1].0 = 0.25;
     }
     let rotor = RotorModel::with_sections(geometry, sections, PrandtlTipLoss).expect("valid sections");
-    let collective = crate::models::geometry::interp_held(&r, &pitch, 0.75).to_radians();
+    let collective = crate::models::grid::interp_held(&r, &pitch, 0.75).to_radians();
     (rotor, collective)
 }
 
@@ -640,7 +641,7 @@ const CLAIM_Z: [f64; 12] = [0.02, 0.04, 0.08, 0.1, 0.15, 0.2, 0.3, 0.5, 0.75, 1.
 
 /// Where dC_T/dr of the lower rotor first exceeds the upper's, outboard of
 /// r = 0.5 (`None` if it never does).
-fn crossing(t: &crate::models::CoaxialTrim<f64>) -> Option<f64> {
+fn crossing(t: &crate::solve::CoaxialTrim<f64>) -> Option<f64> {
     let (u, l) = (&t.solution.upper_sections, &t.solution.lower_sections);
     u.r.iter()
         .zip(u.dct_dr.iter().zip(&l.dct_dr))
@@ -656,8 +657,8 @@ pub fn ramasamy_claims() -> Result<Vec<Claim>, SolveError> {
     let hi = pair.sweep(0.014, 0.0, &CLAIM_Z, &s)?;
     let lo = pair.sweep(0.007, 0.0, &CLAIM_Z, &s)?;
     let at =
-        |sw: &crate::models::Sweep<f64>, z: f64| sw.points.iter().find(|p| p.solution.z_over_d == z).cloned();
-    let need = |sw: &crate::models::Sweep<f64>, z: f64| {
+        |sw: &crate::solve::Sweep<f64>, z: f64| sw.points.iter().find(|p| p.solution.z_over_d == z).cloned();
+    let need = |sw: &crate::solve::Sweep<f64>, z: f64| {
         at(sw, z).ok_or_else(|| SolveError::NonFinite {
             what: format!("claims sweep point Z/d = {z}"),
             sweeps: 0,
@@ -666,7 +667,7 @@ pub fn ramasamy_claims() -> Result<Vec<Claim>, SolveError> {
     let (near, far, mid) = (need(&hi, 0.02)?, need(&hi, 1.5)?, need(&hi, 1.0)?);
     let half = need(&hi, 0.5)?;
     let f = |v: Option<f64>| v.unwrap_or(f64::NAN);
-    let range = |sw: &crate::models::Sweep<f64>, pick: &dyn Fn(&crate::models::CoaxialTrim<f64>) -> f64| {
+    let range = |sw: &crate::solve::Sweep<f64>, pick: &dyn Fn(&crate::solve::CoaxialTrim<f64>) -> f64| {
         sw.points
             .iter()
             .map(pick)
@@ -737,7 +738,7 @@ pub fn ramasamy_claims() -> Result<Vec<Claim>, SolveError> {
         ),
         holds: (pu1 - pu0) / pu1 < 0.05 && (pl1 - pl0) / pl1 < 0.05,
     });
-    let pi = |t: &crate::models::CoaxialTrim<f64>| t.solution.upper.cp_induced + t.solution.lower.cp_induced;
+    let pi = |t: &crate::solve::CoaxialTrim<f64>| t.solution.upper.cp_induced + t.solution.lower.cp_induced;
     c.push(Claim {
         figure: "12",
         paper: "induced powers increase as the separation decreases",
@@ -770,7 +771,7 @@ pub fn ramasamy_claims() -> Result<Vec<Claim>, SolveError> {
             && su.lower.collective_deg > sl.lower.collective_deg
             && dnear.abs() < 0.3,
     });
-    let ks = |t: &crate::models::CoaxialTrim<f64>| f(t.losses.kappa_sep);
+    let ks = |t: &crate::solve::CoaxialTrim<f64>| f(t.losses.kappa_sep);
     c.push(Claim {
         figure: "14a",
         paper: "κ_sep < 1 at large separation (coaxial better than a 2N_b-blade rotor)",

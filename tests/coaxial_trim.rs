@@ -1,7 +1,7 @@
 //! Whole-model checks of the coaxial trim on the Ramasamy rotor (SPEC §6-10).
 
 use coax_bemt::inflow::{PaperCoupling, UpperPrefactor};
-use coax_bemt::models::{CoaxialMethod, CoaxialTrim};
+use coax_bemt::solve::{CoaxialMethod, CoaxialTrim};
 use coax_bemt::{SolveError, SolverSettings, cases};
 
 const SEPARATIONS: [f64; 12] = [0.02, 0.04, 0.08, 0.1, 0.15, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0];
@@ -203,7 +203,7 @@ fn outputs_are_consistent_with_their_definitions() {
     assert!(p.trim.coupling_history.is_empty());
     // The nested solve's coupling history ends at its solution.
     let s = SolverSettings {
-        method: coax_bemt::models::CoaxialMethod::Nested,
+        method: coax_bemt::solve::CoaxialMethod::Nested,
         ..SolverSettings::default()
     };
     let q = pair.trim(0.014, 0.15, 0.0, &s).unwrap();

@@ -2,8 +2,9 @@
 //! independent truth.
 
 use coax_bemt::case::CaseFile;
+use coax_bemt::formulation::TrimTarget;
 use coax_bemt::inflow::{CoplanarCoupling, LeishmanCoupling};
-use coax_bemt::models::{NoTipLoss, PrandtlTipRootLoss, RotorGeometry, RotorModel, TrimTarget};
+use coax_bemt::models::{NoTipLoss, PrandtlTipRootLoss, RotorGeometry, RotorModel};
 use coax_bemt::wake::{IdealContraction, Landgrebe, ideal_contraction};
 use coax_bemt::{CoaxialRotor, SolverSettings, cases};
 

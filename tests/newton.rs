@@ -4,7 +4,9 @@
 //! fallback; `[trim] solver = "newton"`.
 
 use coax_bemt::case::{Case, CaseFile};
-use coax_bemt::models::{CoaxialMethod, MonolithicResidual, SolvedBy, TrimTarget};
+use coax_bemt::formulation::TrimTarget;
+use coax_bemt::formulation::monolithic::MonolithicResidual;
+use coax_bemt::solve::{CoaxialMethod, SolvedBy};
 use coax_bemt::traits::Residual;
 
 const POLAR: &str = "validation/data/airfoils/naca0012v2.txt";
@@ -55,7 +57,7 @@ fn combinations() -> Vec<(String, Case)> {
     out
 }
 
-fn nested(c: &Case) -> coax_bemt::models::CoaxialTrim<f64> {
+fn nested(c: &Case) -> coax_bemt::solve::CoaxialTrim<f64> {
     let mut s = c.settings;
     s.method = CoaxialMethod::Nested;
     c.coaxial.trim(0.012, 0.25, 0.0, &s).unwrap()
@@ -63,7 +65,7 @@ fn nested(c: &Case) -> coax_bemt::models::CoaxialTrim<f64> {
 
 /// The monolithic unknowns of a trimmed point, moved off the solution by up
 /// to 1 % so that every term of the Jacobian is exercised.
-fn off_solution(t: &coax_bemt::models::CoaxialTrim<f64>) -> Vec<f64> {
+fn off_solution(t: &coax_bemt::solve::CoaxialTrim<f64>) -> Vec<f64> {
     let sol = &t.solution;
     let mut x: Vec<f64> = sol.upper_sections.inflow.clone();
     x.extend_from_slice(&sol.lower_sections.inflow);
@@ -336,7 +338,7 @@ fn the_fallback_trims_envelope_corners_the_nested_solve_cannot() {
 /// polar kinds, hover and climb.
 #[test]
 fn the_isolated_newton_trim_agrees_with_the_broyden_trim() {
-    use coax_bemt::models::IsolatedSystem;
+    use coax_bemt::formulation::isolated::IsolatedSystem;
     let mut worst = [0.0f64; 4];
     for (name, c) in combinations() {
         let rotor = &c.coaxial.upper;

@@ -3,9 +3,8 @@
 //! `COAX_BEMT_PROPTEST_CASES=1000` (or any count) for a longer run.
 
 use coax_bemt::inflow::{IndependentCoupling, PaperCoupling};
-use coax_bemt::models::{
-    Chord, CoaxialTrim, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist,
-};
+use coax_bemt::models::{Chord, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist};
+use coax_bemt::solve::CoaxialTrim;
 use coax_bemt::wake::Landgrebe;
 use coax_bemt::{CoaxialRotor, Real, SolveError, SolverSettings};
 use proptest::prelude::*;

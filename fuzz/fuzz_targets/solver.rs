@@ -5,7 +5,8 @@
 
 use arbitrary::Arbitrary;
 use coax_bemt::inflow::{PaperCoupling, UpperPrefactor};
-use coax_bemt::models::{Chord, CoaxialMethod, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist};
+use coax_bemt::models::{Chord, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist};
+use coax_bemt::solve::CoaxialMethod;
 use coax_bemt::wake::Landgrebe;
 use coax_bemt::{CoaxialRotor, SolverSettings};
 use libfuzzer_sys::fuzz_target;

@@ -1,7 +1,7 @@
 //! The paper's coaxial coupling, eqs. 17-19, in the reference form of SPEC §6.
 
+use crate::checks::finite;
 use crate::error::InputError;
-use crate::models::geometry::finite;
 use crate::traits::{
     CoaxialCoupling, LowerStationInput, LowerStationPartials, Real, StationCoefficients, UpperStationInput,
     UpperStationPartials,

@@ -2,8 +2,18 @@
 //! thrust and power (SPEC §3).
 
 use super::station::{StationIteration, StationTolerance, angle_of_attack, station_tip_loss};
-use crate::models::geometry::StationGrid;
+use crate::models::{SectionPolars, StationGrid};
 use crate::traits::{Polar, Real, StationCoefficients, TipLoss};
+
+/// A rotor's integrated thrust and power coefficients, as the trim
+/// equations see them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThrustPower<T> {
+    /// C_T.
+    pub ct: T,
+    /// C_P (= C_Q).
+    pub cp: T,
+}
 
 /// The state of one rotor's stations: inflow, tip loss, loading, and the
 /// integrated coefficients.
@@ -54,6 +64,14 @@ impl<T: Real> RotorInflow<T> {
         self.cp_induced + self.cp_profile
     }
 
+    /// C_T and C_P, as the trim equations take them.
+    pub fn thrust_power(&self) -> ThrustPower<T> {
+        ThrustPower {
+            ct: self.ct,
+            cp: self.cp(),
+        }
+    }
+
     /// Copies another state of the same size into this one (no allocation).
     pub fn copy_from(&mut self, other: &Self) {
         self.inflow.copy_from_slice(&other.inflow);
@@ -66,29 +84,6 @@ impl<T: Real> RotorInflow<T> {
         self.cp_profile = other.cp_profile;
         self.stations_without_root = other.stations_without_root;
         self.stations_unconverged = other.stations_unconverged;
-    }
-}
-
-/// A blade's polars by station: station i uses `polars[by_station[i]]`.
-#[derive(Debug)]
-pub struct SectionPolars<'a, P> {
-    /// The distinct polars.
-    pub polars: &'a [P],
-    /// Index into `polars` for each station.
-    pub by_station: &'a [usize],
-}
-
-impl<P> Clone for SectionPolars<'_, P> {
-    fn clone(&self) -> Self {
-        *self
-    }
-}
-impl<P> Copy for SectionPolars<'_, P> {}
-
-impl<P> SectionPolars<'_, P> {
-    /// The polar of station `i`.
-    pub fn at(&self, i: usize) -> &P {
-        &self.polars[self.by_station[i]]
     }
 }
 

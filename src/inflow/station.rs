@@ -1,24 +1,8 @@
 //! One blade station: the momentum equation λ = D + P √(E + T(λ)/F) with the
 //! blade-element loading T(λ) and the tip-loss factor F(λ) (SPEC §3-6).
 
-use crate::traits::{Polar, Real, StationCoefficients, TipLoss, TipLossInput};
-
-/// A station's fixed data: where it is and how it is pitched.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StationSetup<T> {
-    /// Radius r.
-    pub r: T,
-    /// Local solidity σ(r).
-    pub solidity: T,
-    /// Blade pitch θ(r), radians.
-    pub pitch: T,
-    /// Blade count (for the tip loss).
-    pub blades: T,
-    /// Root cutout of this rotor.
-    pub root_radius: T,
-    /// Tip radius of this rotor.
-    pub tip_radius: T,
-}
+use crate::models::StationSetup;
+use crate::traits::{Polar, Real, StationCoefficients, TipLoss};
 
 /// How tightly a station's λ-F fixed point is solved.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -166,22 +150,58 @@ fn station_root<T: Real, P: Polar<T>>(
     }
 }
 
-impl<T: Real> StationSetup<T> {
-    /// The tip-loss model's input at this station and `inflow`.
-    pub fn tip_loss_input(&self, inflow: T) -> TipLossInput<T> {
-        TipLossInput {
-            r: self.r,
-            inflow,
-            blades: self.blades,
-            root_radius: self.root_radius,
-            tip_radius: self.tip_radius,
+/// The station's tip-loss factor F at `inflow`.
+pub(crate) fn station_tip_loss<T: Real, L: TipLoss<T>>(tip: &L, s: &StationSetup<T>, inflow: T) -> T {
+    tip.factor(&s.tip_loss_input(inflow))
+}
+
+/// A station's momentum residual (the station equation of eqs. 17-19 and
+/// SPEC §5 as a residual) R = λ − D − P √(max(0, S)), S = E + T/F, and the
+/// pieces of its derivative. Zero exactly where [`solve_station`] stops: a
+/// station without an admissible root has λ = D and S < 0 (SPEC §6).
+#[derive(Clone, Copy)]
+pub(crate) struct StationResidual<T> {
+    pub(crate) value: T,
+    /// √S where S > 0, else 0.
+    pub(crate) root: T,
+    /// ∂R/∂S = −P/(2√S) where S > 0, else 0.
+    pub(crate) dr_ds: T,
+    pub(crate) radicand: T,
+}
+
+/// The station's residual with its own loading over tip loss,
+/// T/F = q/(r F), formed with one division.
+pub(crate) fn station_residual<T: Real>(
+    inflow: T,
+    c: &StationCoefficients<T>,
+    q: T,
+    r: T,
+    tip: T,
+) -> StationResidual<T> {
+    let s = c.radicand + q / (r * tip);
+    if s > T::zero() {
+        let root = s.sqrt();
+        StationResidual {
+            value: inflow - c.offset - c.prefactor * root,
+            root,
+            dr_ds: -c.prefactor / (T::constant(2.0) * root),
+            radicand: s,
+        }
+    } else {
+        StationResidual {
+            value: inflow - c.offset,
+            root: T::zero(),
+            dr_ds: T::zero(),
+            radicand: s,
         }
     }
 }
 
-/// The station's tip-loss factor F at `inflow`.
-pub(crate) fn station_tip_loss<T: Real, L: TipLoss<T>>(tip: &L, s: &StationSetup<T>, inflow: T) -> T {
-    tip.factor(&s.tip_loss_input(inflow))
+impl<T: Real> StationResidual<T> {
+    /// ∂R along a change `d` of the coefficients (P, D, E).
+    pub(crate) fn along(&self, d: &StationCoefficients<T>) -> T {
+        -d.offset - self.root * d.prefactor + self.dr_ds * d.radicand
+    }
 }
 
 /// One station's λ-F fixed-point iteration (SPEC §4), a step at a time, so
@@ -338,6 +358,7 @@ mod tests {
     use super::*;
     use crate::inflow::isolated_coefficients;
     use crate::models::{LinearPolar, PrandtlTipLoss};
+    use crate::traits::TipLossInput;
 
     fn setup(pitch: f64, r: f64) -> StationSetup<f64> {
         StationSetup {

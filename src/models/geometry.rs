@@ -1,6 +1,9 @@
-//! Rotor geometry (SPEC §2), validated on construction, and its station grid.
+//! Rotor geometry (SPEC §2), validated on construction, and the station
+//! grid it discretises to ([`StationGrid`]).
 
+use crate::checks::{finite, positive};
 use crate::error::InputError;
+use crate::models::grid::{StationGrid, interp_held};
 use crate::traits::Real;
 use serde::{Deserialize, Serialize};
 
@@ -84,28 +87,6 @@ impl<T: Real> TryFrom<RotorSpec<T>> for RotorGeometry<T> {
     }
 }
 
-/// Fails unless `v` is finite.
-pub(crate) fn finite<T: Real>(field: &str, v: T) -> Result<T, InputError> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(InputError::new(
-            field,
-            format!("must be a finite number, got {:?}", v.to_f64()),
-        ))
-    }
-}
-
-/// Fails unless `v` is finite and > 0.
-pub(crate) fn positive<T: Real>(field: &str, v: T) -> Result<T, InputError> {
-    finite(field, v)?;
-    if v > T::zero() {
-        Ok(v)
-    } else {
-        Err(InputError::new(field, format!("must be > 0, got {}", v.to_f64())))
-    }
-}
-
 fn check_table<T: Real>(field: &str, r: &[T], values: &[T], value_name: &str) -> Result<(), InputError> {
     if r.len() < 2 {
         return Err(InputError::new(format!("{field}.r"), "needs at least 2 entries"));
@@ -129,86 +110,6 @@ fn check_table<T: Real>(field: &str, r: &[T], values: &[T], value_name: &str) ->
         finite(&format!("{field}.{value_name}[{i}]"), v)?;
     }
     Ok(())
-}
-
-/// Linear interpolation in a table, held at the end values beyond it.
-pub(crate) fn interp_held<T: Real>(xs: &[T], ys: &[T], x: T) -> T {
-    weights(xs, x).value(ys)
-}
-
-/// Linear interpolation between stations as weights: the value is
-/// `(1 − t) y[j0] + t y[j1]` and its derivative in x is
-/// `(y[j1] − y[j0]) / width` (held ends: t = 0, width = 0, slope 0);
-/// [`interp_held`] is its value. The inverse width is not formed, so the
-/// value costs one division, as a plain interpolation does.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Weights<T> {
-    /// The two stations.
-    pub(crate) j0: usize,
-    pub(crate) j1: usize,
-    /// The weight of `j1`.
-    pub(crate) t: T,
-    /// x[j1] − x[j0] (0 where held).
-    width: T,
-}
-
-pub(crate) fn weights<T: Real>(xs: &[T], x: T) -> Weights<T> {
-    weights_from(xs, x, &mut 0)
-}
-
-/// [`weights`] for increasing `x` along a loop: the search for the
-/// interval starts at `*hint` (the last call's) and walks up, so a whole
-/// grid costs O(n); any hint gives the same weights.
-pub(crate) fn weights_from<T: Real>(xs: &[T], x: T, hint: &mut usize) -> Weights<T> {
-    let n = xs.len();
-    let held = |j| Weights {
-        j0: j,
-        j1: j,
-        t: T::zero(),
-        width: T::zero(),
-    };
-    if x <= xs[0] {
-        return held(0);
-    }
-    if x >= xs[n - 1] {
-        return held(n - 1);
-    }
-    // The first j with xs[j] > x (1 ≤ j ≤ n − 1 here).
-    let mut j = (*hint).clamp(1, n - 1);
-    if xs[j - 1] > x {
-        j = xs.partition_point(|&xi| xi <= x).clamp(1, n - 1);
-    } else {
-        while j < n - 1 && xs[j] <= x {
-            j += 1;
-        }
-    }
-    *hint = j;
-    let width = xs[j] - xs[j - 1];
-    Weights {
-        j0: j - 1,
-        j1: j,
-        t: (x - xs[j - 1]) / width,
-        width,
-    }
-}
-
-impl<T: Real> Weights<T> {
-    /// The interpolated value of `y`.
-    pub(crate) fn value(&self, y: &[T]) -> T {
-        y[self.j0] + self.t * (y[self.j1] - y[self.j0])
-    }
-    /// Its derivative in x.
-    pub(crate) fn slope(&self, y: &[T]) -> T {
-        if self.width > T::zero() {
-            (y[self.j1] - y[self.j0]) / self.width
-        } else {
-            T::zero()
-        }
-    }
-    /// The two stations with their weights.
-    pub(crate) fn pairs(&self) -> [(usize, T); 2] {
-        [(self.j0, T::one() - self.t), (self.j1, self.t)]
-    }
 }
 
 impl<T: Real> RotorGeometry<T> {
@@ -416,80 +317,9 @@ impl<T: Real> RotorGeometry<T> {
     }
 }
 
-/// The discretised blade: everything the station solver needs, precomputed.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StationGrid<T> {
-    /// Station radii (annulus midpoints).
-    pub r: Vec<T>,
-    /// Annulus width dr.
-    pub dr: T,
-    /// Root cutout (start of the blade span).
-    pub root_radius: T,
-    /// Tip radius (end of the blade span).
-    pub tip_radius: T,
-    /// Blade count as a number.
-    pub blades: T,
-    /// Local solidity σ(r) at each station.
-    pub solidity: Vec<T>,
-    /// θ(r) = θ_0 · pitch_scale + pitch_offset (radians).
-    pub pitch_scale: Vec<T>,
-    /// See `pitch_scale`.
-    pub pitch_offset: Vec<T>,
-    /// Least-squares slope over the stations of pitch_scale (per unit r;
-    /// multiply by θ_0 in degrees).
-    pub twist_slope_scale_deg: T,
-    /// Least-squares slope over the stations of pitch_offset, degrees per unit r.
-    pub twist_slope_offset_deg: T,
-}
-
-impl<T: Real> StationGrid<T> {
-    /// Number of stations.
-    pub fn len(&self) -> usize {
-        self.r.len()
-    }
-    /// Whether there are no stations (never, for a validated geometry).
-    pub fn is_empty(&self) -> bool {
-        self.r.is_empty()
-    }
-    /// Pitch θ(r_i) at collective θ_0 (radians).
-    pub fn pitch(&self, i: usize, collective: T) -> T {
-        collective * self.pitch_scale[i] + self.pitch_offset[i]
-    }
-    /// Station `i`'s fixed data at collective θ_0 (radians).
-    pub fn station_setup(&self, i: usize, collective: T) -> crate::inflow::StationSetup<T> {
-        crate::inflow::StationSetup {
-            r: self.r[i],
-            solidity: self.solidity[i],
-            pitch: self.pitch(i, collective),
-            blades: self.blades,
-            root_radius: self.root_radius,
-            tip_radius: self.tip_radius,
-        }
-    }
-    /// The linear twist θ_tw (degrees per unit r) that Landgrebe's model sees:
-    /// the least-squares slope of θ(r) over the stations at this collective
-    /// (exactly the `twist` of a linear law).
-    pub fn equivalent_linear_twist_deg(&self, collective: T) -> T {
-        collective.to_degrees() * self.twist_slope_scale_deg + self.twist_slope_offset_deg
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn weights_from_a_hint_are_the_weights() {
-        let xs = [0.1, 0.2, 0.35, 0.5, 0.8, 0.9];
-        let mut hint = 0;
-        // Increasing, then jumping back, then beyond either end.
-        for x in [
-            0.05, 0.1, 0.15, 0.2, 0.21, 0.6, 0.85, 0.9, 0.3, 0.31, 0.95, 0.12, 0.5,
-        ] {
-            let (a, b) = (weights(&xs, x), weights_from(&xs, x, &mut hint));
-            assert_eq!((a.j0, a.j1, a.t, a.width), (b.j0, b.j1, b.t, b.width), "x = {x}");
-        }
-    }
 
     fn spec() -> RotorSpec<f64> {
         RotorSpec {

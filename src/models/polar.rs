@@ -1,7 +1,7 @@
 //! The reference polar: linear lift, quadratic drag (SPEC §3).
 
+use crate::checks::{finite, positive};
 use crate::error::InputError;
-use crate::models::geometry::{finite, positive};
 use crate::traits::{LinearLift, Polar, Real};
 use serde::{Deserialize, Serialize};
 

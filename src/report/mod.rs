@@ -4,7 +4,7 @@
 pub mod svg;
 
 use crate::case::Dimensions;
-use crate::models::{CoaxialTrim, IsolatedSolution, RotorPerformance, Sections, SolvedBy, Sweep};
+use crate::solve::{CoaxialTrim, IsolatedSolution, RotorPerformance, Sections, SolvedBy, Sweep};
 use serde::{Deserialize, Serialize};
 
 /// One rotor in the JSON output.

@@ -3,6 +3,7 @@
 
 mod dense;
 mod newton;
+pub(crate) mod structured;
 
 pub use dense::invert_in_place;
 pub use newton::Newton;

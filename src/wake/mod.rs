@@ -1,8 +1,8 @@
 //! Wake-contraction models: K_u, the upper rotor's slipstream radius at the
 //! lower rotor's plane.
 
+use crate::checks::positive;
 use crate::error::InputError;
-use crate::models::geometry::positive;
 use crate::traits::{Real, Tangent, WakeContraction, WakeInput, WakeSlopes};
 use serde::{Deserialize, Serialize};
 

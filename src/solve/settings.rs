@@ -1,46 +1,9 @@
 //! Solver settings: tolerances and caps of every iteration.
 
+use crate::formulation::nested::CouplingTolerance;
 use crate::inflow::StationTolerance;
 use crate::traits::Real;
 use crate::trim::{Broyden, Newton};
-
-/// Convergence of the coupling iteration (SPEC §8).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CouplingTolerance<T> {
-    /// |ΔC_T| between sweeps, both rotors (paper: 7e-10).
-    pub ct: T,
-    /// |ΔC_P| between sweeps, both rotors (paper: 7e-11).
-    pub cp: T,
-    /// Cap on sweeps; reaching it is an error.
-    pub max_sweeps: usize,
-    /// λ-F fixed-point iterations per station per sweep. 0 (the default)
-    /// updates each station's F once per sweep from its previous inflow, so
-    /// that the sweeps converge λ and F together; the converged solution is
-    /// the same, to the coupling tolerance.
-    pub station_iterations: usize,
-}
-
-impl<T: Real> Default for CouplingTolerance<T> {
-    fn default() -> Self {
-        Self {
-            ct: T::constant(7e-10),
-            cp: T::constant(7e-11),
-            max_sweeps: 500,
-            station_iterations: 0,
-        }
-    }
-}
-
-impl<T: Real> CouplingTolerance<T> {
-    /// The tolerances in force for coefficients of size `ct`, `cp`: the
-    /// configured ones, raised to a rounding floor of 16 ε times the value
-    /// where the precision cannot reach them (f32 cannot reach 7e-10 on a
-    /// C_T of 0.01).
-    pub fn effective(&self, ct: T, cp: T) -> (T, T) {
-        let floor = T::epsilon() * T::constant(16.0);
-        (self.ct.max(floor * ct.abs()), self.cp.max(floor * cp.abs()))
-    }
-}
 
 /// How a coaxial point is solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -55,7 +18,8 @@ pub enum CoaxialMethod {
     /// settle, or the trim stops), the monolithic Newton solve from a cold
     /// start.
     NestedThenNewton,
-    /// The monolithic Newton solve only ([`crate::models::MonolithicResidual`]).
+    /// The monolithic Newton solve only
+    /// ([`crate::formulation::monolithic::MonolithicResidual`]).
     Newton,
     /// The default: the monolithic Newton solve, and where it fails the
     /// paper's nested solve. Both solve the same discrete equations (the
@@ -79,6 +43,22 @@ pub struct SolverSettings<T, S = Broyden<T>> {
     pub newton: Newton<T>,
     /// Which of the two solves a coaxial point.
     pub method: CoaxialMethod,
+}
+
+impl<T: Real, S> SolverSettings<T, S> {
+    /// The paper's nested solve with `trim` as its trim solver, every other
+    /// setting at its default: the way to have a trim solver of one's own
+    /// do the trim (with the default [`CoaxialMethod::NewtonThenNested`],
+    /// the trim solver runs only where Newton fails).
+    pub fn nested(trim: S) -> Self {
+        Self {
+            station: StationTolerance::default(),
+            coupling: CouplingTolerance::default(),
+            trim,
+            newton: Newton::default(),
+            method: CoaxialMethod::Nested,
+        }
+    }
 }
 
 impl<T: Real> Default for SolverSettings<T> {

@@ -1,7 +1,8 @@
 //! Results (SPEC §10): every output the paper shows, serde-serializable.
 
+use crate::formulation::nested::{CouplingReport, CouplingSample};
 use crate::inflow::RotorInflow;
-use crate::models::geometry::StationGrid;
+use crate::models::StationGrid;
 use crate::traits::Real;
 use serde::{Deserialize, Serialize};
 
@@ -157,26 +158,6 @@ pub struct IsolatedSolution<T> {
     pub trim_iterations: usize,
     /// Final trim residual |C_T − C_T,req| (0 at a prescribed collective).
     pub trim_residual: T,
-}
-
-/// C_T of both rotors after one coupling sweep.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct CouplingSample<T> {
-    /// Upper rotor C_T.
-    pub ct_upper: T,
-    /// Lower rotor C_T.
-    pub ct_lower: T,
-}
-
-/// How the coupling iteration (SPEC §8) ended.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CouplingReport<T> {
-    /// Sweeps done.
-    pub sweeps: usize,
-    /// Largest |ΔC_T| over the last sweep.
-    pub delta_ct: T,
-    /// Largest |ΔC_P| over the last sweep.
-    pub delta_cp: T,
 }
 
 /// A coaxial pair solved at given collectives.

@@ -1,0 +1,647 @@
+//! The monolithic coaxial system: every station inflow of both rotors and
+//! (when trimmed) the two collectives as one unknown vector, with its exact
+//! Jacobian, for Newton's method ([`crate::trim::Newton`]).
+//!
+//! Unknowns x = [λ_u,1 … λ_u,N_u, λ_l,1 … λ_l,N_l, θ_u, θ_l]. Equations:
+//! at every station the momentum balance of the coupling model with the
+//! other rotor's *current* data (no lag),
+//!
+//! ```text
+//! R_i = λ_i − D_i − P_i √(max(0, E_i + T_i/F_i))
+//! ```
+//!
+//! which is zero exactly at the coupling iteration's fixed point (a station
+//! without an admissible root has λ = D and E + T/F < 0 there, SPEC §6),
+//! then the trim equations: the target (torque balance or thrust ratio) and
+//! C_Tu + C_Tl − C_T,req. K_u is the wake model's at the current C_Tu.
+//!
+//! Every station's residual is the station equation's
+//! ([`crate::inflow::station_residual`]) with the coefficients the coupling
+//! model gives from the pair map's sample of the other rotor, the same map
+//! the nested formulation uses; the trim rows are [`TrimTarget::residual`].
+//!
+//! The Jacobian is assembled by the chain rule from the models' exact
+//! partial derivatives ([`crate::traits::Polar::cl_slope`],
+//! [`crate::traits::TipLoss::inflow_slope`],
+//! [`crate::traits::WakeContraction::contraction_slopes`],
+//! [`crate::traits::CoaxialCoupling::upper_station_partials`]) and the
+//! derivatives of the linear interpolation between stations. Two places
+//! are not differentiable and are taken one-sided: the jump of a lower
+//! station across the wake edge r = K_u r_tip (its `inside` flag is held),
+//! and the root-to-no-root kink of a station (the branch at the current
+//! point is differentiated).
+
+use super::TrimTarget;
+use crate::checks::collectives_in_range;
+use crate::inflow::{
+    CoaxialState, PairMap, RotorLocals, RotorView, Sample, StationResidual, ThrustPower, rotor_locals,
+    station_residual,
+};
+use crate::models::CoaxialRotor;
+use crate::traits::{
+    CoaxialCoupling, LowerStationInput, Polar, Real, Residual, ResidualFailure, TipLoss, UpperStationInput,
+    WakeContraction,
+};
+use crate::trim::norm2;
+use crate::trim::structured::{StructuredJacobian, chord_step_converges, station_sums_noise_floor};
+
+/// The monolithic residual of a coaxial pair at one separation, for
+/// [`crate::trim::Newton`] (or any [`crate::traits::TrimSolver`]).
+pub struct MonolithicResidual<'a, T: Real, P, L, W, C> {
+    rotor: &'a CoaxialRotor<T, P, L, W, C>,
+    z_over_d: T,
+    climb: T,
+    /// `Some((target, C_T,req))`: trimmed, the last two unknowns are the
+    /// collectives; `None`: collectives fixed at `collectives`.
+    trim: Option<(TrimTarget<T>, T)>,
+    collectives: [T; 2],
+    upper: RotorLocals<T>,
+    lower: RotorLocals<T>,
+    lin: StructuredJacobian<T>,
+    /// The point the locals were last assembled at (empty: none).
+    assembled_at: Vec<T>,
+    /// What [`MonolithicResidual::residual`] kept for the linearization:
+    /// each station's data, and K_u with its slopes.
+    upper_at: Vec<UpperAt<T>>,
+    lower_at: Vec<LowerAt<T>>,
+    contraction_at: Option<Contraction<T>>,
+    /// ‖R‖ where the factors in `lin` were formed (`None`: no factors, or
+    /// `lin` linearized since without them).
+    factored_at_norm: Option<T>,
+}
+
+/// The work space of a [`MonolithicResidual`] (station locals, the
+/// structured Jacobian and its step's scratch, the kept station data),
+/// handed from one residual to the next so that a sweep allocates it once
+/// ([`MonolithicResidual::with_workspace`], [`MonolithicResidual::into_workspace`]).
+pub struct MonolithicWorkspace<T: Real> {
+    upper: RotorLocals<T>,
+    lower: RotorLocals<T>,
+    lin: StructuredJacobian<T>,
+    assembled_at: Vec<T>,
+    upper_at: Vec<UpperAt<T>>,
+    lower_at: Vec<LowerAt<T>>,
+}
+
+impl<T: Real> Default for MonolithicWorkspace<T> {
+    fn default() -> Self {
+        Self {
+            upper: RotorLocals::empty(),
+            lower: RotorLocals::empty(),
+            lin: StructuredJacobian::default(),
+            assembled_at: Vec::new(),
+            upper_at: Vec::new(),
+            lower_at: Vec::new(),
+        }
+    }
+}
+
+/// A station as the residual pass saw it: the pair map's sample of the
+/// other rotor and the station's momentum residual.
+#[derive(Clone, Copy)]
+struct StationAt<I, T> {
+    sample: Sample<I, T>,
+    residual: StationResidual<T>,
+}
+
+/// An upper station (sampling the lower rotor at r_l = K_u r).
+type UpperAt<T> = StationAt<UpperStationInput<T>, T>;
+/// A lower station (sampling the upper rotor at r_u = r / K_u).
+type LowerAt<T> = StationAt<LowerStationInput<T>, T>;
+
+/// K_u and its derivatives with respect to C_Tu and θ_u.
+#[derive(Clone, Copy)]
+struct Contraction<T> {
+    value: T,
+    dthrust: T,
+    dtheta: T,
+}
+
+impl<'a, T, P, L, W, C> MonolithicResidual<'a, T, P, L, W, C>
+where
+    T: Real,
+    P: Polar<T> + Clone,
+    L: TipLoss<T> + Clone,
+    W: WakeContraction<T>,
+    C: CoaxialCoupling<T>,
+{
+    /// The trimmed system (2N + 2 unknowns) to `target` and total thrust
+    /// `ct_required`.
+    pub fn trimmed(
+        rotor: &'a CoaxialRotor<T, P, L, W, C>,
+        target: TrimTarget<T>,
+        ct_required: T,
+        z_over_d: T,
+        climb: T,
+    ) -> Self {
+        Self::new(
+            rotor,
+            Some((target, ct_required)),
+            [T::zero(); 2],
+            z_over_d,
+            climb,
+        )
+    }
+
+    /// The system at fixed collectives (2N unknowns).
+    pub fn at_collectives(
+        rotor: &'a CoaxialRotor<T, P, L, W, C>,
+        collectives: [T; 2],
+        z_over_d: T,
+        climb: T,
+    ) -> Self {
+        Self::new(rotor, None, collectives, z_over_d, climb)
+    }
+
+    fn new(
+        rotor: &'a CoaxialRotor<T, P, L, W, C>,
+        trim: Option<(TrimTarget<T>, T)>,
+        collectives: [T; 2],
+        z_over_d: T,
+        climb: T,
+    ) -> Self {
+        Self {
+            rotor,
+            z_over_d,
+            climb,
+            trim,
+            collectives,
+            upper: RotorLocals::empty(),
+            lower: RotorLocals::empty(),
+            lin: StructuredJacobian::default(),
+            assembled_at: Vec::new(),
+            upper_at: Vec::new(),
+            lower_at: Vec::new(),
+            contraction_at: None,
+            factored_at_norm: None,
+        }
+    }
+
+    /// The same residual working in `workspace`'s buffers (kept from an
+    /// earlier residual; nothing of its content is used).
+    pub fn with_workspace(mut self, workspace: MonolithicWorkspace<T>) -> Self {
+        let MonolithicWorkspace {
+            upper,
+            lower,
+            lin,
+            mut assembled_at,
+            upper_at,
+            lower_at,
+        } = workspace;
+        assembled_at.clear();
+        (self.upper, self.lower, self.lin) = (upper, lower, lin);
+        (self.assembled_at, self.upper_at, self.lower_at) = (assembled_at, upper_at, lower_at);
+        self.contraction_at = None;
+        self.factored_at_norm = None;
+        self
+    }
+
+    /// The buffers, for the next residual ([`Self::with_workspace`]).
+    pub fn into_workspace(self) -> MonolithicWorkspace<T> {
+        MonolithicWorkspace {
+            upper: self.upper,
+            lower: self.lower,
+            lin: self.lin,
+            assembled_at: self.assembled_at,
+            upper_at: self.upper_at,
+            lower_at: self.lower_at,
+        }
+    }
+
+    fn sizes(&self) -> (usize, usize) {
+        (self.rotor.upper.grid().len(), self.rotor.lower.grid().len())
+    }
+
+    /// The unknown vector of a coupling state (and collectives).
+    pub fn unknowns(&self, state: &CoaxialState<T>, collectives: [T; 2]) -> Vec<T> {
+        let mut x = state.upper.inflow.clone();
+        x.extend_from_slice(&state.lower.inflow);
+        if self.trim.is_some() {
+            x.extend_from_slice(&collectives);
+        }
+        x
+    }
+
+    /// The collectives at `x`.
+    pub fn collectives(&self, x: &[T]) -> [T; 2] {
+        let n = x.len();
+        if self.trim.is_some() {
+            [x[n - 2], x[n - 1]]
+        } else {
+            self.collectives
+        }
+    }
+
+    /// K_u and its slopes at the upper rotor's thrust and collective.
+    fn contraction(&self, ct_upper: T, theta_upper: T) -> Result<Contraction<T>, ResidualFailure> {
+        let value = self
+            .rotor
+            .contraction(self.z_over_d, ct_upper, theta_upper)
+            .map_err(|reason| ResidualFailure { reason })?;
+        let slopes = self
+            .rotor
+            .contraction_slopes(self.z_over_d, ct_upper, theta_upper);
+        Ok(Contraction {
+            value,
+            dthrust: slopes.thrust,
+            dtheta: slopes.collective,
+        })
+    }
+
+    /// Evaluates R at `x`; with `linearize`, also ∂R/∂x into `self.lin`
+    /// in its structured form ([`Linearization`]).
+    fn assemble(&mut self, x: &[T], f: &mut [T], linearize: bool) -> Result<(), ResidualFailure> {
+        self.residual(x, f)?;
+        if linearize {
+            self.linearize(x);
+            self.factored_at_norm = None;
+        }
+        Ok(())
+    }
+
+    /// Evaluates R at `x`, keeping each station's coupling input, momentum
+    /// residual and interpolation weights for [`Self::linearize`].
+    /// Evaluates R at `x`, keeping each station's pair-map sample and
+    /// momentum residual for [`Self::linearize`].
+    fn residual(&mut self, x: &[T], f: &mut [T]) -> Result<(), ResidualFailure> {
+        let rotor = self.rotor;
+        let (nu, nl) = self.sizes();
+        let n = x.len();
+        let [theta_u, theta_l] = self.collectives(x);
+        collectives_in_range(&[theta_u, theta_l])?;
+        self.assembled_at.clear();
+        let (lam_u, lam_l) = (&x[..nu], &x[nu..nu + nl]);
+        rotor_locals(&rotor.upper, lam_u, theta_u, &mut self.upper);
+        rotor_locals(&rotor.lower, lam_l, theta_l, &mut self.lower);
+        let k = self.contraction(self.upper.ct, theta_u)?;
+        let map = PairMap {
+            climb: self.climb,
+            contraction: k.value,
+            far_wake_contraction: rotor.far_wake_contraction(),
+        };
+        self.upper_residuals(&map, lam_u, lam_l, &mut f[..nu]);
+        self.lower_residuals(&map, lam_u, lam_l, &mut f[nu..nu + nl]);
+        self.contraction_at = Some(k);
+        // The trim equations (eq. 22).
+        if let Some((target, ct_required)) = self.trim {
+            let (up, lo) = (&self.upper, &self.lower);
+            let [first, thrust] = target.residual(ct_required, up.thrust_power(), lo.thrust_power());
+            (f[n - 2], f[n - 1]) = (first, thrust);
+        }
+        self.assembled_at.extend_from_slice(x);
+        Ok(())
+    }
+
+    /// The upper stations' residuals (eq. 18 or the chosen model), each
+    /// with the lower rotor's current data at r_l = K_u r.
+    fn upper_residuals(&mut self, map: &PairMap<T>, lam_u: &[T], lam_l: &[T], f: &mut [T]) {
+        let rotor = self.rotor;
+        let (gu, gl) = (rotor.upper.grid(), rotor.lower.grid());
+        let mut roots = std::mem::take(&mut self.upper.has_root);
+        let mut kept = std::mem::take(&mut self.upper_at);
+        kept.clear();
+        let (up, lo) = (&self.upper, &self.lower);
+        let lower = RotorView {
+            grid: gl,
+            loading: &lo.q,
+            inflow: lam_l,
+            tip_loss: &lo.tip,
+        };
+        let mut hint = 0;
+        for (i, fi) in f.iter_mut().enumerate() {
+            let r = gu.r[i];
+            let sample = map.upper_sample(r, lam_u[i], &lower, &mut hint);
+            let c = rotor.coupling.upper_station(&sample.input);
+            let residual = station_residual(lam_u[i], &c, up.q[i], r, up.tip[i]);
+            *fi = residual.value;
+            roots[i] = !(residual.radicand < T::zero());
+            kept.push(StationAt { sample, residual });
+        }
+        self.upper.has_root = roots;
+        self.upper_at = kept;
+    }
+
+    /// The lower stations' residuals (eq. 19 or the chosen model), each
+    /// with the upper rotor's current data at r_u = r / K_u inside its wake.
+    fn lower_residuals(&mut self, map: &PairMap<T>, lam_u: &[T], lam_l: &[T], f: &mut [T]) {
+        let rotor = self.rotor;
+        let (gu, gl) = (rotor.upper.grid(), rotor.lower.grid());
+        let mut roots = std::mem::take(&mut self.lower.has_root);
+        let mut kept = std::mem::take(&mut self.lower_at);
+        kept.clear();
+        let (up, lo) = (&self.upper, &self.lower);
+        let upper = RotorView {
+            grid: gu,
+            loading: &up.q,
+            inflow: lam_u,
+            tip_loss: &up.tip,
+        };
+        let mut hint = 0;
+        for (j, fj) in f.iter_mut().enumerate() {
+            let r = gl.r[j];
+            let sample = map.lower_sample(r, &upper, &mut hint);
+            let c = rotor.coupling.lower_station(&sample.input);
+            let residual = station_residual(lam_l[j], &c, lo.q[j], r, lo.tip[j]);
+            *fj = residual.value;
+            roots[j] = !(residual.radicand < T::zero());
+            kept.push(StationAt { sample, residual });
+        }
+        self.lower.has_root = roots;
+        self.lower_at = kept;
+    }
+
+    /// ∂R/∂x at the point [`Self::residual`] last evaluated (`x`), into
+    /// `self.lin`, from the data it kept.
+    fn linearize(&mut self, x: &[T]) {
+        let (nu, nl) = self.sizes();
+        let Some(k) = self.contraction_at else {
+            return;
+        };
+        let (lam_u, lam_l) = (&x[..nu], &x[nu..nu + nl]);
+        let mut lin = std::mem::take(&mut self.lin);
+        lin.reset(nu, nl, self.trim.is_some());
+        // ∂K_u/∂x: through C_Tu (every upper λ and θ_u) and the twist.
+        let (up, gu) = (&self.upper, self.rotor.upper.grid());
+        for i in 0..nu {
+            lin.dk_dinflow[i] = k.dthrust * up.dct_dinflow(i, gu);
+        }
+        lin.dk_dtheta = k.dthrust * up.dct_dtheta + k.dtheta;
+        self.linearize_upper(&k, lam_l, &mut lin);
+        self.linearize_lower(&k, lam_u, &mut lin);
+        if let Some((target, _)) = self.trim {
+            self.linearize_trim(target, &mut lin);
+        }
+        self.lin = lin;
+    }
+
+    /// The upper rows: own inflow, the lower rotor's two interpolated
+    /// stations, θ_l through the lower loading, and K_u.
+    fn linearize_upper(&self, k: &Contraction<T>, lam_l: &[T], lin: &mut StructuredJacobian<T>) {
+        let (up, lo) = (&self.upper, &self.lower);
+        let nu = up.q.len();
+        let gu = self.rotor.upper.grid();
+        for (i, at) in self.upper_at.iter().enumerate() {
+            let (r, s, w) = (gu.r[i], &at.residual, &at.sample.weights);
+            let r_l = k.value * r;
+            let d = self.rotor.coupling.upper_station_partials(&at.sample.input);
+            // Own inflow: directly, through T/F, and as the own induced input.
+            let (dl, dt) = up.own_slopes(i, r, s);
+            lin.diag[i] = T::one() + s.along(&d.own_induced) + dl;
+            lin.theta[i][0] = dt;
+            // The lower rotor's data at r_l.
+            let (a_load, a_inflow, a_tip) = (
+                s.along(&d.lower_loading),
+                s.along(&d.lower_inflow),
+                s.along(&d.lower_tip_loss),
+            );
+            let inv_rl = T::one() / r_l;
+            let a_load_rl = a_load * inv_rl; // the loading enters as q/r_l
+            for (slot, (j, wj)) in w.pairs().into_iter().enumerate() {
+                let mut v = a_inflow * wj + a_tip * wj * lo.dtip_dinflow[j];
+                if at.sample.in_span {
+                    v += a_load_rl * wj * lo.dq_dinflow[j];
+                    lin.theta[i][1] += a_load_rl * wj * lo.dq_dtheta[j];
+                }
+                lin.neighbours[i][slot] = (nu + j, v);
+            }
+            // K_u: directly and through r_l = K_u r.
+            let dq_at = if at.sample.in_span {
+                w.slope(&lo.q)
+            } else {
+                T::zero()
+            };
+            let dload_dr = (dq_at - at.sample.loading_density * inv_rl) * inv_rl;
+            lin.dr_dk[i] = s.along(&d.contraction)
+                + r * (a_load * dload_dr + a_inflow * w.slope(lam_l) + a_tip * w.slope(&lo.tip));
+        }
+    }
+
+    /// The lower rows: own inflow, the upper rotor's two interpolated
+    /// stations inside its wake, θ_u through the upper loading, and K_u.
+    fn linearize_lower(&self, k: &Contraction<T>, lam_u: &[T], lin: &mut StructuredJacobian<T>) {
+        let (up, lo) = (&self.upper, &self.lower);
+        let nu = up.q.len();
+        let gl = self.rotor.lower.grid();
+        let inv_k = T::one() / k.value;
+        for (j, at) in self.lower_at.iter().enumerate() {
+            let (r, s, w) = (gl.r[j], &at.residual, &at.sample.weights);
+            let r_u = r * inv_k;
+            let row = nu + j;
+            let d = self.rotor.coupling.lower_station_partials(&at.sample.input);
+            let (dl, dt) = lo.own_slopes(j, r, s);
+            lin.diag[row] = T::one() + dl;
+            lin.theta[row][1] = dt;
+            let mut g_k = s.along(&d.contraction);
+            if at.sample.input.inside_upper_wake {
+                let (a_load, a_ind, a_tip) = (
+                    s.along(&d.upper_loading),
+                    s.along(&d.upper_induced),
+                    s.along(&d.upper_tip_loss),
+                );
+                let inv_ru = k.value / r; // 1/r_u
+                let a_load_ru = a_load * inv_ru; // the loading enters as q/r_u
+                for (slot, (m, wm)) in w.pairs().into_iter().enumerate() {
+                    let mut v = a_ind * wm + a_tip * wm * up.dtip_dinflow[m];
+                    if at.sample.in_span {
+                        v += a_load_ru * wm * up.dq_dinflow[m];
+                        lin.theta[row][0] += a_load_ru * wm * up.dq_dtheta[m];
+                    }
+                    lin.neighbours[row][slot] = (m, v);
+                }
+                let dq_at = if at.sample.in_span {
+                    w.slope(&up.q)
+                } else {
+                    T::zero()
+                };
+                let dload_dr = (dq_at - at.sample.loading_density * inv_ru) * inv_ru;
+                let dru_dk = -r_u * inv_k; // ∂(r/K_u)/∂K_u
+                g_k += dru_dk * (a_load * dload_dr + a_ind * w.slope(lam_u) + a_tip * w.slope(&up.tip));
+            }
+            lin.dr_dk[row] = g_k;
+        }
+    }
+
+    /// The trim rows: eq. 22's residual ([`TrimTarget::residual`]) applied
+    /// to the derivatives of each rotor's C_T and C_P, with C_T,req = 0
+    /// (the equations are linear in them).
+    fn linearize_trim(&self, target: TrimTarget<T>, lin: &mut StructuredJacobian<T>) {
+        let (up, lo) = (&self.upper, &self.lower);
+        let (gu, gl) = (self.rotor.upper.grid(), self.rotor.lower.grid());
+        let nu = up.q.len();
+        let zero = ThrustPower {
+            ct: T::zero(),
+            cp: T::zero(),
+        };
+        let row = |upper, lower| target.residual(T::zero(), upper, lower);
+        for i in 0..nu {
+            let d = ThrustPower {
+                ct: up.dq_dinflow[i] * gu.dr,
+                cp: up.dcp_dinflow[i],
+            };
+            [lin.trim_inflow[0][i], lin.trim_inflow[1][i]] = row(d, zero);
+        }
+        for j in 0..lo.q.len() {
+            let d = ThrustPower {
+                ct: lo.dq_dinflow[j] * gl.dr,
+                cp: lo.dcp_dinflow[j],
+            };
+            [lin.trim_inflow[0][nu + j], lin.trim_inflow[1][nu + j]] = row(zero, d);
+        }
+        let by_theta = |l: &RotorLocals<T>| ThrustPower {
+            ct: l.dct_dtheta,
+            cp: l.dcp_dtheta,
+        };
+        let (du, dl) = (row(by_theta(up), zero), row(zero, by_theta(lo)));
+        lin.trim_theta = [[du[0], dl[0]], [du[1], dl[1]]];
+    }
+
+    /// The coupling state at `x` (inflow, tip loss, loading, α, roots and
+    /// the integrated coefficients of both rotors, and K_u), as the
+    /// coupling iteration would leave it at its fixed point.
+    pub fn state(&mut self, x: &[T]) -> Result<CoaxialState<T>, ResidualFailure> {
+        // The solver's last evaluation is usually at `x` already.
+        if self.assembled_at != x {
+            let mut f = vec![T::zero(); x.len()];
+            self.assemble(x, &mut f, false)?;
+        }
+        let (nu, nl) = self.sizes();
+        let [theta_u, _] = self.collectives(x);
+        let contraction = self.contraction(self.upper.ct, theta_u)?.value;
+        Ok(CoaxialState {
+            upper: self.upper.to_inflow(&x[..nu]),
+            lower: self.lower.to_inflow(&x[nu..nu + nl]),
+            contraction,
+        })
+    }
+}
+
+impl<T, P, L, W, C> Residual<T> for MonolithicResidual<'_, T, P, L, W, C>
+where
+    T: Real,
+    P: Polar<T> + Clone,
+    L: TipLoss<T> + Clone,
+    W: WakeContraction<T>,
+    C: CoaxialCoupling<T>,
+{
+    fn dim(&self) -> usize {
+        let (nu, nl) = self.sizes();
+        nu + nl + if self.trim.is_some() { 2 } else { 0 }
+    }
+
+    fn evaluate(&mut self, x: &[T], f: &mut [T]) -> Result<(), ResidualFailure> {
+        self.assemble(x, f, false)
+    }
+
+    fn noise_floor(&self) -> T {
+        station_sums_noise_floor(self.dim())
+    }
+
+    fn evaluate_with_jacobian(
+        &mut self,
+        x: &[T],
+        f: &mut [T],
+        jacobian: &mut [T],
+    ) -> Result<bool, ResidualFailure> {
+        self.assemble(x, f, true)?;
+        self.lin.expand(jacobian);
+        Ok(true)
+    }
+
+    /// The Newton step by the Jacobian's structure ([`StructuredJacobian::step`]),
+    /// accepted only when J·step + F is at rounding level; otherwise
+    /// `Ok(false)`, and the solver factors the dense Jacobian.
+    fn evaluate_with_step(
+        &mut self,
+        x: &[T],
+        f: &mut [T],
+        step: &mut [T],
+        needed_above: T,
+    ) -> Result<bool, ResidualFailure> {
+        // A converged point needs neither the Jacobian nor the step.
+        self.residual(x, f)?;
+        let norm = norm2(f);
+        if norm < needed_above {
+            return Ok(true);
+        }
+        // Deep in Newton's quadratic convergence, the step may reuse the
+        // Jacobian's factors (a chord step), when that step is predicted
+        // to converge: see [`chord_step_converges`]. The factors passed
+        // the rounding check when they were formed; a chord step is the
+        // same substitutions with another right-hand side (and the solver
+        // still tests the step's descent on ‖R‖).
+        if let Some(at) = self.factored_at_norm
+            && chord_step_converges(at, norm, needed_above)
+            && self.lin.chord_step(f, step)
+        {
+            return Ok(true);
+        }
+        self.linearize(x);
+        self.factored_at_norm = None;
+        // The step is used only when it solves the linear system to
+        // rounding (else `Ok(false)`: the solver factors J densely).
+        let ok = self.lin.step(f, step) && self.lin.solves(step, f);
+        if ok {
+            self.factored_at_norm = Some(norm);
+        }
+        Ok(ok)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solve::SolverSettings;
+    use crate::traits::{StopReason, TrimSolver};
+    use crate::trim::Newton;
+
+    #[test]
+    fn newton_reaches_the_nested_solution() {
+        let pair = crate::cases::ramasamy::<f64>(20).unwrap();
+        let s = SolverSettings::<f64>::default();
+        let trim = pair.trim(0.014, 0.25, 0.0, &s).unwrap();
+        let sol = &trim.solution;
+        let mut r = MonolithicResidual::trimmed(&pair, TrimTarget::TorqueBalance, 0.014, 0.25, 0.0);
+        let mut x: Vec<f64> = sol.upper_sections.inflow.iter().map(|v| v * 1.05).collect();
+        x.extend(sol.lower_sections.inflow.iter().map(|v| v * 0.95));
+        x.push(sol.upper.collective_deg.to_radians() + 0.01);
+        x.push(sol.lower.collective_deg.to_radians() - 0.01);
+        let out = Newton::default().solve(&mut r, &x);
+        assert_eq!(out.stop, StopReason::Converged, "{:?}", out.history);
+        let th = r.collectives(&out.x);
+        assert!(
+            (th[0].to_degrees() - sol.upper.collective_deg).abs() < 1e-5,
+            "{th:?}"
+        );
+        assert!((th[1].to_degrees() - sol.lower.collective_deg).abs() < 1e-5);
+        eprintln!("{:?}", out.history);
+    }
+
+    #[test]
+    fn chord_step_is_the_step_with_the_kept_factors() {
+        // Factor at one point; a chord step for another right-hand side is
+        // exactly the full step's substitution with those factors, and it
+        // solves J·step = −f for the J linearized at the first point.
+        let pair = crate::cases::ramasamy::<f64>(20).unwrap();
+        let mut r = MonolithicResidual::trimmed(&pair, TrimTarget::TorqueBalance, 0.014, 0.25, 0.0);
+        let refs = pair
+            .reference_rotors(0.014, 0.0, &SolverSettings::default())
+            .unwrap();
+        let mut x: Vec<f64> = refs.inflow_half_thrust.clone();
+        x.extend_from_slice(&refs.inflow_half_thrust);
+        let theta = refs.collective_half_thrust_deg.to_radians();
+        x.extend([theta, theta]);
+        let n = x.len();
+        let (mut f, mut step) = (vec![0.0; n], vec![0.0; n]);
+        assert!(r.evaluate_with_step(&x, &mut f, &mut step, 0.0).unwrap());
+        let g: Vec<f64> = f
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v * (1.0 + 0.1 * (i % 7) as f64))
+            .collect();
+        let (mut chord, mut full) = (vec![0.0; n], vec![0.0; n]);
+        assert!(r.lin.chord_step(&g, &mut chord));
+        assert!(r.lin.step(&g, &mut full));
+        assert_eq!(chord, full);
+        assert!(r.lin.solves(&chord, &g));
+    }
+}

@@ -1,0 +1,175 @@
+//! One rotor's blade-element quantities at given inflows and collective,
+//! with their derivatives: the loading q = dC_T/dr = ½ σ c_l r², the
+//! tip-loss factor, and the integrated C_T and C_P (SPEC §3) with their
+//! slopes in each station's λ and in θ_0. The monolithic formulations
+//! (coaxial and isolated) are built on them.
+
+use crate::inflow::station::{StationResidual, angle_of_attack};
+use crate::inflow::{RotorInflow, ThrustPower};
+use crate::models::{RotorModel, StationGrid};
+use crate::traits::{Polar, Real, TipLoss, TipLossInput};
+
+/// One rotor's station quantities at given inflows and collective, with
+/// their derivatives (each station's depend only on its own λ and θ).
+#[derive(Debug, Clone)]
+pub(crate) struct RotorLocals<T> {
+    /// Loading density q = dC_T/dr = ½ σ c_l r².
+    pub(crate) q: Vec<T>,
+    pub(crate) dq_dinflow: Vec<T>,
+    pub(crate) dq_dtheta: Vec<T>,
+    /// Tip-loss factor F and ∂F/∂λ.
+    pub(crate) tip: Vec<T>,
+    pub(crate) dtip_dinflow: Vec<T>,
+    pub(crate) alpha: Vec<T>,
+    /// ∂C_P/∂λ per station.
+    pub(crate) dcp_dinflow: Vec<T>,
+    /// Whether the station's momentum equation has an admissible root at
+    /// the current point: at a solution λ = D + P√S with S ≥ 0 where it
+    /// has one, and λ = D with S < 0 where it has not (SPEC §6).
+    pub(crate) has_root: Vec<bool>,
+    pub(crate) ct: T,
+    pub(crate) dct_dtheta: T,
+    pub(crate) cp_induced: T,
+    pub(crate) cp_profile: T,
+    pub(crate) dcp_dtheta: T,
+}
+
+pub(crate) fn rotor_locals<T, P, L>(
+    rotor: &RotorModel<T, P, L>,
+    inflow: &[T],
+    theta: T,
+    out: &mut RotorLocals<T>,
+) where
+    T: Real,
+    P: Polar<T>,
+    L: TipLoss<T>,
+{
+    let g = rotor.grid();
+    let polars = rotor.section_polars();
+    let n = g.len();
+    // Every entry is written below: size the buffers, do not clear them.
+    out.has_root.resize(n, true);
+    for v in [
+        &mut out.q,
+        &mut out.dq_dinflow,
+        &mut out.dq_dtheta,
+        &mut out.tip,
+        &mut out.dtip_dinflow,
+        &mut out.alpha,
+        &mut out.dcp_dinflow,
+    ] {
+        v.resize(n, T::zero());
+    }
+    let half = T::constant(0.5);
+    let (mut ct, mut dct, mut cpi, mut cp0, mut dcp) =
+        (T::zero(), T::zero(), T::zero(), T::zero(), T::zero());
+    // Every per-station slice cut to n, so that the loop's index checks
+    // fold into these.
+    let (radii, solidity, scale) = (&g.r[..n], &g.solidity[..n], &g.pitch_scale[..n]);
+    let (inflow, by_station) = (&inflow[..n], &polars.by_station[..n]);
+    let (q_out, dq_dl_out, dq_dt_out) = (&mut out.q[..n], &mut out.dq_dinflow[..n], &mut out.dq_dtheta[..n]);
+    let (tip_out, dtip_out, alpha_out) = (&mut out.tip[..n], &mut out.dtip_dinflow[..n], &mut out.alpha[..n]);
+    let (dcp_out, roots_out) = (&mut out.dcp_dinflow[..n], &mut out.has_root[..n]);
+    for k in 0..n {
+        let (r, sigma, lam, pitch_scale) = (radii[k], solidity[k], inflow[k], scale[k]);
+        let polar = &polars.polars[by_station[k]];
+        let alpha = angle_of_attack(g.pitch(k, theta), lam, r);
+        let (cl, cl1) = (polar.cl(alpha), polar.cl_slope(alpha));
+        let (cd, cd1) = (polar.cd(alpha), polar.cd_slope(alpha));
+        // q = ½σ c_l r², ∂α/∂λ = −1/r, ∂α/∂θ = pitch_scale; the profile
+        // power ½σ c_d r³ dr.
+        let lift_scale = half * sigma * r; // ∂q/∂c_l = lift_scale r
+        let q_scale = lift_scale * r;
+        let profile_scale = q_scale * r * g.dr;
+        let q = q_scale * cl;
+        let dq_dl = -lift_scale * cl1;
+        let dq_dt = q_scale * cl1 * pitch_scale;
+        let profile = profile_scale * cd;
+        let dprofile_dl = -q_scale * g.dr * cd1;
+        let dprofile_dt = profile_scale * cd1 * pitch_scale;
+        let input = TipLossInput {
+            r,
+            inflow: lam,
+            blades: g.blades,
+            root_radius: g.root_radius,
+            tip_radius: g.tip_radius,
+        };
+        q_out[k] = q;
+        dq_dl_out[k] = dq_dl;
+        dq_dt_out[k] = dq_dt;
+        (tip_out[k], dtip_out[k]) = rotor.tip_loss.factor_and_slope(&input);
+        alpha_out[k] = alpha;
+        roots_out[k] = true;
+        dcp_out[k] = (q + lam * dq_dl) * g.dr + dprofile_dl;
+        ct += q * g.dr;
+        dct += dq_dt * g.dr;
+        cpi += lam * q * g.dr;
+        cp0 += profile;
+        dcp += lam * dq_dt * g.dr + dprofile_dt;
+    }
+    out.ct = ct;
+    out.dct_dtheta = dct;
+    out.cp_induced = cpi;
+    out.cp_profile = cp0;
+    out.dcp_dtheta = dcp;
+}
+
+impl<T: Real> RotorLocals<T> {
+    pub(crate) fn empty() -> Self {
+        Self {
+            q: Vec::new(),
+            dq_dinflow: Vec::new(),
+            dq_dtheta: Vec::new(),
+            tip: Vec::new(),
+            dtip_dinflow: Vec::new(),
+            alpha: Vec::new(),
+            dcp_dinflow: Vec::new(),
+            has_root: Vec::new(),
+            ct: T::zero(),
+            dct_dtheta: T::zero(),
+            cp_induced: T::zero(),
+            cp_profile: T::zero(),
+            dcp_dtheta: T::zero(),
+        }
+    }
+
+    /// ∂R_k/∂λ_k and ∂R_k/∂θ through the station's own loading T = q/r
+    /// and tip loss F, with the momentum coefficients held: R depends on
+    /// them through S = E + T/F.
+    pub(crate) fn own_slopes(&self, k: usize, r: T, s: &StationResidual<T>) -> (T, T) {
+        // ∂(q/(r F))/∂λ = (F ∂q/∂λ − q ∂F/∂λ)/(r F²), with one division.
+        let f = self.tip[k];
+        let inv = T::one() / (r * f * f);
+        let ds_dl = (f * self.dq_dinflow[k] - self.q[k] * self.dtip_dinflow[k]) * inv;
+        (s.dr_ds * ds_dl, s.dr_ds * self.dq_dtheta[k] * f * inv)
+    }
+
+    /// The stations at `inflow` as a converged solve leaves them.
+    pub(crate) fn to_inflow(&self, inflow: &[T]) -> RotorInflow<T> {
+        RotorInflow {
+            inflow: inflow.to_vec(),
+            tip_loss: self.tip.clone(),
+            loading: self.q.clone(),
+            alpha: self.alpha.clone(),
+            has_root: self.has_root.clone(),
+            ct: self.ct,
+            cp_induced: self.cp_induced,
+            cp_profile: self.cp_profile,
+            stations_without_root: self.has_root.iter().filter(|h| !**h).count(),
+            stations_unconverged: 0,
+        }
+    }
+
+    /// C_T and C_P, as the trim equations take them.
+    pub(crate) fn thrust_power(&self) -> ThrustPower<T> {
+        ThrustPower {
+            ct: self.ct,
+            cp: self.cp_induced + self.cp_profile,
+        }
+    }
+
+    /// ∂C_T/∂λ_k = ∂q_k/∂λ dr.
+    pub(crate) fn dct_dinflow(&self, k: usize, grid: &StationGrid<T>) -> T {
+        self.dq_dinflow[k] * grid.dr
+    }
+}

@@ -1,0 +1,216 @@
+//! The discretised blade: station radii, solidity and pitch law
+//! ([`StationGrid`], built by [`crate::models::RotorGeometry::grid`]), a
+//! station's fixed data ([`StationSetup`]), the polar of each station
+//! ([`SectionPolars`]), and the linear interpolation between stations that
+//! samples one rotor at another's radius.
+
+use crate::traits::{Real, TipLossInput};
+
+/// A station's fixed data: where it is and how it is pitched.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StationSetup<T> {
+    /// Radius r.
+    pub r: T,
+    /// Local solidity σ(r).
+    pub solidity: T,
+    /// Blade pitch θ(r), radians.
+    pub pitch: T,
+    /// Blade count (for the tip loss).
+    pub blades: T,
+    /// Root cutout of this rotor.
+    pub root_radius: T,
+    /// Tip radius of this rotor.
+    pub tip_radius: T,
+}
+
+impl<T: Real> StationSetup<T> {
+    /// The tip-loss model's input at this station and `inflow`.
+    pub fn tip_loss_input(&self, inflow: T) -> TipLossInput<T> {
+        TipLossInput {
+            r: self.r,
+            inflow,
+            blades: self.blades,
+            root_radius: self.root_radius,
+            tip_radius: self.tip_radius,
+        }
+    }
+}
+
+/// A blade's polars by station: station i uses `polars[by_station[i]]`.
+#[derive(Debug)]
+pub struct SectionPolars<'a, P> {
+    /// The distinct polars.
+    pub polars: &'a [P],
+    /// Index into `polars` for each station.
+    pub by_station: &'a [usize],
+}
+
+impl<P> Clone for SectionPolars<'_, P> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<P> Copy for SectionPolars<'_, P> {}
+
+impl<P> SectionPolars<'_, P> {
+    /// The polar of station `i`.
+    pub fn at(&self, i: usize) -> &P {
+        &self.polars[self.by_station[i]]
+    }
+}
+
+/// The discretised blade: everything the station solver needs, precomputed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StationGrid<T> {
+    /// Station radii (annulus midpoints).
+    pub r: Vec<T>,
+    /// Annulus width dr.
+    pub dr: T,
+    /// Root cutout (start of the blade span).
+    pub root_radius: T,
+    /// Tip radius (end of the blade span).
+    pub tip_radius: T,
+    /// Blade count as a number.
+    pub blades: T,
+    /// Local solidity σ(r) at each station.
+    pub solidity: Vec<T>,
+    /// θ(r) = θ_0 · pitch_scale + pitch_offset (radians).
+    pub pitch_scale: Vec<T>,
+    /// See `pitch_scale`.
+    pub pitch_offset: Vec<T>,
+    /// Least-squares slope over the stations of pitch_scale (per unit r;
+    /// multiply by θ_0 in degrees).
+    pub twist_slope_scale_deg: T,
+    /// Least-squares slope over the stations of pitch_offset, degrees per unit r.
+    pub twist_slope_offset_deg: T,
+}
+
+impl<T: Real> StationGrid<T> {
+    /// Number of stations.
+    pub fn len(&self) -> usize {
+        self.r.len()
+    }
+    /// Whether there are no stations (never, for a validated geometry).
+    pub fn is_empty(&self) -> bool {
+        self.r.is_empty()
+    }
+    /// Pitch θ(r_i) at collective θ_0 (radians).
+    pub fn pitch(&self, i: usize, collective: T) -> T {
+        collective * self.pitch_scale[i] + self.pitch_offset[i]
+    }
+    /// Station `i`'s fixed data at collective θ_0 (radians).
+    pub fn station_setup(&self, i: usize, collective: T) -> StationSetup<T> {
+        StationSetup {
+            r: self.r[i],
+            solidity: self.solidity[i],
+            pitch: self.pitch(i, collective),
+            blades: self.blades,
+            root_radius: self.root_radius,
+            tip_radius: self.tip_radius,
+        }
+    }
+    /// The linear twist θ_tw (degrees per unit r) that Landgrebe's model sees:
+    /// the least-squares slope of θ(r) over the stations at this collective
+    /// (exactly the `twist` of a linear law).
+    pub fn equivalent_linear_twist_deg(&self, collective: T) -> T {
+        collective.to_degrees() * self.twist_slope_scale_deg + self.twist_slope_offset_deg
+    }
+}
+
+/// Linear interpolation in a table, held at the end values beyond it.
+pub(crate) fn interp_held<T: Real>(xs: &[T], ys: &[T], x: T) -> T {
+    weights(xs, x).value(ys)
+}
+
+/// Linear interpolation between stations as weights: the value is
+/// `(1 − t) y[j0] + t y[j1]` and its derivative in x is
+/// `(y[j1] − y[j0]) / width` (held ends: t = 0, width = 0, slope 0);
+/// [`interp_held`] is its value. The inverse width is not formed, so the
+/// value costs one division, as a plain interpolation does.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Weights<T> {
+    /// The two stations.
+    pub(crate) j0: usize,
+    pub(crate) j1: usize,
+    /// The weight of `j1`.
+    pub(crate) t: T,
+    /// x[j1] − x[j0] (0 where held).
+    width: T,
+}
+
+pub(crate) fn weights<T: Real>(xs: &[T], x: T) -> Weights<T> {
+    weights_from(xs, x, &mut 0)
+}
+
+/// [`weights`] for increasing `x` along a loop: the search for the
+/// interval starts at `*hint` (the last call's) and walks up, so a whole
+/// grid costs O(n); any hint gives the same weights.
+pub(crate) fn weights_from<T: Real>(xs: &[T], x: T, hint: &mut usize) -> Weights<T> {
+    let n = xs.len();
+    let held = |j| Weights {
+        j0: j,
+        j1: j,
+        t: T::zero(),
+        width: T::zero(),
+    };
+    if x <= xs[0] {
+        return held(0);
+    }
+    if x >= xs[n - 1] {
+        return held(n - 1);
+    }
+    // The first j with xs[j] > x (1 ≤ j ≤ n − 1 here).
+    let mut j = (*hint).clamp(1, n - 1);
+    if xs[j - 1] > x {
+        j = xs.partition_point(|&xi| xi <= x).clamp(1, n - 1);
+    } else {
+        while j < n - 1 && xs[j] <= x {
+            j += 1;
+        }
+    }
+    *hint = j;
+    let width = xs[j] - xs[j - 1];
+    Weights {
+        j0: j - 1,
+        j1: j,
+        t: (x - xs[j - 1]) / width,
+        width,
+    }
+}
+
+impl<T: Real> Weights<T> {
+    /// The interpolated value of `y`.
+    pub(crate) fn value(&self, y: &[T]) -> T {
+        y[self.j0] + self.t * (y[self.j1] - y[self.j0])
+    }
+    /// Its derivative in x.
+    pub(crate) fn slope(&self, y: &[T]) -> T {
+        if self.width > T::zero() {
+            (y[self.j1] - y[self.j0]) / self.width
+        } else {
+            T::zero()
+        }
+    }
+    /// The two stations with their weights.
+    pub(crate) fn pairs(&self) -> [(usize, T); 2] {
+        [(self.j0, T::one() - self.t), (self.j1, self.t)]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weights_from_a_hint_are_the_weights() {
+        let xs = [0.1, 0.2, 0.35, 0.5, 0.8, 0.9];
+        let mut hint = 0;
+        // Increasing, then jumping back, then beyond either end.
+        for x in [
+            0.05, 0.1, 0.15, 0.2, 0.21, 0.6, 0.85, 0.9, 0.3, 0.31, 0.95, 0.12, 0.5,
+        ] {
+            let (a, b) = (weights(&xs, x), weights_from(&xs, x, &mut hint));
+            assert_eq!((a.j0, a.j1, a.t, a.width), (b.j0, b.j1, b.t, b.width), "x = {x}");
+        }
+    }
+}

@@ -1,0 +1,143 @@
+//! The isolated rotor's drivers (SPEC §5): solved at a collective, and
+//! trimmed to a thrust by the bordered Newton system or, when the settings
+//! ask for the paper's method or Newton fails, by the trim solver.
+
+use super::results::{IsolatedSolution, RotorPerformance, Sections};
+use super::settings::{CoaxialMethod, SolverSettings};
+use super::starts::collective_guess;
+use crate::checks::{check_climb, check_collective, check_thrust};
+use crate::error::SolveError;
+use crate::formulation::isolated::{IsolatedSystem, IsolatedTrim, isolated_pass};
+use crate::inflow::RotorInflow;
+use crate::models::RotorModel;
+use crate::traits::{Polar, Real, Residual, StopReason, TipLoss, TrimSolver};
+
+impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
+    fn isolated_result(
+        &self,
+        collective: T,
+        climb: T,
+        state: &RotorInflow<T>,
+        iterations: usize,
+        residual: T,
+    ) -> Result<IsolatedSolution<T>, SolveError> {
+        let solution = IsolatedSolution {
+            climb_ratio: climb,
+            performance: RotorPerformance::from_inflow(state, collective),
+            sections: Sections::from_inflow(self.grid(), state),
+            trim_iterations: iterations,
+            trim_residual: residual,
+        };
+        if solution.performance.is_finite() && solution.sections.is_finite() && residual.is_finite() {
+            Ok(solution)
+        } else {
+            Err(SolveError::NonFinite {
+                what: "an isolated-rotor output".into(),
+                sweeps: 0,
+            })
+        }
+    }
+
+    /// The isolated rotor at collective `collective` (radians, pitch at
+    /// 0.75 R) and climb ratio λ_c (SPEC §5).
+    pub fn solve_isolated<S>(
+        &self,
+        collective: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<IsolatedSolution<T>, SolveError> {
+        check_collective("collective", collective)?;
+        check_climb(climb)?;
+        let mut state = RotorInflow::unloaded(self.grid().len(), climb);
+        isolated_pass(self, collective, climb, &settings.station, &mut state);
+        self.isolated_result(collective, climb, &state, 0, T::zero())
+    }
+
+    /// The isolated rotor trimmed to thrust `ct` at climb ratio λ_c.
+    pub fn trim_isolated<S: TrimSolver<T>>(
+        &self,
+        ct: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<IsolatedSolution<T>, SolveError> {
+        check_thrust(ct)?;
+        check_climb(climb)?;
+        if settings.method != CoaxialMethod::Nested
+            && let Some(solution) = self.trim_isolated_newton(ct, climb, settings)
+        {
+            return Ok(solution);
+        }
+        self.trim_isolated_broyden(ct, climb, settings)
+    }
+
+    /// [`RotorModel::trim_isolated`] by Newton on the bordered diagonal
+    /// system ([`IsolatedSystem`]): every station's inflow and the
+    /// collective at once, from the stations solved at the first-guess
+    /// collective (then only θ is off, and Newton takes about 3 steps at
+    /// any station count; from F taken at λ_c instead, 400 stations needed
+    /// dozens of step halvings). `None` unless it converged.
+    fn trim_isolated_newton<S>(
+        &self,
+        ct: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Option<IsolatedSolution<T>> {
+        let theta0 = collective_guess(
+            self.polar_at(self.grid().len() * 3 / 4),
+            self.solidity(),
+            ct,
+            climb,
+        );
+        let mut state = RotorInflow::unloaded(self.grid().len(), climb);
+        isolated_pass(self, theta0, climb, &settings.station, &mut state);
+        let mut x0 = state.inflow;
+        x0.push(theta0);
+        let mut problem = IsolatedSystem::new(self, ct, climb);
+        let out = settings.newton.solve(&mut problem, &x0);
+        if out.stop != StopReason::Converged {
+            return None;
+        }
+        let theta = out.x[self.grid().len()];
+        let state = problem.state(&out.x).ok()?;
+        self.isolated_result(theta, climb, &state, out.iterations, (state.ct - ct).abs())
+            .ok()
+    }
+
+    /// [`RotorModel::trim_isolated`] by the trim solver of the settings
+    /// (Broyden by default) over full station solves.
+    fn trim_isolated_broyden<S: TrimSolver<T>>(
+        &self,
+        ct: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<IsolatedSolution<T>, SolveError> {
+        let mut problem = IsolatedTrim {
+            rotor: self,
+            ct,
+            climb,
+            station: settings.station,
+            state: RotorInflow::unloaded(self.grid().len(), climb),
+        };
+        let x0 = [collective_guess(
+            self.polar_at(self.grid().len() * 3 / 4),
+            self.solidity(),
+            ct,
+            climb,
+        )];
+        let out = settings.trim.solve(&mut problem, &x0);
+        if out.stop != StopReason::Converged {
+            return Err(SolveError::TrimNotConverged {
+                problem: "isolated rotor",
+                reason: out.stop,
+                iterations: out.iterations,
+                evaluations: out.evaluations,
+                residual_norm: out.residual_norm.to_f64(),
+                tolerance: settings.trim.tolerance().max(problem.noise_floor()).to_f64(),
+            });
+        }
+        let theta = out.x[0];
+        let mut state = problem.state;
+        isolated_pass(self, theta, climb, &settings.station, &mut state);
+        self.isolated_result(theta, climb, &state, out.iterations, (state.ct - ct).abs())
+    }
+}

@@ -1,0 +1,25 @@
+//! The drivers: what a user asks of a rotor or a pair, each built on the
+//! formulations ([`crate::formulation`]). The isolated rotor at a
+//! collective or trimmed to a thrust; a coaxial point at collectives or
+//! trimmed (eq. 22); sweeps over separation; the fallback policy between
+//! the monolithic Newton solve and the paper's nested solve, written once
+//! ([`CoaxialMethod`]); cold and warm starts; the reference rotors and the
+//! loss factors (eqs. 25-27); settings and results.
+
+mod fallback;
+mod isolated;
+mod point;
+mod reference;
+pub mod results;
+pub mod settings;
+mod starts;
+mod sweep;
+
+pub use reference::{induced_power_ratio, interference_factor};
+pub use results::{
+    CoaxialSolution, CoaxialTrim, IsolatedSolution, LossFactors, ReferenceRotors, RotorPerformance, Sections,
+    SolvedBy, Sweep, SweepFailure, TrimReport, coaxial_figure_of_merit_eq23, coaxial_figure_of_merit_eq24,
+    figure_of_merit, finite_value, positive_ratio,
+};
+pub use settings::{CoaxialMethod, SolverSettings};
+pub use starts::collective_guess;

@@ -1,0 +1,414 @@
+//! One coaxial point: solved at prescribed collectives, or trimmed to
+//! torque balance (or a thrust ratio) and total thrust (eq. 22, SPEC §9) by
+//! the monolithic Newton solve or the paper's nested solve, as the
+//! fallback policy chooses ([`by_method`]).
+
+use super::fallback::by_method;
+use super::results::{
+    CoaxialSolution, CoaxialTrim, ReferenceRotors, RotorPerformance, Sections, SolvedBy, TrimReport,
+    coaxial_figure_of_merit_eq23, coaxial_figure_of_merit_eq24, finite_value,
+};
+use super::settings::SolverSettings;
+use super::starts::TrimStart;
+use crate::checks::{check_climb, check_collective, check_separation, check_thrust};
+use crate::error::{InputError, SolveError};
+use crate::formulation::TrimTarget;
+use crate::formulation::monolithic::{MonolithicResidual, MonolithicWorkspace};
+use crate::formulation::nested::{CouplingReport, NestedTrim};
+use crate::inflow::CoaxialState;
+use crate::models::CoaxialRotor;
+use crate::traits::{
+    CoaxialCoupling, Polar, Real, Residual, StopReason, TipLoss, TrimOutcome, TrimSolver, WakeContraction,
+};
+use std::cell::Cell;
+
+/// Rejects a separation or climb ratio outside the model.
+pub(super) fn check_point<T: Real>(z_over_d: T, climb: T) -> Result<(), InputError> {
+    check_separation(z_over_d)?;
+    check_climb(climb)
+}
+
+/// A trimmed point's target, required thrust, separation and climb ratio.
+type PointSpec<T> = (TrimTarget<T>, T, T, T);
+
+impl<T, P, L, W, C> CoaxialRotor<T, P, L, W, C>
+where
+    T: Real,
+    P: Polar<T> + Clone,
+    L: TipLoss<T> + Clone,
+    W: WakeContraction<T>,
+    C: CoaxialCoupling<T>,
+{
+    /// Trims the pair to torque balance and total thrust C_T,req at Z/d and
+    /// climb ratio λ_c (SPEC §9), starting from the isolated rotors trimmed
+    /// to C_T,req/2.
+    pub fn trim<S: TrimSolver<T>>(
+        &self,
+        ct_required: T,
+        z_over_d: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<CoaxialTrim<T>, SolveError> {
+        self.trim_to(TrimTarget::TorqueBalance, ct_required, z_over_d, climb, settings)
+    }
+
+    /// [`CoaxialRotor::trim`] to another first trim equation (a thrust ratio
+    /// instead of torque balance).
+    pub fn trim_to<S: TrimSolver<T>>(
+        &self,
+        target: TrimTarget<T>,
+        ct_required: T,
+        z_over_d: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<CoaxialTrim<T>, SolveError> {
+        target.check()?;
+        check_thrust(ct_required)?;
+        check_point(z_over_d, climb)?;
+        let reference = self.reference_rotors(ct_required, climb, settings)?;
+        self.trim_point(
+            target,
+            ct_required,
+            z_over_d,
+            climb,
+            None,
+            &reference,
+            settings,
+            &Cell::default(),
+        )
+        .map(|(t, _)| t)
+    }
+
+    /// The pair at prescribed collectives (no trim), reported like a trimmed
+    /// point: `ct_required` is the total thrust achieved and the loss
+    /// factors use reference rotors at that thrust.
+    pub fn at_collectives<S: TrimSolver<T>>(
+        &self,
+        collectives: [T; 2],
+        z_over_d: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<CoaxialTrim<T>, SolveError> {
+        let (solution, solved_by) = self.solve_at_collectives_by(collectives, z_over_d, climb, settings)?;
+        let ct = solution.upper.ct + solution.lower.ct;
+        let reference = self.reference_rotors(ct, climb, settings)?;
+        let losses = Self::loss_factors(ct, &solution, &reference);
+        let trim = TrimReport {
+            solved_by,
+            iterations: 0,
+            evaluations: 1,
+            residual_norm: T::zero(),
+            residual_history: Vec::new(),
+            coupling_sweeps: solution.coupling.sweeps,
+            coupling_history: Vec::new(),
+        };
+        Ok(CoaxialTrim {
+            ct_required: ct,
+            solution,
+            losses,
+            reference,
+            trim,
+        })
+    }
+
+    /// The pair at prescribed collectives (radians), from a cold start.
+    pub fn solve_at_collectives<S>(
+        &self,
+        collectives: [T; 2],
+        z_over_d: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<CoaxialSolution<T>, SolveError> {
+        self.solve_at_collectives_by(collectives, z_over_d, climb, settings)
+            .map(|(s, _)| s)
+    }
+
+    /// [`Self::solve_at_collectives`], saying which solve produced it.
+    fn solve_at_collectives_by<S>(
+        &self,
+        collectives: [T; 2],
+        z_over_d: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<(CoaxialSolution<T>, SolvedBy), SolveError> {
+        check_collective("collective_upper", collectives[0])?;
+        check_collective("collective_lower", collectives[1])?;
+        check_point(z_over_d, climb)?;
+        let nested = || {
+            let mut state = self.unloaded_state(climb);
+            let report = self.couple(
+                collectives,
+                z_over_d,
+                climb,
+                &settings.coupling,
+                &settings.station,
+                &mut state,
+                None,
+            )?;
+            Self::finite(self.solution(z_over_d, climb, collectives, &state, report))
+        };
+        let newton = || -> Result<CoaxialSolution<T>, SolveError> {
+            let mut problem = MonolithicResidual::at_collectives(self, collectives, z_over_d, climb);
+            let x0 = self.isolated_start(collectives, climb, settings, &problem, None)?;
+            let out = Self::run_newton(&mut problem, &x0, settings)?;
+            let state = Self::monolithic_state(&mut problem, &out.x)?;
+            Self::finite(self.solution(z_over_d, climb, collectives, &state, Self::no_sweeps()))
+        };
+        by_method(settings.method, nested, newton)
+    }
+
+    /// One trimmed point by the method the settings ask for
+    /// ([`by_method`]): a warm start (from the previous point of a sweep) is
+    /// tried first, then a cold one.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn trim_point<S: TrimSolver<T>>(
+        &self,
+        target: TrimTarget<T>,
+        ct_required: T,
+        z_over_d: T,
+        climb: T,
+        warm: Option<([T; 2], &CoaxialState<T>)>,
+        reference: &ReferenceRotors<T>,
+        settings: &SolverSettings<T, S>,
+        workspace: &Cell<MonolithicWorkspace<T>>,
+    ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
+        type Attempt<'s, T> =
+            &'s dyn for<'w> Fn(TrimStart<'w, T>) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError>;
+        let warm_then_cold = |attempt: Attempt<'_, T>| match warm {
+            Some((x, s)) => attempt(TrimStart::Warm(x, s)).or_else(|_| attempt(TrimStart::Cold)),
+            None => attempt(TrimStart::Cold),
+        };
+        let point = (target, ct_required, z_over_d, climb);
+        let nested = || warm_then_cold(&|start| self.trim_nested(point, start, reference, settings));
+        let newton =
+            || warm_then_cold(&|start| self.trim_newton(point, start, reference, settings, workspace));
+        let ((mut trim, state), solved_by) = by_method(settings.method, nested, newton)?;
+        trim.trim.solved_by = solved_by;
+        Ok((trim, state))
+    }
+
+    /// The monolithic Newton trim of one point.
+    fn trim_newton<S: TrimSolver<T>>(
+        &self,
+        (target, ct_required, z_over_d, climb): PointSpec<T>,
+        start: TrimStart<'_, T>,
+        reference: &ReferenceRotors<T>,
+        settings: &SolverSettings<T, S>,
+        workspace: &Cell<MonolithicWorkspace<T>>,
+    ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
+        let mut problem = MonolithicResidual::trimmed(self, target, ct_required, z_over_d, climb)
+            .with_workspace(workspace.take());
+        let result = self.trim_newton_in(
+            &mut problem,
+            (ct_required, z_over_d, climb),
+            start,
+            reference,
+            settings,
+        );
+        workspace.set(problem.into_workspace());
+        result
+    }
+
+    /// [`Self::trim_newton`] on its residual.
+    fn trim_newton_in<S: TrimSolver<T>>(
+        &self,
+        problem: &mut MonolithicResidual<'_, T, P, L, W, C>,
+        (ct_required, z_over_d, climb): (T, T, T),
+        start: TrimStart<'_, T>,
+        reference: &ReferenceRotors<T>,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
+        let x0 = match start {
+            TrimStart::Warm(x, s) => problem.unknowns(s, x),
+            TrimStart::Cold => match self.doubled_start(reference) {
+                Some(x) => x,
+                None => {
+                    let x = self.cold_collectives(ct_required, climb, reference, settings)?;
+                    let known = Some(&reference.inflow_half_thrust[..]);
+                    self.isolated_start(x, climb, settings, &*problem, known)?
+                }
+            },
+        };
+        let out = Self::run_newton(problem, &x0, settings)?;
+        let collectives = problem.collectives(&out.x);
+        let state = Self::monolithic_state(problem, &out.x)?;
+        let solution = Self::finite(self.solution(z_over_d, climb, collectives, &state, Self::no_sweeps()))?;
+        let trim = TrimReport {
+            solved_by: SolvedBy::Newton,
+            iterations: out.iterations,
+            evaluations: out.evaluations,
+            residual_norm: out.residual_norm,
+            residual_history: out.history,
+            coupling_sweeps: 0,
+            coupling_history: Vec::new(),
+        };
+        Ok((Self::trimmed(ct_required, solution, reference, trim), state))
+    }
+
+    /// The nested trim of one point: the coupling iteration inside the
+    /// trim solver (SPEC §8-9).
+    fn trim_nested<S: TrimSolver<T>>(
+        &self,
+        (target, ct_required, z_over_d, climb): PointSpec<T>,
+        start: TrimStart<'_, T>,
+        reference: &ReferenceRotors<T>,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
+        let (x0, state) = match start {
+            TrimStart::Warm(x, s) => (x, s.clone()),
+            TrimStart::Cold => (
+                self.cold_collectives(ct_required, climb, reference, settings)?,
+                self.unloaded_state(climb),
+            ),
+        };
+        let mut problem = NestedTrim {
+            rotor: self,
+            target,
+            ct_required,
+            z_over_d,
+            climb,
+            coupling: settings.coupling,
+            station: settings.station,
+            good: state.clone(),
+            state,
+            history: Vec::new(),
+            sweeps: 0,
+            last_error: None,
+        };
+        let out = settings.trim.solve(&mut problem, &x0);
+        if out.stop != StopReason::Converged {
+            if let (StopReason::StartFailed(_), Some(e)) = (&out.stop, problem.last_error.take()) {
+                return Err(e);
+            }
+            return Err(SolveError::TrimNotConverged {
+                problem: "coaxial",
+                reason: out.stop,
+                iterations: out.iterations,
+                evaluations: out.evaluations,
+                residual_norm: out.residual_norm.to_f64(),
+                tolerance: settings.trim.tolerance().max(problem.noise_floor()).to_f64(),
+            });
+        }
+        let collectives = [out.x[0], out.x[1]];
+        let mut state = problem.good;
+        let mut history = problem.history;
+        let report = self.couple(
+            collectives,
+            z_over_d,
+            climb,
+            &settings.coupling,
+            &settings.station,
+            &mut state,
+            Some(&mut history),
+        )?;
+        let sweeps = problem.sweeps + report.sweeps;
+        let solution = Self::finite(self.solution(z_over_d, climb, collectives, &state, report))?;
+        let trim = TrimReport {
+            solved_by: SolvedBy::Nested,
+            iterations: out.iterations,
+            evaluations: out.evaluations,
+            residual_norm: out.residual_norm,
+            residual_history: out.history,
+            coupling_sweeps: sweeps,
+            coupling_history: history,
+        };
+        Ok((Self::trimmed(ct_required, solution, reference, trim), state))
+    }
+
+    pub(super) fn solution(
+        &self,
+        z_over_d: T,
+        climb: T,
+        collectives: [T; 2],
+        state: &CoaxialState<T>,
+        coupling: CouplingReport<T>,
+    ) -> CoaxialSolution<T> {
+        let (u, l) = (&state.upper, &state.lower);
+        let ku = state.contraction;
+        CoaxialSolution {
+            z_over_d,
+            climb_ratio: climb,
+            upper: RotorPerformance::from_inflow(u, collectives[0]),
+            lower: RotorPerformance::from_inflow(l, collectives[1]),
+            ku,
+            kl: self.far_wake_contraction() / ku,
+            thrust_ratio: if u.ct != T::zero() {
+                finite_value(l.ct / u.ct)
+            } else {
+                None
+            },
+            fm_coax_eq23: coaxial_figure_of_merit_eq23(u.ct, l.ct, u.cp(), l.cp()),
+            fm_coax_eq24: coaxial_figure_of_merit_eq24(u.ct, l.ct, u.cp(), l.cp()),
+            upper_sections: Sections::from_inflow(self.upper.grid(), u),
+            lower_sections: Sections::from_inflow(self.lower.grid(), l),
+            coupling,
+        }
+    }
+
+    /// The last guard before an `Ok`: every number finite.
+    fn finite(solution: CoaxialSolution<T>) -> Result<CoaxialSolution<T>, SolveError> {
+        if solution.is_finite() {
+            Ok(solution)
+        } else {
+            Err(SolveError::NonFinite {
+                what: "a coaxial output".into(),
+                sweeps: solution.coupling.sweeps,
+            })
+        }
+    }
+
+    /// The coupling report of a monolithic solve: no sweeps.
+    fn no_sweeps() -> CouplingReport<T> {
+        CouplingReport {
+            sweeps: 0,
+            delta_ct: T::zero(),
+            delta_cp: T::zero(),
+        }
+    }
+
+    /// Newton on the monolithic system; an error unless it converged.
+    fn run_newton<S, R: Residual<T>>(
+        problem: &mut R,
+        x0: &[T],
+        settings: &SolverSettings<T, S>,
+    ) -> Result<TrimOutcome<T>, SolveError> {
+        let out = settings.newton.solve(problem, x0);
+        if out.stop != StopReason::Converged {
+            return Err(SolveError::TrimNotConverged {
+                problem: "coaxial monolithic Newton",
+                reason: out.stop,
+                iterations: out.iterations,
+                evaluations: out.evaluations,
+                residual_norm: out.residual_norm.to_f64(),
+                tolerance: settings.newton.tolerance.max(problem.noise_floor()).to_f64(),
+            });
+        }
+        Ok(out)
+    }
+
+    fn monolithic_state(
+        problem: &mut MonolithicResidual<'_, T, P, L, W, C>,
+        x: &[T],
+    ) -> Result<CoaxialState<T>, SolveError> {
+        problem.state(x).map_err(|e| SolveError::NonFinite {
+            what: e.reason,
+            sweeps: 0,
+        })
+    }
+
+    /// A trimmed point with its loss factors.
+    pub(super) fn trimmed(
+        ct_required: T,
+        solution: CoaxialSolution<T>,
+        reference: &ReferenceRotors<T>,
+        trim: TrimReport<T>,
+    ) -> CoaxialTrim<T> {
+        CoaxialTrim {
+            ct_required,
+            losses: Self::loss_factors(ct_required, &solution, reference),
+            solution,
+            reference: reference.clone(),
+            trim,
+        }
+    }
+}

@@ -1,0 +1,83 @@
+//! The isolated reference rotors of every coaxial point (SPEC §10) and the
+//! loss and interference factors against them (eqs. 26-27).
+
+use super::results::{CoaxialSolution, LossFactors, ReferenceRotors, positive_ratio};
+use super::settings::SolverSettings;
+use crate::checks::{check_climb, check_thrust};
+use crate::error::SolveError;
+use crate::models::CoaxialRotor;
+use crate::traits::{CoaxialCoupling, Polar, Real, TipLoss, TrimSolver, WakeContraction};
+
+/// The induced-power ratio of eq. 27, K_u/l = P_i,u/l / P_i,single (the
+/// paper's second meaning of K_u).
+pub fn induced_power_ratio<T: Real>(cp_induced: T, cp_induced_single: T) -> Option<T> {
+    positive_ratio(cp_induced, cp_induced_single)
+}
+
+/// The rotor-on-rotor interference factor of eq. 26,
+/// κ_u/l = K_u/l (C_T,req/2)^{3/2} / C_T,u/l^{3/2}; `None` without a ratio or
+/// a positive thrust.
+pub fn interference_factor<T: Real>(induced_power_ratio: Option<T>, ct_required: T, ct: T) -> Option<T> {
+    let half_ct = (T::constant(0.5) * ct_required).pow_three_halves();
+    if ct > T::zero() {
+        induced_power_ratio.and_then(|r| positive_ratio(r * half_ct, ct.pow_three_halves()))
+    } else {
+        None
+    }
+}
+
+impl<T, P, L, W, C> CoaxialRotor<T, P, L, W, C>
+where
+    T: Real,
+    P: Polar<T> + Clone,
+    L: TipLoss<T> + Clone,
+    W: WakeContraction<T>,
+    C: CoaxialCoupling<T>,
+{
+    /// The isolated reference rotors of SPEC §10 at C_T,req and climb λ_c.
+    pub fn reference_rotors<S: TrimSolver<T>>(
+        &self,
+        ct_required: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<ReferenceRotors<T>, SolveError> {
+        check_thrust(ct_required)?;
+        check_climb(climb)?;
+        let half = T::constant(0.5);
+        let single = self.upper.trim_isolated(half * ct_required, climb, settings)?;
+        let doubled = self
+            .upper
+            .with_blades(2 * self.upper.geometry().blades())?
+            .trim_isolated(ct_required, climb, settings)?;
+        Ok(ReferenceRotors {
+            cp_induced_double_blades: doubled.performance.cp_induced,
+            cp_induced_half_thrust: single.performance.cp_induced,
+            fm_half_thrust: single.performance.fm,
+            collective_half_thrust_deg: single.performance.collective_deg,
+            inflow_half_thrust: single.sections.inflow,
+            collective_double_blades_deg: doubled.performance.collective_deg,
+            inflow_double_blades: doubled.sections.inflow,
+        })
+    }
+
+    /// Loss and interference factors (SPEC §10, eqs. 26-27); eq. 25's
+    /// single-rotor factor κ cancels in eq. 26 and is not formed.
+    pub(super) fn loss_factors(
+        ct_required: T,
+        sol: &CoaxialSolution<T>,
+        reference: &ReferenceRotors<T>,
+    ) -> LossFactors<T> {
+        let pi_coax = sol.upper.cp_induced + sol.lower.cp_induced;
+        let pi_single = reference.cp_induced_half_thrust;
+        let ratio_u = induced_power_ratio(sol.upper.cp_induced, pi_single);
+        let ratio_l = induced_power_ratio(sol.lower.cp_induced, pi_single);
+        LossFactors {
+            kappa_sep: positive_ratio(pi_coax, reference.cp_induced_double_blades),
+            kappa_int: positive_ratio(pi_coax, T::constant(2.0) * pi_single),
+            induced_power_ratio_upper: ratio_u,
+            induced_power_ratio_lower: ratio_l,
+            kappa_upper: interference_factor(ratio_u, ct_required, sol.upper.ct),
+            kappa_lower: interference_factor(ratio_l, ct_required, sol.lower.ct),
+        }
+    }
+}
