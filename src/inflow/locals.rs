@@ -4,6 +4,7 @@
 //! slopes in each station's λ and in θ_0. The monolithic formulations
 //! (coaxial and isolated) are built on them.
 
+use crate::inflow::element::{BladeSums, element_scales};
 use crate::inflow::station::{StationResidual, angle_of_attack};
 use crate::inflow::{RotorInflow, ThrustPower};
 use crate::models::{RotorModel, StationGrid};
@@ -60,9 +61,8 @@ pub(crate) fn rotor_locals<T, P, L>(
     ] {
         v.resize(n, T::zero());
     }
-    let half = T::constant(0.5);
-    let (mut ct, mut dct, mut cpi, mut cp0, mut dcp) =
-        (T::zero(), T::zero(), T::zero(), T::zero(), T::zero());
+    let mut sums = BladeSums::zero();
+    let (mut dct, mut dcp) = (T::zero(), T::zero());
     // Every per-station slice cut to n, so that the loop's index checks
     // fold into these.
     let (radii, solidity, scale) = (&g.r[..n], &g.solidity[..n], &g.pitch_scale[..n]);
@@ -78,9 +78,8 @@ pub(crate) fn rotor_locals<T, P, L>(
         let (cd, cd1) = (polar.cd(alpha), polar.cd_slope(alpha));
         // q = ½σ c_l r², ∂α/∂λ = −1/r, ∂α/∂θ = pitch_scale; the profile
         // power ½σ c_d r³ dr.
-        let lift_scale = half * sigma * r; // ∂q/∂c_l = lift_scale r
-        let q_scale = lift_scale * r;
-        let profile_scale = q_scale * r * g.dr;
+        let scales = element_scales(sigma, r, g.dr);
+        let (lift_scale, q_scale, profile_scale) = (scales.lift, scales.loading, scales.profile);
         let q = q_scale * cl;
         let dq_dl = -lift_scale * cl1;
         let dq_dt = q_scale * cl1 * pitch_scale;
@@ -101,16 +100,14 @@ pub(crate) fn rotor_locals<T, P, L>(
         alpha_out[k] = alpha;
         roots_out[k] = true;
         dcp_out[k] = (q + lam * dq_dl) * g.dr + dprofile_dl;
-        ct += q * g.dr;
+        sums.add(lam, q, profile, g.dr);
         dct += dq_dt * g.dr;
-        cpi += lam * q * g.dr;
-        cp0 += profile;
         dcp += lam * dq_dt * g.dr + dprofile_dt;
     }
-    out.ct = ct;
+    out.ct = sums.ct;
     out.dct_dtheta = dct;
-    out.cp_induced = cpi;
-    out.cp_profile = cp0;
+    out.cp_induced = sums.cp_induced;
+    out.cp_profile = sums.cp_profile;
     out.dcp_dtheta = dcp;
 }
 

@@ -6,6 +6,7 @@
 //! samples the other rotor at the contracted radius.
 
 mod coupling;
+mod element;
 mod locals;
 mod pair;
 mod paper;

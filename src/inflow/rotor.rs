@@ -1,6 +1,7 @@
 //! One rotor's stations solved for given coefficients, and the integrated
 //! thrust and power (SPEC §3).
 
+use super::element::{BladeSums, element_scales};
 use super::station::{StationIteration, StationTolerance, angle_of_attack, station_tip_loss};
 use crate::models::{SectionPolars, StationGrid};
 use crate::traits::{Polar, Real, StationCoefficients, TipLoss};
@@ -89,7 +90,8 @@ impl<T: Real> RotorInflow<T> {
 
 /// Solves every station of one rotor at collective θ_0, with the momentum
 /// coefficients that `coefficients(i, λ_i,previous)` gives, and integrates
-/// dC_T = ½ σ c_l r² dr and dC_P = λ dC_T + ½ σ c_d r³ dr (SPEC §3).
+/// dC_T = ½ σ c_l r² dr and dC_P = λ dC_T + ½ σ c_d r³ dr (SPEC §3) by the
+/// blade-element sums every formulation shares.
 /// Stations are warm-started from
 /// the inflow already in `state`.
 pub fn solve_rotor_stations<T, P, L, C>(
@@ -106,8 +108,7 @@ pub fn solve_rotor_stations<T, P, L, C>(
     L: TipLoss<T>,
     C: FnMut(usize, T) -> StationCoefficients<T>,
 {
-    let half = T::constant(0.5);
-    let (mut ct, mut cpi, mut cp0) = (T::zero(), T::zero(), T::zero());
+    let mut sums = BladeSums::zero();
     let (mut no_root, mut unconverged) = (0, 0);
     // Stations in groups of LANES, their fixed-point iterations in
     // lockstep: each station's iteration is one long dependent chain (tip
@@ -146,13 +147,11 @@ pub fn solve_rotor_stations<T, P, L, C>(
         }
         for (lane, (s, _, it)) in group.iter().flatten().enumerate() {
             let i = first + lane;
-            let (r, polar, sol) = (s.r, polars.at(i), it.solution());
-            let alpha = angle_of_attack(s.pitch, sol.inflow, r);
-            let q = half * s.solidity * polar.cl(alpha) * r * r;
-            let dct = q * grid.dr;
-            ct += dct;
-            cpi += sol.inflow * dct;
-            cp0 += half * s.solidity * polar.cd(alpha) * r * r * r * grid.dr;
+            let (polar, sol) = (polars.at(i), it.solution());
+            let alpha = angle_of_attack(s.pitch, sol.inflow, s.r);
+            let scales = element_scales(s.solidity, s.r, grid.dr);
+            let q = scales.loading * polar.cl(alpha);
+            sums.add(sol.inflow, q, scales.profile * polar.cd(alpha), grid.dr);
             state.inflow[i] = sol.inflow;
             state.tip_loss[i] = sol.tip_loss;
             state.loading[i] = q;
@@ -162,9 +161,9 @@ pub fn solve_rotor_stations<T, P, L, C>(
             unconverged += usize::from(!sol.converged);
         }
     }
-    state.ct = ct;
-    state.cp_induced = cpi;
-    state.cp_profile = cp0;
+    state.ct = sums.ct;
+    state.cp_induced = sums.cp_induced;
+    state.cp_profile = sums.cp_profile;
     state.stations_without_root = no_root;
     state.stations_unconverged = unconverged;
 }

@@ -1,6 +1,7 @@
 //! One blade station: the momentum equation λ = D + P √(E + T(λ)/F) with the
 //! blade-element loading T(λ) and the tip-loss factor F(λ) (SPEC §3-6).
 
+use crate::inflow::element::element_scales;
 use crate::models::StationSetup;
 use crate::traits::{Polar, Real, StationCoefficients, TipLoss};
 
@@ -50,7 +51,8 @@ pub fn angle_of_attack<T: Real>(pitch: T, inflow: T, r: T) -> T {
 
 /// Blade-element loading T = dC_T/(r dr) = ½ σ c_l(α) r (SPEC §3, §6).
 pub fn blade_element_loading<T: Real, P: Polar<T>>(polar: &P, s: &StationSetup<T>, inflow: T) -> T {
-    T::constant(0.5) * s.solidity * polar.cl(angle_of_attack(s.pitch, inflow, s.r)) * s.r
+    let lift = element_scales(s.solidity, s.r, T::zero()).lift;
+    lift * polar.cl(angle_of_attack(s.pitch, inflow, s.r))
 }
 
 /// Residual of the momentum equation in x = λ − D ≥ 0:
