@@ -116,8 +116,8 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
             self.column.resize(n, T::zero());
         }
         for i in 0..n {
-            let (r, fi) = (g.r[i], loc.tip[i]);
-            let s = station_residual(x[i], &c, loc.q[i], r, fi);
+            let (r, tip) = (g.r[i], loc.tip[i]);
+            let s = station_residual(x[i], &c, loc.q[i], r, tip);
             f[i] = s.value;
             loc.has_root[i] = !(s.radicand < T::zero());
             if linearize {

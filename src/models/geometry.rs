@@ -219,13 +219,6 @@ impl<T: Real> RotorGeometry<T> {
         Self::new(spec)
     }
 
-    /// The same rotor with another station count.
-    pub fn with_stations(&self, stations: usize) -> Result<Self, InputError> {
-        let mut spec = self.spec.clone();
-        spec.stations = stations;
-        Self::new(spec)
-    }
-
     /// Chord c(r)/R, the law extended beyond the blade where needed.
     pub fn chord_at(&self, r: T) -> T {
         match &self.spec.chord {
