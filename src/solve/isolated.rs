@@ -53,7 +53,10 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         self.isolated_result(collective, climb, &state, 0, T::zero())
     }
 
-    /// The isolated rotor trimmed to thrust `ct` at climb ratio λ_c.
+    /// The isolated rotor trimmed to thrust `ct` at climb ratio λ_c: by
+    /// Newton on the bordered system, and by the trim solver of the settings
+    /// where Newton does not converge; with [`CoaxialMethod::Nested`] (the
+    /// paper's method) by the trim solver alone.
     pub fn trim_isolated<S: TrimSolver<T>>(
         &self,
         ct: T,
@@ -67,7 +70,7 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         {
             return Ok(solution);
         }
-        self.trim_isolated_broyden(ct, climb, settings)
+        self.trim_isolated_by_solver(ct, climb, settings)
     }
 
     /// [`RotorModel::trim_isolated`] by Newton on the bordered diagonal
@@ -105,7 +108,7 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
 
     /// [`RotorModel::trim_isolated`] by the trim solver of the settings
     /// (Broyden by default) over full station solves.
-    fn trim_isolated_broyden<S: TrimSolver<T>>(
+    fn trim_isolated_by_solver<S: TrimSolver<T>>(
         &self,
         ct: T,
         climb: T,

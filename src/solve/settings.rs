@@ -37,7 +37,11 @@ pub struct SolverSettings<T, S = Broyden<T>> {
     pub station: StationTolerance<T>,
     /// The rotor-to-rotor coupling iteration.
     pub coupling: CouplingTolerance<T>,
-    /// The trim solver (isolated and coaxial trims).
+    /// The trim solver of the paper's nested solve (isolated and coaxial
+    /// trims). It does every trim with [`CoaxialMethod::Nested`]
+    /// ([`SolverSettings::nested`]) and the first attempt with
+    /// [`CoaxialMethod::NestedThenNewton`]; with the default
+    /// [`CoaxialMethod::NewtonThenNested`] it runs only where Newton fails.
     pub trim: S,
     /// The monolithic Newton solver of the coaxial pair.
     pub newton: Newton<T>,
