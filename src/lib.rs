@@ -4,7 +4,7 @@
 //! all coaxial rotors: the iterative coaxial BEMT of the paper in
 //! `shared/paper/` (upper and lower inflow solved together, eqs. 17-19; a
 //! Landgrebe wake contraction, eqs. 20-21; a Broyden trim to torque balance
-//! and thrust, eq. 22), as `SPEC.md` fixes it.
+//! and thrust, eq. 22), with the conventions docs/MODEL.md states.
 //!
 //! The physics is generic over [`Real`] (f32, f64, dual numbers) and built
 //! from plug-in traits ([`traits`]): polar, tip loss, wake contraction,

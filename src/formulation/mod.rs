@@ -4,8 +4,8 @@
 //! and the collectives for Newton's method ([`monolithic`]), and the
 //! isolated rotor's two counterparts ([`isolated`]). All are built from the
 //! same station equation, blade-element sums and pair map ([`crate::inflow`]),
-//! and both coaxial formulations share the trim equations of eq. 22
-//! ([`TrimTarget::residual`]).
+//! and both coaxial formulations share the trim residual whose Jacobian is
+//! eq. 22 ([`TrimTarget::residual`]; the paper's trim step 1).
 
 pub mod isolated;
 pub mod monolithic;
@@ -21,17 +21,17 @@ use crate::traits::Real;
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum TrimTarget<T> {
-    /// C_Qu = C_Ql: the paper's torque balance (eq. 22).
+    /// C_Qu = C_Ql: the paper's torque balance (trim step 1).
     TorqueBalance,
     /// C_Tu = ratio · C_Tl: a prescribed upper-to-lower thrust ratio.
     ThrustRatio(T),
 }
 
 impl<T: Real> TrimTarget<T> {
-    /// The trim equations (eq. 22): F_1 = C_Pu − C_Pl (or C_Tu − ratio C_Tl),
-    /// F_2 = C_Tu + C_Tl − C_T,req. Both are linear in the rotors' C_T and
-    /// C_P, so the same function gives the Jacobian's trim rows from their
-    /// derivatives, with `ct_required` = 0.
+    /// The trim residual (the paper's trim step 1, whose Jacobian is eq. 22):
+    /// F_1 = C_Pu − C_Pl (or C_Tu − ratio C_Tl), F_2 = C_Tu + C_Tl − C_T,req.
+    /// Both are linear in the rotors' C_T and C_P, so the same function gives
+    /// the Jacobian's trim rows from their derivatives, with `ct_required` = 0.
     pub fn residual(&self, ct_required: T, upper: ThrustPower<T>, lower: ThrustPower<T>) -> [T; 2] {
         let first = match self {
             Self::TorqueBalance => upper.cp - lower.cp,

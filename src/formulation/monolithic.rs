@@ -282,7 +282,7 @@ where
         self.upper_residuals(&map, lam_u, lam_l, &mut f[..nu]);
         self.lower_residuals(&map, lam_u, lam_l, &mut f[nu..nu + nl]);
         self.contraction_at = Some(k);
-        // The trim equations (eq. 22).
+        // The trim residual (trim step 1).
         if let Some((target, ct_required)) = self.trim {
             let (up, lo) = (&self.upper, &self.lower);
             let [first, thrust] = target.residual(ct_required, up.thrust_power(), lo.thrust_power());
@@ -461,7 +461,8 @@ where
         }
     }
 
-    /// The trim rows: eq. 22's residual ([`TrimTarget::residual`]) applied
+    /// The trim rows (eq. 22's Jacobian): the trim residual
+    /// ([`TrimTarget::residual`]) applied
     /// to the derivatives of each rotor's C_T and C_P, with C_T,req = 0
     /// (the equations are linear in them).
     fn linearize_trim(&self, target: TrimTarget<T>, lin: &mut StructuredJacobian<T>) {

@@ -2,8 +2,9 @@
 //! solves the upper rotor (eq. 18), updates K_u from its thrust
 //! (eqs. 20-21), then solves the lower rotor (eq. 19), sweep after sweep,
 //! each rotor seeing the other's latest stations through the pair map;
-//! and the trim problem of eq. 22 with one coupling iteration per
-//! evaluation, for any trim solver ([`NestedTrim`]).
+//! and the trim problem (the paper's trim step 1; eq. 22 is its Jacobian)
+//! with one coupling iteration per evaluation, for any trim solver
+//! ([`NestedTrim`]).
 
 use super::TrimTarget;
 use crate::checks::collectives_in_range;
@@ -213,7 +214,7 @@ where
     }
 }
 
-/// The paper's trim problem (SPEC §9): the residual of eq. 22 at the
+/// The paper's trim problem (SPEC §9): the trim residual (step 1) at the
 /// collectives x = [θ_u, θ_l], each evaluation a coupling iteration from
 /// the last one's state.
 pub(crate) struct NestedTrim<'a, T: Real, P, L, W, C> {

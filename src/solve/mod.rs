@@ -1,7 +1,7 @@
 //! The drivers: what a user asks of a rotor or a pair, each built on the
 //! formulations ([`crate::formulation`]). The isolated rotor at a
 //! collective or trimmed to a thrust; a coaxial point at collectives or
-//! trimmed (eq. 22); sweeps over separation; the fallback policy between
+//! trimmed (trim step 1, eq. 22); sweeps over separation; the fallback policy between
 //! the monolithic Newton solve and the paper's nested solve, written once
 //! ([`CoaxialMethod`]); cold and warm starts; the reference rotors and the
 //! loss factors (eqs. 25-27); settings and results.

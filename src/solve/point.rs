@@ -1,5 +1,5 @@
 //! One coaxial point: solved at prescribed collectives, or trimmed to
-//! torque balance (or a thrust ratio) and total thrust (eq. 22, SPEC §9) by
+//! torque balance (or a thrust ratio) and total thrust (trim step 1, SPEC §9) by
 //! the monolithic Newton solve or the paper's nested solve, as the
 //! fallback policy chooses ([`by_method`]).
 
