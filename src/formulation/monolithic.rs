@@ -363,9 +363,9 @@ where
         // ∂K_u/∂x: through C_Tu (every upper λ and θ_u) and the twist.
         let (up, gu) = (&self.upper, self.rotor.upper.grid());
         for i in 0..nu {
-            lin.dk_dinflow[i] = k.dthrust * up.dct_dinflow(i, gu);
+            lin.rank_one_right[i] = k.dthrust * up.dct_dinflow(i, gu);
         }
-        lin.dk_dtheta = k.dthrust * up.dct_dtheta + k.dtheta;
+        lin.rank_one_right_border = k.dthrust * up.dct_dtheta + k.dtheta;
         self.linearize_upper(&k, lam_l, &mut lin);
         self.linearize_lower(&k, lam_u, &mut lin);
         if let Some((target, _)) = self.trim {
@@ -387,7 +387,7 @@ where
             // Own inflow: directly, through T/F, and as the own induced input.
             let (dl, dt) = up.own_slopes(i, r, s);
             lin.diag[i] = T::one() + s.along(&d.own_induced) + dl;
-            lin.theta[i][0] = dt;
+            lin.border_columns[i][0] = dt;
             // The lower rotor's data at r_l.
             let (a_load, a_inflow, a_tip) = (
                 s.along(&d.lower_loading),
@@ -400,9 +400,9 @@ where
                 let mut v = a_inflow * wj + a_tip * wj * lo.dtip_dinflow[j];
                 if at.sample.in_span {
                     v += a_load_rl * wj * lo.dq_dinflow[j];
-                    lin.theta[i][1] += a_load_rl * wj * lo.dq_dtheta[j];
+                    lin.border_columns[i][1] += a_load_rl * wj * lo.dq_dtheta[j];
                 }
-                lin.neighbours[i][slot] = (nu + j, v);
+                lin.off_block[i][slot] = (nu + j, v);
             }
             // K_u: directly and through r_l = K_u r.
             let dq_at = if at.sample.in_span {
@@ -411,7 +411,7 @@ where
                 T::zero()
             };
             let dload_dr = (dq_at - at.sample.loading_density * inv_rl) * inv_rl;
-            lin.dr_dk[i] = s.along(&d.contraction)
+            lin.rank_one_left[i] = s.along(&d.contraction)
                 + r * (a_load * dload_dr + a_inflow * w.slope(lam_l) + a_tip * w.slope(&lo.tip));
         }
     }
@@ -430,7 +430,7 @@ where
             let d = self.rotor.coupling.lower_station_partials(&at.sample.input);
             let (dl, dt) = lo.own_slopes(j, r, s);
             lin.diag[row] = T::one() + dl;
-            lin.theta[row][1] = dt;
+            lin.border_columns[row][1] = dt;
             let mut g_k = s.along(&d.contraction);
             if at.sample.input.inside_upper_wake {
                 let (a_load, a_ind, a_tip) = (
@@ -444,9 +444,9 @@ where
                     let mut v = a_ind * wm + a_tip * wm * up.dtip_dinflow[m];
                     if at.sample.in_span {
                         v += a_load_ru * wm * up.dq_dinflow[m];
-                        lin.theta[row][0] += a_load_ru * wm * up.dq_dtheta[m];
+                        lin.border_columns[row][0] += a_load_ru * wm * up.dq_dtheta[m];
                     }
-                    lin.neighbours[row][slot] = (m, v);
+                    lin.off_block[row][slot] = (m, v);
                 }
                 let dq_at = if at.sample.in_span {
                     w.slope(&up.q)
@@ -457,7 +457,7 @@ where
                 let dru_dk = -r_u * inv_k; // ∂(r/K_u)/∂K_u
                 g_k += dru_dk * (a_load * dload_dr + a_ind * w.slope(lam_u) + a_tip * w.slope(&up.tip));
             }
-            lin.dr_dk[row] = g_k;
+            lin.rank_one_left[row] = g_k;
         }
     }
 
@@ -478,21 +478,21 @@ where
                 ct: up.dq_dinflow[i] * gu.dr,
                 cp: up.dcp_dinflow[i],
             };
-            [lin.trim_inflow[0][i], lin.trim_inflow[1][i]] = row(d, zero);
+            [lin.border_rows[0][i], lin.border_rows[1][i]] = row(d, zero);
         }
         for j in 0..lo.q.len() {
             let d = ThrustPower {
                 ct: lo.dq_dinflow[j] * gl.dr,
                 cp: lo.dcp_dinflow[j],
             };
-            [lin.trim_inflow[0][nu + j], lin.trim_inflow[1][nu + j]] = row(zero, d);
+            [lin.border_rows[0][nu + j], lin.border_rows[1][nu + j]] = row(zero, d);
         }
         let by_theta = |l: &RotorLocals<T>| ThrustPower {
             ct: l.dct_dtheta,
             cp: l.dcp_dtheta,
         };
         let (du, dl) = (row(by_theta(up), zero), row(zero, by_theta(lo)));
-        lin.trim_theta = [[du[0], dl[0]], [du[1], dl[1]]];
+        lin.corner = [[du[0], dl[0]], [du[1], dl[1]]];
     }
 
     /// The coupling state at `x` (inflow, tip loss, loading, α, roots and

@@ -1,43 +1,54 @@
-//! The structured linear solve of the monolithic Newton systems: a matrix
-//! over two blocks of unknowns, diagonal within each block with up to two
-//! entries a row into the other block, plus a rank-one term in every row,
-//! optionally bordered by two columns and two dense rows. Its step costs
-//! O(N b²) for a band half-width b instead of a dense O(N³) factorisation.
-//! It knows nothing of rotors: the formulation fills the entries.
+//! A structured linear solve: a square matrix over two blocks of unknowns,
+//! diagonal within each block with up to two entries a row into the other
+//! block, plus a rank-one term u vᵀ, optionally bordered by two columns,
+//! two dense rows and their 2 × 2 corner. Its step costs O(N b²) for a
+//! band half-width b instead of a dense O(N³) factorisation.
 //!
-//! The physics that gives this structure (docs/MODEL.md): each station's
-//! momentum residual depends on its own inflow, on the two stations of the
-//! other rotor that the pair map interpolates between, on K_u (a function
-//! of the upper rotor's thrust, hence of every upper inflow: the rank-one
-//! term) and on the collectives; the trim equations are dense.
+//! The solver knows only the matrix; the monolithic formulation
+//! (`formulation::monolithic`) fills its entries.
 
 use crate::traits::Real;
 
-/// The Jacobian of the monolithic system in the structure the physics
-/// gives it: over the station inflows it is diagonal within each rotor
-/// plus two interpolation neighbours in the other rotor (S), plus the
-/// rank-one term that K_u(C_Tu) puts in every row (∂R/∂K_u times
-/// ∂K_u/∂x); then two collective columns and two dense trim rows.
+/// The matrix, with the unknowns ordered as the first block
+/// (`first_size` of them), the second block (`second_size`) and, when
+/// `bordered`, the two bordering unknowns:
+///
+/// ```text
+/// J = [ D + E + u vᵀ   C + u (v_b, 0) ]
+///     [ B              Z              ]
+/// ```
+///
+/// D diagonal, E up to two entries a row in the other block, C the two
+/// bordering columns, u and v the rank-one term's left and right vectors
+/// (v_b the right vector's entry in the first bordering column), B the two
+/// bordering rows and Z the corner. Without the border, J = D + E + u vᵀ.
 #[derive(Debug, Clone)]
 pub(crate) struct StructuredJacobian<T> {
-    pub(crate) nu: usize,
-    pub(crate) nl: usize,
-    pub(crate) trimmed: bool,
-    /// ∂R_k/∂λ_k.
+    /// Unknowns in the first block.
+    pub(crate) first_size: usize,
+    /// Unknowns in the second block.
+    pub(crate) second_size: usize,
+    /// Whether the two bordering columns and rows are present.
+    pub(crate) bordered: bool,
+    /// D, the diagonal over both blocks.
     pub(crate) diag: Vec<T>,
-    /// Up to two (column, ∂R_k/∂λ_column) entries in the other rotor.
-    pub(crate) neighbours: Vec<[(usize, T); 2]>,
-    /// ∂R_k/∂θ_u, ∂R_k/∂θ_l, not counting the K_u term.
-    pub(crate) theta: Vec<[T; 2]>,
-    /// ∂R_k/∂K_u.
-    pub(crate) dr_dk: Vec<T>,
-    /// ∂K_u/∂λ (zero for the lower rotor's inflows).
-    pub(crate) dk_dinflow: Vec<T>,
-    /// ∂K_u/∂θ_u.
-    pub(crate) dk_dtheta: T,
-    /// The trim rows over the inflows and over the collectives.
-    pub(crate) trim_inflow: [Vec<T>; 2],
-    pub(crate) trim_theta: [[T; 2]; 2],
+    /// E: up to two (column, value) entries a row in the other block (an
+    /// unused slot holds the value zero).
+    pub(crate) off_block: Vec<[(usize, T); 2]>,
+    /// C: each block row's entries in the two bordering columns, not
+    /// counting the rank-one term.
+    pub(crate) border_columns: Vec<[T; 2]>,
+    /// u, the rank-one term's left vector (over the block rows).
+    pub(crate) rank_one_left: Vec<T>,
+    /// v, the rank-one term's right vector over the block columns.
+    pub(crate) rank_one_right: Vec<T>,
+    /// v_b, the right vector's entry in the first bordering column (its
+    /// entry in the second is zero).
+    pub(crate) rank_one_right_border: T,
+    /// B, the two bordering rows over the block columns.
+    pub(crate) border_rows: [Vec<T>; 2],
+    /// Z, the bordering rows' entries in the bordering columns.
+    pub(crate) corner: [[T; 2]; 2],
     /// Work space of [`StructuredJacobian::step`], kept between steps.
     scratch: StepScratch<T>,
 }
@@ -72,113 +83,121 @@ impl<T: Real> Default for StructuredJacobian<T> {
     fn default() -> Self {
         let z = T::zero();
         Self {
-            nu: 0,
-            nl: 0,
-            trimmed: false,
+            first_size: 0,
+            second_size: 0,
+            bordered: false,
             diag: Vec::new(),
-            neighbours: Vec::new(),
-            theta: Vec::new(),
-            dr_dk: Vec::new(),
-            dk_dinflow: Vec::new(),
-            dk_dtheta: z,
-            trim_inflow: [Vec::new(), Vec::new()],
-            trim_theta: [[z, z], [z, z]],
+            off_block: Vec::new(),
+            border_columns: Vec::new(),
+            rank_one_left: Vec::new(),
+            rank_one_right: Vec::new(),
+            rank_one_right_border: z,
+            border_rows: [Vec::new(), Vec::new()],
+            corner: [[z, z], [z, z]],
             scratch: StepScratch::default(),
         }
     }
 }
 
 impl<T: Real> StructuredJacobian<T> {
-    /// Zeroes every entry for a system of `nu` + `nl` stations.
-    pub(crate) fn reset(&mut self, nu: usize, nl: usize, trimmed: bool) {
-        let (n, z) = (nu + nl, T::zero());
-        self.nu = nu;
-        self.nl = nl;
-        self.trimmed = trimmed;
-        for v in [&mut self.diag, &mut self.dr_dk, &mut self.dk_dinflow] {
-            v.clear();
-            v.resize(n, z);
+    /// Zeroes every entry for blocks of `first_size` and `second_size`
+    /// unknowns, with or without the border.
+    pub(crate) fn reset(&mut self, first_size: usize, second_size: usize, bordered: bool) {
+        let (m, z) = (first_size + second_size, T::zero());
+        self.first_size = first_size;
+        self.second_size = second_size;
+        self.bordered = bordered;
+        for vector in [&mut self.diag, &mut self.rank_one_left, &mut self.rank_one_right] {
+            vector.clear();
+            vector.resize(m, z);
         }
-        self.neighbours.clear();
-        self.neighbours.resize(n, [(0, z), (0, z)]);
-        self.theta.clear();
-        self.theta.resize(n, [z, z]);
-        for v in &mut self.trim_inflow {
-            v.clear();
-            v.resize(n, z);
+        self.off_block.clear();
+        self.off_block.resize(m, [(0, z), (0, z)]);
+        self.border_columns.clear();
+        self.border_columns.resize(m, [z, z]);
+        for row in &mut self.border_rows {
+            row.clear();
+            row.resize(m, z);
         }
-        self.dk_dtheta = z;
-        self.trim_theta = [[z, z], [z, z]];
+        self.rank_one_right_border = z;
+        self.corner = [[z, z], [z, z]];
     }
 
+    /// Unknowns in both blocks: the rows and columns before the border.
+    fn block_dim(&self) -> usize {
+        self.first_size + self.second_size
+    }
+
+    /// Rows (and columns) of the whole matrix.
     pub(crate) fn dim(&self) -> usize {
-        self.nu + self.nl + if self.trimmed { 2 } else { 0 }
+        self.block_dim() + if self.bordered { 2 } else { 0 }
     }
 
-    /// The dense Jacobian, row-major.
+    /// The dense matrix, row-major.
     pub(crate) fn expand(&self, jac: &mut [T]) {
-        let (m, n) = (self.nu + self.nl, self.dim());
+        let (m, n) = (self.block_dim(), self.dim());
         jac.iter_mut().for_each(|v| *v = T::zero());
-        for k in 0..m {
-            let row = &mut jac[k * n..(k + 1) * n];
-            row[k] += self.diag[k];
-            for (c, v) in self.neighbours[k] {
+        for i in 0..m {
+            let row = &mut jac[i * n..(i + 1) * n];
+            row[i] += self.diag[i];
+            for (c, v) in self.off_block[i] {
                 row[c] += v;
             }
-            for (c, d) in self.dk_dinflow.iter().enumerate() {
-                row[c] += self.dr_dk[k] * *d;
+            for (c, right) in self.rank_one_right.iter().enumerate() {
+                row[c] += self.rank_one_left[i] * *right;
             }
-            if self.trimmed {
-                row[m] += self.theta[k][0] + self.dr_dk[k] * self.dk_dtheta;
-                row[m + 1] += self.theta[k][1];
+            if self.bordered {
+                row[m] += self.border_columns[i][0] + self.rank_one_left[i] * self.rank_one_right_border;
+                row[m + 1] += self.border_columns[i][1];
             }
         }
-        if self.trimmed {
+        if self.bordered {
             for t in 0..2 {
                 let row = &mut jac[(m + t) * n..(m + t + 1) * n];
-                row[..m].copy_from_slice(&self.trim_inflow[t]);
-                row[m] = self.trim_theta[t][0];
-                row[m + 1] = self.trim_theta[t][1];
+                row[..m].copy_from_slice(&self.border_rows[t]);
+                row[m] = self.corner[t][0];
+                row[m + 1] = self.corner[t][1];
             }
         }
     }
 
-    /// J·v, from the structure.
-    pub(crate) fn apply(&self, v: &[T], out: &mut [T]) {
-        let m = self.nu + self.nl;
-        let dk = (0..m).fold(T::zero(), |a, c| a + self.dk_dinflow[c] * v[c])
-            + if self.trimmed {
-                self.dk_dtheta * v[m]
+    /// J·x, from the structure.
+    pub(crate) fn apply(&self, x: &[T], out: &mut [T]) {
+        let m = self.block_dim();
+        let right_x = (0..m).fold(T::zero(), |a, c| a + self.rank_one_right[c] * x[c])
+            + if self.bordered {
+                self.rank_one_right_border * x[m]
             } else {
                 T::zero()
             };
-        for k in 0..m {
-            let mut acc = self.diag[k] * v[k] + self.dr_dk[k] * dk;
-            for (c, w) in self.neighbours[k] {
-                acc += w * v[c];
+        for i in 0..m {
+            let mut acc = self.diag[i] * x[i] + self.rank_one_left[i] * right_x;
+            for (c, w) in self.off_block[i] {
+                acc += w * x[c];
             }
-            if self.trimmed {
-                acc += self.theta[k][0] * v[m] + self.theta[k][1] * v[m + 1];
+            if self.bordered {
+                acc += self.border_columns[i][0] * x[m] + self.border_columns[i][1] * x[m + 1];
             }
-            out[k] = acc;
+            out[i] = acc;
         }
-        if self.trimmed {
+        if self.bordered {
             for t in 0..2 {
-                out[m + t] = (0..m).fold(T::zero(), |a, c| a + self.trim_inflow[t][c] * v[c])
-                    + self.trim_theta[t][0] * v[m]
-                    + self.trim_theta[t][1] * v[m + 1];
+                out[m + t] = (0..m).fold(T::zero(), |a, c| a + self.border_rows[t][c] * x[c])
+                    + self.corner[t][0] * x[m]
+                    + self.corner[t][1] * x[m + 1];
             }
         }
     }
 
-    /// The Newton step −J⁻¹f by the structure: S = [[D_u, E_ul], [E_lu,
-    /// D_l]] (D diagonal, E two entries a row) is solved through its Schur
-    /// complement on the lower rotor, M = D_l − E_lu D_u⁻¹ E_ul, a band
-    /// matrix factored without pivoting; the K_u rank-one term and the
-    /// collectives are eliminated through a 3 × 3 system (Woodbury). O(N b²)
-    /// for a band half-width b (about 2 for equal grids). `None` when a
-    /// pivot vanishes or the band is wide; the caller then factors J densely.
-    /// The step into `out`, in the kept work space; false when refused.
+    /// The step −J⁻¹f into `out`, by the structure: the block part S =
+    /// [[D₁, E₁₂], [E₂₁, D₂]] is solved through its Schur complement on
+    /// the second block, M = D₂ − E₂₁ D₁⁻¹ E₁₂, a band matrix factored
+    /// without pivoting; the rank-one term and the bordering columns are
+    /// eliminated through a 3 × 3 system (1 × 1 without the border;
+    /// Woodbury). O(N b²) for a band half-width b. The factors stay in the
+    /// work space for [`StructuredJacobian::chord_step`]. False when the
+    /// band is wider than 16, a pivot vanishes or the step is not finite;
+    /// the caller then factors J densely.
     pub(crate) fn step(&mut self, f: &[T], out: &mut [T]) -> bool {
         let mut scratch = std::mem::take(&mut self.scratch);
         let ok = self.factor_in(&mut scratch).is_some() && self.substitute_in(f, out, &mut scratch).is_some();
@@ -187,7 +206,7 @@ impl<T: Real> StructuredJacobian<T> {
     }
 
     /// The step −J⁻¹f with the factors that the last [`StructuredJacobian::step`]
-    /// left (J as linearized then): the chord (simplified Newton) step.
+    /// left (J as it was then): the chord (simplified Newton) step.
     pub(crate) fn chord_step(&mut self, f: &[T], out: &mut [T]) -> bool {
         let mut scratch = std::mem::take(&mut self.scratch);
         let ok = self.substitute_in(f, out, &mut scratch).is_some();
@@ -195,20 +214,21 @@ impl<T: Real> StructuredJacobian<T> {
         ok
     }
 
-    /// The factors of [`StructuredJacobian::step`]: D_u⁻¹ and the LU of the
+    /// The factors of [`StructuredJacobian::step`]: D₁⁻¹ and the LU of the
     /// Schur band M, into the work space.
     fn factor_in(&self, sc: &mut StepScratch<T>) -> Option<()> {
-        let (nu, nl) = (self.nu, self.nl);
-        // M's band: lower row j couples to lower k through upper neighbours.
+        let (first, second) = (self.first_size, self.second_size);
+        // M's band: second-block row j couples to second-block columns
+        // through the first-block columns of its entries in E.
         let mut half = 0usize;
-        for j in 0..nl {
-            for (c, w) in self.neighbours[nu + j] {
+        for j in 0..second {
+            for (c, w) in self.off_block[first + j] {
                 if w == T::zero() {
                     continue;
                 }
-                for (k, v) in self.neighbours[c] {
+                for (column, v) in self.off_block[c] {
                     if v != T::zero() {
-                        half = half.max((k - nu).abs_diff(j));
+                        half = half.max((column - first).abs_diff(j));
                     }
                 }
             }
@@ -218,24 +238,24 @@ impl<T: Real> StructuredJacobian<T> {
         }
         let inv_d = &mut sc.inv_d;
         inv_d.clear();
-        for d in &self.diag[..nu] {
+        for d in &self.diag[..first] {
             if !(d.abs() > T::zero()) {
                 return None;
             }
             inv_d.push(T::one() / *d);
         }
         let width = 2 * half + 1;
-        let band = &mut sc.band; // band[j][half + k − j]
+        let band = &mut sc.band; // band[j][half + col − j]
         band.clear();
-        band.resize(nl * width, T::zero());
-        for j in 0..nl {
-            band[j * width + half] += self.diag[nu + j];
-            for (c, w) in self.neighbours[nu + j] {
+        band.resize(second * width, T::zero());
+        for j in 0..second {
+            band[j * width + half] += self.diag[first + j];
+            for (c, w) in self.off_block[first + j] {
                 if w == T::zero() {
                     continue;
                 }
-                for (k, v) in self.neighbours[c] {
-                    let col = k - nu;
+                for (column, v) in self.off_block[c] {
+                    let col = column - first;
                     band[j * width + (half + col) - j] -= w * v * inv_d[c];
                 }
             }
@@ -244,17 +264,17 @@ impl<T: Real> StructuredJacobian<T> {
         let scale = band.iter().fold(T::zero(), |a, v| a.max(v.abs()));
         let inv_pivot = &mut sc.inv_pivot;
         inv_pivot.clear();
-        for p in 0..nl {
+        for p in 0..second {
             let pivot = band[p * width + half];
             if !(pivot.abs() > T::constant(1e-10) * scale) {
                 return None;
             }
             let ip = T::one() / pivot;
             inv_pivot.push(ip);
-            for i in p + 1..(p + half + 1).min(nl) {
+            for i in p + 1..(p + half + 1).min(second) {
                 let l = band[i * width + half + p - i] * ip;
                 band[i * width + half + p - i] = l;
-                for c in p + 1..(p + half + 1).min(nl) {
+                for c in p + 1..(p + half + 1).min(second) {
                     let u = band[p * width + half + c - p];
                     band[i * width + half + c - i] -= l * u;
                 }
@@ -266,10 +286,29 @@ impl<T: Real> StructuredJacobian<T> {
 
     /// The substitutions of [`StructuredJacobian::step`] with the factors in
     /// the work space, for the right-hand side `f`.
-    #[allow(clippy::needless_range_loop)] // lanes index rows of y pairwise
     fn substitute_in(&self, f: &[T], out: &mut [T], sc: &mut StepScratch<T>) -> Option<()> {
-        let (nu, nl) = (self.nu, self.nl);
-        let m = nu + nl;
+        let m = self.block_dim();
+        // S⁻¹ for all right-hand sides at once: f, u and (bordered) the two
+        // bordering columns C, as the four lanes of y (zero border lanes
+        // without the border; fixed width so the loops vectorize).
+        sc.y.clear();
+        sc.y.extend((0..m).map(|i| {
+            let border = self.border_columns[i];
+            [f[i], self.rank_one_left[i], border[0], border[1]]
+        }));
+        self.solve_blocks_in(sc);
+        let sums = self.lane_sums(&sc.y);
+        let (order, mut sys) = self.small_system(&sums, f);
+        let small = solve_small(order, &mut sys)?;
+        self.assemble_step(&sc.y, &small, out);
+        out.iter().all(|v| v.is_finite()).then_some(())
+    }
+
+    /// S⁻¹ applied to the four lanes of the work space's y in place, with
+    /// the factors of [`StructuredJacobian::factor_in`].
+    fn solve_blocks_in(&self, sc: &mut StepScratch<T>) {
+        let (first, second) = (self.first_size, self.second_size);
+        let m = first + second;
         let StepScratch {
             half,
             inv_d,
@@ -280,146 +319,167 @@ impl<T: Real> StructuredJacobian<T> {
         } = sc;
         let half = *half;
         let width = 2 * half + 1;
-        // S⁻¹ for all right-hand sides at once: F, ∂R/∂K_u and (trimmed)
-        // the two collective columns, as the four lanes of y (zero
-        // collective lanes when not trimmed; fixed width so the loops
-        // vectorize).
-        y.clear();
-        y.extend((0..m).map(|i| [f[i], self.dr_dk[i], self.theta[i][0], self.theta[i][1]]));
-        // Row updates y_j −= a y_c on all four lanes.
-        fn axpy<T: Real>(y: &mut [[T; 4]], j: usize, a: T, c: usize) {
-            let yc = y[c];
-            for (v, u) in y[j].iter_mut().zip(yc) {
-                *v -= a * u;
-            }
-        }
-        fn scale_row<T: Real>(row: &mut [T; 4], a: T) {
-            for v in row.iter_mut() {
-                *v *= a;
-            }
-        }
-        // Lower right-hand side of the Schur system: b_l − E_lu D_u⁻¹ b_u.
-        for j in nu..m {
-            for (c, w) in self.neighbours[j] {
+        // Second-block right-hand side of the Schur system: b₂ − E₂₁ D₁⁻¹ b₁.
+        for j in first..m {
+            for (c, w) in self.off_block[j] {
                 axpy(y, j, w * inv_d[c], c);
             }
         }
-        for i in 0..nl {
+        // M⁻¹ on the second block: forward substitution with L, then
+        // backward with U and the inverse pivots.
+        for i in 0..second {
             for p in i.saturating_sub(half)..i {
-                axpy(y, nu + i, band[i * width + half + p - i], nu + p);
+                axpy(y, first + i, band[i * width + half + p - i], first + p);
             }
         }
-        for i in (0..nl).rev() {
-            for c in i + 1..(i + half + 1).min(nl) {
-                axpy(y, nu + i, band[i * width + half + c - i], nu + c);
+        for i in (0..second).rev() {
+            for c in i + 1..(i + half + 1).min(second) {
+                axpy(y, first + i, band[i * width + half + c - i], first + c);
             }
-            scale_row(&mut y[nu + i], inv_pivot[i]);
+            scale_row(&mut y[first + i], inv_pivot[i]);
         }
-        for i in 0..nu {
-            for (c, w) in self.neighbours[i] {
+        // The first block: D₁⁻¹ (b₁ − E₁₂ y₂).
+        for i in 0..first {
+            for (c, w) in self.off_block[i] {
                 axpy(y, i, w, c);
             }
             scale_row(&mut y[i], inv_d[i]);
         }
-        // Lane sums Σ_i u_i y_i[lane] for u = ∂K_u/∂λ and the two trim
-        // rows, in one pass.
+    }
+
+    /// The lane sums Σ_i w_i y_i[lane] for w = v and the two bordering rows
+    /// B, in one pass: [v·y, B₀·y, B₁·y].
+    fn lane_sums(&self, y: &[[T; 4]]) -> [[T; 4]; 3] {
         let mut sums = [[T::zero(); 4]; 3];
         for (i, yi) in y.iter().enumerate() {
-            let us = [self.dk_dinflow[i], self.trim_inflow[0][i], self.trim_inflow[1][i]];
-            for (acc, u) in sums.iter_mut().zip(us) {
+            let weights = [
+                self.rank_one_right[i],
+                self.border_rows[0][i],
+                self.border_rows[1][i],
+            ];
+            for (acc, weight) in sums.iter_mut().zip(weights) {
                 for (a, v) in acc.iter_mut().zip(yi) {
-                    *a += u * *v;
+                    *a += weight * *v;
                 }
             }
         }
+        sums
+    }
+
+    /// The small system of [`StructuredJacobian::step`], as its order (3
+    /// with the border, else 1) and its augmented matrix, row-major. Its
+    /// unknowns are s = v·Δx + v_b Δx_b0 (the rank-one term's scale), then
+    /// the bordering unknowns Δx_b0, Δx_b1. With a = S⁻¹f (lane 0), b =
+    /// S⁻¹u (lane 1) and S⁻¹C_t (lanes 2, 3), the block unknowns are Δx =
+    /// −a − b s − Σ_t S⁻¹C_t Δx_bt, and
+    ///   (1 + v·b) s + Σ_t (v·S⁻¹C_t − v_bt) Δx_bt = −v·a
+    ///   (B_r·b) s + Σ_t (B_r·S⁻¹C_t − Z_rt) Δx_bt = f_r − B_r·a
+    /// for the bordering rows r (f_r their entries of f, v_b1 = 0).
+    fn small_system(&self, sums: &[[T; 4]; 3], f: &[T]) -> (usize, Vec<T>) {
+        let m = self.block_dim();
         let dot = |row: usize, lane: usize| sums[row][lane];
-        // Unknowns of the small system: s = ∂K_u/∂x · Δx, then Δθ_u, Δθ_l.
-        // With a = S⁻¹F (lane 0), b = S⁻¹ ∂R/∂K_u (lane 1) and C_t the
-        // collective columns (lanes 2, 3): Δλ = −a − b s − Σ C_t Δθ_t, and
-        //   (1 + v·b) s + Σ (v·C_t − v_θ,t) Δθ_t = −v·a
-        //   (T_r·b) s + Σ (T_r·C_t − T_θ,rt) Δθ_t = f_r − T_r·a.
-        let k = if self.trimmed { 3 } else { 1 };
-        let mut sys = vec![T::zero(); k * (k + 1)];
+        let order = if self.bordered { 3 } else { 1 };
+        let mut sys = vec![T::zero(); order * (order + 1)];
         sys[0] = T::one() + dot(0, 1);
-        sys[k] = -dot(0, 0);
-        if self.trimmed {
-            let vth = [self.dk_dtheta, T::zero()];
+        sys[order] = -dot(0, 0);
+        if self.bordered {
+            let right_border = [self.rank_one_right_border, T::zero()];
             for t in 0..2 {
-                sys[1 + t] = dot(0, 2 + t) - vth[t];
+                sys[1 + t] = dot(0, 2 + t) - right_border[t];
             }
             for r in 0..2 {
-                let row = (1 + r) * (k + 1);
+                let row = (1 + r) * (order + 1);
                 sys[row] = dot(1 + r, 1);
                 for t in 0..2 {
-                    sys[row + 1 + t] = dot(1 + r, 2 + t) - self.trim_theta[r][t];
+                    sys[row + 1 + t] = dot(1 + r, 2 + t) - self.corner[r][t];
                 }
-                sys[row + k] = f[m + r] - dot(1 + r, 0);
+                sys[row + order] = f[m + r] - dot(1 + r, 0);
             }
         }
-        let small = solve_small(k, &mut sys)?;
-        let step = out;
-        for (d, yi) in step.iter_mut().zip(y.iter()) {
-            *d = -yi[0] - yi[1] * small[0];
-            if self.trimmed {
-                *d -= yi[2] * small[1] + yi[3] * small[2];
+        (order, sys)
+    }
+
+    /// The step from the lanes y and the small system's solution: Δx =
+    /// −a − b s − Σ_t S⁻¹C_t Δx_bt over the blocks, then (bordered) the
+    /// bordering unknowns.
+    fn assemble_step(&self, y: &[[T; 4]], small: &[T], out: &mut [T]) {
+        let m = self.block_dim();
+        for (dx, yi) in out.iter_mut().zip(y.iter()) {
+            *dx = -yi[0] - yi[1] * small[0];
+            if self.bordered {
+                *dx -= yi[2] * small[1] + yi[3] * small[2];
             }
         }
-        if self.trimmed {
-            step[m] = small[1];
-            step[m + 1] = small[2];
+        if self.bordered {
+            out[m] = small[1];
+            out[m + 1] = small[2];
         }
-        step.iter().all(|x| x.is_finite()).then_some(())
     }
 
     /// Whether `step` solves J·step = −f to rounding: ‖J·step + f‖ ≤
     /// 1e-9 ‖f‖ (+ a floor at ε/1000).
     pub(crate) fn solves(&mut self, step: &[T], f: &[T]) -> bool {
-        let mut r = std::mem::take(&mut self.scratch.check);
-        r.clear();
-        r.resize(f.len(), T::zero());
-        self.apply(step, &mut r);
-        r.iter_mut().zip(f.iter()).for_each(|(a, b)| *a += *b);
-        let norm = |v: &[T]| v.iter().fold(T::zero(), |a, x| a + *x * *x).sqrt();
-        let ok = norm(&r) <= T::constant(1e-9) * norm(f) + T::epsilon() * T::constant(1e-3);
-        self.scratch.check = r;
+        let mut residual = std::mem::take(&mut self.scratch.check);
+        residual.clear();
+        residual.resize(f.len(), T::zero());
+        self.apply(step, &mut residual);
+        residual.iter_mut().zip(f.iter()).for_each(|(ri, fi)| *ri += *fi);
+        let norm = |vector: &[T]| vector.iter().fold(T::zero(), |a, v| a + *v * *v).sqrt();
+        let ok = norm(&residual) <= T::constant(1e-9) * norm(f) + T::epsilon() * T::constant(1e-3);
+        self.scratch.check = residual;
         ok
     }
 }
 
-/// Gaussian elimination with partial pivoting on a k × (k + 1) augmented
-/// system (k ≤ 3); `None` when singular.
-fn solve_small<T: Real>(k: usize, a: &mut [T]) -> Option<Vec<T>> {
-    let w = k + 1;
-    for p in 0..k {
-        let best = (p..k).max_by(|&i, &j| {
-            a[i * w + p]
+/// Row update y_j −= factor · y_c on all four lanes.
+fn axpy<T: Real>(y: &mut [[T; 4]], j: usize, factor: T, c: usize) {
+    let yc = y[c];
+    for (target, source) in y[j].iter_mut().zip(yc) {
+        *target -= factor * source;
+    }
+}
+
+/// Scales the four lanes of a row by `factor`.
+fn scale_row<T: Real>(row: &mut [T; 4], factor: T) {
+    for v in row.iter_mut() {
+        *v *= factor;
+    }
+}
+
+/// Gaussian elimination with partial pivoting on an `order` × (`order` +
+/// 1) augmented system (`order` ≤ 3), row-major; `None` when singular.
+fn solve_small<T: Real>(order: usize, aug: &mut [T]) -> Option<Vec<T>> {
+    let width = order + 1;
+    for p in 0..order {
+        let best = (p..order).max_by(|&i, &j| {
+            aug[i * width + p]
                 .abs()
-                .partial_cmp(&a[j * w + p].abs())
+                .partial_cmp(&aug[j * width + p].abs())
                 .unwrap_or(std::cmp::Ordering::Equal)
         })?;
-        if !(a[best * w + p].abs() > T::zero()) {
+        if !(aug[best * width + p].abs() > T::zero()) {
             return None;
         }
-        for c in 0..w {
-            a.swap(p * w + c, best * w + c);
+        for c in 0..width {
+            aug.swap(p * width + c, best * width + c);
         }
-        for i in p + 1..k {
-            let l = a[i * w + p] / a[p * w + p];
-            for c in p..w {
-                let u = a[p * w + c];
-                a[i * w + c] -= l * u;
+        for i in p + 1..order {
+            let l = aug[i * width + p] / aug[p * width + p];
+            for c in p..width {
+                let u = aug[p * width + c];
+                aug[i * width + c] -= l * u;
             }
         }
     }
-    let mut x = vec![T::zero(); k];
-    for i in (0..k).rev() {
-        let mut v = a[i * w + k];
-        for c in i + 1..k {
-            v -= a[i * w + c] * x[c];
+    let mut solution = vec![T::zero(); order];
+    for i in (0..order).rev() {
+        let mut v = aug[i * width + order];
+        for c in i + 1..order {
+            v -= aug[i * width + c] * solution[c];
         }
-        x[i] = v / a[i * w + i];
+        solution[i] = v / aug[i * width + i];
     }
-    Some(x)
+    Some(solution)
 }
 
 /// Rounding of the station sums of a system of `n` unknowns: 256 ε √n
