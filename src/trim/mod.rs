@@ -56,17 +56,47 @@ pub(crate) fn all_finite<T: Real>(v: &[T]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
+/// The problem with a count of its evaluations.
 struct Counter<'a, T: Real, R: Residual<T>> {
     problem: &'a mut R,
     evaluations: usize,
     _t: std::marker::PhantomData<T>,
 }
 
-impl<T: Real, R: Residual<T>> Counter<'_, T, R> {
+impl<'a, T: Real, R: Residual<T>> Counter<'a, T, R> {
+    fn new(problem: &'a mut R) -> Self {
+        Self {
+            problem,
+            evaluations: 0,
+            _t: std::marker::PhantomData,
+        }
+    }
+
     /// Evaluates F; a failure or a non-finite F counts as no value.
     fn eval(&mut self, x: &[T], f: &mut [T]) -> bool {
         self.evaluations += 1;
         self.problem.evaluate(x, f).is_ok() && all_finite(f)
+    }
+}
+
+/// A solver's outcome at the point x with residual f.
+fn outcome<T: Real>(
+    x: Vec<T>,
+    f: Vec<T>,
+    iterations: usize,
+    evaluations: usize,
+    history: Vec<T>,
+    stop: StopReason,
+) -> TrimOutcome<T> {
+    let residual_norm = norm2(&f);
+    TrimOutcome {
+        x,
+        residual: f,
+        residual_norm,
+        iterations,
+        evaluations,
+        history,
+        stop,
     }
 }
 
@@ -124,6 +154,46 @@ impl<T: Real> Broyden<T> {
         }
         all_finite(inverse)
     }
+
+    /// Steps 4 and 9: the step −A⁻¹F, scaled down to at most max_step in
+    /// any one unknown.
+    fn limited_step(&self, inverse: &[T], f: &[T], step: &mut [T]) {
+        let n = f.len();
+        for i in 0..n {
+            step[i] = -(0..n).fold(T::zero(), |a, k| a + inverse[i * n + k] * f[k]);
+        }
+        let biggest = step.iter().fold(T::zero(), |a, v| a.max(v.abs()));
+        if biggest > self.max_step {
+            let shrink = self.max_step / biggest;
+            step.iter_mut().for_each(|v| *v *= shrink);
+        }
+    }
+
+    /// Backtracking from x (residual norm `norm`) along `step`: t = 1,
+    /// halved up to max_backtracks times, until F evaluates at x + t step
+    /// and ‖F‖₂ falls below (1 − 1e-4 t) `norm`. The accepted point and
+    /// its residual are left in `trial` and `f_trial`; false when none is.
+    fn backtrack<R: Residual<T>>(
+        &self,
+        c: &mut Counter<'_, T, R>,
+        x: &[T],
+        norm: T,
+        step: &[T],
+        trial: &mut [T],
+        f_trial: &mut [T],
+    ) -> bool {
+        let mut t = T::one();
+        for _ in 0..=self.max_backtracks {
+            for i in 0..x.len() {
+                trial[i] = x[i] + t * step[i];
+            }
+            if c.eval(trial, f_trial) && norm2(f_trial) < (T::one() - T::constant(1e-4) * t) * norm {
+                return true;
+            }
+            t *= T::constant(0.5);
+        }
+        false
+    }
 }
 
 impl<T: Real> TrimSolver<T> for Broyden<T> {
@@ -133,45 +203,16 @@ impl<T: Real> TrimSolver<T> for Broyden<T> {
 
     fn solve<R: Residual<T>>(&self, problem: &mut R, x0: &[T]) -> TrimOutcome<T> {
         let n = problem.dim();
-        let mut c = Counter {
-            problem,
-            evaluations: 0,
-            _t: std::marker::PhantomData,
-        };
+        let mut c = Counter::new(problem);
         let mut x = x0.to_vec();
         let mut f = vec![T::zero(); n];
-        let outcome = |x: Vec<T>, f: Vec<T>, it, ev, history: Vec<T>, stop| {
-            let residual_norm = norm2(&f);
-            TrimOutcome {
-                x,
-                residual: f,
-                residual_norm,
-                iterations: it,
-                evaluations: ev,
-                history,
-                stop,
-            }
-        };
         if !all_finite(&x) {
-            return outcome(
-                x,
-                f,
-                0,
-                0,
-                vec![],
-                StopReason::StartFailed("non-finite start".into()),
-            );
+            let stop = StopReason::StartFailed("non-finite start".into());
+            return outcome(x, f, 0, 0, vec![], stop);
         }
         if !c.eval(&x, &mut f) {
-            let ev = c.evaluations;
-            return outcome(
-                x,
-                f,
-                0,
-                ev,
-                vec![],
-                StopReason::StartFailed("the residual could not be evaluated at the start".into()),
-            );
+            let stop = StopReason::StartFailed("the residual could not be evaluated at the start".into());
+            return outcome(x, f, 0, c.evaluations, vec![], stop);
         }
         let tolerance = self.tolerance.max(c.problem.noise_floor());
         let mut norm = norm2(&f);
@@ -181,82 +222,53 @@ impl<T: Real> TrimSolver<T> for Broyden<T> {
         }
         let mut inverse = vec![T::zero(); n * n];
         if !self.finite_difference_inverse(&mut c, &x, &f, &mut inverse) {
-            let ev = c.evaluations;
-            return outcome(x, f, 0, ev, history, StopReason::SingularJacobian);
+            return outcome(x, f, 0, c.evaluations, history, StopReason::SingularJacobian);
         }
+        // Whether `inverse` is a finite-difference one from the current x.
         let mut fresh = true;
         let mut iterations = 0;
-        let (mut xn, mut fnew, mut step) = (vec![T::zero(); n], vec![T::zero(); n], vec![T::zero(); n]);
+        let (mut trial, mut f_trial, mut step) = (vec![T::zero(); n], vec![T::zero(); n], vec![T::zero(); n]);
         let (mut s, mut y) = (vec![T::zero(); n], vec![T::zero(); n]);
-        while iterations < self.max_iterations {
-            if c.evaluations >= self.max_evaluations {
-                break;
-            }
-            // Steps 4 and 9: θ ← θ − A⁻¹ F, limited to max_step per unknown.
-            for i in 0..n {
-                step[i] = -(0..n).fold(T::zero(), |a, k| a + inverse[i * n + k] * f[k]);
-            }
-            let biggest = step.iter().fold(T::zero(), |a, v| a.max(v.abs()));
-            if biggest > self.max_step {
-                let shrink = self.max_step / biggest;
-                step.iter_mut().for_each(|v| *v *= shrink);
-            }
-            let mut t = T::one();
-            let mut accepted = false;
-            for _ in 0..=self.max_backtracks {
+        while iterations < self.max_iterations && c.evaluations < self.max_evaluations {
+            self.limited_step(&inverse, &f, &mut step);
+            let accepted = self.backtrack(&mut c, &x, norm, &step, &mut trial, &mut f_trial);
+            if accepted {
+                // Steps 6-8: y = ΔF, s = Δx, rank-one update of the inverse.
                 for i in 0..n {
-                    xn[i] = x[i] + t * step[i];
+                    s[i] = trial[i] - x[i];
+                    y[i] = f_trial[i] - f[i];
                 }
-                if c.eval(&xn, &mut fnew) {
-                    let nn = norm2(&fnew);
-                    if nn < (T::one() - T::constant(1e-4) * t) * norm {
-                        accepted = true;
-                        break;
-                    }
+                x.copy_from_slice(&trial);
+                f.copy_from_slice(&f_trial);
+                let previous = norm;
+                norm = norm2(&f);
+                history.push(norm);
+                iterations += 1;
+                if norm < tolerance {
+                    return outcome(x, f, iterations, c.evaluations, history, StopReason::Converged);
                 }
-                t *= T::constant(0.5);
-            }
-            if !accepted {
-                if fresh {
-                    let ev = c.evaluations;
-                    return outcome(x, f, iterations, ev, history, StopReason::NoProgress);
-                }
-                if !self.finite_difference_inverse(&mut c, &x, &f, &mut inverse) {
-                    let ev = c.evaluations;
-                    return outcome(x, f, iterations, ev, history, StopReason::SingularJacobian);
-                }
-                fresh = true;
-                continue;
-            }
-            // Steps 6-8: y = ΔF, s = Δθ, rank-one update of the inverse.
-            for i in 0..n {
-                s[i] = xn[i] - x[i];
-                y[i] = fnew[i] - f[i];
-            }
-            x.copy_from_slice(&xn);
-            f.copy_from_slice(&fnew);
-            let previous = norm;
-            norm = norm2(&f);
-            history.push(norm);
-            iterations += 1;
-            if norm < tolerance {
-                return outcome(x, f, iterations, c.evaluations, history, StopReason::Converged);
-            }
-            // A poor Broyden direction (little progress or a failed update)
-            // gets a fresh Jacobian; otherwise update.
-            let stalled = norm > T::constant(0.9) * previous;
-            if stalled || !Self::update_inverse(n, &mut inverse, &s, &y) {
-                if !self.finite_difference_inverse(&mut c, &x, &f, &mut inverse) {
-                    let ev = c.evaluations;
-                    return outcome(x, f, iterations, ev, history, StopReason::SingularJacobian);
-                }
-                fresh = true;
+                // A poor Broyden direction (little progress or a failed
+                // update) gets a fresh Jacobian; otherwise update.
+                let stalled = norm > T::constant(0.9) * previous;
+                fresh = stalled || !Self::update_inverse(n, &mut inverse, &s, &y);
+            } else if fresh {
+                // Not even a fresh Jacobian's direction descends.
+                return outcome(x, f, iterations, c.evaluations, history, StopReason::NoProgress);
             } else {
-                fresh = false;
+                fresh = true;
+            }
+            if fresh && !self.finite_difference_inverse(&mut c, &x, &f, &mut inverse) {
+                return outcome(
+                    x,
+                    f,
+                    iterations,
+                    c.evaluations,
+                    history,
+                    StopReason::SingularJacobian,
+                );
             }
         }
-        let ev = c.evaluations;
-        outcome(x, f, iterations, ev, history, StopReason::IterationCap)
+        outcome(x, f, iterations, c.evaluations, history, StopReason::IterationCap)
     }
 }
 
