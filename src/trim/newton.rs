@@ -1,10 +1,10 @@
-//! Newton's method with the problem's own Jacobian and a dense LU solve
-//! (faer), safeguarded by backtracking on ‖F‖₂. Meant for large systems
-//! with an exact Jacobian, such as the monolithic coaxial solve
-//! ([`crate::models::MonolithicResidual`]); problems without one are
-//! differenced.
+//! Newton's method, safeguarded by backtracking on ‖F‖₂: with the
+//! problem's own Newton step when it gives one, else its own Jacobian and
+//! a dense LU solve (faer); problems with neither are differenced. Meant
+//! for large systems with an exact Jacobian, such as the monolithic
+//! formulation ([`crate::formulation::monolithic::MonolithicResidual`]).
 
-use super::{all_finite, norm2};
+use super::{Counter, all_finite, norm2, outcome};
 use crate::traits::{Real, Residual, StopReason, TrimOutcome, TrimSolver};
 use faer::Mat;
 use faer::prelude::*;
@@ -40,52 +40,91 @@ impl<T: Real> Default for Newton<T> {
     }
 }
 
+/// A point with its residual and the Newton step there: the problem's own
+/// (`own_step`), or else one to be solved from the dense Jacobian.
+struct Point<T> {
+    x: Vec<T>,
+    f: Vec<T>,
+    step: Vec<T>,
+    own_step: bool,
+}
+
+impl<T: Real> Point<T> {
+    fn new(x: Vec<T>) -> Self {
+        let n = x.len();
+        Self {
+            x,
+            f: vec![T::zero(); n],
+            step: vec![T::zero(); n],
+            own_step: false,
+        }
+    }
+
+    /// The solver's outcome at this point.
+    fn outcome(
+        self,
+        iterations: usize,
+        evaluations: usize,
+        history: Vec<T>,
+        stop: StopReason,
+    ) -> TrimOutcome<T> {
+        outcome(self.x, self.f, iterations, evaluations, history, stop)
+    }
+}
+
 impl<T: Real> Newton<T> {
-    /// F at x and either the Newton step (the problem's own, `have_step`)
-    /// or J: the problem's Jacobian, or forward differences.
-    #[allow(clippy::too_many_arguments)]
+    /// F at the point and either the Newton step (the problem's own) or J
+    /// into `jacobian`: the problem's Jacobian, or forward differences.
     fn linearize<R: Residual<T>>(
         &self,
-        problem: &mut R,
-        x: &[T],
-        f: &mut [T],
+        c: &mut Counter<'_, T, R>,
         jacobian: &mut Vec<T>,
-        step: &mut [T],
-        have_step: &mut bool,
-        evaluations: &mut usize,
+        point: &mut Point<T>,
     ) -> bool {
+        let (x, f) = (&point.x, &mut point.f);
         let n = x.len();
-        *evaluations += 1;
-        let needed_above = self.tolerance.max(problem.noise_floor());
-        match problem.evaluate_with_step(x, f, step, needed_above) {
+        c.evaluations += 1;
+        let needed_above = self.tolerance.max(c.problem.noise_floor());
+        match c.problem.evaluate_with_step(x, f, &mut point.step, needed_above) {
             Ok(true) => {
-                *have_step = true;
-                return all_finite(f) && all_finite(step);
+                point.own_step = true;
+                return all_finite(f) && all_finite(&point.step);
             }
-            Ok(false) => *have_step = false,
+            Ok(false) => point.own_step = false,
             Err(_) => return false,
         }
-        // The dense Jacobian is allocated only when the structured step is
-        // not available (n² entries).
+        // The dense Jacobian is allocated only when the problem gives no
+        // step of its own (n² entries).
         if jacobian.len() != n * n {
             jacobian.clear();
             jacobian.resize(n * n, T::zero());
         }
-        match problem.evaluate_with_jacobian(x, f, jacobian) {
+        match c.problem.evaluate_with_jacobian(x, f, jacobian) {
             Ok(true) => return all_finite(f) && all_finite(jacobian),
             Ok(false) => {}
             Err(_) => return false,
         }
-        if problem.evaluate(x, f).is_err() || !all_finite(f) {
+        if c.problem.evaluate(x, f).is_err() || !all_finite(f) {
             return false;
         }
+        self.forward_differences(c, x, f, jacobian)
+    }
+
+    /// J at (x, f) by forward differences, column by column.
+    fn forward_differences<R: Residual<T>>(
+        &self,
+        c: &mut Counter<'_, T, R>,
+        x: &[T],
+        f: &[T],
+        jacobian: &mut [T],
+    ) -> bool {
+        let n = x.len();
         let mut xp = x.to_vec();
         let mut fp = vec![T::zero(); n];
         for j in 0..n {
             let h = self.fd_step * T::one().max(x[j].abs());
             xp[j] = x[j] + h;
-            *evaluations += 1;
-            if problem.evaluate(&xp, &mut fp).is_err() || !all_finite(&fp) {
+            if !c.eval(&xp, &mut fp) {
                 return false;
             }
             for i in 0..n {
@@ -101,9 +140,71 @@ impl<T: Real> Newton<T> {
     fn newton_step(n: usize, jacobian: &[T], f: &[T]) -> Option<Vec<T>> {
         let a = Mat::<f64>::from_fn(n, n, |i, j| jacobian[i * n + j].to_f64());
         let b = Mat::<f64>::from_fn(n, 1, |i, _| -f[i].to_f64());
-        let x = a.partial_piv_lu().solve(&b);
-        let step: Vec<T> = (0..n).map(|i| T::constant(x[(i, 0)])).collect();
+        let solution = a.partial_piv_lu().solve(&b);
+        let step: Vec<T> = (0..n).map(|i| T::constant(solution[(i, 0)])).collect();
         all_finite(&step).then_some(step)
+    }
+
+    /// Backtracking from `at` (residual norm `norm`) along its step: t = 1,
+    /// halved up to max_backtracks times, until F evaluates at x + t step
+    /// and ‖F‖₂ falls below (1 − 1e-4 t) `norm`; the accepted point is left
+    /// in `trial`. With the problem's own step, the full step's trial is
+    /// linearized at once: accepted, it is the next iterate's F and step;
+    /// rejected, little is lost. `Some(whether the accepted trial was
+    /// linearized)`, `None` when no trial is accepted.
+    fn backtrack<R: Residual<T>>(
+        &self,
+        c: &mut Counter<'_, T, R>,
+        jacobian: &mut Vec<T>,
+        at: &Point<T>,
+        norm: T,
+        trial: &mut Point<T>,
+    ) -> Option<bool> {
+        let mut t = T::one();
+        for attempt in 0..=self.max_backtracks {
+            for i in 0..at.x.len() {
+                trial.x[i] = at.x[i] + t * at.step[i];
+            }
+            let linearized = attempt == 0 && at.own_step;
+            let ok = if linearized {
+                self.linearize(c, jacobian, trial)
+            } else {
+                c.eval(&trial.x, &mut trial.f)
+            };
+            if ok && norm2(&trial.f) < (T::one() - T::constant(1e-4) * t) * norm {
+                return Some(linearized);
+            }
+            t *= T::constant(0.5);
+        }
+        None
+    }
+
+    /// Moves to the accepted `trial`, taking its F and step when it was
+    /// `linearized` and linearizing afresh otherwise; false when that
+    /// fails (the iterate then keeps the trial's residual).
+    fn accept<R: Residual<T>>(
+        &self,
+        c: &mut Counter<'_, T, R>,
+        jacobian: &mut Vec<T>,
+        iterate: &mut Point<T>,
+        trial: &Point<T>,
+        linearized: bool,
+    ) -> bool {
+        iterate.x.copy_from_slice(&trial.x);
+        if linearized && trial.own_step {
+            iterate.f.copy_from_slice(&trial.f);
+            iterate.step.copy_from_slice(&trial.step);
+            iterate.own_step = true;
+        } else if linearized {
+            // The trial fell back to the dense Jacobian (now in `jacobian`).
+            iterate.f.copy_from_slice(&trial.f);
+            iterate.own_step = false;
+        } else if !self.linearize(c, jacobian, iterate) {
+            // The point evaluated a moment ago; keep its residual.
+            iterate.f.copy_from_slice(&trial.f);
+            return false;
+        }
+        true
     }
 }
 
@@ -114,129 +215,55 @@ impl<T: Real> TrimSolver<T> for Newton<T> {
 
     fn solve<R: Residual<T>>(&self, problem: &mut R, x0: &[T]) -> TrimOutcome<T> {
         let n = problem.dim();
-        let mut x = x0.to_vec();
-        let mut f = vec![T::zero(); n];
-        if n > self.max_dimension || x.len() != n {
+        if n > self.max_dimension || x0.len() != n {
             let why = format!(
                 "{n} unknowns ({} given) exceed the dense solver's max_dimension {}",
-                x.len(),
+                x0.len(),
                 self.max_dimension
             );
             return TrimOutcome {
                 residual_norm: T::zero(),
-                x,
-                residual: f,
+                x: x0.to_vec(),
+                residual: vec![T::zero(); n],
                 iterations: 0,
                 evaluations: 0,
                 history: vec![],
                 stop: StopReason::StartFailed(why),
             };
         }
+        let mut c = Counter::new(problem);
         let mut jacobian = Vec::new();
-        let mut evaluations = 0;
-        let outcome = |x: Vec<T>, f: Vec<T>, it, ev, history: Vec<T>, stop| TrimOutcome {
-            residual_norm: norm2(&f),
-            x,
-            residual: f,
-            iterations: it,
-            evaluations: ev,
-            history,
-            stop,
-        };
-        if !all_finite(&x) {
+        let mut iterate = Point::new(x0.to_vec());
+        if !all_finite(&iterate.x) {
             let stop = StopReason::StartFailed("non-finite start".into());
-            return outcome(x, f, 0, 0, vec![], stop);
+            return iterate.outcome(0, 0, vec![], stop);
         }
-        let mut step = vec![T::zero(); n];
-        let mut have_step = false;
-        if !self.linearize(
-            problem,
-            &x,
-            &mut f,
-            &mut jacobian,
-            &mut step,
-            &mut have_step,
-            &mut evaluations,
-        ) {
+        if !self.linearize(&mut c, &mut jacobian, &mut iterate) {
             let stop = StopReason::StartFailed("the residual could not be evaluated at the start".into());
-            return outcome(x, f, 0, evaluations, vec![], stop);
+            return iterate.outcome(0, c.evaluations, vec![], stop);
         }
-        let tolerance = self.tolerance.max(problem.noise_floor());
-        let mut norm = norm2(&f);
+        let tolerance = self.tolerance.max(c.problem.noise_floor());
+        let mut norm = norm2(&iterate.f);
         let mut history = vec![norm];
-        let (mut xn, mut fnew) = (vec![T::zero(); n], vec![T::zero(); n]);
-        // The trial point's own step (with the problem's structured step).
-        let mut step_new = vec![T::zero(); n];
+        let mut trial = Point::new(vec![T::zero(); n]);
         for iteration in 0..self.max_iterations {
             if norm < tolerance {
-                return outcome(x, f, iteration, evaluations, history, StopReason::Converged);
+                return iterate.outcome(iteration, c.evaluations, history, StopReason::Converged);
             }
-            if !have_step {
-                let Some(s) = Self::newton_step(n, &jacobian, &f) else {
+            if !iterate.own_step {
+                let Some(step) = Self::newton_step(n, &jacobian, &iterate.f) else {
                     let stop = StopReason::SingularJacobian;
-                    return outcome(x, f, iteration, evaluations, history, stop);
+                    return iterate.outcome(iteration, c.evaluations, history, stop);
                 };
-                step.copy_from_slice(&s);
+                iterate.step.copy_from_slice(&step);
             }
-            let mut t = T::one();
-            let mut accepted = false;
-            // With the problem's own (structured) step, the full step's
-            // trial linearizes at once: accepted, it is the next iterate's
-            // F and step; rejected, little is lost.
-            let mut linearized = false;
-            let mut have_new = false;
-            for attempt in 0..=self.max_backtracks {
-                for i in 0..n {
-                    xn[i] = x[i] + t * step[i];
-                }
-                let ok = if attempt == 0 && have_step {
-                    linearized = self.linearize(
-                        problem,
-                        &xn,
-                        &mut fnew,
-                        &mut jacobian,
-                        &mut step_new,
-                        &mut have_new,
-                        &mut evaluations,
-                    );
-                    linearized
-                } else {
-                    evaluations += 1;
-                    linearized = false;
-                    problem.evaluate(&xn, &mut fnew).is_ok() && all_finite(&fnew)
-                };
-                if ok && norm2(&fnew) < (T::one() - T::constant(1e-4) * t) * norm {
-                    accepted = true;
-                    break;
-                }
-                t *= T::constant(0.5);
+            let Some(linearized) = self.backtrack(&mut c, &mut jacobian, &iterate, norm, &mut trial) else {
+                return iterate.outcome(iteration, c.evaluations, history, StopReason::NoProgress);
+            };
+            if !self.accept(&mut c, &mut jacobian, &mut iterate, &trial, linearized) {
+                return iterate.outcome(iteration + 1, c.evaluations, history, StopReason::NoProgress);
             }
-            if !accepted {
-                return outcome(x, f, iteration, evaluations, history, StopReason::NoProgress);
-            }
-            x.copy_from_slice(&xn);
-            if linearized && have_new {
-                f.copy_from_slice(&fnew);
-                step.copy_from_slice(&step_new);
-                have_step = true;
-            } else if linearized {
-                // The trial fell back to the dense Jacobian (now in `jacobian`).
-                f.copy_from_slice(&fnew);
-                have_step = false;
-            } else if !self.linearize(
-                problem,
-                &x,
-                &mut f,
-                &mut jacobian,
-                &mut step,
-                &mut have_step,
-                &mut evaluations,
-            ) {
-                // The point evaluated a moment ago; keep its residual.
-                f.copy_from_slice(&fnew);
-                return outcome(x, f, iteration + 1, evaluations, history, StopReason::NoProgress);
-            }
-            norm = norm2(&f);
+            norm = norm2(&iterate.f);
             history.push(norm);
         }
         let stop = if norm < tolerance {
@@ -244,8 +271,7 @@ impl<T: Real> TrimSolver<T> for Newton<T> {
         } else {
             StopReason::IterationCap
         };
-        let it = self.max_iterations;
-        outcome(x, f, it, evaluations, history, stop)
+        iterate.outcome(self.max_iterations, c.evaluations, history, stop)
     }
 }
 
