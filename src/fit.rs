@@ -129,15 +129,7 @@ where
         last_j = Some(j);
         let mut accepted = false;
         for _ in 0..12 {
-            let damped = Mat::<f64>::from_fn(n, n, |i, k| {
-                a[(i, k)]
-                    + if i == k {
-                        lambda * a[(i, i)].max(1e-300)
-                    } else {
-                        0.0
-                    }
-            });
-            let step = damped.partial_piv_lu().solve(&g);
+            let step = damped(&a, lambda).partial_piv_lu().solve(&g);
             let q: Vec<f64> = (0..n).map(|k| p[k] - step[(k, 0)]).collect();
             if q.iter().all(|x| x.is_finite()) && res(&q, &mut trial) && trial.iter().all(|x| x.is_finite()) {
                 let c = trial.iter().map(|x| x * x).sum::<f64>();
@@ -168,7 +160,29 @@ where
     }
     // Standard errors from the Jacobian at the optimum.
     let j = jacobian(&mut res, &p, &r, scale).or(last_j);
-    let se = match j {
+    let se = standard_errors(j, cost, m, n);
+    base(stop, &r, p, it, before, se)
+}
+
+/// JᵀJ with `lambda` times its diagonal (at least 1e-300) added to the
+/// diagonal: the damped normal matrix of a Levenberg-Marquardt step.
+fn damped(a: &Mat<f64>, lambda: f64) -> Mat<f64> {
+    let n = a.nrows();
+    Mat::<f64>::from_fn(n, n, |i, k| {
+        a[(i, k)]
+            + if i == k {
+                lambda * a[(i, i)].max(1e-300)
+            } else {
+                0.0
+            }
+    })
+}
+
+/// s √diag((JᵀJ)⁻¹) with s² = `cost` / (m − n), from the Jacobian `j` of
+/// the m residuals in the n parameters; `None` where there is no Jacobian,
+/// no spare data point or the value is not finite.
+fn standard_errors(j: Option<Mat<f64>>, cost: f64, m: usize, n: usize) -> Vec<Option<f64>> {
+    match j {
         Some(j) if m > n => {
             let a = j.transpose() * &j;
             let s2 = cost / (m - n) as f64;
@@ -178,8 +192,7 @@ where
                 .collect()
         }
         _ => vec![None; n],
-    };
-    base(stop, &r, p, it, before, se)
+    }
 }
 
 #[cfg(test)]

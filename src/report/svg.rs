@@ -205,21 +205,25 @@ impl LinePlot {
                     "<circle cx=\"{cx}\" cy=\"{cy}\" r=\"2.5\" fill=\"{color}\"/>\n"
                 ));
             }
-            // Legend entry.
-            let ly = TOP + 16.0 + 18.0 * i as f64;
-            let lx = LEFT + pw + 14.0;
-            o.push_str(&format!(
-                "<line x1=\"{lx:.2}\" y1=\"{ly:.2}\" x2=\"{:.2}\" y2=\"{ly:.2}\" stroke=\"{color}\" stroke-width=\"2\"{dash}/>\n\
-                 <text x=\"{:.2}\" y=\"{:.2}\">{}</text>\n",
-                lx + 26.0,
-                lx + 32.0,
-                ly + 4.0,
-                escape(&s.name)
-            ));
+            o.push_str(&legend_entry(i, &s.name, color, dash, pw));
         }
         o.push_str("</svg>\n");
         o
     }
+}
+
+/// The legend entry of the `i`-th series, right of a plot area `pw` wide.
+fn legend_entry(i: usize, name: &str, color: &str, dash: &str, pw: f64) -> String {
+    let ly = TOP + 16.0 + 18.0 * i as f64;
+    let lx = LEFT + pw + 14.0;
+    format!(
+        "<line x1=\"{lx:.2}\" y1=\"{ly:.2}\" x2=\"{:.2}\" y2=\"{ly:.2}\" stroke=\"{color}\" stroke-width=\"2\"{dash}/>\n\
+         <text x=\"{:.2}\" y=\"{:.2}\">{}</text>\n",
+        lx + 26.0,
+        lx + 32.0,
+        ly + 4.0,
+        escape(name)
+    )
 }
 
 #[cfg(test)]
