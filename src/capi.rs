@@ -21,7 +21,7 @@
 use crate::SolveError;
 use crate::case::{Case, CaseError, CaseFile};
 use crate::models::SolvedBy;
-use crate::report::{SingleJson, TrimJson};
+use crate::report::{self, SingleJson, TrimJson};
 use std::cell::RefCell;
 use std::collections::{HashMap, HashSet};
 use std::ffi::{CStr, CString, c_char, c_int};
@@ -471,7 +471,7 @@ fn trim_result(j: &TrimJson) -> CoaxTrimResult {
 pub unsafe extern "C" fn coax_trim(case: u64, ct: f64, z_over_d: f64, out: *mut CoaxTrimResult) -> c_int {
     guard(|| {
         let c = lookup(case)?;
-        let j = c.trim_json(Some(ct), Some(z_over_d))?;
+        let j = report::trim_json(&c, Some(ct), Some(z_over_d))?;
         // SAFETY: forwarded caller contract on `out`.
         unsafe { write_out(out, trim_result(&j), "out") }
     })
@@ -492,7 +492,7 @@ pub unsafe extern "C" fn coax_trim_json(
 ) -> c_int {
     guard(|| {
         let c = lookup(case)?;
-        let s = json_string(&c.trim_json(Some(ct), Some(z_over_d))?)?;
+        let s = json_string(&report::trim_json(&c, Some(ct), Some(z_over_d))?)?;
         // SAFETY: forwarded caller contract on `out_json`.
         unsafe { write_out(out_json, s, "out_json") }
     })
@@ -507,7 +507,7 @@ pub unsafe extern "C" fn coax_trim_json(
 pub unsafe extern "C" fn coax_sweep_json(case: u64, sections: c_int, out_json: *mut *mut c_char) -> c_int {
     guard(|| {
         let c = lookup(case)?;
-        let s = json_string(&c.sweep_json(sections != 0)?)?;
+        let s = json_string(&report::sweep_json(&c, sections != 0)?)?;
         // SAFETY: forwarded caller contract on `out_json`.
         unsafe { write_out(out_json, s, "out_json") }
     })
@@ -606,7 +606,7 @@ fn single_result(j: &SingleJson) -> CoaxSingleResult {
 pub unsafe extern "C" fn coax_single(case: u64, pitch_deg: f64, out: *mut CoaxSingleResult) -> c_int {
     guard(|| {
         let c = lookup(case)?;
-        let j = c.single_json(Some(pitch_deg), None)?;
+        let j = report::single_json(&c, Some(pitch_deg), None)?;
         // SAFETY: forwarded caller contract on `out`.
         unsafe { write_out(out, single_result(&j), "out") }
     })
@@ -620,7 +620,7 @@ pub unsafe extern "C" fn coax_single(case: u64, pitch_deg: f64, out: *mut CoaxSi
 pub unsafe extern "C" fn coax_single_at_thrust(case: u64, ct: f64, out: *mut CoaxSingleResult) -> c_int {
     guard(|| {
         let c = lookup(case)?;
-        let j = c.single_json(None, Some(ct))?;
+        let j = report::single_json(&c, None, Some(ct))?;
         // SAFETY: forwarded caller contract on `out`.
         unsafe { write_out(out, single_result(&j), "out") }
     })
@@ -635,7 +635,7 @@ pub unsafe extern "C" fn coax_single_at_thrust(case: u64, ct: f64, out: *mut Coa
 pub unsafe extern "C" fn coax_single_json(case: u64, pitch_deg: f64, out_json: *mut *mut c_char) -> c_int {
     guard(|| {
         let c = lookup(case)?;
-        let s = json_string(&c.single_json(Some(pitch_deg), None)?)?;
+        let s = json_string(&report::single_json(&c, Some(pitch_deg), None)?)?;
         // SAFETY: forwarded caller contract on `out_json`.
         unsafe { write_out(out_json, s, "out_json") }
     })

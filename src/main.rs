@@ -454,7 +454,7 @@ fn execute(cli: Cli) -> Result<bool, Failure> {
             let z = z_over_d.unwrap_or(c.z_over_d[0]);
             let ct = ct.unwrap_or(c.ct[0]);
             if as_json {
-                let mut j = c.trim_json(Some(ct), Some(z))?;
+                let mut j = report::trim_json(&c, Some(ct), Some(z))?;
                 if sensitivities {
                     use coax_bemt::sensitivity::{Parameter, trimmed_point};
                     let (file, _) = case_file(&case)?;
@@ -495,7 +495,7 @@ fn execute(cli: Cli) -> Result<bool, Failure> {
                     message: "single: give --pitch-deg or --ct".into(),
                 });
             }
-            let j = c.single_json(pitch_deg, ct)?;
+            let j = report::single_json(&c, pitch_deg, ct)?;
             if as_json {
                 println!("{}", json(&j));
             } else {

@@ -79,7 +79,9 @@ fn trim(
     z_over_d: Option<f64>,
 ) -> PyResult<String> {
     let case = build(text, format, base_dir)?;
-    let j = py.detach(|| case.trim_json(ct, z_over_d)).map_err(solve_error)?;
+    let j = py
+        .detach(|| coax_bemt::report::trim_json(&case, ct, z_over_d))
+        .map_err(solve_error)?;
     to_json(&j)
 }
 
@@ -94,7 +96,9 @@ fn sweep(
     sections: bool,
 ) -> PyResult<String> {
     let case = build(text, format, base_dir)?;
-    let j = py.detach(|| case.sweep_json(sections)).map_err(solve_error)?;
+    let j = py
+        .detach(|| coax_bemt::report::sweep_json(&case, sections))
+        .map_err(solve_error)?;
     to_json(&j)
 }
 
@@ -111,7 +115,7 @@ fn single(
 ) -> PyResult<String> {
     let case = build(text, format, base_dir)?;
     let j = py
-        .detach(|| case.single_json(pitch_deg, ct))
+        .detach(|| coax_bemt::report::single_json(&case, pitch_deg, ct))
         .map_err(solve_error)?;
     to_json(&j)
 }

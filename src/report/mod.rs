@@ -1,9 +1,14 @@
 //! Reports: the stable JSON and CSV forms of results, and SVG plots of the
 //! paper's figures.
+//!
+//! The layer above the case files: it reads a [`Case`] and its results and
+//! never the other way round; the front ends (the CLI, the C ABI, Python)
+//! call it.
 
 pub mod svg;
 
-use crate::case::Dimensions;
+use crate::SolveError;
+use crate::case::{Case, Dimensions};
 use crate::models::{CoaxialTrim, IsolatedSolution, RotorPerformance, Sections, SolvedBy, Sweep};
 use serde::{Deserialize, Serialize};
 
@@ -250,6 +255,30 @@ impl From<&IsolatedSolution<f64>> for SingleJson {
             sections: (&s.sections).into(),
         }
     }
+}
+
+/// The point `trim CASE --json` prints: the case trimmed at `ct` and
+/// `z_over_d` (each defaulting to the case's first), with radial
+/// distributions.
+pub fn trim_json(case: &Case, ct: Option<f64>, z_over_d: Option<f64>) -> Result<TrimJson, SolveError> {
+    let ct = ct.unwrap_or(case.ct[0]);
+    let z = z_over_d.unwrap_or(case.z_over_d[0]);
+    let p = case.point(ct, z)?;
+    Ok(TrimJson::new(&p, case.dimensions.as_ref(), true))
+}
+
+/// Every sweep of the case (its Z/d list at each C_T), as `sweep --json`
+/// prints them.
+pub fn sweep_json(case: &Case, sections: bool) -> Result<SweepJson, SolveError> {
+    let all = case.sweeps()?;
+    Ok(SweepJson::new(&all, case.dimensions.as_ref(), sections))
+}
+
+/// The case's upper rotor alone at a collective (degrees) or trimmed to a
+/// thrust, as `single --json` prints it. Exactly one of the two must be
+/// given.
+pub fn single_json(case: &Case, pitch_deg: Option<f64>, ct: Option<f64>) -> Result<SingleJson, SolveError> {
+    Ok(SingleJson::from(&case.single(pitch_deg, ct)?))
 }
 
 fn cell(v: Option<f64>) -> String {

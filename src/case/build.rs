@@ -1,0 +1,371 @@
+//! Building a case: the case file's tables merged, defaulted and checked
+//! (every error names its field), and turned into models.
+
+use super::{
+    AirfoilInput, Case, CaseError, CaseFile, ChordInput, CouplingChoice, CouplingName, CouplingTable,
+    Dimensions, IdealTwist, PolarChoice, RotorTable, SolverTable, TipLossChoice, TipLossName, TrimMode,
+    TrimModeName, TrimSolverName, TrimTable, TwistInput, WakeChoice, WakeChoiceInput, WakeName,
+};
+use crate::error::InputError;
+use crate::inflow::PaperCoupling;
+use crate::models::geometry::{finite, positive};
+use crate::models::{
+    Chord, CoaxialRotor, CouplingTolerance, LinearPolar, RotorGeometry, RotorModel, RotorSpec,
+    SolverSettings, Twist,
+};
+use crate::models::{CoaxialMethod, TrimTarget};
+use crate::models::{ReynoldsTables, TabulatedPolar};
+use crate::trim::Broyden;
+use crate::wake::{ConstantContraction, Landgrebe};
+use std::path::{Path, PathBuf};
+
+fn merged(base: &RotorTable, over: Option<&RotorTable>) -> RotorTable {
+    let Some(o) = over else { return base.clone() };
+    RotorTable {
+        blades: o.blades.or(base.blades),
+        root_cutout: o.root_cutout.or(base.root_cutout),
+        tip_radius: o.tip_radius.or(base.tip_radius),
+        chord: o.chord.clone().or_else(|| base.chord.clone()),
+        twist_deg: o.twist_deg.clone().or_else(|| base.twist_deg.clone()),
+        stations: o.stations.or(base.stations),
+        tip_loss: o.tip_loss.or(base.tip_loss),
+        airfoil: o.airfoil.clone().or_else(|| base.airfoil.clone()),
+    }
+}
+
+fn required<T>(v: Option<T>, which: &str, key: &str) -> Result<T, InputError> {
+    v.ok_or_else(|| {
+        InputError::new(
+            format!("{which}.{key}"),
+            format!("missing: set `{key}` in [rotor] or in [{which}]"),
+        )
+    })
+}
+
+/// The blade of one rotor's merged table (not yet checked).
+fn rotor_spec(t: &RotorTable, which: &str) -> Result<RotorSpec<f64>, InputError> {
+    let chord = match required(t.chord.clone(), which, "chord")? {
+        ChordInput::Constant(c) => Chord::Constant(c),
+        ChordInput::Linear { root, tip } => Chord::Linear { root, tip },
+        ChordInput::Table { r, c } => Chord::Table { r, chord: c },
+    };
+    let twist = match t.twist_deg.clone().unwrap_or(TwistInput::Linear(0.0)) {
+        TwistInput::Linear(d) => Twist::Linear(d),
+        TwistInput::Named(IdealTwist::Ideal) => Twist::Ideal,
+        TwistInput::Table { r, deg } => Twist::Table { r, deg },
+    };
+    Ok(RotorSpec {
+        blades: required(t.blades, which, "blades")?,
+        root_cutout: required(t.root_cutout, which, "root_cutout")?,
+        tip_radius: t.tip_radius.unwrap_or(1.0),
+        chord,
+        twist,
+        stations: t.stations.unwrap_or(50),
+    })
+}
+
+/// A polar file (relative to `dir`) with `cd_add` added to its c_d;
+/// `field` names the airfoil table in errors.
+fn table_polar(
+    dir: Option<&Path>,
+    field: &str,
+    file: &str,
+    cd_add: Option<f64>,
+) -> Result<TabulatedPolar<f64>, CaseError> {
+    let path = match dir {
+        Some(d) => d.join(file),
+        None => PathBuf::from(file),
+    };
+    let text = std::fs::read_to_string(&path).map_err(|source| CaseError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
+    let polar = TabulatedPolar::parse(&text).map_err(|error| CaseError::Polar {
+        path: path.display().to_string(),
+        error,
+    })?;
+    let add = finite(&format!("{field}.cd_add"), cd_add.unwrap_or(0.0))?;
+    Ok(polar.with_added_drag(add))
+}
+
+/// One table per station, interpolated at the station's Reynolds number.
+fn reynolds_sections(
+    (files, reynolds, cd_add): (&[String], Vec<f64>, Option<f64>),
+    field: &str,
+    dir: Option<&Path>,
+    dims: Option<&Dimensions>,
+    geometry: &RotorGeometry<f64>,
+) -> Result<Vec<(f64, PolarChoice)>, CaseError> {
+    let dims = dims.ok_or_else(|| {
+        InputError::new(
+            format!("{field}.reynolds"),
+            "needs operating.radius_m and operating.tip_speed_m_s (for station Reynolds numbers)",
+        )
+    })?;
+    let tables: Vec<TabulatedPolar<f64>> = files
+        .iter()
+        .map(|f| table_polar(dir, field, f, cd_add))
+        .collect::<Result<_, CaseError>>()?;
+    let by_re = ReynoldsTables::new(reynolds, tables).map_err(|error| CaseError::Polar {
+        path: format!("{field}.files"),
+        error,
+    })?;
+    let grid = geometry.grid();
+    Ok(grid
+        .r
+        .iter()
+        .map(|&r| {
+            (
+                r - 0.5 * grid.dr,
+                PolarChoice::Table(by_re.at(dims.reynolds(r, geometry.chord_at(r)))),
+            )
+        })
+        .collect())
+}
+
+/// The polar sections (start r/R, polar) an airfoil table selects.
+fn polar_sections(
+    airfoil: AirfoilInput,
+    field: &str,
+    dir: Option<&Path>,
+    dims: Option<&Dimensions>,
+    geometry: &RotorGeometry<f64>,
+) -> Result<Vec<(f64, PolarChoice)>, CaseError> {
+    Ok(match airfoil {
+        AirfoilInput::Linear { lift_slope, cd } => {
+            vec![(
+                0.0,
+                PolarChoice::Linear(LinearPolar::new(lift_slope, cd).map_err(|e| e.within(field))?),
+            )]
+        }
+        AirfoilInput::Table { file, cd_add } => {
+            vec![(0.0, PolarChoice::Table(table_polar(dir, field, &file, cd_add)?))]
+        }
+        AirfoilInput::Reynolds {
+            files,
+            reynolds,
+            cd_add,
+        } => reynolds_sections((&files, reynolds, cd_add), field, dir, dims, geometry)?,
+        AirfoilInput::Sections { sections } => sections
+            .iter()
+            .map(|sec| {
+                Ok((
+                    sec.r_from,
+                    PolarChoice::Table(table_polar(dir, field, &sec.file, sec.cd_add)?),
+                ))
+            })
+            .collect::<Result<_, CaseError>>()?,
+    })
+}
+
+fn build_rotor(
+    t: &RotorTable,
+    which: &str,
+    dir: Option<&Path>,
+    dims: Option<&Dimensions>,
+) -> Result<RotorModel<f64, PolarChoice, TipLossChoice>, CaseError> {
+    let spec = rotor_spec(t, which)?;
+    let geometry = RotorGeometry::new(spec).map_err(|e| e.within(which))?;
+    let field = format!("{which}.airfoil");
+    let airfoil = required(t.airfoil.clone(), which, "airfoil")?;
+    let sections = polar_sections(airfoil, &field, dir, dims, &geometry)?;
+    let tip = match t.tip_loss.unwrap_or(TipLossName::Prandtl) {
+        TipLossName::Prandtl => TipLossChoice::Prandtl,
+        TipLossName::PrandtlTipRoot => TipLossChoice::PrandtlTipRoot,
+        TipLossName::None => TipLossChoice::None,
+    };
+    Ok(RotorModel::with_sections(geometry, sections, tip).map_err(|e| e.within(which))?)
+}
+
+fn check_list(field: &str, v: &[f64], min_exclusive: Option<f64>) -> Result<(), InputError> {
+    if v.is_empty() {
+        return Err(InputError::new(field, "must hold at least one value"));
+    }
+    for (i, &x) in v.iter().enumerate() {
+        let f = if v.len() == 1 {
+            field.to_string()
+        } else {
+            format!("{field}[{i}]")
+        };
+        finite(&f, x)?;
+        match min_exclusive {
+            Some(m) if !(x > m) => return Err(InputError::new(f, format!("must be > {m}, got {x}"))),
+            None if x < 0.0 => return Err(InputError::new(f, format!("must be ≥ 0, got {x}"))),
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// The coupling and wake models of `[coupling]` (the paper's constants
+/// checked even when another model is chosen).
+fn coupling_and_wake(c: &CouplingTable) -> Result<(CouplingChoice, WakeChoice), CaseError> {
+    let coupling = PaperCoupling {
+        lower_on_upper: c.a.unwrap_or(0.5),
+        upper_on_lower: c.b.unwrap_or(0.12),
+        upper_prefactor: c.upper_prefactor.unwrap_or_default(),
+    };
+    coupling.validate()?;
+    let coupling = match c.model.unwrap_or(CouplingName::Paper) {
+        CouplingName::Paper => CouplingChoice::Paper(coupling),
+        CouplingName::Leishman => CouplingChoice::Leishman,
+        CouplingName::Independent => CouplingChoice::Independent,
+        CouplingName::Coplanar => CouplingChoice::Coplanar,
+    };
+    let wake = match c
+        .wake
+        .clone()
+        .unwrap_or(WakeChoiceInput::Named(WakeName::Landgrebe))
+    {
+        WakeChoiceInput::Named(WakeName::Landgrebe) => WakeChoice::Landgrebe(Landgrebe::default()),
+        WakeChoiceInput::Named(WakeName::Ideal) => WakeChoice::Ideal,
+        WakeChoiceInput::Constant { constant } => WakeChoice::Constant(ConstantContraction::new(constant)?),
+    };
+    Ok((coupling, wake))
+}
+
+/// The checked thrust list of `[operating]`.
+fn thrust_list(ct: Vec<f64>) -> Result<Vec<f64>, CaseError> {
+    check_list("operating.ct", &ct, Some(0.0))?;
+    for (i, &x) in ct.iter().enumerate() {
+        let field = if ct.len() == 1 {
+            "operating.ct".to_string()
+        } else {
+            format!("operating.ct[{i}]")
+        };
+        crate::models::check_thrust(x).map_err(|e| InputError::new(field, e.problem))?;
+    }
+    Ok(ct)
+}
+
+/// The solver settings of `[solver]` and `[trim] solver`.
+fn solver_settings(solver: Option<&SolverTable>, trim: &TrimTable) -> Result<SolverSettings<f64>, CaseError> {
+    let mut settings = SolverSettings::<f64>::default();
+    if let Some(s) = solver {
+        let d = CouplingTolerance::<f64>::default();
+        settings.coupling = CouplingTolerance {
+            ct: positive(
+                "solver.coupling_ct_tolerance",
+                s.coupling_ct_tolerance.unwrap_or(d.ct),
+            )?,
+            cp: positive(
+                "solver.coupling_cp_tolerance",
+                s.coupling_cp_tolerance.unwrap_or(d.cp),
+            )?,
+            max_sweeps: s.max_sweeps.unwrap_or(d.max_sweeps).clamp(1, 100_000),
+            station_iterations: d.station_iterations,
+        };
+        let b = Broyden::<f64>::default();
+        settings.trim = Broyden {
+            tolerance: positive("solver.trim_tolerance", s.trim_tolerance.unwrap_or(b.tolerance))?,
+            max_iterations: s.trim_max_iterations.unwrap_or(b.max_iterations).clamp(1, 10_000),
+            ..b
+        };
+    }
+    settings.method = match trim.solver {
+        None => CoaxialMethod::NewtonThenNested,
+        Some(TrimSolverName::Broyden) => CoaxialMethod::NestedThenNewton,
+        Some(TrimSolverName::Newton) => CoaxialMethod::Newton,
+    };
+    Ok(settings)
+}
+
+/// The trim mode of `[trim]`.
+fn trim_mode(t: &TrimTable) -> Result<TrimMode, CaseError> {
+    Ok(match t.mode.unwrap_or(TrimModeName::TorqueBalance) {
+        TrimModeName::TorqueBalance => TrimMode::Trim(TrimTarget::TorqueBalance),
+        TrimModeName::ThrustRatio => {
+            let r = t.thrust_ratio.ok_or_else(|| {
+                InputError::new(
+                    "trim.thrust_ratio",
+                    "missing: needed with mode = \"thrust-ratio\"",
+                )
+            })?;
+            TrimMode::Trim(TrimTarget::ThrustRatio(positive("trim.thrust_ratio", r)?))
+        }
+        TrimModeName::Collectives => {
+            let [u, l] = t.collectives_deg.ok_or_else(|| {
+                InputError::new(
+                    "trim.collectives_deg",
+                    "missing: needed with mode = \"collectives\"",
+                )
+            })?;
+            for (f, v) in [("trim.collectives_deg[0]", u), ("trim.collectives_deg[1]", l)] {
+                finite(f, v)?;
+                if v.abs() > 90.0 {
+                    return Err(InputError::new(f, format!("must lie within ±90°, got {v}")).into());
+                }
+            }
+            TrimMode::Collectives([u.to_radians(), l.to_radians()])
+        }
+    })
+}
+
+impl CaseFile {
+    /// Dimensional quantities, when `radius_m` and `tip_speed_m_s` are given.
+    fn dimensions(&self) -> Result<Option<Dimensions>, CaseError> {
+        let op = &self.operating;
+        let dimensions = match (op.radius_m, op.tip_speed_m_s) {
+            (Some(r), Some(v)) => Some(Dimensions {
+                radius_m: positive("operating.radius_m", r)?,
+                tip_speed_m_s: positive("operating.tip_speed_m_s", v)?,
+                density_kg_m3: positive("operating.density_kg_m3", op.density_kg_m3.unwrap_or(1.225))?,
+                viscosity_pa_s: positive("operating.viscosity_pa_s", op.viscosity_pa_s.unwrap_or(1.81e-5))?,
+            }),
+            (None, None) => None,
+            (Some(_), None) => {
+                return Err(
+                    InputError::new("operating.tip_speed_m_s", "missing: needed with radius_m").into(),
+                );
+            }
+            (None, Some(_)) => {
+                return Err(
+                    InputError::new("operating.radius_m", "missing: needed with tip_speed_m_s").into(),
+                );
+            }
+        };
+        Ok(dimensions)
+    }
+
+    /// Builds and validates the case; polar files are relative to `dir`.
+    pub fn build_in(&self, dir: Option<&Path>) -> Result<Case, CaseError> {
+        let dimensions = self.dimensions()?;
+        let upper = build_rotor(
+            &merged(&self.rotor, self.upper.as_ref()),
+            "upper",
+            dir,
+            dimensions.as_ref(),
+        )?;
+        let lower = build_rotor(
+            &merged(&self.rotor, self.lower.as_ref()),
+            "lower",
+            dir,
+            dimensions.as_ref(),
+        )?;
+        let (coupling, wake) = coupling_and_wake(&self.coupling)?;
+        let coaxial = CoaxialRotor::new(upper, lower, wake, coupling, self.coupling.kt.unwrap_or(0.78))?;
+        let op = &self.operating;
+        let ct = thrust_list(op.ct.to_vec())?;
+        let z_over_d = op.z_over_d.to_vec();
+        check_list("operating.z_over_d", &z_over_d, None)?;
+        let climb_ratio = op.climb_ratio.unwrap_or(0.0);
+        finite("operating.climb_ratio", climb_ratio)?;
+        if climb_ratio < 0.0 {
+            return Err(InputError::new("operating.climb_ratio", "must be ≥ 0 (hover or climb)").into());
+        }
+        let t = self.trim.clone().unwrap_or_default();
+        let settings = solver_settings(self.solver.as_ref(), &t)?;
+        let trim = trim_mode(&t)?;
+        Ok(Case {
+            name: self.name.clone().unwrap_or_else(|| "case".into()),
+            trim,
+            coaxial,
+            ct,
+            z_over_d,
+            climb_ratio,
+            dimensions,
+            settings,
+            file: self.clone(),
+        })
+    }
+}
