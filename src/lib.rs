@@ -42,6 +42,7 @@ pub mod report;
 pub mod sensitivity;
 pub mod traits;
 pub mod trim;
+#[cfg(feature = "validation")]
 pub mod validation;
 pub mod wake;
 
