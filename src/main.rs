@@ -4,8 +4,7 @@ use clap::{Parser, Subcommand};
 use coax_bemt::SolveError;
 use coax_bemt::case::{self, Case, CaseError};
 use coax_bemt::models::{CoaxialTrim, Sweep};
-use coax_bemt::report::svg::{LinePlot, Series};
-use coax_bemt::report::{self, SweepJson};
+use coax_bemt::report::{self, ReportError, SweepJson};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -132,6 +131,18 @@ impl From<SolveError> for Failure {
     }
 }
 
+impl From<ReportError> for Failure {
+    fn from(e: ReportError) -> Self {
+        match e {
+            ReportError::Solve(e) => e.into(),
+            ReportError::Write { .. } => Self {
+                code: 1,
+                message: e.to_string(),
+            },
+        }
+    }
+}
+
 fn output_error(path: &Path, e: std::io::Error) -> Failure {
     Failure {
         code: 1,
@@ -237,177 +248,11 @@ fn print_trim(p: &CoaxialTrim<f64>) {
     );
 }
 
-fn series<F: Fn(&CoaxialTrim<f64>) -> Option<f64>>(name: &str, sweep: &Sweep<f64>, f: F) -> Series {
-    Series::solid(
-        name,
-        sweep
-            .points
-            .iter()
-            .filter_map(|p| f(p).map(|y| (p.solution.z_over_d, y)))
-            .collect(),
-    )
-}
-
-fn dashed<F: Fn(&CoaxialTrim<f64>) -> Option<f64>>(name: &str, sweep: &Sweep<f64>, f: F) -> Series {
-    Series {
-        dashed: true,
-        ..series(name, sweep, f)
-    }
-}
-
-/// The paper's figures for one C_T: (file stem, plot).
-fn figures(case: &Case, sweep: &Sweep<f64>) -> Result<Vec<(String, LinePlot)>, Failure> {
-    let ct = sweep.ct_required;
-    let zd = "Z/d (separation / diameter)";
-    let tag = format!("C_T = {ct}");
-    let mut figs = vec![
-        (
-            "fig09_ku".to_string(),
-            LinePlot::new(format!("Upper-to-lower wake contraction, {tag}"), zd, "K_u (-)").with(series(
-                "K_u (Landgrebe)",
-                sweep,
-                |p| Some(p.solution.ku),
-            )),
-        ),
-        (
-            "fig10_figure_of_merit".into(),
-            LinePlot::new(format!("Figure of merit, {tag}"), zd, "FM (-)")
-                .with(series("upper", sweep, |p| p.solution.upper.fm))
-                .with(series("lower", sweep, |p| p.solution.lower.fm))
-                .with(series("coaxial, eq. 23", sweep, |p| p.solution.fm_coax_eq23))
-                .with(series("coaxial, eq. 24", sweep, |p| p.solution.fm_coax_eq24))
-                .with(dashed("isolated rotor at C_T/2", sweep, |p| {
-                    p.reference.fm_half_thrust
-                })),
-        ),
-        (
-            "fig11a_thrust_ratio".into(),
-            LinePlot::new(
-                format!("Lower-to-upper thrust ratio, {tag}"),
-                zd,
-                "C_Tl / C_Tu (-)",
-            )
-            .with(series("C_Tl / C_Tu", sweep, |p| p.solution.thrust_ratio)),
-        ),
-        (
-            "fig11b_thrust".into(),
-            LinePlot::new(format!("Rotor thrust, {tag}"), zd, "C_T (-)")
-                .with(series("upper", sweep, |p| Some(p.solution.upper.ct)))
-                .with(series("lower", sweep, |p| Some(p.solution.lower.ct))),
-        ),
-        (
-            "fig12_power".into(),
-            LinePlot::new(format!("Rotor power, {tag}"), zd, "C_P (-)")
-                .with(series("upper total", sweep, |p| Some(p.solution.upper.cp)))
-                .with(series("lower total", sweep, |p| Some(p.solution.lower.cp)))
-                .with(dashed("upper induced", sweep, |p| {
-                    Some(p.solution.upper.cp_induced)
-                }))
-                .with(dashed("lower induced", sweep, |p| {
-                    Some(p.solution.lower.cp_induced)
-                }))
-                .with(series("upper profile", sweep, |p| {
-                    Some(p.solution.upper.cp_profile)
-                }))
-                .with(series("lower profile", sweep, |p| {
-                    Some(p.solution.lower.cp_profile)
-                })),
-        ),
-        (
-            "fig13_collectives".into(),
-            LinePlot::new(format!("Collective pitch, {tag}"), zd, "θ_0 at 0.75 R (deg)")
-                .with(series("upper", sweep, |p| Some(p.solution.upper.collective_deg)))
-                .with(series("lower", sweep, |p| Some(p.solution.lower.collective_deg))),
-        ),
-        (
-            "fig14_loss_factors".into(),
-            LinePlot::new(format!("Coaxial loss factors, {tag}"), zd, "κ (-)")
-                .with(series("κ_sep (vs 2N_b-blade rotor)", sweep, |p| {
-                    p.losses.kappa_sep
-                }))
-                .with(series("κ_int (vs 2 rotors in one plane)", sweep, |p| {
-                    p.losses.kappa_int
-                })),
-        ),
-        (
-            "fig15_interference".into(),
-            LinePlot::new(
-                format!("Rotor-to-rotor interference factors, {tag}"),
-                zd,
-                "κ_u/l (-)",
-            )
-            .with(series("κ_u", sweep, |p| p.losses.kappa_upper))
-            .with(series("κ_l", sweep, |p| p.losses.kappa_lower)),
-        ),
-    ];
-    // Figs. 16/19: radial distributions at three separations.
-    let at = [0.08, 0.15, 0.5];
-    let points: Vec<CoaxialTrim<f64>> = at.iter().map(|&z| case.point(ct, z)).collect::<Result<_, _>>()?;
-    let radial = |title: &str, y: &str, pick: &dyn Fn(&coax_bemt::models::Sections<f64>) -> Vec<f64>| {
-        let mut plot = LinePlot::new(format!("{title}, {tag}"), "r/R (-)", y);
-        for (p, z) in points.iter().zip(at) {
-            let s = &p.solution;
-            let zip = |sec: &coax_bemt::models::Sections<f64>| sec.r.iter().copied().zip(pick(sec)).collect();
-            plot = plot
-                .with(Series::solid(format!("upper, Z/d = {z}"), zip(&s.upper_sections)))
-                .with(Series::dashed(
-                    format!("lower, Z/d = {z}"),
-                    zip(&s.lower_sections),
-                ));
-        }
-        plot
-    };
-    figs.push((
-        "fig16a_dct_dr".into(),
-        radial("Local thrust", "dC_T/dr (-)", &|s| s.dct_dr.clone()),
-    ));
-    figs.push((
-        "fig16b_inflow".into(),
-        radial("Total inflow ratio", "λ (-)", &|s| s.inflow.clone()),
-    ));
-    figs.push((
-        "fig16c_alpha".into(),
-        radial("Angle of attack", "α (deg)", &|s| s.alpha_deg.clone()),
-    ));
-    // Fig. 8: convergence history of cold trims at Z/d 0.08 and 1.0.
-    let mut conv = LinePlot::new(
-        format!("Convergence history, {tag}"),
-        "coupling sweep (all trim evaluations)",
-        "C_T (-)",
-    );
-    // Only the paper's nested solve has coupling sweeps to plot.
-    let mut nested = case.clone();
-    nested.settings.method = coax_bemt::models::CoaxialMethod::Nested;
-    let (near, far) = (nested.point(ct, 0.08)?, nested.point(ct, 1.0)?);
-    for (z, p) in [(0.08, &near), (1.0, &far)] {
-        let h = &p.trim.coupling_history;
-        conv = conv
-            .with(Series::solid(
-                format!("upper, Z/d = {z}"),
-                h.iter()
-                    .enumerate()
-                    .map(|(i, s)| (i as f64, s.ct_upper))
-                    .collect(),
-            ))
-            .with(Series::dashed(
-                format!("lower, Z/d = {z}"),
-                h.iter()
-                    .enumerate()
-                    .map(|(i, s)| (i as f64, s.ct_lower))
-                    .collect(),
-            ));
-    }
-    figs.push(("fig08_convergence".into(), conv));
-    Ok(figs
-        .into_iter()
-        .map(|(stem, plot)| (format!("{stem}_ct{ct}"), plot))
-        .collect())
-}
-
 fn write(path: &Path, text: &str) -> Result<(), Failure> {
     std::fs::write(path, text).map_err(|e| output_error(path, e))
 }
 
+/// `run`: the sweeps' tables on stdout and the report folder in `out`.
 fn run(case: &Case, out: &Path, quiet: bool) -> Result<bool, Failure> {
     let all = sweeps(case, quiet)?;
     println!(
@@ -419,22 +264,13 @@ fn run(case: &Case, out: &Path, quiet: bool) -> Result<bool, Failure> {
         println!();
         print!("{}", report::sweep_table(s));
     }
-    std::fs::create_dir_all(out).map_err(|e| output_error(out, e))?;
-    write(&out.join("sweep.csv"), &report::sweep_csv(&all))?;
-    write(
-        &out.join("sweep.json"),
-        &json(&SweepJson::new(&all, case.dimensions.as_ref(), true)),
-    )?;
-    let mut files = vec!["sweep.csv".to_string(), "sweep.json".to_string()];
-    for s in all.iter().filter(|s| !s.points.is_empty()) {
-        for (stem, plot) in figures(case, s)? {
-            let name = format!("{stem}.svg");
-            write(&out.join(&name), &plot.to_svg())?;
-            files.push(name);
-        }
-    }
-    println!("\nreport written to {}/ ({} files)", out.display(), files.len());
-    Ok(all.iter().all(|s| s.failures.is_empty()))
+    let folder = report::write_report_folder(case, &all, out)?;
+    println!(
+        "\nreport written to {}/ ({} files)",
+        out.display(),
+        folder.files.len()
+    );
+    Ok(folder.failures.is_empty())
 }
 
 fn execute(cli: Cli) -> Result<bool, Failure> {

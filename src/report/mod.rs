@@ -1,11 +1,17 @@
-//! Reports: the stable JSON and CSV forms of results, and SVG plots of the
-//! paper's figures.
+//! Reports: the stable JSON and CSV forms of results, SVG plots of the
+//! paper's figures ([`figures()`]) and the report folder of `coax-bemt run`
+//! ([`write_report`]).
 //!
 //! The layer above the case files: it reads a [`Case`] and its results and
 //! never the other way round; the front ends (the CLI, the C ABI, Python)
 //! call it.
 
+mod figures;
+mod folder;
 pub mod svg;
+
+pub use figures::figures;
+pub use folder::{ReportError, ReportFolder, write_report, write_report_folder};
 
 use crate::SolveError;
 use crate::case::{Case, Dimensions};
