@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 use coax_bemt::SolveError;
+use coax_bemt::case::calibrate::{CalibrationParameter, calibrate_case, harrington_points};
 use coax_bemt::case::{self, Case, CaseError};
 use coax_bemt::models::{CoaxialTrim, Sweep};
 use coax_bemt::report::{self, ReportError, SweepJson};
@@ -273,6 +274,158 @@ fn run(case: &Case, out: &Path, quiet: bool) -> Result<bool, Failure> {
     Ok(folder.failures.is_empty())
 }
 
+/// `trim`: one point, printed as a table or as JSON (optionally with
+/// sensitivities).
+fn trim(
+    case_arg: &str,
+    z_over_d: Option<f64>,
+    ct: Option<f64>,
+    as_json: bool,
+    sensitivities: bool,
+) -> Result<bool, Failure> {
+    let c = load_case(Some(case_arg))?;
+    let z = z_over_d.unwrap_or(c.z_over_d[0]);
+    let ct = ct.unwrap_or(c.ct[0]);
+    if as_json {
+        let mut j = report::trim_json(&c, Some(ct), Some(z))?;
+        if sensitivities {
+            use coax_bemt::sensitivity::{Parameter, trimmed_point};
+            let (file, _) = case_file(case_arg)?;
+            j.sensitivities = Some(trimmed_point(&file, ct, z, &Parameter::ALL)?.by_name());
+        }
+        println!("{}", json(&j));
+    } else {
+        print_trim(&c.point(ct, z)?);
+    }
+    Ok(true)
+}
+
+/// `sweep`: the case's sweeps as tables or JSON.
+fn sweep(case_arg: &str, as_json: bool, sections: bool, quiet: bool) -> Result<bool, Failure> {
+    let c = load_case(Some(case_arg))?;
+    let all = sweeps(&c, quiet)?;
+    if as_json {
+        println!("{}", json(&SweepJson::new(&all, c.dimensions.as_ref(), sections)));
+    } else {
+        for s in &all {
+            print!("{}", report::sweep_table(s));
+        }
+    }
+    Ok(all.iter().all(|s| s.failures.is_empty()))
+}
+
+/// `single`: the upper rotor alone.
+fn single(case_arg: &str, pitch_deg: Option<f64>, ct: Option<f64>, as_json: bool) -> Result<bool, Failure> {
+    let c = load_case(Some(case_arg))?;
+    if pitch_deg.is_none() && ct.is_none() {
+        return Err(Failure {
+            code: 2,
+            message: "single: give --pitch-deg or --ct".into(),
+        });
+    }
+    let j = report::single_json(&c, pitch_deg, ct)?;
+    if as_json {
+        println!("{}", json(&j));
+    } else {
+        let fm = j.fm.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
+        println!(
+            "θ_0 = {:.4}°, C_T = {:.6}, C_P = {:.7} (induced {:.7}, profile {:.7}), FM = {fm}",
+            j.theta_deg, j.ct, j.cp, j.cp_induced, j.cp_profile
+        );
+    }
+    Ok(true)
+}
+
+/// `validate`: every validation case, its tables on stdout and in `out`
+/// with the plots.
+fn validate(out: &Path, quiet: bool) -> Result<bool, Failure> {
+    if !quiet {
+        eprintln!("coax-bemt: running every validation case (about a minute)…");
+    }
+    let r = coax_bemt::validation::report()?;
+    std::fs::create_dir_all(out).map_err(|e| output_error(out, e))?;
+    write(&out.join("VALIDATION.md"), &r.markdown)?;
+    for (stem, plot) in &r.plots {
+        write(&out.join(format!("{stem}.svg")), &plot.to_svg())?;
+    }
+    print!("{}", r.markdown);
+    println!(
+        "\nwritten to {}/ (VALIDATION.md and {} plots)",
+        out.display(),
+        r.plots.len()
+    );
+    Ok(true)
+}
+
+/// The parameters of `calibrate --params`.
+fn calibration_parameters(list: &str) -> Result<Vec<CalibrationParameter>, Failure> {
+    list.split(',')
+        .map(|p| {
+            CalibrationParameter::parse(p).ok_or_else(|| Failure {
+                code: 2,
+                message: format!(
+                    "--params: unknown parameter `{p}` (allowed: a, b, kt, lift_slope, cd0, cd1, cd2)"
+                ),
+            })
+        })
+        .collect()
+}
+
+/// `calibrate`: fits a case's parameters to a data file, prints the fit and
+/// optionally writes the calibrated case file.
+fn calibrate(name: &str, data: &Path, params: &str, target: Option<&Path>) -> Result<bool, Failure> {
+    let (file, dir) = case_file(name)?;
+    let text = std::fs::read_to_string(data).map_err(|e| Failure {
+        code: 2,
+        message: format!("cannot read data file {}: {e}", data.display()),
+    })?;
+    let points = harrington_points(&text);
+    let params = calibration_parameters(params)?;
+    let (fit, fitted) = calibrate_case(&file, dir.as_deref(), &points, &params)?;
+    println!(
+        "{} points; RMS C_Q residual {:.4e} before, {:.4e} after ({:?}, {} iterations)",
+        fit.residuals.len(),
+        fit.rms_before,
+        fit.rms_after,
+        fit.stop,
+        fit.iterations
+    );
+    println!(
+        "{:<12} {:>12} {:>14} {:>14}",
+        "parameter", "start", "fitted", "std. error"
+    );
+    for i in 0..fit.names.len() {
+        let se = fit.std_errors[i]
+            .map(|v| format!("{v:.4e}"))
+            .unwrap_or_else(|| "-".into());
+        println!(
+            "{:<12} {:>12.6} {:>14.6} {:>14}",
+            fit.names[i], fit.start[i], fit.values[i], se
+        );
+    }
+    if let Some(t) = target {
+        write(t, &fitted.to_toml())?;
+        println!("calibrated case written to {}", t.display());
+    }
+    Ok(matches!(fit.stop, coax_bemt::fit::FitStop::Converged))
+}
+
+/// `cases`: the built-in cases, or one of them as a case file.
+fn cases(name: Option<&str>) -> Result<bool, Failure> {
+    let Some(n) = name else {
+        for (name, about, _) in case::BUILTIN {
+            println!("{name:<14} {about}");
+        }
+        return Ok(true);
+    };
+    let (_, _, text) = case::BUILTIN
+        .iter()
+        .find(|(b, _, _)| *b == n)
+        .ok_or_else(|| Failure::from(CaseError::UnknownBuiltin(n.to_string())))?;
+    print!("{text}");
+    Ok(true)
+}
+
 fn execute(cli: Cli) -> Result<bool, Failure> {
     match cli.command.unwrap_or(Command::Run {
         case: None,
@@ -283,150 +436,24 @@ fn execute(cli: Cli) -> Result<bool, Failure> {
             case,
             z_over_d,
             ct,
-            json: as_json,
+            json,
             sensitivities,
-        } => {
-            let c = load_case(Some(&case))?;
-            let z = z_over_d.unwrap_or(c.z_over_d[0]);
-            let ct = ct.unwrap_or(c.ct[0]);
-            if as_json {
-                let mut j = report::trim_json(&c, Some(ct), Some(z))?;
-                if sensitivities {
-                    use coax_bemt::sensitivity::{Parameter, trimmed_point};
-                    let (file, _) = case_file(&case)?;
-                    j.sensitivities = Some(trimmed_point(&file, ct, z, &Parameter::ALL)?.by_name());
-                }
-                println!("{}", json(&j));
-            } else {
-                print_trim(&c.point(ct, z)?);
-            }
-            Ok(true)
-        }
-        Command::Sweep {
-            case,
-            json: as_json,
-            sections,
-        } => {
-            let c = load_case(Some(&case))?;
-            let all = sweeps(&c, cli.quiet)?;
-            if as_json {
-                println!("{}", json(&SweepJson::new(&all, c.dimensions.as_ref(), sections)));
-            } else {
-                for s in &all {
-                    print!("{}", report::sweep_table(s));
-                }
-            }
-            Ok(all.iter().all(|s| s.failures.is_empty()))
-        }
+        } => trim(&case, z_over_d, ct, json, sensitivities),
+        Command::Sweep { case, json, sections } => sweep(&case, json, sections, cli.quiet),
         Command::Single {
             case,
             pitch_deg,
             ct,
-            json: as_json,
-        } => {
-            let c = load_case(Some(&case))?;
-            if pitch_deg.is_none() && ct.is_none() {
-                return Err(Failure {
-                    code: 2,
-                    message: "single: give --pitch-deg or --ct".into(),
-                });
-            }
-            let j = report::single_json(&c, pitch_deg, ct)?;
-            if as_json {
-                println!("{}", json(&j));
-            } else {
-                let fm = j.fm.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
-                println!(
-                    "θ_0 = {:.4}°, C_T = {:.6}, C_P = {:.7} (induced {:.7}, profile {:.7}), FM = {fm}",
-                    j.theta_deg, j.ct, j.cp, j.cp_induced, j.cp_profile
-                );
-            }
-            Ok(true)
-        }
-        Command::Validate { out } => {
-            if !cli.quiet {
-                eprintln!("coax-bemt: running every validation case (about a minute)…");
-            }
-            let r = coax_bemt::validation::report()?;
-            std::fs::create_dir_all(&out).map_err(|e| output_error(&out, e))?;
-            write(&out.join("VALIDATION.md"), &r.markdown)?;
-            for (stem, plot) in &r.plots {
-                write(&out.join(format!("{stem}.svg")), &plot.to_svg())?;
-            }
-            print!("{}", r.markdown);
-            println!(
-                "\nwritten to {}/ (VALIDATION.md and {} plots)",
-                out.display(),
-                r.plots.len()
-            );
-            Ok(true)
-        }
+            json,
+        } => single(&case, pitch_deg, ct, json),
+        Command::Validate { out } => validate(&out, cli.quiet),
         Command::Calibrate {
-            case: name,
+            case,
             data,
             params,
-            write: target,
-        } => {
-            use coax_bemt::validation::{CalibrationParameter, calibrate_case, harrington_points};
-            let (file, dir) = case_file(&name)?;
-            let text = std::fs::read_to_string(&data).map_err(|e| Failure {
-                code: 2,
-                message: format!("cannot read data file {}: {e}", data.display()),
-            })?;
-            let points = harrington_points(&text);
-            let params: Vec<CalibrationParameter> = params
-                .split(',')
-                .map(|p| {
-                    CalibrationParameter::parse(p).ok_or_else(|| Failure {
-                        code: 2,
-                        message: format!(
-                            "--params: unknown parameter `{p}` (allowed: a, b, kt, lift_slope, cd0, cd1, cd2)"
-                        ),
-                    })
-                })
-                .collect::<Result<_, _>>()?;
-            let (fit, fitted) = calibrate_case(&file, dir.as_deref(), &points, &params)?;
-            println!(
-                "{} points; RMS C_Q residual {:.4e} before, {:.4e} after ({:?}, {} iterations)",
-                fit.residuals.len(),
-                fit.rms_before,
-                fit.rms_after,
-                fit.stop,
-                fit.iterations
-            );
-            println!(
-                "{:<12} {:>12} {:>14} {:>14}",
-                "parameter", "start", "fitted", "std. error"
-            );
-            for i in 0..fit.names.len() {
-                let se = fit.std_errors[i]
-                    .map(|v| format!("{v:.4e}"))
-                    .unwrap_or_else(|| "-".into());
-                println!(
-                    "{:<12} {:>12.6} {:>14.6} {:>14}",
-                    fit.names[i], fit.start[i], fit.values[i], se
-                );
-            }
-            if let Some(t) = target {
-                write(&t, &fitted.to_toml())?;
-                println!("calibrated case written to {}", t.display());
-            }
-            Ok(matches!(fit.stop, coax_bemt::fit::FitStop::Converged))
-        }
-        Command::Cases { name: None } => {
-            for (name, about, _) in case::BUILTIN {
-                println!("{name:<14} {about}");
-            }
-            Ok(true)
-        }
-        Command::Cases { name: Some(n) } => {
-            let (_, _, text) = case::BUILTIN
-                .iter()
-                .find(|(b, _, _)| *b == n)
-                .ok_or_else(|| Failure::from(CaseError::UnknownBuiltin(n.clone())))?;
-            print!("{text}");
-            Ok(true)
-        }
+            write,
+        } => calibrate(&case, &data, &params, write.as_deref()),
+        Command::Cases { name } => cases(name.as_deref()),
     }
 }
 
