@@ -113,6 +113,13 @@ int coax_single(uint64_t case_handle, double pitch_deg, CoaxSingleResult *out);
 int coax_single_at_thrust(uint64_t case_handle, double ct, CoaxSingleResult *out);
 int coax_single_json(uint64_t case_handle, double pitch_deg, char **out_json);
 
+/* The report folder `coax-bemt run` writes (sweep.csv, sweep.json, the SVG
+ * figures), written to out_dir (created if missing). Points that cannot be
+ * trimmed are left out and make the call return COAX_ERROR_NO_CONVERGENCE
+ * after writing the rest; a file that cannot be written is
+ * COAX_ERROR_OUTPUT. */
+int coax_write_report(uint64_t case_handle, const char *out_dir);
+
 int coax_string_free(char *s);
 
 #ifdef __cplusplus

@@ -1,8 +1,10 @@
 //! The C ABI (feature `capi`): build a case from TOML, JSON or a built-in
-//! name, trim a point, run the case's sweeps, solve the isolated rotor;
-//! results as plain C structs (scalars) or JSON strings (everything). The
-//! header is `include/coax_bemt.h`; `tests/capi.rs` checks that it matches
-//! this file and runs a C program against the library.
+//! name, trim a point, run the case's sweeps, solve the isolated rotor,
+//! write the report folder; results as plain C structs (scalars) or JSON
+//! strings (everything). The header is `include/coax_bemt.h`;
+//! `tests/capi.rs` checks that it matches this file and runs C programs
+//! against the library. The boundary machinery (registries, the panic
+//! guard, pointer checks) is in `capi/boundary.rs`.
 //!
 //! Build the shared library with
 //! `cargo rustc --release --lib --features capi --crate-type cdylib`
@@ -18,16 +20,19 @@
 //! terminating NUL, an output pointer to too little memory): that remains
 //! the caller's contract, as in every C API.
 
-use crate::SolveError;
-use crate::case::{Case, CaseError, CaseFile};
-use crate::models::SolvedBy;
-use crate::report::{self, SingleJson, TrimJson};
-use std::cell::RefCell;
-use std::collections::{HashMap, HashSet};
+mod boundary;
+mod results;
+#[cfg(test)]
+mod tests;
+
+use crate::case::CaseFile;
+use crate::report;
+use boundary::{
+    LAST_ERROR, build, cases, failure, guard, json_string, lookup, register, strings, text, write_out,
+};
+use results::{single_result, trim_result};
 use std::ffi::{CStr, CString, c_char, c_int};
 use std::path::Path;
-use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Arc, Mutex, OnceLock};
 
 /// Success.
 pub const COAX_OK: c_int = 0;
@@ -153,157 +158,6 @@ pub struct CoaxSingleResult {
     pub undefined: u32,
 }
 
-/// A failure at the boundary: a code and a message.
-struct Failure {
-    code: c_int,
-    message: String,
-}
-
-impl From<CaseError> for Failure {
-    fn from(e: CaseError) -> Self {
-        Self {
-            code: COAX_ERROR_INPUT,
-            message: e.to_string(),
-        }
-    }
-}
-
-impl From<SolveError> for Failure {
-    fn from(e: SolveError) -> Self {
-        let code = if matches!(e, SolveError::Input(_)) {
-            COAX_ERROR_INPUT
-        } else {
-            COAX_ERROR_NO_CONVERGENCE
-        };
-        Self {
-            code,
-            message: e.to_string(),
-        }
-    }
-}
-
-fn failure(code: c_int, message: impl Into<String>) -> Failure {
-    Failure {
-        code,
-        message: message.into(),
-    }
-}
-
-thread_local! {
-    static LAST_ERROR: RefCell<CString> = RefCell::new(CString::default());
-}
-
-fn set_last_error(message: &str) {
-    let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
-    LAST_ERROR.with(|e| *e.borrow_mut() = text);
-}
-
-type Registry = Mutex<HashMap<u64, Arc<Case>>>;
-
-fn cases() -> &'static Registry {
-    static CASES: OnceLock<Registry> = OnceLock::new();
-    CASES.get_or_init(|| Mutex::new(HashMap::new()))
-}
-
-fn strings() -> &'static Mutex<HashSet<usize>> {
-    static STRINGS: OnceLock<Mutex<HashSet<usize>>> = OnceLock::new();
-    STRINGS.get_or_init(|| Mutex::new(HashSet::new()))
-}
-
-static NEXT_HANDLE: AtomicU64 = AtomicU64::new(1);
-
-fn register(case: Case) -> u64 {
-    let id = NEXT_HANDLE.fetch_add(1, Ordering::Relaxed);
-    cases()
-        .lock()
-        .unwrap_or_else(|e| e.into_inner())
-        .insert(id, Arc::new(case));
-    id
-}
-
-fn lookup(handle: u64) -> Result<Arc<Case>, Failure> {
-    cases()
-        .lock()
-        .unwrap_or_else(|e| e.into_inner())
-        .get(&handle)
-        .cloned()
-        .ok_or_else(|| {
-            failure(
-                COAX_ERROR_HANDLE,
-                format!("case handle {handle} is not a live case"),
-            )
-        })
-}
-
-/// Runs an entry point's body: its error becomes the return code and the
-/// thread's last error message; a panic becomes `COAX_ERROR_PANIC`.
-fn guard(body: impl FnOnce() -> Result<(), Failure>) -> c_int {
-    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(body)) {
-        Ok(Ok(())) => {
-            set_last_error("");
-            COAX_OK
-        }
-        Ok(Err(f)) => {
-            set_last_error(&f.message);
-            f.code
-        }
-        Err(panic) => {
-            let what = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown".into());
-            set_last_error(&format!("internal error (a bug, please report it): {what}"));
-            COAX_ERROR_PANIC
-        }
-    }
-}
-
-/// A borrowed C string as UTF-8; `field` names the argument in errors.
-///
-/// # Safety
-/// `ptr` is null or points to a NUL-terminated string that stays alive and
-/// unchanged for the call.
-unsafe fn text<'a>(ptr: *const c_char, field: &str) -> Result<&'a str, Failure> {
-    if ptr.is_null() {
-        return Err(failure(COAX_ERROR_NULL, format!("{field}: null pointer")));
-    }
-    // SAFETY: non-null, and NUL-terminated and alive by the caller's contract.
-    let c = unsafe { CStr::from_ptr(ptr) };
-    c.to_str()
-        .map_err(|e| failure(COAX_ERROR_UTF8, format!("{field}: not UTF-8 ({e})")))
-}
-
-/// Writes `value` through an output pointer.
-///
-/// # Safety
-/// `ptr` is null or valid for a write of one `T`.
-unsafe fn write_out<T>(ptr: *mut T, value: T, field: &str) -> Result<(), Failure> {
-    if ptr.is_null() {
-        return Err(failure(COAX_ERROR_NULL, format!("{field}: null pointer")));
-    }
-    // SAFETY: non-null and valid for writes by the caller's contract;
-    // `write` does not read or drop the old contents.
-    unsafe { ptr.write(value) };
-    Ok(())
-}
-
-/// A JSON string handed to the caller, registered for `coax_string_free`.
-fn json_string<T: serde::Serialize>(value: &T) -> Result<*mut c_char, Failure> {
-    let s = serde_json::to_string_pretty(value).map_err(|e| failure(COAX_ERROR_OUTPUT, e.to_string()))?;
-    let c = CString::new(s).map_err(|e| failure(COAX_ERROR_OUTPUT, e.to_string()))?;
-    let ptr = c.into_raw();
-    strings()
-        .lock()
-        .unwrap_or_else(|e| e.into_inner())
-        .insert(ptr as usize);
-    Ok(ptr)
-}
-
-fn build(file: CaseFile, base_dir: Option<&str>) -> Result<Case, Failure> {
-    Ok(file.build_in(base_dir.map(Path::new))?)
-}
-
 /// The library version, a static NUL-terminated string (never freed).
 #[unsafe(no_mangle)]
 pub extern "C" fn coax_version() -> *const c_char {
@@ -407,59 +261,6 @@ pub extern "C" fn coax_case_free(case: u64) -> c_int {
                 )
             })
     })
-}
-
-fn trim_result(j: &TrimJson) -> CoaxTrimResult {
-    let mut undefined = 0;
-    let mut get = |v: Option<f64>, bit: u32| {
-        v.unwrap_or_else(|| {
-            undefined |= bit;
-            0.0
-        })
-    };
-    let rotor = |r: &crate::report::RotorJson, theta: f64, fm: f64| CoaxRotorResult {
-        collective_deg: theta,
-        ct: r.ct,
-        cp: r.cp,
-        cp_induced: r.cp_induced,
-        cp_profile: r.cp_profile,
-        fm,
-    };
-    let thrust_ratio = get(j.thrust_ratio, COAX_UNDEFINED_THRUST_RATIO);
-    let fm_coax_eq23 = get(j.fm_coax_eq23, COAX_UNDEFINED_FM_COAX_EQ23);
-    let fm_coax_eq24 = get(j.fm_coax_eq24, COAX_UNDEFINED_FM_COAX_EQ24);
-    let kappa_sep = get(j.kappa_sep, COAX_UNDEFINED_KAPPA_SEP);
-    let kappa_int = get(j.kappa_int, COAX_UNDEFINED_KAPPA_INT);
-    let kappa_upper = get(j.kappa_upper, COAX_UNDEFINED_KAPPA_UPPER);
-    let kappa_lower = get(j.kappa_lower, COAX_UNDEFINED_KAPPA_LOWER);
-    let fm_u = get(j.upper.fm, COAX_UNDEFINED_FM_UPPER);
-    let fm_l = get(j.lower.fm, COAX_UNDEFINED_FM_LOWER);
-    CoaxTrimResult {
-        z_over_d: j.z_over_d,
-        ct_required: j.ct_required,
-        climb_ratio: j.climb_ratio,
-        ku: j.ku,
-        kl: j.kl,
-        thrust_ratio,
-        fm_coax_eq23,
-        fm_coax_eq24,
-        kappa_sep,
-        kappa_int,
-        kappa_upper,
-        kappa_lower,
-        trim_residual: j.trim_residual,
-        upper: rotor(&j.upper, j.theta_upper_deg, fm_u),
-        lower: rotor(&j.lower, j.theta_lower_deg, fm_l),
-        trim_iterations: u32::try_from(j.trim_iterations).unwrap_or(u32::MAX),
-        coupling_sweeps: u32::try_from(j.coupling_sweeps).unwrap_or(u32::MAX),
-        solved_by: match j.solved_by {
-            SolvedBy::Nested => 0,
-            SolvedBy::Newton => 1,
-            SolvedBy::NewtonFallback => 2,
-            SolvedBy::NestedFallback => 4,
-        },
-        undefined,
-    }
 }
 
 /// Trims the case at `ct` and `z_over_d` (in the case's trim mode) and
@@ -581,23 +382,6 @@ pub unsafe extern "C" fn coax_sweep(
     })
 }
 
-fn single_result(j: &SingleJson) -> CoaxSingleResult {
-    CoaxSingleResult {
-        theta_deg: j.theta_deg,
-        ct: j.ct,
-        cp: j.cp,
-        cp_induced: j.cp_induced,
-        cp_profile: j.cp_profile,
-        fm: j.fm.unwrap_or(0.0),
-        climb_ratio: j.climb_ratio,
-        undefined: if j.fm.is_some() {
-            0
-        } else {
-            COAX_UNDEFINED_FM_UPPER
-        },
-    }
-}
-
 /// The case's upper rotor alone at collective `pitch_deg`.
 ///
 /// # Safety
@@ -641,6 +425,35 @@ pub unsafe extern "C" fn coax_single_json(case: u64, pitch_deg: f64, out_json: *
     })
 }
 
+/// Runs the case's sweeps and writes the report folder `coax-bemt run`
+/// writes to `out_dir` (created if missing): `sweep.csv`, `sweep.json` and
+/// the SVG plots of the paper's figures, the same files byte for byte.
+/// Points that cannot be trimmed are left out of the report; the call then
+/// returns `COAX_ERROR_NO_CONVERGENCE` after writing it, with the failures
+/// in `coax_last_error()`. A file that cannot be written is
+/// `COAX_ERROR_OUTPUT` (the folder may then hold some of the files).
+///
+/// # Safety
+/// `out_dir` is a NUL-terminated string.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn coax_write_report(case: u64, out_dir: *const c_char) -> c_int {
+    guard(|| {
+        let c = lookup(case)?;
+        // SAFETY: forwarded caller contract on `out_dir`.
+        let out = unsafe { text(out_dir, "out_dir") }?;
+        let folder = report::write_report(&c, Path::new(out))?;
+        if folder.failures.is_empty() {
+            return Ok(());
+        }
+        let why: Vec<String> = folder
+            .failures
+            .iter()
+            .map(|f| format!("C_T = {}, Z/d = {}: {}", f.ct_required, f.z_over_d, f.error))
+            .collect();
+        Err(failure(COAX_ERROR_NO_CONVERGENCE, why.join("; ")))
+    })
+}
+
 /// Frees a string the library returned. Null is a no-op success; a pointer
 /// the library did not give out (or already freed) is `COAX_ERROR_HANDLE`
 /// and is left alone.
@@ -669,54 +482,4 @@ pub extern "C" fn coax_string_free(s: *mut c_char) -> c_int {
         drop(unsafe { CString::from_raw(s) });
         Ok(())
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn handles_strings_and_errors_from_rust() {
-        let mut h = 0u64;
-        // SAFETY: a NUL-terminated literal and a valid output.
-        assert_eq!(
-            unsafe { coax_case_builtin(c"ramasamy".as_ptr(), &mut h) },
-            COAX_OK
-        );
-        let mut r = CoaxTrimResult::default();
-        // SAFETY: a valid output.
-        assert_eq!(unsafe { coax_trim(h, 0.014, 0.25, &mut r) }, COAX_OK);
-        assert!((r.upper.cp - r.lower.cp).abs() < 1e-8 && (r.upper.ct + r.lower.ct - 0.014).abs() < 1e-8);
-        let mut s: *mut c_char = std::ptr::null_mut();
-        // SAFETY: a valid output.
-        assert_eq!(unsafe { coax_single_json(h, 8.0, &mut s) }, COAX_OK);
-        assert_eq!(coax_string_free(s), COAX_OK);
-        assert_eq!(coax_string_free(s), COAX_ERROR_HANDLE, "double free is refused");
-        assert_eq!(coax_case_free(h), COAX_OK);
-        assert_eq!(coax_case_free(h), COAX_ERROR_HANDLE);
-        // SAFETY: a valid output.
-        assert_eq!(unsafe { coax_trim(h, 0.014, 0.25, &mut r) }, COAX_ERROR_HANDLE);
-        // SAFETY: null pointers are checked before any use.
-        assert_eq!(
-            unsafe { coax_case_builtin(std::ptr::null(), &mut h) },
-            COAX_ERROR_NULL
-        );
-        // SAFETY: as above.
-        assert_eq!(
-            unsafe { coax_case_builtin(c"ramasamy".as_ptr(), std::ptr::null_mut()) },
-            COAX_ERROR_NULL
-        );
-        let bad = [0xffu8, 0xfe, 0];
-        // SAFETY: a NUL-terminated byte string (not UTF-8 on purpose).
-        assert_eq!(
-            unsafe { coax_case_builtin(bad.as_ptr().cast(), &mut h) },
-            COAX_ERROR_UTF8
-        );
-        // SAFETY: coax_last_error returns a live NUL-terminated string.
-        let msg = unsafe { CStr::from_ptr(coax_last_error()) }
-            .to_str()
-            .unwrap()
-            .to_string();
-        assert!(msg.contains("name") && msg.contains("UTF-8"), "{msg}");
-    }
 }

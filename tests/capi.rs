@@ -261,3 +261,71 @@ fn a_c_program_trims_the_builtin_case_and_agrees_with_the_cli() {
     assert_eq!(seen, 10);
     let _ = std::fs::remove_dir_all(Path::new(&dir));
 }
+
+/// The files of a folder, by name.
+fn folder(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let e = e.unwrap();
+            (
+                e.file_name().to_string_lossy().into_owned(),
+                std::fs::read(e.path()).unwrap(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn a_c_program_writes_the_report_folder_the_cli_writes() {
+    let lib = build_shared_library();
+    let dir = std::env::temp_dir().join(format!("coax-bemt-capi-report-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let exe = dir.join("write_report");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let out = Command::new(&cc)
+        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-I"])
+        .arg(root().join("include"))
+        .arg(root().join("tests/c/write_report.c"))
+        .arg("-L")
+        .arg(&lib)
+        .arg(format!("-Wl,-rpath,{}", lib.display()))
+        .args(["-lcoax_bemt", "-o"])
+        .arg(&exe)
+        .output()
+        .expect("the system C compiler runs");
+    assert!(
+        out.status.success(),
+        "cc: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (from_c, from_cli) = (dir.join("from-c"), dir.join("from-cli"));
+    let run = Command::new(&exe)
+        .arg("harrington-1")
+        .arg(&from_c)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "C program: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let cli = Command::new(env!("CARGO_BIN_EXE_coax-bemt"))
+        .args(["run", "harrington-1", "--quiet", "--out"])
+        .arg(&from_cli)
+        .output()
+        .unwrap();
+    assert!(cli.status.success(), "{}", String::from_utf8_lossy(&cli.stderr));
+    let (a, b) = (folder(&from_c), folder(&from_cli));
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
+    assert_eq!(
+        a.len(),
+        2 + 5 * 12,
+        "sweep.csv, sweep.json and 12 figures at each of 5 C_T"
+    );
+    for (name, bytes) in &a {
+        assert!(bytes == &b[name], "{name} differs from the CLI's");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

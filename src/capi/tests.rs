@@ -1,0 +1,48 @@
+//! The C ABI called from Rust: handles, strings and error codes.
+
+use super::*;
+
+#[test]
+fn handles_strings_and_errors_from_rust() {
+    let mut h = 0u64;
+    // SAFETY: a NUL-terminated literal and a valid output.
+    assert_eq!(
+        unsafe { coax_case_builtin(c"ramasamy".as_ptr(), &mut h) },
+        COAX_OK
+    );
+    let mut r = CoaxTrimResult::default();
+    // SAFETY: a valid output.
+    assert_eq!(unsafe { coax_trim(h, 0.014, 0.25, &mut r) }, COAX_OK);
+    assert!((r.upper.cp - r.lower.cp).abs() < 1e-8 && (r.upper.ct + r.lower.ct - 0.014).abs() < 1e-8);
+    let mut s: *mut c_char = std::ptr::null_mut();
+    // SAFETY: a valid output.
+    assert_eq!(unsafe { coax_single_json(h, 8.0, &mut s) }, COAX_OK);
+    assert_eq!(coax_string_free(s), COAX_OK);
+    assert_eq!(coax_string_free(s), COAX_ERROR_HANDLE, "double free is refused");
+    assert_eq!(coax_case_free(h), COAX_OK);
+    assert_eq!(coax_case_free(h), COAX_ERROR_HANDLE);
+    // SAFETY: a valid output.
+    assert_eq!(unsafe { coax_trim(h, 0.014, 0.25, &mut r) }, COAX_ERROR_HANDLE);
+    // SAFETY: null pointers are checked before any use.
+    assert_eq!(
+        unsafe { coax_case_builtin(std::ptr::null(), &mut h) },
+        COAX_ERROR_NULL
+    );
+    // SAFETY: as above.
+    assert_eq!(
+        unsafe { coax_case_builtin(c"ramasamy".as_ptr(), std::ptr::null_mut()) },
+        COAX_ERROR_NULL
+    );
+    let bad = [0xffu8, 0xfe, 0];
+    // SAFETY: a NUL-terminated byte string (not UTF-8 on purpose).
+    assert_eq!(
+        unsafe { coax_case_builtin(bad.as_ptr().cast(), &mut h) },
+        COAX_ERROR_UTF8
+    );
+    // SAFETY: coax_last_error returns a live NUL-terminated string.
+    let msg = unsafe { CStr::from_ptr(coax_last_error()) }
+        .to_str()
+        .unwrap()
+        .to_string();
+    assert!(msg.contains("name") && msg.contains("UTF-8"), "{msg}");
+}
