@@ -5,6 +5,7 @@ axial climb (the Rust library, through its native extension).
     r = coax_bemt.trim("ramasamy", ct=0.014, z_over_d=0.25)
     r["theta_upper_deg"], r["upper"]["cp"]          # scalars
     r["sections"]["lower"]["inflow"]                # a NumPy array
+    coax_bemt.write_report("ramasamy", "coax-bemt-report")  # `coax-bemt run`'s folder
 
 A case is a `Case` (from a TOML file, TOML text, a dict with the case file's
 keys, or a built-in name), or any of those directly. Results are the CLI's
@@ -30,6 +31,7 @@ __all__ = [
     "single",
     "sweep",
     "trim",
+    "write_report",
     "__version__",
 ]
 
@@ -123,6 +125,16 @@ class Case:
         out = _call(_native.single, self._text, self._format, self._base_dir, pitch_deg, ct)
         return _with_arrays(json.loads(out))
 
+    def write_report(self, out: Union[str, os.PathLike]) -> dict:
+        """Runs the case's sweeps and writes the report folder `coax-bemt run`
+        writes to `out` (created if missing): sweep.csv, sweep.json and the
+        SVG plots of the paper's figures, the same files byte for byte.
+        Returns {"files": [names written], "failures": [points that could
+        not be trimmed, left out of the report]}; raises OSError when a file
+        cannot be written."""
+        out = _call(_native.write_report, self._text, self._format, os.fspath(out), self._base_dir)
+        return json.loads(out)
+
     def __repr__(self) -> str:
         return f"Case({self.name!r})"
 
@@ -174,3 +186,10 @@ def sweep(case: CaseLike, sections: bool = False) -> dict:
 def single(case: CaseLike, pitch_deg: Optional[float] = None, ct: Optional[float] = None) -> dict:
     """The case's upper rotor alone, at `pitch_deg` or trimmed to `ct`."""
     return _case(case).single(pitch_deg=pitch_deg, ct=ct)
+
+
+def write_report(case: CaseLike, out: Union[str, os.PathLike]) -> dict:
+    """Writes the case's report folder, as `coax-bemt run CASE --out OUT`
+    does: `coax_bemt.write_report("ramasamy", "coax-bemt-report")`. Returns
+    {"files": [...], "failures": [...]} (see `Case.write_report`)."""
+    return _case(case).write_report(out)

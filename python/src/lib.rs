@@ -1,6 +1,7 @@
 //! The native half of the `coax_bemt` Python package: each function takes
 //! a case (TOML text, JSON text or a built-in name) and returns the JSON the
-//! CLI prints, so Python and the CLI share one code path. Errors become
+//! CLI prints (or writes the report folder `run` writes), so Python and the
+//! CLI share one code path. Errors become
 //! `ValueError` (invalid input, the message names the field) or
 //! `RuntimeError` (a solver did not converge); the Python layer turns them
 //! into `coax_bemt.InputError` and `coax_bemt.ConvergenceError`.
@@ -8,7 +9,8 @@
 
 use coax_bemt::SolveError;
 use coax_bemt::case::{Case, CaseError, CaseFile};
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use coax_bemt::report::ReportError;
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
 fn input_error(e: CaseError) -> PyErr {
@@ -120,6 +122,29 @@ fn single(
     to_json(&j)
 }
 
+/// Runs the case's sweeps and writes the report folder `coax-bemt run`
+/// writes to `out` (the same files, byte for byte); returns the JSON of
+/// `{"files": [...], "failures": [...]}`. A file that cannot be written is
+/// an `OSError`.
+#[pyfunction]
+#[pyo3(signature = (text, format, out, base_dir=None))]
+fn write_report(
+    py: Python<'_>,
+    text: &str,
+    format: &str,
+    out: &str,
+    base_dir: Option<&str>,
+) -> PyResult<String> {
+    let case = build(text, format, base_dir)?;
+    let folder = py
+        .detach(|| coax_bemt::report::write_report(&case, std::path::Path::new(out)))
+        .map_err(|e| match e {
+            ReportError::Solve(e) => solve_error(e),
+            ReportError::Write { .. } => PyOSError::new_err(e.to_string()),
+        })?;
+    to_json(&folder)
+}
+
 /// The library version.
 #[pyfunction]
 fn version() -> &'static str {
@@ -134,6 +159,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(trim, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(single, m)?)?;
+    m.add_function(wrap_pyfunction!(write_report, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     Ok(())
 }

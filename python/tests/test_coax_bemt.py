@@ -108,3 +108,20 @@ def test_errors_are_python_exceptions_with_the_librarys_message():
     degenerate = coax_bemt.Case.builtin("ramasamy").with_changes(coupling={"a": 0.0, "b": 0.0})
     with pytest.raises(coax_bemt.ConvergenceError, match="both solves failed"):
         degenerate.trim(ct=0.014, z_over_d=0.25)
+
+
+def test_write_report_writes_the_folder_the_cli_writes(tmp_path):
+    out = tmp_path / "from-python"
+    folder = coax_bemt.write_report("harrington-1", out)
+    assert folder["failures"] == []
+    assert folder["files"][:2] == ["sweep.csv", "sweep.json"]
+    assert sorted(folder["files"]) == sorted(p.name for p in out.iterdir())
+    assert len(folder["files"]) == 2 + 5 * 12  # 12 figures at each of 5 C_T
+    exe = os.environ.get("COAX_BEMT_CLI")
+    args = ["run", "harrington-1", "--quiet", "--out", str(tmp_path / "from-cli")]
+    cmd = [exe, *args] if exe else ["cargo", "run", "--release", "--quiet", "--", *args]
+    subprocess.run(cmd, cwd=REPO, check=True, capture_output=True)
+    for name in folder["files"]:
+        assert (out / name).read_bytes() == (tmp_path / "from-cli" / name).read_bytes(), name
+    with pytest.raises(OSError, match="cannot write"):
+        coax_bemt.Case.builtin("harrington-1").write_report(out / "sweep.csv" / "inside")
