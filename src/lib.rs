@@ -53,6 +53,7 @@ pub mod sensitivity;
 pub mod solve;
 pub mod traits;
 pub mod trim;
+#[cfg(feature = "validation")]
 pub mod validation;
 pub mod wake;
 

@@ -2,9 +2,9 @@
 
 use clap::{Parser, Subcommand};
 use coax_bemt::SolveError;
+use coax_bemt::case::calibrate::{CalibrationParameter, calibrate_case, harrington_points};
 use coax_bemt::case::{self, Case, CaseError};
-use coax_bemt::report::svg::{LinePlot, Series};
-use coax_bemt::report::{self, SweepJson};
+use coax_bemt::report::{self, ReportError, SweepJson};
 use coax_bemt::solve::{CoaxialTrim, Sweep};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -132,6 +132,18 @@ impl From<SolveError> for Failure {
     }
 }
 
+impl From<ReportError> for Failure {
+    fn from(e: ReportError) -> Self {
+        match e {
+            ReportError::Solve(e) => e.into(),
+            ReportError::Write { .. } => Self {
+                code: 1,
+                message: e.to_string(),
+            },
+        }
+    }
+}
+
 fn output_error(path: &Path, e: std::io::Error) -> Failure {
     Failure {
         code: 1,
@@ -237,177 +249,11 @@ fn print_trim(p: &CoaxialTrim<f64>) {
     );
 }
 
-fn series<F: Fn(&CoaxialTrim<f64>) -> Option<f64>>(name: &str, sweep: &Sweep<f64>, f: F) -> Series {
-    Series::solid(
-        name,
-        sweep
-            .points
-            .iter()
-            .filter_map(|p| f(p).map(|y| (p.solution.z_over_d, y)))
-            .collect(),
-    )
-}
-
-fn dashed<F: Fn(&CoaxialTrim<f64>) -> Option<f64>>(name: &str, sweep: &Sweep<f64>, f: F) -> Series {
-    Series {
-        dashed: true,
-        ..series(name, sweep, f)
-    }
-}
-
-/// The paper's figures for one C_T: (file stem, plot).
-fn figures(case: &Case, sweep: &Sweep<f64>) -> Result<Vec<(String, LinePlot)>, Failure> {
-    let ct = sweep.ct_required;
-    let zd = "Z/d (separation / diameter)";
-    let tag = format!("C_T = {ct}");
-    let mut figs = vec![
-        (
-            "fig09_ku".to_string(),
-            LinePlot::new(format!("Upper-to-lower wake contraction, {tag}"), zd, "K_u (-)").with(series(
-                "K_u (Landgrebe)",
-                sweep,
-                |p| Some(p.solution.ku),
-            )),
-        ),
-        (
-            "fig10_figure_of_merit".into(),
-            LinePlot::new(format!("Figure of merit, {tag}"), zd, "FM (-)")
-                .with(series("upper", sweep, |p| p.solution.upper.fm))
-                .with(series("lower", sweep, |p| p.solution.lower.fm))
-                .with(series("coaxial, eq. 23", sweep, |p| p.solution.fm_coax_eq23))
-                .with(series("coaxial, eq. 24", sweep, |p| p.solution.fm_coax_eq24))
-                .with(dashed("isolated rotor at C_T/2", sweep, |p| {
-                    p.reference.fm_half_thrust
-                })),
-        ),
-        (
-            "fig11a_thrust_ratio".into(),
-            LinePlot::new(
-                format!("Lower-to-upper thrust ratio, {tag}"),
-                zd,
-                "C_Tl / C_Tu (-)",
-            )
-            .with(series("C_Tl / C_Tu", sweep, |p| p.solution.thrust_ratio)),
-        ),
-        (
-            "fig11b_thrust".into(),
-            LinePlot::new(format!("Rotor thrust, {tag}"), zd, "C_T (-)")
-                .with(series("upper", sweep, |p| Some(p.solution.upper.ct)))
-                .with(series("lower", sweep, |p| Some(p.solution.lower.ct))),
-        ),
-        (
-            "fig12_power".into(),
-            LinePlot::new(format!("Rotor power, {tag}"), zd, "C_P (-)")
-                .with(series("upper total", sweep, |p| Some(p.solution.upper.cp)))
-                .with(series("lower total", sweep, |p| Some(p.solution.lower.cp)))
-                .with(dashed("upper induced", sweep, |p| {
-                    Some(p.solution.upper.cp_induced)
-                }))
-                .with(dashed("lower induced", sweep, |p| {
-                    Some(p.solution.lower.cp_induced)
-                }))
-                .with(series("upper profile", sweep, |p| {
-                    Some(p.solution.upper.cp_profile)
-                }))
-                .with(series("lower profile", sweep, |p| {
-                    Some(p.solution.lower.cp_profile)
-                })),
-        ),
-        (
-            "fig13_collectives".into(),
-            LinePlot::new(format!("Collective pitch, {tag}"), zd, "θ_0 at 0.75 R (deg)")
-                .with(series("upper", sweep, |p| Some(p.solution.upper.collective_deg)))
-                .with(series("lower", sweep, |p| Some(p.solution.lower.collective_deg))),
-        ),
-        (
-            "fig14_loss_factors".into(),
-            LinePlot::new(format!("Coaxial loss factors, {tag}"), zd, "κ (-)")
-                .with(series("κ_sep (vs 2N_b-blade rotor)", sweep, |p| {
-                    p.losses.kappa_sep
-                }))
-                .with(series("κ_int (vs 2 rotors in one plane)", sweep, |p| {
-                    p.losses.kappa_int
-                })),
-        ),
-        (
-            "fig15_interference".into(),
-            LinePlot::new(
-                format!("Rotor-to-rotor interference factors, {tag}"),
-                zd,
-                "κ_u/l (-)",
-            )
-            .with(series("κ_u", sweep, |p| p.losses.kappa_upper))
-            .with(series("κ_l", sweep, |p| p.losses.kappa_lower)),
-        ),
-    ];
-    // Figs. 16/19: radial distributions at three separations.
-    let at = [0.08, 0.15, 0.5];
-    let points: Vec<CoaxialTrim<f64>> = at.iter().map(|&z| case.point(ct, z)).collect::<Result<_, _>>()?;
-    let radial = |title: &str, y: &str, pick: &dyn Fn(&coax_bemt::solve::Sections<f64>) -> Vec<f64>| {
-        let mut plot = LinePlot::new(format!("{title}, {tag}"), "r/R (-)", y);
-        for (p, z) in points.iter().zip(at) {
-            let s = &p.solution;
-            let zip = |sec: &coax_bemt::solve::Sections<f64>| sec.r.iter().copied().zip(pick(sec)).collect();
-            plot = plot
-                .with(Series::solid(format!("upper, Z/d = {z}"), zip(&s.upper_sections)))
-                .with(Series::dashed(
-                    format!("lower, Z/d = {z}"),
-                    zip(&s.lower_sections),
-                ));
-        }
-        plot
-    };
-    figs.push((
-        "fig16a_dct_dr".into(),
-        radial("Local thrust", "dC_T/dr (-)", &|s| s.dct_dr.clone()),
-    ));
-    figs.push((
-        "fig16b_inflow".into(),
-        radial("Total inflow ratio", "λ (-)", &|s| s.inflow.clone()),
-    ));
-    figs.push((
-        "fig16c_alpha".into(),
-        radial("Angle of attack", "α (deg)", &|s| s.alpha_deg.clone()),
-    ));
-    // Fig. 8: convergence history of cold trims at Z/d 0.08 and 1.0.
-    let mut conv = LinePlot::new(
-        format!("Convergence history, {tag}"),
-        "coupling sweep (all trim evaluations)",
-        "C_T (-)",
-    );
-    // Only the paper's nested solve has coupling sweeps to plot.
-    let mut nested = case.clone();
-    nested.settings.method = coax_bemt::solve::CoaxialMethod::Nested;
-    let (near, far) = (nested.point(ct, 0.08)?, nested.point(ct, 1.0)?);
-    for (z, p) in [(0.08, &near), (1.0, &far)] {
-        let h = &p.trim.coupling_history;
-        conv = conv
-            .with(Series::solid(
-                format!("upper, Z/d = {z}"),
-                h.iter()
-                    .enumerate()
-                    .map(|(i, s)| (i as f64, s.ct_upper))
-                    .collect(),
-            ))
-            .with(Series::dashed(
-                format!("lower, Z/d = {z}"),
-                h.iter()
-                    .enumerate()
-                    .map(|(i, s)| (i as f64, s.ct_lower))
-                    .collect(),
-            ));
-    }
-    figs.push(("fig08_convergence".into(), conv));
-    Ok(figs
-        .into_iter()
-        .map(|(stem, plot)| (format!("{stem}_ct{ct}"), plot))
-        .collect())
-}
-
 fn write(path: &Path, text: &str) -> Result<(), Failure> {
     std::fs::write(path, text).map_err(|e| output_error(path, e))
 }
 
+/// `run`: the sweeps' tables on stdout and the report folder in `out`.
 fn run(case: &Case, out: &Path, quiet: bool) -> Result<bool, Failure> {
     let all = sweeps(case, quiet)?;
     println!(
@@ -419,22 +265,165 @@ fn run(case: &Case, out: &Path, quiet: bool) -> Result<bool, Failure> {
         println!();
         print!("{}", report::sweep_table(s));
     }
-    std::fs::create_dir_all(out).map_err(|e| output_error(out, e))?;
-    write(&out.join("sweep.csv"), &report::sweep_csv(&all))?;
-    write(
-        &out.join("sweep.json"),
-        &json(&SweepJson::new(&all, case.dimensions.as_ref(), true)),
-    )?;
-    let mut files = vec!["sweep.csv".to_string(), "sweep.json".to_string()];
-    for s in all.iter().filter(|s| !s.points.is_empty()) {
-        for (stem, plot) in figures(case, s)? {
-            let name = format!("{stem}.svg");
-            write(&out.join(&name), &plot.to_svg())?;
-            files.push(name);
+    let folder = report::write_report_folder(case, &all, out)?;
+    println!(
+        "\nreport written to {}/ ({} files)",
+        out.display(),
+        folder.files.len()
+    );
+    Ok(folder.failures.is_empty())
+}
+
+/// `trim`: one point, printed as a table or as JSON (optionally with
+/// sensitivities).
+fn trim(
+    case_arg: &str,
+    z_over_d: Option<f64>,
+    ct: Option<f64>,
+    as_json: bool,
+    sensitivities: bool,
+) -> Result<bool, Failure> {
+    let c = load_case(Some(case_arg))?;
+    let z = z_over_d.unwrap_or(c.z_over_d[0]);
+    let ct = ct.unwrap_or(c.ct[0]);
+    if as_json {
+        let mut j = report::trim_json(&c, Some(ct), Some(z))?;
+        if sensitivities {
+            use coax_bemt::sensitivity::{Parameter, trimmed_point};
+            let (file, _) = case_file(case_arg)?;
+            j.sensitivities = Some(trimmed_point(&file, ct, z, &Parameter::ALL)?.by_name());
+        }
+        println!("{}", json(&j));
+    } else {
+        print_trim(&c.point(ct, z)?);
+    }
+    Ok(true)
+}
+
+/// `sweep`: the case's sweeps as tables or JSON.
+fn sweep(case_arg: &str, as_json: bool, sections: bool, quiet: bool) -> Result<bool, Failure> {
+    let c = load_case(Some(case_arg))?;
+    let all = sweeps(&c, quiet)?;
+    if as_json {
+        println!("{}", json(&SweepJson::new(&all, c.dimensions.as_ref(), sections)));
+    } else {
+        for s in &all {
+            print!("{}", report::sweep_table(s));
         }
     }
-    println!("\nreport written to {}/ ({} files)", out.display(), files.len());
     Ok(all.iter().all(|s| s.failures.is_empty()))
+}
+
+/// `single`: the upper rotor alone.
+fn single(case_arg: &str, pitch_deg: Option<f64>, ct: Option<f64>, as_json: bool) -> Result<bool, Failure> {
+    let c = load_case(Some(case_arg))?;
+    if pitch_deg.is_none() && ct.is_none() {
+        return Err(Failure {
+            code: 2,
+            message: "single: give --pitch-deg or --ct".into(),
+        });
+    }
+    let j = report::single_json(&c, pitch_deg, ct)?;
+    if as_json {
+        println!("{}", json(&j));
+    } else {
+        let fm = j.fm.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
+        println!(
+            "θ_0 = {:.4}°, C_T = {:.6}, C_P = {:.7} (induced {:.7}, profile {:.7}), FM = {fm}",
+            j.theta_deg, j.ct, j.cp, j.cp_induced, j.cp_profile
+        );
+    }
+    Ok(true)
+}
+
+/// `validate`: every validation case, its tables on stdout and in `out`
+/// with the plots.
+fn validate(out: &Path, quiet: bool) -> Result<bool, Failure> {
+    if !quiet {
+        eprintln!("coax-bemt: running every validation case (about a minute)…");
+    }
+    let r = coax_bemt::validation::report()?;
+    std::fs::create_dir_all(out).map_err(|e| output_error(out, e))?;
+    write(&out.join("VALIDATION.md"), &r.markdown)?;
+    for (stem, plot) in &r.plots {
+        write(&out.join(format!("{stem}.svg")), &plot.to_svg())?;
+    }
+    print!("{}", r.markdown);
+    println!(
+        "\nwritten to {}/ (VALIDATION.md and {} plots)",
+        out.display(),
+        r.plots.len()
+    );
+    Ok(true)
+}
+
+/// The parameters of `calibrate --params`.
+fn calibration_parameters(list: &str) -> Result<Vec<CalibrationParameter>, Failure> {
+    list.split(',')
+        .map(|p| {
+            CalibrationParameter::parse(p).ok_or_else(|| Failure {
+                code: 2,
+                message: format!(
+                    "--params: unknown parameter `{p}` (allowed: a, b, kt, lift_slope, cd0, cd1, cd2)"
+                ),
+            })
+        })
+        .collect()
+}
+
+/// `calibrate`: fits a case's parameters to a data file, prints the fit and
+/// optionally writes the calibrated case file.
+fn calibrate(name: &str, data: &Path, params: &str, target: Option<&Path>) -> Result<bool, Failure> {
+    let (file, dir) = case_file(name)?;
+    let text = std::fs::read_to_string(data).map_err(|e| Failure {
+        code: 2,
+        message: format!("cannot read data file {}: {e}", data.display()),
+    })?;
+    let points = harrington_points(&text);
+    let params = calibration_parameters(params)?;
+    let (fit, fitted) = calibrate_case(&file, dir.as_deref(), &points, &params)?;
+    println!(
+        "{} points; RMS C_Q residual {:.4e} before, {:.4e} after ({:?}, {} iterations)",
+        fit.residuals.len(),
+        fit.rms_before,
+        fit.rms_after,
+        fit.stop,
+        fit.iterations
+    );
+    println!(
+        "{:<12} {:>12} {:>14} {:>14}",
+        "parameter", "start", "fitted", "std. error"
+    );
+    for i in 0..fit.names.len() {
+        let se = fit.std_errors[i]
+            .map(|v| format!("{v:.4e}"))
+            .unwrap_or_else(|| "-".into());
+        println!(
+            "{:<12} {:>12.6} {:>14.6} {:>14}",
+            fit.names[i], fit.start[i], fit.values[i], se
+        );
+    }
+    if let Some(t) = target {
+        write(t, &fitted.to_toml())?;
+        println!("calibrated case written to {}", t.display());
+    }
+    Ok(matches!(fit.stop, coax_bemt::fit::FitStop::Converged))
+}
+
+/// `cases`: the built-in cases, or one of them as a case file.
+fn cases(name: Option<&str>) -> Result<bool, Failure> {
+    let Some(n) = name else {
+        for (name, about, _) in case::BUILTIN {
+            println!("{name:<14} {about}");
+        }
+        return Ok(true);
+    };
+    let (_, _, text) = case::BUILTIN
+        .iter()
+        .find(|(b, _, _)| *b == n)
+        .ok_or_else(|| Failure::from(CaseError::UnknownBuiltin(n.to_string())))?;
+    print!("{text}");
+    Ok(true)
 }
 
 fn execute(cli: Cli) -> Result<bool, Failure> {
@@ -447,150 +436,24 @@ fn execute(cli: Cli) -> Result<bool, Failure> {
             case,
             z_over_d,
             ct,
-            json: as_json,
+            json,
             sensitivities,
-        } => {
-            let c = load_case(Some(&case))?;
-            let z = z_over_d.unwrap_or(c.z_over_d[0]);
-            let ct = ct.unwrap_or(c.ct[0]);
-            if as_json {
-                let mut j = c.trim_json(Some(ct), Some(z))?;
-                if sensitivities {
-                    use coax_bemt::sensitivity::{Parameter, trimmed_point};
-                    let (file, _) = case_file(&case)?;
-                    j.sensitivities = Some(trimmed_point(&file, ct, z, &Parameter::ALL)?.by_name());
-                }
-                println!("{}", json(&j));
-            } else {
-                print_trim(&c.point(ct, z)?);
-            }
-            Ok(true)
-        }
-        Command::Sweep {
-            case,
-            json: as_json,
-            sections,
-        } => {
-            let c = load_case(Some(&case))?;
-            let all = sweeps(&c, cli.quiet)?;
-            if as_json {
-                println!("{}", json(&SweepJson::new(&all, c.dimensions.as_ref(), sections)));
-            } else {
-                for s in &all {
-                    print!("{}", report::sweep_table(s));
-                }
-            }
-            Ok(all.iter().all(|s| s.failures.is_empty()))
-        }
+        } => trim(&case, z_over_d, ct, json, sensitivities),
+        Command::Sweep { case, json, sections } => sweep(&case, json, sections, cli.quiet),
         Command::Single {
             case,
             pitch_deg,
             ct,
-            json: as_json,
-        } => {
-            let c = load_case(Some(&case))?;
-            if pitch_deg.is_none() && ct.is_none() {
-                return Err(Failure {
-                    code: 2,
-                    message: "single: give --pitch-deg or --ct".into(),
-                });
-            }
-            let j = c.single_json(pitch_deg, ct)?;
-            if as_json {
-                println!("{}", json(&j));
-            } else {
-                let fm = j.fm.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
-                println!(
-                    "θ_0 = {:.4}°, C_T = {:.6}, C_P = {:.7} (induced {:.7}, profile {:.7}), FM = {fm}",
-                    j.theta_deg, j.ct, j.cp, j.cp_induced, j.cp_profile
-                );
-            }
-            Ok(true)
-        }
-        Command::Validate { out } => {
-            if !cli.quiet {
-                eprintln!("coax-bemt: running every validation case (about a minute)…");
-            }
-            let r = coax_bemt::validation::report()?;
-            std::fs::create_dir_all(&out).map_err(|e| output_error(&out, e))?;
-            write(&out.join("VALIDATION.md"), &r.markdown)?;
-            for (stem, plot) in &r.plots {
-                write(&out.join(format!("{stem}.svg")), &plot.to_svg())?;
-            }
-            print!("{}", r.markdown);
-            println!(
-                "\nwritten to {}/ (VALIDATION.md and {} plots)",
-                out.display(),
-                r.plots.len()
-            );
-            Ok(true)
-        }
+            json,
+        } => single(&case, pitch_deg, ct, json),
+        Command::Validate { out } => validate(&out, cli.quiet),
         Command::Calibrate {
-            case: name,
+            case,
             data,
             params,
-            write: target,
-        } => {
-            use coax_bemt::validation::{CalibrationParameter, calibrate_case, harrington_points};
-            let (file, dir) = case_file(&name)?;
-            let text = std::fs::read_to_string(&data).map_err(|e| Failure {
-                code: 2,
-                message: format!("cannot read data file {}: {e}", data.display()),
-            })?;
-            let points = harrington_points(&text);
-            let params: Vec<CalibrationParameter> = params
-                .split(',')
-                .map(|p| {
-                    CalibrationParameter::parse(p).ok_or_else(|| Failure {
-                        code: 2,
-                        message: format!(
-                            "--params: unknown parameter `{p}` (allowed: a, b, kt, lift_slope, cd0, cd1, cd2)"
-                        ),
-                    })
-                })
-                .collect::<Result<_, _>>()?;
-            let (fit, fitted) = calibrate_case(&file, dir.as_deref(), &points, &params)?;
-            println!(
-                "{} points; RMS C_Q residual {:.4e} before, {:.4e} after ({:?}, {} iterations)",
-                fit.residuals.len(),
-                fit.rms_before,
-                fit.rms_after,
-                fit.stop,
-                fit.iterations
-            );
-            println!(
-                "{:<12} {:>12} {:>14} {:>14}",
-                "parameter", "start", "fitted", "std. error"
-            );
-            for i in 0..fit.names.len() {
-                let se = fit.std_errors[i]
-                    .map(|v| format!("{v:.4e}"))
-                    .unwrap_or_else(|| "-".into());
-                println!(
-                    "{:<12} {:>12.6} {:>14.6} {:>14}",
-                    fit.names[i], fit.start[i], fit.values[i], se
-                );
-            }
-            if let Some(t) = target {
-                write(&t, &fitted.to_toml())?;
-                println!("calibrated case written to {}", t.display());
-            }
-            Ok(matches!(fit.stop, coax_bemt::fit::FitStop::Converged))
-        }
-        Command::Cases { name: None } => {
-            for (name, about, _) in case::BUILTIN {
-                println!("{name:<14} {about}");
-            }
-            Ok(true)
-        }
-        Command::Cases { name: Some(n) } => {
-            let (_, _, text) = case::BUILTIN
-                .iter()
-                .find(|(b, _, _)| *b == n)
-                .ok_or_else(|| Failure::from(CaseError::UnknownBuiltin(n.clone())))?;
-            print!("{text}");
-            Ok(true)
-        }
+            write,
+        } => calibrate(&case, &data, &params, write.as_deref()),
+        Command::Cases { name } => cases(name.as_deref()),
     }
 }
 
