@@ -260,7 +260,7 @@ fn tangents(
     s.method = crate::solve::CoaxialMethod::Nested;
     let sol = pair.solve_at_collectives(theta, z, Dual64::from_re(climb), &s)?;
     let (u, l) = (&sol.upper, &sol.lower);
-    let fm = sol.fm_coax_eq23.map(|f| f.eps).unwrap_or(0.0);
+    let fm = sol.fm_coax_eq23.map(|fm| fm.eps).unwrap_or(0.0);
     Ok([
         (u.cp - l.cp).eps,
         (u.ct + l.ct - ct_req).eps,

@@ -104,7 +104,7 @@ fn reynolds_sections(
     })?;
     let tables: Vec<TabulatedPolar<f64>> = files
         .iter()
-        .map(|f| table_polar(dir, field, f, cd_add))
+        .map(|file| table_polar(dir, field, file, cd_add))
         .collect::<Result<_, CaseError>>()?;
     let by_re = ReynoldsTables::new(reynolds, tables).map_err(|error| CaseError::Polar {
         path: format!("{field}.files"),

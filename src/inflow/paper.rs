@@ -210,11 +210,11 @@ mod tests {
             lower_inflow: 0.09,
             lower_tip_loss: 0.9,
         };
-        let k = c.upper_station(&s);
+        let coeffs = c.upper_station(&s);
         let lil = 0.09 - 0.01 - 0.05 / 0.81;
-        assert!((k.prefactor - 0.6084).abs() < 1e-15);
-        assert!((k.offset - ((1.0 - 0.6084) * 0.01 - (0.81 - 0.5) * lil)).abs() < 1e-15);
-        assert!((k.radicand - (1e-4 + 0.003)).abs() < 1e-15);
+        assert!((coeffs.prefactor - 0.6084).abs() < 1e-15);
+        assert!((coeffs.offset - ((1.0 - 0.6084) * 0.01 - (0.81 - 0.5) * lil)).abs() < 1e-15);
+        assert!((coeffs.radicand - (1e-4 + 0.003)).abs() < 1e-15);
         let literal = PaperCoupling {
             upper_prefactor: UpperPrefactor::Kl2,
             ..c
@@ -291,13 +291,13 @@ mod tests {
             upper_tip_loss: 0.9,
         };
         let kl2 = (0.78_f64 / 0.8).powi(2);
-        let k = c.lower_station(&s);
-        assert!((k.prefactor - kl2).abs() < 1e-15);
-        assert!((k.offset - ((1.0 - kl2) * 0.02 - 0.12 * 0.06)).abs() < 1e-15);
-        assert!((k.radicand - (4e-4 + 0.004)).abs() < 1e-15);
+        let coeffs = c.lower_station(&s);
+        assert!((coeffs.prefactor - kl2).abs() < 1e-15);
+        assert!((coeffs.offset - ((1.0 - kl2) * 0.02 - 0.12 * 0.06)).abs() < 1e-15);
+        assert!((coeffs.radicand - (4e-4 + 0.004)).abs() < 1e-15);
         s.inside_upper_wake = false;
-        let k = c.lower_station(&s);
-        assert!((k.offset - (1.0 - kl2) * 0.02).abs() < 1e-15);
-        assert!((k.radicand - 4e-4).abs() < 1e-15);
+        let coeffs = c.lower_station(&s);
+        assert!((coeffs.offset - (1.0 - kl2) * 0.02).abs() < 1e-15);
+        assert!((coeffs.radicand - 4e-4).abs() < 1e-15);
     }
 }

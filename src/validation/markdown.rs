@@ -93,7 +93,7 @@ fn ccblade_section(md: &mut String, plots: &mut Plots) -> Result<(), SolveError>
         100.0 * rcq,
         100.0 * mcq
     ));
-    let xy = |f: &dyn Fn(&PeerRow) -> f64| rows.iter().map(|r| (r.pitch_deg, f(r))).collect::<Vec<_>>();
+    let xy = |pick: &dyn Fn(&PeerRow) -> f64| rows.iter().map(|r| (r.pitch_deg, pick(r))).collect::<Vec<_>>();
     plots.push((
         "ccblade_ct".into(),
         LinePlot::new(
