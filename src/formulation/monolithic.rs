@@ -37,10 +37,10 @@ use crate::inflow::{
     CoaxialState, PairMap, RotorLocals, RotorView, Sample, StationResidual, ThrustPower, rotor_locals,
     station_residual,
 };
-use crate::models::CoaxialRotor;
+use crate::models::{CoaxialRotor, StationGrid};
 use crate::traits::{
-    CoaxialCoupling, LowerStationInput, Polar, Real, Residual, ResidualFailure, TipLoss, UpperStationInput,
-    WakeContraction,
+    CoaxialCoupling, LowerStationInput, Polar, Real, Residual, ResidualFailure, StationCoefficients, TipLoss,
+    UpperStationInput, WakeContraction,
 };
 use crate::trim::norm2;
 use crate::trim::structured::{StructuredJacobian, chord_step_converges, station_sums_noise_floor};
@@ -259,8 +259,6 @@ where
         Ok(())
     }
 
-    /// Evaluates R at `x`, keeping each station's coupling input, momentum
-    /// residual and interpolation weights for [`Self::linearize`].
     /// Evaluates R at `x`, keeping each station's pair-map sample and
     /// momentum residual for [`Self::linearize`].
     fn residual(&mut self, x: &[T], f: &mut [T]) -> Result<(), ResidualFailure> {
@@ -296,27 +294,20 @@ where
     /// with the lower rotor's current data at r_l = K_u r.
     fn upper_residuals(&mut self, map: &PairMap<T>, lam_u: &[T], lam_l: &[T], f: &mut [T]) {
         let rotor = self.rotor;
-        let (gu, gl) = (rotor.upper.grid(), rotor.lower.grid());
         let mut roots = std::mem::take(&mut self.upper.has_root);
         let mut kept = std::mem::take(&mut self.upper_at);
-        kept.clear();
-        let (up, lo) = (&self.upper, &self.lower);
         let lower = RotorView {
-            grid: gl,
-            loading: &lo.q,
+            grid: rotor.lower.grid(),
+            loading: &self.lower.q,
             inflow: lam_l,
-            tip_loss: &lo.tip,
+            tip_loss: &self.lower.tip,
         };
-        let mut hint = 0;
-        for (i, fi) in f.iter_mut().enumerate() {
-            let r = gu.r[i];
-            let sample = map.upper_sample(r, lam_u[i], &lower, &mut hint);
-            let c = rotor.coupling.upper_station(&sample.input);
-            let residual = station_residual(lam_u[i], &c, up.q[i], r, up.tip[i]);
-            *fi = residual.value;
-            roots[i] = !(residual.radicand < T::zero());
-            kept.push(StationAt { sample, residual });
-        }
+        station_residuals(
+            (rotor.upper.grid(), &self.upper, lam_u),
+            |r, lam, hint| map.upper_sample(r, lam, &lower, hint),
+            |input| rotor.coupling.upper_station(input),
+            (f, &mut roots, &mut kept),
+        );
         self.upper.has_root = roots;
         self.upper_at = kept;
     }
@@ -325,27 +316,20 @@ where
     /// with the upper rotor's current data at r_u = r / K_u inside its wake.
     fn lower_residuals(&mut self, map: &PairMap<T>, lam_u: &[T], lam_l: &[T], f: &mut [T]) {
         let rotor = self.rotor;
-        let (gu, gl) = (rotor.upper.grid(), rotor.lower.grid());
         let mut roots = std::mem::take(&mut self.lower.has_root);
         let mut kept = std::mem::take(&mut self.lower_at);
-        kept.clear();
-        let (up, lo) = (&self.upper, &self.lower);
         let upper = RotorView {
-            grid: gu,
-            loading: &up.q,
+            grid: rotor.upper.grid(),
+            loading: &self.upper.q,
             inflow: lam_u,
-            tip_loss: &up.tip,
+            tip_loss: &self.upper.tip,
         };
-        let mut hint = 0;
-        for (j, fj) in f.iter_mut().enumerate() {
-            let r = gl.r[j];
-            let sample = map.lower_sample(r, &upper, &mut hint);
-            let c = rotor.coupling.lower_station(&sample.input);
-            let residual = station_residual(lam_l[j], &c, lo.q[j], r, lo.tip[j]);
-            *fj = residual.value;
-            roots[j] = !(residual.radicand < T::zero());
-            kept.push(StationAt { sample, residual });
-        }
+        station_residuals(
+            (rotor.lower.grid(), &self.lower, lam_l),
+            |r, _, hint| map.lower_sample(r, &upper, hint),
+            |input| rotor.coupling.lower_station(input),
+            (f, &mut roots, &mut kept),
+        );
         self.lower.has_root = roots;
         self.lower_at = kept;
     }
@@ -513,6 +497,28 @@ where
             lower: self.lower.to_inflow(&x[nu..nu + nl]),
             contraction,
         })
+    }
+}
+
+/// One rotor's station residuals, each station with its sample of the other
+/// rotor (`sample`, from its radius, its inflow and a search hint) and the
+/// coupling model's coefficients for it (`coefficients`): the residual into
+/// `f`, whether it has a root, and what the linearisation needs.
+fn station_residuals<T: Real, I>(
+    (grid, own, inflow): (&StationGrid<T>, &RotorLocals<T>, &[T]),
+    mut sample: impl FnMut(T, T, &mut usize) -> Sample<I, T>,
+    coefficients: impl Fn(&I) -> StationCoefficients<T>,
+    (f, roots, kept): (&mut [T], &mut [bool], &mut Vec<StationAt<I, T>>),
+) {
+    kept.clear();
+    let mut hint = 0;
+    for (i, fi) in f.iter_mut().enumerate() {
+        let r = grid.r[i];
+        let sample = sample(r, inflow[i], &mut hint);
+        let residual = station_residual(inflow[i], &coefficients(&sample.input), own.q[i], r, own.tip[i]);
+        *fi = residual.value;
+        roots[i] = !(residual.radicand < T::zero());
+        kept.push(StationAt { sample, residual });
     }
 }
 
