@@ -1,33 +1,16 @@
-//! Criterion benches of issue 6. Run with `cargo bench --bench bemt`.
+//! The criterion benches (docs/PERFORMANCE.md). Run with `cargo bench --bench bemt`.
+
+mod common;
+use common::{hover_rotor, separations};
 
 use coax_bemt::inflow::{isolated_coefficients, solve_linear_lift};
-use coax_bemt::models::{Chord, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist};
+use coax_bemt::models::PrandtlTipLoss;
 use coax_bemt::solve::CoaxialMethod;
 use coax_bemt::traits::{TipLoss, TipLossInput};
 use coax_bemt::{SolverSettings, cases};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::cell::RefCell;
 use std::hint::black_box;
-
-/// The rotor of `single_hover_40`, with tip-loss model `tip`.
-fn hover_rotor<L: TipLoss<f64>>(tip: L) -> RotorModel<f64, LinearPolar<f64>, L> {
-    RotorModel::new(
-        RotorGeometry::new(RotorSpec {
-            blades: 2,
-            root_cutout: 0.1,
-            tip_radius: 1.0,
-            chord: Chord::Constant(0.08),
-            twist: Twist::Linear(0.0),
-            stations: 40,
-        })
-        .unwrap(),
-        LinearPolar {
-            lift_slope: 5.73,
-            drag: [0.011, 0.0, 0.0],
-        },
-        tip,
-    )
-}
 
 fn single_hover_40(c: &mut Criterion) {
     let rotor = hover_rotor(PrandtlTipLoss);
@@ -144,12 +127,6 @@ fn coax_newton(c: &mut Criterion) {
     c.bench_function("coax_sweep_ramasamy_50x50_newton", |b| {
         b.iter(|| pair.sweep(black_box(0.014), 0.0, &z, &s).unwrap().points.len())
     });
-}
-
-fn separations(n: usize, lo: f64, hi: f64) -> Vec<f64> {
-    (0..n)
-        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
-        .collect()
 }
 
 fn coax_sweep_ramasamy_50x50(c: &mut Criterion) {

@@ -3,35 +3,13 @@
 //! COUNT times. Counting COUNT and 0 runs and subtracting removes the
 //! process's start-up and the case set-up.
 
-use coax_bemt::models::{Chord, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist};
+mod common;
+use common::{hover_rotor, separations};
+
+use coax_bemt::models::PrandtlTipLoss;
 use coax_bemt::solve::CoaxialMethod;
 use coax_bemt::{SolverSettings, cases};
 use std::hint::black_box;
-
-fn hover_rotor() -> RotorModel<f64, LinearPolar<f64>, PrandtlTipLoss> {
-    RotorModel::new(
-        RotorGeometry::new(RotorSpec {
-            blades: 2,
-            root_cutout: 0.1,
-            tip_radius: 1.0,
-            chord: Chord::Constant(0.08),
-            twist: Twist::Linear(0.0),
-            stations: 40,
-        })
-        .unwrap(),
-        LinearPolar {
-            lift_slope: 5.73,
-            drag: [0.011, 0.0, 0.0],
-        },
-        PrandtlTipLoss,
-    )
-}
-
-fn separations(n: usize, lo: f64, hi: f64) -> Vec<f64> {
-    (0..n)
-        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
-        .collect()
-}
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -50,7 +28,7 @@ fn main() {
     let mut sink = 0.0;
     match name {
         "single_hover_40" => {
-            let rotor = hover_rotor();
+            let rotor = hover_rotor(PrandtlTipLoss);
             let theta = 8f64.to_radians();
             for _ in 0..count {
                 sink += rotor

@@ -182,22 +182,21 @@ fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300)
 }
 
-#[test]
-fn a_c_program_trims_the_builtin_case_and_agrees_with_the_cli() {
-    let lib = build_shared_library();
-    let dir = std::env::temp_dir().join(format!("coax-bemt-capi-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let exe = dir.join("trim_ramasamy");
+/// Compiles the C program `source` (relative to the crate root) against the
+/// header and the shared library in `lib` into `exe`, with `libs` added.
+fn compile_c(source: &str, lib: &Path, exe: &Path, libs: &[&str]) {
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
     let out = Command::new(&cc)
         .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-I"])
         .arg(root().join("include"))
-        .arg(root().join("tests/c/trim_ramasamy.c"))
+        .arg(root().join(source))
         .arg("-L")
-        .arg(&lib)
+        .arg(lib)
         .arg(format!("-Wl,-rpath,{}", lib.display()))
-        .args(["-lcoax_bemt", "-lm", "-o"])
-        .arg(&exe)
+        .arg("-lcoax_bemt")
+        .args(libs)
+        .arg("-o")
+        .arg(exe)
         .output()
         .expect("the system C compiler runs");
     assert!(
@@ -205,6 +204,15 @@ fn a_c_program_trims_the_builtin_case_and_agrees_with_the_cli() {
         "cc: {}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+#[test]
+fn a_c_program_trims_the_builtin_case_and_agrees_with_the_cli() {
+    let lib = build_shared_library();
+    let dir = std::env::temp_dir().join(format!("coax-bemt-capi-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let exe = dir.join("trim_ramasamy");
+    compile_c("tests/c/trim_ramasamy.c", &lib, &exe, &["-lm"]);
     let run = Command::new(&exe).args(["0.014", "0.25"]).output().unwrap();
     let stdout = String::from_utf8_lossy(&run.stdout).to_string();
     assert!(
@@ -283,23 +291,7 @@ fn a_c_program_writes_the_report_folder_the_cli_writes() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let exe = dir.join("write_report");
-    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
-    let out = Command::new(&cc)
-        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-I"])
-        .arg(root().join("include"))
-        .arg(root().join("tests/c/write_report.c"))
-        .arg("-L")
-        .arg(&lib)
-        .arg(format!("-Wl,-rpath,{}", lib.display()))
-        .args(["-lcoax_bemt", "-o"])
-        .arg(&exe)
-        .output()
-        .expect("the system C compiler runs");
-    assert!(
-        out.status.success(),
-        "cc: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    compile_c("tests/c/write_report.c", &lib, &exe, &[]);
     let (from_c, from_cli) = (dir.join("from-c"), dir.join("from-cli"));
     let run = Command::new(&exe)
         .arg("harrington-1")
