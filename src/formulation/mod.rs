@@ -13,7 +13,7 @@ pub mod nested;
 
 use crate::checks::positive;
 use crate::error::InputError;
-use crate::inflow::ThrustPower;
+use crate::inflow::CtCp;
 use crate::traits::Real;
 
 /// What the first trim equation asks for (the second is always the total
@@ -32,7 +32,7 @@ impl<T: Real> TrimTarget<T> {
     /// F_1 = C_Pu − C_Pl (or C_Tu − ratio C_Tl), F_2 = C_Tu + C_Tl − C_T,req.
     /// Both are linear in the rotors' C_T and C_P, so the same function gives
     /// the Jacobian's trim rows from their derivatives, with `ct_required` = 0.
-    pub fn residual(&self, ct_required: T, upper: ThrustPower<T>, lower: ThrustPower<T>) -> [T; 2] {
+    pub fn residual(&self, ct_required: T, upper: CtCp<T>, lower: CtCp<T>) -> [T; 2] {
         let first = match self {
             Self::TorqueBalance => upper.cp - lower.cp,
             Self::ThrustRatio(ratio) => upper.ct - *ratio * lower.ct,

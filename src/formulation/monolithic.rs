@@ -34,7 +34,7 @@
 use super::TrimTarget;
 use crate::checks::collectives_in_range;
 use crate::inflow::{
-    CoaxialState, PairMap, RotorLocals, RotorView, Sample, StationResidual, ThrustPower, rotor_locals,
+    CoaxialState, CtCp, PairMap, RotorLocals, RotorView, Sample, StationResidual, rotor_locals,
     station_residual,
 };
 use crate::models::{CoaxialRotor, StationGrid};
@@ -453,26 +453,26 @@ where
         let (up, lo) = (&self.upper, &self.lower);
         let (gu, gl) = (self.rotor.upper.grid(), self.rotor.lower.grid());
         let nu = up.q.len();
-        let zero = ThrustPower {
+        let zero = CtCp {
             ct: T::zero(),
             cp: T::zero(),
         };
         let row = |upper, lower| target.residual(T::zero(), upper, lower);
         for i in 0..nu {
-            let d = ThrustPower {
+            let d = CtCp {
                 ct: up.dq_dinflow[i] * gu.dr,
                 cp: up.dcp_dinflow[i],
             };
             [lin.border_rows[0][i], lin.border_rows[1][i]] = row(d, zero);
         }
         for j in 0..lo.q.len() {
-            let d = ThrustPower {
+            let d = CtCp {
                 ct: lo.dq_dinflow[j] * gl.dr,
                 cp: lo.dcp_dinflow[j],
             };
             [lin.border_rows[0][nu + j], lin.border_rows[1][nu + j]] = row(zero, d);
         }
-        let by_theta = |l: &RotorLocals<T>| ThrustPower {
+        let by_theta = |l: &RotorLocals<T>| CtCp {
             ct: l.dct_dtheta,
             cp: l.dcp_dtheta,
         };

@@ -6,7 +6,7 @@
 
 use crate::inflow::element::{BladeSums, element_scales};
 use crate::inflow::station::{StationResidual, angle_of_attack};
-use crate::inflow::{RotorInflow, ThrustPower};
+use crate::inflow::{CtCp, RotorInflow};
 use crate::models::{RotorModel, StationGrid};
 use crate::traits::{Polar, Real, TipLoss, TipLossInput};
 
@@ -158,8 +158,8 @@ impl<T: Real> RotorLocals<T> {
     }
 
     /// C_T and C_P, as the trim equations take them.
-    pub(crate) fn thrust_power(&self) -> ThrustPower<T> {
-        ThrustPower {
+    pub(crate) fn thrust_power(&self) -> CtCp<T> {
+        CtCp {
             ct: self.ct,
             cp: self.cp_induced + self.cp_profile,
         }

@@ -20,9 +20,9 @@ pub(crate) use locals::{RotorLocals, rotor_locals};
 pub use pair::CoaxialState;
 pub(crate) use pair::{PairMap, RotorView, Sample};
 pub use paper::{PaperCoupling, UpperPrefactor};
-pub use rotor::{RotorInflow, ThrustPower, solve_rotor_stations};
-pub use station::{
-    StationIteration, StationSolution, StationTolerance, angle_of_attack, blade_element_loading,
-    inflow_angle, momentum_residual, solve_bracketed, solve_linear_lift, solve_station,
-};
+pub use rotor::{CtCp, RotorInflow, solve_rotor_stations};
 pub(crate) use station::{StationResidual, station_residual};
+pub use station::{
+    StationSolution, StationTolerance, angle_of_attack, blade_element_loading, inflow_angle,
+    momentum_residual, solve_bracketed, solve_linear_lift, solve_station,
+};

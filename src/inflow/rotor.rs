@@ -9,7 +9,7 @@ use crate::traits::{Polar, Real, StationCoefficients, TipLoss};
 /// A rotor's integrated thrust and power coefficients, as the trim
 /// equations see them.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ThrustPower<T> {
+pub struct CtCp<T> {
     /// C_T.
     pub ct: T,
     /// C_P (= C_Q).
@@ -66,8 +66,8 @@ impl<T: Real> RotorInflow<T> {
     }
 
     /// C_T and C_P, as the trim equations take them.
-    pub fn thrust_power(&self) -> ThrustPower<T> {
-        ThrustPower {
+    pub fn thrust_power(&self) -> CtCp<T> {
+        CtCp {
             ct: self.ct,
             cp: self.cp(),
         }
