@@ -1,6 +1,6 @@
 //! The isolated rotor (SPEC §5) in both formulations: the station pass at
 //! a collective ([`isolated_pass`]), the trim to a thrust as a residual in
-//! the collective alone for any trim solver ([`IsolatedTrim`]), and every
+//! the collective alone for any trim solver (`IsolatedTrim`), and every
 //! station inflow with the collective as one bordered Newton system
 //! ([`IsolatedSystem`]).
 
@@ -72,7 +72,7 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> Residual<T> for IsolatedTrim<'_, T, P,
 /// E + T_i/F_i)) with the isolated coefficients, and C_T − C_T,req. Its
 /// Jacobian is diagonal in the inflows, bordered by the collective's
 /// column and the thrust row, so the Newton step costs O(N)
-/// ([`IsolatedSystem::bordered_step`]).
+/// (`IsolatedSystem::bordered_step`).
 pub struct IsolatedSystem<'a, T: Real, P, L> {
     rotor: &'a RotorModel<T, P, L>,
     ct_required: T,

@@ -16,7 +16,7 @@
 //! C_Tu + C_Tl − C_T,req. K_u is the wake model's at the current C_Tu.
 //!
 //! Every station's residual is the station equation's
-//! ([`crate::inflow::station_residual`]) with the coefficients the coupling
+//! (`inflow::station_residual`) with the coefficients the coupling
 //! model gives from the pair map's sample of the other rotor, the same map
 //! the nested formulation uses; the trim rows are [`TrimTarget::residual`].
 //!
@@ -554,7 +554,7 @@ where
         Ok(true)
     }
 
-    /// The Newton step by the Jacobian's structure ([`StructuredJacobian::step`]),
+    /// The Newton step by the Jacobian's structure (`StructuredJacobian::step`),
     /// accepted only when J·step + F is at rounding level; otherwise
     /// `Ok(false)`, and the solver factors the dense Jacobian.
     fn evaluate_with_step(

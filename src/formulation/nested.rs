@@ -4,7 +4,7 @@
 //! each rotor seeing the other's latest stations through the pair map;
 //! and the trim problem (the paper's trim step 1; eq. 22 is its Jacobian)
 //! with one coupling iteration per evaluation, for any trim solver
-//! ([`NestedTrim`]).
+//! (`NestedTrim`).
 
 use super::TrimTarget;
 use crate::checks::collectives_in_range;

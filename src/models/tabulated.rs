@@ -208,7 +208,7 @@ impl<T: Real> TabulatedPolar<T> {
     }
 
     /// CCBlade's format: three header lines (name, Re, Mach), then rows of
-    /// α [deg], c_l, c_d (and optionally c_m).
+    /// α \[deg\], c_l, c_d (and optionally c_m).
     pub fn parse_ccblade(text: &str) -> Result<Self, TableError> {
         if text.lines().count() < 5 {
             return Err(TableError::whole(
@@ -219,7 +219,7 @@ impl<T: Real> TabulatedPolar<T> {
     }
 
     /// AeroDyn's format (v13, as QBlade writes it): header lines, then the
-    /// table of α [deg], c_l, c_d (c_m optional); the table starts at the
+    /// table of α \[deg\], c_l, c_d (c_m optional); the table starts at the
     /// first line that holds three or more numbers after the line naming the
     /// minimum c_d, and ends at the first line that does not.
     pub fn parse_aerodyn(text: &str) -> Result<Self, TableError> {
