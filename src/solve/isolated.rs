@@ -2,6 +2,7 @@
 //! trimmed to a thrust by the bordered Newton system or, when the settings
 //! ask for the paper's method or Newton fails, by the trim solver.
 
+use super::fallback::by_method;
 use super::results::{IsolatedSolution, RotorPerformance, Sections};
 use super::settings::{CoaxialMethod, SolverSettings};
 use super::starts::collective_guess;
@@ -53,10 +54,13 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         self.isolated_result(collective, climb, &state, 0, T::zero())
     }
 
-    /// The isolated rotor trimmed to thrust `ct` at climb ratio λ_c: by
-    /// Newton on the bordered system, and by the trim solver of the settings
-    /// where Newton does not converge; with [`CoaxialMethod::Nested`] (the
-    /// paper's method) by the trim solver alone.
+    /// The isolated rotor trimmed to thrust `ct` at climb ratio λ_c, by the
+    /// fallback policy of every solve ([`by_method`]) with the isolated
+    /// rotor's two formulations: Newton on the bordered system, and the
+    /// trim solver of the settings over full station passes. The isolated
+    /// rotor has no coupling iteration to fail, so every method but the
+    /// paper's ([`CoaxialMethod::Nested`]: the trim solver alone) tries
+    /// Newton first; when both fail, the trim solver's error is reported.
     pub fn trim_isolated<S: TrimSolver<T>>(
         &self,
         ct: T,
@@ -65,12 +69,17 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
     ) -> Result<IsolatedSolution<T>, SolveError> {
         check_thrust(ct)?;
         check_climb(climb)?;
-        if settings.method != CoaxialMethod::Nested
-            && let Some(solution) = self.trim_isolated_newton(ct, climb, settings)
-        {
-            return Ok(solution);
+        let method = match settings.method {
+            CoaxialMethod::Nested => CoaxialMethod::Nested,
+            _ => CoaxialMethod::NewtonThenNested,
+        };
+        let by_solver = || self.trim_isolated_by_solver(ct, climb, settings);
+        let newton = || self.trim_isolated_newton(ct, climb, settings);
+        match by_method(method, by_solver, newton) {
+            Ok((solution, _)) => Ok(solution),
+            Err(SolveError::FallbackFailed { nested, .. }) => Err(*nested),
+            Err(e) => Err(e),
         }
-        self.trim_isolated_by_solver(ct, climb, settings)
     }
 
     /// [`RotorModel::trim_isolated`] by Newton on the bordered diagonal
@@ -78,13 +87,13 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
     /// collective at once, from the stations solved at the first-guess
     /// collective (then only θ is off, and Newton takes about 3 steps at
     /// any station count; from F taken at λ_c instead, 400 stations needed
-    /// dozens of step halvings). `None` unless it converged.
+    /// dozens of step halvings).
     fn trim_isolated_newton<S>(
         &self,
         ct: T,
         climb: T,
         settings: &SolverSettings<T, S>,
-    ) -> Option<IsolatedSolution<T>> {
+    ) -> Result<IsolatedSolution<T>, SolveError> {
         let theta0 = collective_guess(
             self.polar_at(self.grid().len() * 3 / 4),
             self.solidity(),
@@ -98,12 +107,21 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         let mut problem = IsolatedSystem::new(self, ct, climb);
         let out = settings.newton.solve(&mut problem, &x0);
         if out.stop != StopReason::Converged {
-            return None;
+            return Err(SolveError::TrimNotConverged {
+                problem: "isolated rotor Newton",
+                reason: out.stop,
+                iterations: out.iterations,
+                evaluations: out.evaluations,
+                residual_norm: out.residual_norm.to_f64(),
+                tolerance: settings.newton.tolerance.max(problem.noise_floor()).to_f64(),
+            });
         }
         let theta = out.x[self.grid().len()];
-        let state = problem.state(&out.x).ok()?;
+        let state = problem.state(&out.x).map_err(|e| SolveError::NonFinite {
+            what: e.reason,
+            sweeps: 0,
+        })?;
         self.isolated_result(theta, climb, &state, out.iterations, (state.ct - ct).abs())
-            .ok()
     }
 
     /// [`RotorModel::trim_isolated`] by the trim solver of the settings
