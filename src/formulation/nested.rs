@@ -143,7 +143,7 @@ where
         collectives: [T; 2],
         z_over_d: T,
         climb: T,
-        tolerance: &CouplingTolerance<T>,
+        tol: &CouplingTolerance<T>,
         station: &StationTolerance<T>,
         state: &mut CoaxialState<T>,
         mut history: Option<&mut Vec<CouplingSample<T>>>,
@@ -154,7 +154,6 @@ where
                 .map_err(|what| SolveError::NonFinite { what, sweeps: 0 })
         };
         state.contraction = contraction(state.upper.ct)?;
-        let tol = tolerance;
         let station = StationTolerance {
             max_iterations: tol.station_iterations,
             ..*station

@@ -2,6 +2,7 @@
 //! trimmed to a thrust by the bordered Newton system or, when the settings
 //! ask for the paper's method or Newton fails, by the trim solver.
 
+use super::converged;
 use super::fallback::by_method;
 use super::results::{IsolatedSolution, RotorPerformance, Sections};
 use super::settings::{CoaxialMethod, SolverSettings};
@@ -11,7 +12,7 @@ use crate::error::SolveError;
 use crate::formulation::isolated::{IsolatedSystem, IsolatedTrim, isolated_pass};
 use crate::inflow::RotorInflow;
 use crate::models::RotorModel;
-use crate::traits::{Polar, Real, Residual, StopReason, TipLoss, TrimSolver};
+use crate::traits::{Polar, Real, Residual, TipLoss, TrimSolver};
 
 impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
     fn isolated_result(
@@ -106,16 +107,8 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         x0.push(theta0);
         let mut problem = IsolatedSystem::new(self, ct, climb);
         let out = settings.newton.solve(&mut problem, &x0);
-        if out.stop != StopReason::Converged {
-            return Err(SolveError::TrimNotConverged {
-                problem: "isolated rotor Newton",
-                reason: out.stop,
-                iterations: out.iterations,
-                evaluations: out.evaluations,
-                residual_norm: out.residual_norm.to_f64(),
-                tolerance: settings.newton.tolerance.max(problem.noise_floor()).to_f64(),
-            });
-        }
+        let tolerance = settings.newton.tolerance.max(problem.noise_floor());
+        let out = converged("isolated rotor Newton", out, tolerance)?;
         let theta = out.x[self.grid().len()];
         let state = problem.state(&out.x).map_err(|e| SolveError::NonFinite {
             what: e.reason,
@@ -146,16 +139,8 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
             climb,
         )];
         let out = settings.trim.solve(&mut problem, &x0);
-        if out.stop != StopReason::Converged {
-            return Err(SolveError::TrimNotConverged {
-                problem: "isolated rotor",
-                reason: out.stop,
-                iterations: out.iterations,
-                evaluations: out.evaluations,
-                residual_norm: out.residual_norm.to_f64(),
-                tolerance: settings.trim.tolerance().max(problem.noise_floor()).to_f64(),
-            });
-        }
+        let tolerance = settings.trim.tolerance().max(problem.noise_floor());
+        let out = converged("isolated rotor", out, tolerance)?;
         let theta = out.x[0];
         let mut state = problem.state;
         isolated_pass(self, theta, climb, &settings.station, &mut state);

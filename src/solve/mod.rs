@@ -23,3 +23,26 @@ pub use results::{
 };
 pub use settings::{CoaxialMethod, SolverSettings};
 pub use starts::collective_guess;
+
+use crate::error::SolveError;
+use crate::traits::{Real, StopReason, TrimOutcome};
+
+/// The outcome of a trim solver when it converged; otherwise the error that
+/// says which `problem` stopped, why, and against what `tolerance`.
+pub(crate) fn converged<T: Real>(
+    problem: &'static str,
+    out: TrimOutcome<T>,
+    tolerance: T,
+) -> Result<TrimOutcome<T>, SolveError> {
+    if out.stop == StopReason::Converged {
+        return Ok(out);
+    }
+    Err(SolveError::TrimNotConverged {
+        problem,
+        reason: out.stop,
+        iterations: out.iterations,
+        evaluations: out.evaluations,
+        residual_norm: out.residual_norm.to_f64(),
+        tolerance: tolerance.to_f64(),
+    })
+}

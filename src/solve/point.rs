@@ -3,6 +3,7 @@
 //! the monolithic Newton solve or the paper's nested solve, as the
 //! fallback policy chooses ([`by_method`]).
 
+use super::converged;
 use super::fallback::by_method;
 use super::results::{
     CoaxialSolution, CoaxialTrim, ReferenceRotors, RotorPerformance, Sections, SolvedBy, TrimReport,
@@ -276,19 +277,11 @@ where
             last_error: None,
         };
         let out = settings.trim.solve(&mut problem, &x0);
-        if out.stop != StopReason::Converged {
-            if let (StopReason::StartFailed(_), Some(e)) = (&out.stop, problem.last_error.take()) {
-                return Err(e);
-            }
-            return Err(SolveError::TrimNotConverged {
-                problem: "coaxial",
-                reason: out.stop,
-                iterations: out.iterations,
-                evaluations: out.evaluations,
-                residual_norm: out.residual_norm.to_f64(),
-                tolerance: settings.trim.tolerance().max(problem.noise_floor()).to_f64(),
-            });
+        if let (StopReason::StartFailed(_), Some(e)) = (&out.stop, problem.last_error.take()) {
+            return Err(e);
         }
+        let tolerance = settings.trim.tolerance().max(problem.noise_floor());
+        let out = converged("coaxial", out, tolerance)?;
         let collectives = [out.x[0], out.x[1]];
         let mut state = problem.good;
         let mut history = problem.history;
@@ -373,17 +366,8 @@ where
         settings: &SolverSettings<T, S>,
     ) -> Result<TrimOutcome<T>, SolveError> {
         let out = settings.newton.solve(problem, x0);
-        if out.stop != StopReason::Converged {
-            return Err(SolveError::TrimNotConverged {
-                problem: "coaxial monolithic Newton",
-                reason: out.stop,
-                iterations: out.iterations,
-                evaluations: out.evaluations,
-                residual_norm: out.residual_norm.to_f64(),
-                tolerance: settings.newton.tolerance.max(problem.noise_floor()).to_f64(),
-            });
-        }
-        Ok(out)
+        let tolerance = settings.newton.tolerance.max(problem.noise_floor());
+        converged("coaxial monolithic Newton", out, tolerance)
     }
 
     fn monolithic_state(
