@@ -36,6 +36,8 @@ fn combinations() -> Vec<(String, Case)> {
         "model = \"leishman\"",
         "model = \"independent\"",
         "model = \"coplanar\"",
+        "model = \"vortex\"",
+        "model = \"vortex\"\nwake = \"ideal\"",
         "model = \"paper\"\nwake = \"ideal\"",
         "model = \"paper\"\nwake = { constant = 0.85 }",
     ] {

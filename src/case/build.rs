@@ -211,6 +211,7 @@ fn coupling_and_wake(c: &CouplingTable) -> Result<(CouplingChoice, WakeChoice), 
         CouplingName::Leishman => CouplingChoice::Leishman,
         CouplingName::Independent => CouplingChoice::Independent,
         CouplingName::Coplanar => CouplingChoice::Coplanar,
+        CouplingName::Vortex => CouplingChoice::Vortex,
     };
     let wake = match c
         .wake

@@ -1,7 +1,7 @@
 //! The models a case selects at run time: one enum per plug-in trait,
 //! dispatching to the chosen model, and the coaxial pair built from them.
 
-use crate::inflow::{CoplanarCoupling, IndependentCoupling, LeishmanCoupling, PaperCoupling};
+use crate::inflow::{CoplanarCoupling, IndependentCoupling, LeishmanCoupling, PaperCoupling, VortexCoupling};
 use crate::models::{
     CoaxialRotor, LinearPolar, NoTipLoss, PrandtlTipLoss, PrandtlTipRootLoss, TabulatedPolar,
 };
@@ -132,6 +132,8 @@ pub enum CouplingChoice {
     Independent,
     /// Coplanar.
     Coplanar,
+    /// The two-way vortex-theory coupling (no empirical constant).
+    Vortex,
 }
 
 impl CoaxialCoupling<f64> for CouplingChoice {
@@ -141,6 +143,7 @@ impl CoaxialCoupling<f64> for CouplingChoice {
             Self::Leishman => LeishmanCoupling.upper_station(s),
             Self::Independent => IndependentCoupling.upper_station(s),
             Self::Coplanar => CoplanarCoupling.upper_station(s),
+            Self::Vortex => VortexCoupling.upper_station(s),
         }
     }
     fn lower_station(&self, s: &LowerStationInput<f64>) -> StationCoefficients<f64> {
@@ -149,6 +152,7 @@ impl CoaxialCoupling<f64> for CouplingChoice {
             Self::Leishman => LeishmanCoupling.lower_station(s),
             Self::Independent => IndependentCoupling.lower_station(s),
             Self::Coplanar => CoplanarCoupling.lower_station(s),
+            Self::Vortex => VortexCoupling.lower_station(s),
         }
     }
     fn fixed_contraction(&self) -> Option<f64> {
@@ -163,6 +167,7 @@ impl CoaxialCoupling<f64> for CouplingChoice {
             Self::Leishman => LeishmanCoupling.upper_station_partials(s),
             Self::Independent => IndependentCoupling.upper_station_partials(s),
             Self::Coplanar => CoplanarCoupling.upper_station_partials(s),
+            Self::Vortex => VortexCoupling.upper_station_partials(s),
         }
     }
     fn lower_station_partials(&self, s: &LowerStationInput<f64>) -> LowerStationPartials<f64> {
@@ -171,6 +176,7 @@ impl CoaxialCoupling<f64> for CouplingChoice {
             Self::Leishman => LeishmanCoupling.lower_station_partials(s),
             Self::Independent => IndependentCoupling.lower_station_partials(s),
             Self::Coplanar => CoplanarCoupling.lower_station_partials(s),
+            Self::Vortex => VortexCoupling.lower_station_partials(s),
         }
     }
 }

@@ -208,13 +208,17 @@ pub enum CouplingName {
     Independent,
     /// Both rotors in one plane.
     Coplanar,
+    /// The two-way vortex-theory coupling: each rotor sees the other's
+    /// induced velocity (no empirical constant).
+    Vortex,
 }
 
 /// `[coupling]`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CouplingTable {
-    /// `"paper"` (default), `"leishman"`, `"independent"` or `"coplanar"`.
+    /// `"paper"` (default), `"leishman"`, `"independent"`, `"coplanar"` or
+    /// `"vortex"`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub model: Option<CouplingName>,
     /// `"kt2"` (reference) or `"kl2"` (the literal print).

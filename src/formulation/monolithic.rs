@@ -276,6 +276,7 @@ where
             climb: self.climb,
             contraction: k.value,
             far_wake_contraction: rotor.far_wake_contraction(),
+            separation_over_radius: T::constant(2.0) * self.z_over_d,
         };
         self.upper_residuals(&map, lam_u, lam_l, &mut f[..nu]);
         self.lower_residuals(&map, lam_u, lam_l, &mut f[nu..nu + nl]);

@@ -85,18 +85,26 @@ where
         CoaxialState::unloaded(self.upper.grid().len(), self.lower.grid().len(), climb)
     }
 
-    /// The pair map at the state's K_u.
-    fn pair_map(&self, climb: T, state: &CoaxialState<T>) -> PairMap<T> {
+    /// The pair map at the state's K_u and separation Z/d.
+    fn pair_map(&self, z_over_d: T, climb: T, state: &CoaxialState<T>) -> PairMap<T> {
         PairMap {
             climb,
             contraction: state.contraction,
             far_wake_contraction: self.far_wake_contraction(),
+            separation_over_radius: T::constant(2.0) * z_over_d,
         }
     }
 
     /// One upper-rotor pass of eq. 18 with the lower rotor's latest data.
-    fn solve_upper(&self, theta: T, climb: T, station: &StationTolerance<T>, state: &mut CoaxialState<T>) {
-        let map = self.pair_map(climb, state);
+    fn solve_upper(
+        &self,
+        theta: T,
+        z_over_d: T,
+        climb: T,
+        station: &StationTolerance<T>,
+        state: &mut CoaxialState<T>,
+    ) {
+        let map = self.pair_map(z_over_d, climb, state);
         let lower = RotorView::of(self.lower.grid(), &state.lower);
         let (gu, mut hint) = (self.upper.grid(), 0);
         solve_rotor_stations(
@@ -114,8 +122,15 @@ where
     }
 
     /// One lower-rotor pass of eq. 19 with the upper rotor's latest data.
-    fn solve_lower(&self, theta: T, climb: T, station: &StationTolerance<T>, state: &mut CoaxialState<T>) {
-        let map = self.pair_map(climb, state);
+    fn solve_lower(
+        &self,
+        theta: T,
+        z_over_d: T,
+        climb: T,
+        station: &StationTolerance<T>,
+        state: &mut CoaxialState<T>,
+    ) {
+        let map = self.pair_map(z_over_d, climb, state);
         let upper = RotorView::of(self.upper.grid(), &state.upper);
         let (gl, mut hint) = (self.lower.grid(), 0);
         solve_rotor_stations(
@@ -161,7 +176,7 @@ where
         let (mut delta_ct, mut delta_cp) = (T::zero(), T::zero());
         for sweep in 1..=tol.max_sweeps {
             let before = [state.upper.ct, state.upper.cp(), state.lower.ct, state.lower.cp()];
-            self.solve_upper(theta_u, climb, &station, state);
+            self.solve_upper(theta_u, z_over_d, climb, &station, state);
             if !(state.upper.ct.is_finite() && state.upper.cp().is_finite()) {
                 return Err(SolveError::NonFinite {
                     what: "upper rotor C_T or C_P".into(),
@@ -169,7 +184,7 @@ where
                 });
             }
             state.contraction = contraction(state.upper.ct)?;
-            self.solve_lower(theta_l, climb, &station, state);
+            self.solve_lower(theta_l, z_over_d, climb, &station, state);
             if !(state.lower.ct.is_finite() && state.lower.cp().is_finite()) {
                 return Err(SolveError::NonFinite {
                     what: "lower rotor C_T or C_P".into(),

@@ -89,6 +89,8 @@ pub(crate) struct PairMap<T> {
     pub(crate) contraction: T,
     /// Far-wake contraction K_t.
     pub(crate) far_wake_contraction: T,
+    /// Axial separation over the upper rotor's radius, ζ = Z/R.
+    pub(crate) separation_over_radius: T,
 }
 
 /// The other rotor's loading density at radius r: linear between station
@@ -126,6 +128,7 @@ impl<T: Real> PairMap<T> {
                 climb: self.climb,
                 contraction: self.contraction,
                 far_wake_contraction: self.far_wake_contraction,
+                separation_over_radius: self.separation_over_radius,
                 own_induced_previous: own_inflow - self.climb,
                 lower_loading: q_at / r_l,
                 lower_inflow: w.value(lower.inflow),
@@ -169,6 +172,7 @@ impl<T: Real> PairMap<T> {
                 climb: self.climb,
                 contraction: k,
                 far_wake_contraction: self.far_wake_contraction,
+                separation_over_radius: self.separation_over_radius,
                 inside_upper_wake: inside,
                 upper_loading,
                 upper_induced,

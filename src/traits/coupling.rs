@@ -38,6 +38,8 @@ pub struct UpperStationInput<T> {
     pub contraction: T,
     /// Far-wake contraction K_t.
     pub far_wake_contraction: T,
+    /// Axial separation over the upper rotor's radius, ζ = Z/R = 2 Z/d.
+    pub separation_over_radius: T,
     /// This station's induced inflow λ_iu = λ_u − λ_c from the previous sweep.
     pub own_induced_previous: T,
     /// The lower rotor's loading at r_l: T_l = q_l(r_l) / r_l.
@@ -59,6 +61,8 @@ pub struct LowerStationInput<T> {
     pub contraction: T,
     /// Far-wake contraction K_t.
     pub far_wake_contraction: T,
+    /// Axial separation over the upper rotor's radius, ζ = Z/R = 2 Z/d.
+    pub separation_over_radius: T,
     /// Whether r_l ≤ K_u r_u,tip (inside the upper rotor's contracted wake).
     pub inside_upper_wake: bool,
     /// The upper rotor's loading at r_u: T_u' = q_u(r_u) / r_u (0 outside).
@@ -210,6 +214,7 @@ pub fn upper_partials_by_tangents<T: Real, C: CoaxialCoupling<Tangent<T>>>(
             climb: Tangent::constant(s.climb),
             contraction: Tangent::seeded(s.contraction, k == 4),
             far_wake_contraction: Tangent::constant(s.far_wake_contraction),
+            separation_over_radius: Tangent::constant(s.separation_over_radius),
             own_induced_previous: Tangent::seeded(s.own_induced_previous, k == 0),
             lower_loading: Tangent::seeded(s.lower_loading, k == 1),
             lower_inflow: Tangent::seeded(s.lower_inflow, k == 2),
@@ -236,6 +241,7 @@ pub fn lower_partials_by_tangents<T: Real, C: CoaxialCoupling<Tangent<T>>>(
             climb: Tangent::constant(s.climb),
             contraction: Tangent::seeded(s.contraction, k == 3),
             far_wake_contraction: Tangent::constant(s.far_wake_contraction),
+            separation_over_radius: Tangent::constant(s.separation_over_radius),
             inside_upper_wake: s.inside_upper_wake,
             upper_loading: Tangent::seeded(s.upper_loading, k == 0),
             upper_induced: Tangent::seeded(s.upper_induced, k == 1),

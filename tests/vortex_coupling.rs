@@ -1,0 +1,212 @@
+//! The vortex-theory coupling (issue 16): its exact limits, the coplanar
+//! 2N_b-blade rotor at Z → 0 with K_u = 1 and the one-way (Leishman) model
+//! far apart, in both solution methods; a trim of each built-in data case.
+
+use coax_bemt::case::CouplingName;
+use coax_bemt::inflow::{CoplanarCoupling, LeishmanCoupling, VortexCoupling, cylinder_upstream_weight};
+use coax_bemt::models::{LinearPolar, PrandtlTipLoss};
+use coax_bemt::solve::{CoaxialMethod, CoaxialTrim};
+use coax_bemt::wake::{ConstantContraction, Landgrebe};
+use coax_bemt::{CoaxialRotor, SolverSettings, cases};
+
+const METHODS: [CoaxialMethod; 2] = [CoaxialMethod::Nested, CoaxialMethod::Newton];
+
+/// Settings of `method` with the nested solve's coupling and trim
+/// tolerances tightened so that both solves stop well inside 1e-10.
+fn settings(method: CoaxialMethod) -> SolverSettings<f64> {
+    let mut s = SolverSettings::<f64>::default();
+    s.method = method;
+    s.coupling.ct = 1e-14;
+    s.coupling.cp = 1e-15;
+    s.coupling.max_sweeps = 5000;
+    s.trim.tolerance = 1e-13;
+    s
+}
+
+/// |a − b| for every number two trims report: both rotors' C_T, C_P and
+/// collective (radians), the largest.
+fn largest_difference(a: &CoaxialTrim<f64>, b: &CoaxialTrim<f64>) -> f64 {
+    let (a, b) = (&a.solution, &b.solution);
+    [
+        a.upper.ct - b.upper.ct,
+        a.lower.ct - b.lower.ct,
+        a.upper.cp - b.upper.cp,
+        a.lower.cp - b.lower.cp,
+        (a.upper.collective_deg - b.upper.collective_deg).to_radians(),
+        (a.lower.collective_deg - b.lower.collective_deg).to_radians(),
+    ]
+    .iter()
+    .fold(0.0f64, |m, d| m.max(d.abs()))
+}
+
+#[test]
+fn the_weight_is_the_cylinder_formula_and_its_limits() {
+    for z in [0.0, 0.1, 0.5, 1.0, 3.0] {
+        let direct = 1.0 - z / (1.0f64 + z * z).sqrt();
+        assert!((cylinder_upstream_weight(z) - direct).abs() < 1e-15, "ζ = {z}");
+    }
+    assert_eq!(cylinder_upstream_weight(0.0), 1.0);
+    // Far away 1/(2ζ²), without the cancellation of the direct form.
+    let z = 1e6f64;
+    assert!((cylinder_upstream_weight(z) * 2.0 * z * z - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn at_zero_separation_with_no_contraction_it_is_the_coplanar_rotor() {
+    // At ζ = 0 with K_u = 1 each rotor's balance 4F λ_i λ = T adds up to
+    // the coplanar rotor's 4F λ (λ − λ_c) = T_u + T_l: the same solution.
+    let base = cases::ramasamy::<f64>(30).unwrap();
+    let vortex = CoaxialRotor::new(
+        base.upper.clone(),
+        base.lower.clone(),
+        ConstantContraction(1.0),
+        VortexCoupling,
+        0.78,
+    )
+    .unwrap();
+    let coplanar = CoaxialRotor::new(
+        base.upper.clone(),
+        base.lower.clone(),
+        ConstantContraction(1.0),
+        CoplanarCoupling,
+        0.78,
+    )
+    .unwrap();
+    for method in METHODS {
+        let s = settings(method);
+        for (ct, climb) in [(0.008, 0.0), (0.014, 0.0), (0.01, 0.03)] {
+            let a = vortex.trim(ct, 0.0, climb, &s).unwrap();
+            let b = coplanar.trim(ct, 0.0, climb, &s).unwrap();
+            let d = largest_difference(&a, &b);
+            eprintln!("{method:?} C_T {ct} λ_c {climb}: largest difference {d:.1e}");
+            assert!(d < 1e-10, "{method:?} C_T {ct} λ_c {climb}: {d:e}");
+            for (x, y) in a
+                .solution
+                .upper_sections
+                .inflow
+                .iter()
+                .zip(&b.solution.upper_sections.inflow)
+            {
+                assert!((x - y).abs() < 1e-10, "{method:?}: upper λ {x} vs {y}");
+            }
+        }
+    }
+}
+
+/// The vortex pair and the one-way pair of the Ramasamy rotors with wake
+/// model `wake`.
+fn vortex_and_leishman<W: coax_bemt::traits::WakeContraction<f64> + Clone>(
+    wake: W,
+) -> (
+    CoaxialRotor<f64, LinearPolar<f64>, PrandtlTipLoss, W, VortexCoupling>,
+    CoaxialRotor<f64, LinearPolar<f64>, PrandtlTipLoss, W, LeishmanCoupling>,
+) {
+    let base = cases::ramasamy::<f64>(30).unwrap();
+    let v = CoaxialRotor::new(
+        base.upper.clone(),
+        base.lower.clone(),
+        wake.clone(),
+        VortexCoupling,
+        0.78,
+    );
+    let l = CoaxialRotor::new(base.upper, base.lower, wake, LeishmanCoupling, 0.78);
+    (v.unwrap(), l.unwrap())
+}
+
+#[test]
+fn far_apart_it_is_the_one_way_model_with_the_upper_rotor_isolated() {
+    // ζ = 2e8: w = 1.25e-17, below the rounding of λ. With K_u = 1 every
+    // sample falls on a station and the two models are the same equations.
+    let (vortex, leishman) = vortex_and_leishman(ConstantContraction(1.0));
+    let z = 1e8;
+    for method in METHODS {
+        let s = settings(method);
+        for (ct, climb) in [(0.008, 0.0), (0.014, 0.0), (0.01, 0.03)] {
+            let a = vortex.trim(ct, z, climb, &s).unwrap();
+            let b = leishman.trim(ct, z, climb, &s).unwrap();
+            let d = largest_difference(&a, &b);
+            eprintln!("{method:?} C_T {ct} λ_c {climb}: largest difference {d:.1e}");
+            assert!(d < 1e-10, "{method:?} C_T {ct} λ_c {climb}: {d:e}");
+            // The upper rotor is the isolated rotor at its collective.
+            let theta = a.solution.upper.collective_deg.to_radians();
+            let iso = vortex.upper.solve_isolated(theta, climb, &s).unwrap();
+            assert!((a.solution.upper.ct - iso.performance.ct).abs() < 1e-10);
+            assert!((a.solution.upper.cp - iso.performance.cp).abs() < 1e-10);
+        }
+    }
+}
+
+#[test]
+fn far_apart_with_a_contracted_wake_the_upper_rotor_is_isolated() {
+    // With Landgrebe's K_u the lower rotor samples the upper between its
+    // stations, where the one-way model interpolates λ_u − λ_c and this one
+    // T/(4Fλ): equal to the interpolation's order (measured 2e-5 relative in
+    // the lower rotor's C_T at 30 stations), the upper rotor isolated exactly.
+    let (vortex, leishman) = vortex_and_leishman(Landgrebe::default());
+    for method in METHODS {
+        let s = settings(method);
+        let a = vortex.trim(0.012, 1e8, 0.0, &s).unwrap();
+        let b = leishman.trim(0.012, 1e8, 0.0, &s).unwrap();
+        let theta = a.solution.upper.collective_deg.to_radians();
+        let iso = vortex.upper.solve_isolated(theta, 0.0, &s).unwrap();
+        assert!((a.solution.upper.ct - iso.performance.ct).abs() < 1e-10);
+        assert!((a.solution.upper.cp - iso.performance.cp).abs() < 1e-10);
+        let rel = (a.solution.lower.ct - b.solution.lower.ct).abs() / b.solution.lower.ct;
+        eprintln!("{method:?}: lower C_T relative difference {rel:.1e}");
+        assert!(rel < 1e-3, "{method:?}: {rel:e}");
+    }
+}
+
+#[test]
+fn the_lower_rotor_acts_on_the_upper_at_finite_separation() {
+    // Two-way: at Z/d = 0.25 the lower rotor's induced inflow upstream
+    // lowers the upper rotor's thrust at its collective below the isolated
+    // rotor's (the one-way model leaves it isolated).
+    let base = cases::ramasamy::<f64>(30).unwrap();
+    let vortex = CoaxialRotor::new(
+        base.upper.clone(),
+        base.lower.clone(),
+        Landgrebe::default(),
+        VortexCoupling,
+        0.78,
+    )
+    .unwrap();
+    let s = SolverSettings::default();
+    let th = [12f64.to_radians(), 13f64.to_radians()];
+    let p = vortex.solve_at_collectives(th, 0.25, 0.0, &s).unwrap();
+    let iso = base.upper.solve_isolated(th[0], 0.0, &s).unwrap();
+    assert!(
+        p.upper.ct < 0.999 * iso.performance.ct,
+        "{} vs {}",
+        p.upper.ct,
+        iso.performance.ct
+    );
+}
+
+#[test]
+fn every_built_in_case_trims_with_the_vortex_coupling_in_both_methods() {
+    // Every thrust of each built-in case, each method alone (no fallback).
+    for (name, _, _) in coax_bemt::case::BUILTIN {
+        let mut file = coax_bemt::case::builtin(name).unwrap();
+        file.coupling.model = Some(CouplingName::Vortex);
+        let case = file.build().unwrap_or_else(|e| panic!("{name}: {e}"));
+        let z = case.z_over_d[0];
+        for (&ct, method) in case
+            .ct
+            .iter()
+            .flat_map(|ct| METHODS.iter().map(move |m| (ct, *m)))
+        {
+            let mut s = case.settings;
+            s.method = method;
+            let t = case
+                .coaxial
+                .trim(ct, z, 0.0, &s)
+                .unwrap_or_else(|e| panic!("{name} C_T {ct} {method:?}: {e}"));
+            let (u, l) = (&t.solution.upper, &t.solution.lower);
+            assert!(
+                (u.cp - l.cp).abs() < 1e-8 && (u.ct + l.ct - ct).abs() < 1e-8,
+                "{name}"
+            );
+        }
+    }
+}
