@@ -2,7 +2,7 @@
 //! keeps the suite within a few minutes on 2 cores; set
 //! `COAX_BEMT_PROPTEST_CASES=1000` (or any count) for a longer run.
 
-use coax_bemt::inflow::{IndependentCoupling, PaperCoupling};
+use coax_bemt::inflow::{IndependentCoupling, PaperCoupling, VortexCoupling};
 use coax_bemt::models::{Chord, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist};
 use coax_bemt::solve::CoaxialTrim;
 use coax_bemt::wake::Landgrebe;
@@ -137,6 +137,27 @@ proptest! {
                 prop_assert!(t.solution.ku >= 0.78 && t.solution.ku <= 1.0);
             }
             Err(e) => prop_assert!(acceptable(&e), "{e}"),
+        }
+    }
+
+    #[test]
+    fn the_vortex_coupling_trims_wherever_the_paper_model_does(d in design()) {
+        // The vortex-theory coupling (issue 16) over the same envelope: where
+        // the paper's model trims, it trims too (default settings, so the
+        // Newton solve with the nested one as its fallback), finite and
+        // trimmed; its K_u is the same wake model's.
+        let p = pair::<f64>(&d, d.stations);
+        let s = SolverSettings::default();
+        if p.trim(d.ct, d.z_over_d, d.climb, &s).is_ok() {
+            let q = CoaxialRotor::new(p.upper.clone(), p.lower.clone(), Landgrebe::default(), VortexCoupling, 0.78).unwrap();
+            let t = q.trim(d.ct, d.z_over_d, d.climb, &s);
+            prop_assert!(t.is_ok(), "{:?}", t.err());
+            let t = t.unwrap();
+            prop_assert!(finite_everywhere(&t));
+            let (u, l) = (&t.solution.upper, &t.solution.lower);
+            prop_assert!((u.cp - l.cp).abs() < 1e-8, "torque {} vs {}", u.cp, l.cp);
+            prop_assert!((u.ct + l.ct - d.ct).abs() < 1e-8);
+            prop_assert!(t.solution.ku >= 0.78 && t.solution.ku <= 1.0);
         }
     }
 
