@@ -100,7 +100,7 @@ fn calibration_improves_the_fitted_rotor_and_transfers() {
     // Regression guard: fitted on rotor 1, the RMS C_Q residual falls from
     // 5.35e-5 to 5.59e-6 and rotor 2's RMS error from 22.9 % to 6.7 %.
     let p1 = fit_single_polar(Harrington::Rotor1, false).values;
-    let c = calibrate_coupling(Harrington::Rotor1, &p1);
+    let c = calibrate_coupling(Harrington::Rotor1, &p1, CouplingOption::PaperKt2);
     assert!(c.rms_after < 1.05 * 5.591e-6, "{}", c.rms_after);
     assert!(c.std_errors.iter().all(|e| e.is_some()));
     let p2 = fit_single_polar(Harrington::Rotor2, false).values;

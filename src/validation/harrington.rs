@@ -5,7 +5,9 @@
 use super::{PointError, data};
 use crate::case::calibrate::{COUPLING_BOX, SMALLEST_TRIMMED_CT, ThrustPower, harrington_points};
 use crate::fit::{FitResult, levenberg_marquardt};
-use crate::inflow::{IndependentCoupling, PaperCoupling, UpperPrefactor};
+use crate::inflow::{
+    CoplanarCoupling, IndependentCoupling, LeishmanCoupling, PaperCoupling, UpperPrefactor, VortexCoupling,
+};
 use crate::models::{
     Chord, CoaxialRotor, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist,
 };
@@ -161,17 +163,37 @@ pub enum CouplingOption {
     PaperKl2,
     /// No interaction.
     Independent,
+    /// Leishman's one-way model.
+    Leishman,
+    /// Both rotors in one plane.
+    Coplanar,
+    /// The two-way vortex-theory coupling (no empirical constant).
+    Vortex,
 }
 
 impl CouplingOption {
     /// All options.
-    pub const ALL: [CouplingOption; 3] = [Self::PaperKt2, Self::PaperKl2, Self::Independent];
+    pub const ALL: [CouplingOption; 6] = [
+        Self::PaperKt2,
+        Self::PaperKl2,
+        Self::Independent,
+        Self::Leishman,
+        Self::Coplanar,
+        Self::Vortex,
+    ];
+    /// Whether the model has constants a calibration can fit (A, B, K_t).
+    pub fn has_constants(self) -> bool {
+        matches!(self, Self::PaperKt2 | Self::PaperKl2)
+    }
     /// Name for tables.
     pub fn name(self) -> &'static str {
         match self {
             Self::PaperKt2 => "paper, kt2 (reference)",
             Self::PaperKl2 => "paper, kl2 (literal print)",
             Self::Independent => "independent rotors",
+            Self::Leishman => "leishman (one-way)",
+            Self::Coplanar => "coplanar",
+            Self::Vortex => "vortex (two-way, no constant)",
         }
     }
     pub(super) fn model(self, a: f64, b: f64) -> Box<dyn CoaxialCoupling<f64>> {
@@ -187,6 +209,9 @@ impl CouplingOption {
                 upper_prefactor: UpperPrefactor::Kl2,
             }),
             Self::Independent => Box::new(IndependentCoupling),
+            Self::Leishman => Box::new(LeishmanCoupling),
+            Self::Coplanar => Box::new(CoplanarCoupling),
+            Self::Vortex => Box::new(VortexCoupling),
         }
     }
 }
@@ -235,9 +260,10 @@ pub fn harrington_coaxial(
         .collect()
 }
 
-/// Calibrates A, B and K_t of the reference coupling (P_u = K_t²) to a
-/// rotor's coaxial C_Q data, with its single-rotor polar held fixed.
-pub fn calibrate_coupling(rotor: Harrington, polar: &[f64]) -> FitResult {
+/// Calibrates A, B and K_t of a coupling with constants (the paper's, with
+/// either prefactor) to a rotor's coaxial C_Q data, with its single-rotor
+/// polar held fixed.
+pub fn calibrate_coupling(rotor: Harrington, polar: &[f64], coupling: CouplingOption) -> FitResult {
     let pts: Vec<ThrustPower> = rotor
         .coaxial()
         .into_iter()
@@ -257,7 +283,7 @@ pub fn calibrate_coupling(rotor: Harrington, polar: &[f64]) -> FitResult {
             if !(COUPLING_BOX.iter().zip(p).all(|((lo, hi), v)| v >= lo && v <= hi)) {
                 return false;
             }
-            let Some(pair) = harrington_pair(rotor, polar, CouplingOption::PaperKt2, p[0], p[1], p[2]) else {
+            let Some(pair) = harrington_pair(rotor, polar, coupling, p[0], p[1], p[2]) else {
                 return false;
             };
             for (i, pt) in pts.iter().enumerate() {

@@ -7,6 +7,7 @@ use super::{
     ccblade_crosscheck, fit_single_polar, harrington_coaxial, ramasamy_claims, summarise, tmotor_coaxial,
     tmotor_single,
 };
+use super::matrix::{MatrixRow, leave_one_rotor_out, matrix_table, validation_matrix};
 use crate::error::SolveError;
 use crate::fit::FitResult;
 use crate::report::svg::{LinePlot, Series};
@@ -340,7 +341,7 @@ fn calibration_section(
             .find(|(r, _)| *r == fit_on)
             .map(|(_, f)| f.values.clone())
             .unwrap_or_default();
-        let c = calibrate_coupling(fit_on, polar);
+        let c = calibrate_coupling(fit_on, polar, CouplingOption::PaperKt2);
         md.push_str(&format!("### Fitted on {}\n\n", fit_on.name()));
         fit_table(md, &c);
         let check_polar = &fits
@@ -404,5 +405,56 @@ pub fn report() -> Result<Report, SolveError> {
         });
     };
     calibration_section(&mut md, &fits, &reference_t);
-    Ok(Report { markdown: md, plots })
+    let polars: Vec<(Harrington, Vec<f64>)> = fits.iter().map(|(r, f)| (*r, f.values.clone())).collect();
+    let mut head = String::new();
+    matrix_section(&mut head, &mut plots, &polars);
+    Ok(Report {
+        markdown: head + &md,
+        plots,
+    })
+}
+
+/// Section 0 (issue 16): which model to use, and the matrix behind it.
+fn matrix_section(md: &mut String, plots: &mut Plots, polars: &[(Harrington, Vec<f64>)]) {
+    let rows = validation_matrix(polars);
+    md.push_str(include_str!("which_model.md"));
+    md.push_str("## 0. The validation matrix: every coupling model against every coaxial data set
+
+");
+    md.push_str("Each cell: RMS / mean (bias) of the relative error, predicted − measured. Harrington: total C_Q at each measured total C_T ≥ 1e-4 (torque-balance trim, the report's separation, the single-rotor polar of section 2, no further fitting). T-Motor: each rotor's thrust and power against RPM at the prescribed collectives (section 4), and the lower-to-upper thrust ratio per RPM point (measured 0.59-0.64; the polars' common bias cancels from it). Constants A = 0.5, B = 0.12, K_t = 0.78 where a model has them; the vortex model has none. Goal: RMS ≤ 5 % on both Harrington sets and in the thrust ratio, every point converged.\n\n");
+    matrix_table(md, &rows);
+    md.push_str("### Leave one rotor out: the paper's constants fitted to one Harrington rotor\n\nA, B and K_t fitted (Levenberg-Marquardt, section 6's method) to one rotor's coaxial C_Q, then every data set predicted with them: the fitted rotor's column is a fit, not a check; the other rotor's and the T-Motor columns are checks. Only the paper's model has constants; no constant of any other model is fitted to coaxial data.\n\n");
+    let loo = leave_one_rotor_out(polars);
+    md.push_str("| coupling | fitted on | A | B | K_t | stop |\n|---|---|---|---|---|---|\n");
+    for (r, f) in &loo {
+        md.push_str(&format!(
+            "| {} | {} | {:.3} | {:.3} | {:.3} | {:?} |\n",
+            r.coupling.name(),
+            r.constants,
+            f.values[0],
+            f.values[1],
+            f.values[2],
+            f.stop
+        ));
+    }
+    md.push('\n');
+    let loo_rows: Vec<MatrixRow> = loo.into_iter().map(|(r, _)| r).collect();
+    matrix_table(md, &loo_rows);
+    // The matrix as a plot: each model's RMS error on each data set.
+    let mut plot = LinePlot::new(
+        "Validation matrix: RMS error by data set (1 Harrington 1 C_Q, 2 Harrington 2 C_Q, 3 T-Motor T_l/T_u)",
+        "data set",
+        "RMS relative error (%)",
+    );
+    for r in &rows {
+        plot = plot.with(Series::solid(
+            r.coupling.name(),
+            vec![
+                (1.0, 100.0 * r.harrington1.rms_relative),
+                (2.0, 100.0 * r.harrington2.rms_relative),
+                (3.0, 100.0 * r.tmotor_ratio.rms_relative),
+            ],
+        ));
+    }
+    plots.push(("matrix_rms".into(), plot));
 }

@@ -13,6 +13,7 @@ mod claims;
 pub mod data;
 mod harrington;
 mod markdown;
+mod matrix;
 mod tmotor;
 
 pub use crate::case::calibrate::{
@@ -25,6 +26,7 @@ pub use harrington::{
     harrington_coaxial,
 };
 pub use markdown::{Report, report};
+pub use matrix::{MatrixRow, leave_one_rotor_out, validation_matrix};
 pub use tmotor::{
     RotorMeasurement, TMOTOR_DENSITY, TMOTOR_RADIUS, TmotorComparison, tmotor_coaxial, tmotor_rotor,
     tmotor_single,
