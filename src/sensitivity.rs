@@ -384,7 +384,7 @@ mod tests {
             let mut f = file.clone();
             let (mut c, mut zz) = (ct, z);
             let air = f.rotor.airfoil.as_mut().unwrap();
-            let AirfoilInput::Linear { lift_slope, cd } = air else {
+            let AirfoilInput::Linear { lift_slope, cd, .. } = air else {
                 panic!()
             };
             match p {

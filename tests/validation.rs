@@ -124,7 +124,7 @@ fn builtin_harrington_cases_carry_the_single_rotor_fits() {
     ] {
         let fit = fit_single_polar(rotor, false).values;
         let file = builtin(name).unwrap();
-        let Some(AirfoilInput::Linear { lift_slope, cd }) = file.rotor.airfoil else {
+        let Some(AirfoilInput::Linear { lift_slope, cd, .. }) = file.rotor.airfoil else {
             panic!("{name}: linear polar")
         };
         assert_eq!(lift_slope, fit[0]);
@@ -146,4 +146,87 @@ fn builtin_harrington_cases_carry_the_single_rotor_fits() {
         let cq = t.solution.upper.cp + t.solution.lower.cp;
         assert!((cq - pt.cq).abs() / pt.cq < 0.3, "{name}: {cq} vs {}", pt.cq);
     }
+}
+
+/// The polars of section 2, as the matrix takes them.
+fn fitted_polars() -> Vec<(Harrington, Vec<f64>)> {
+    [Harrington::Rotor1, Harrington::Rotor2]
+        .into_iter()
+        .map(|r| (r, fit_single_polar(r, false).values))
+        .collect()
+}
+
+#[test]
+fn validation_matrix_regression_snapshot() {
+    // REGRESSION SNAPSHOT (issue 16): the matrix of docs/VALIDATION.md,
+    // section 0, as `coax-bemt validate` wrote it (RMS and bias of each
+    // model on Harrington 1 and 2 total C_Q, and RMS of the T-Motor
+    // lower-to-upper thrust ratio), to ±0.3 percentage points. Produced by
+    // the code under test: it guards against change, it is no reference.
+    let snapshot = [
+        (CouplingOption::PaperKt2, [0.175, 0.144], [0.229, 0.227], 0.299),
+        (CouplingOption::PaperKl2, [0.372, 0.333], [0.409, 0.403], 4.192),
+        (
+            CouplingOption::Independent,
+            [0.203, -0.199],
+            [0.121, -0.098],
+            0.601,
+        ),
+        (CouplingOption::Leishman, [0.085, -0.082], [0.045, 0.013], 0.248),
+        (CouplingOption::Coplanar, [0.048, -0.033], [0.071, 0.064], 0.601),
+        (CouplingOption::Vortex, [0.068, -0.062], [0.046, 0.027], 0.135),
+    ];
+    let rows = validation_matrix(&fitted_polars());
+    assert_eq!(rows.len(), snapshot.len());
+    let near = |x: f64, y: f64| (x - y).abs() < 0.003;
+    for (row, (c, h1, h2, ratio)) in rows.iter().zip(snapshot) {
+        assert_eq!(row.coupling, c);
+        let (a, b) = (&row.harrington1, &row.harrington2);
+        assert!(a.failed == 0 && b.failed == 0, "{}", c.name());
+        assert!(
+            near(a.rms_relative, h1[0]) && near(a.mean_relative, h1[1]),
+            "{}: {a:?}",
+            c.name()
+        );
+        assert!(
+            near(b.rms_relative, h2[0]) && near(b.mean_relative, h2[1]),
+            "{}: {b:?}",
+            c.name()
+        );
+        assert!(
+            near(row.tmotor_ratio.rms_relative, ratio),
+            "{}: {:?}",
+            c.name(),
+            row.tmotor_ratio
+        );
+        // The goal (5 % on all three) is met by none of them.
+        assert!(!row.meets_goal(), "{}", c.name());
+    }
+}
+
+#[test]
+fn reynolds_exponent_regression_snapshot() {
+    // REGRESSION SNAPSHOT (issue 16): n fitted to Harrington rotor 2's two
+    // tip speeds, −0.048 ± 0.081: not determined by the data (so the prior
+    // 0.2 is used). Produced by the code under test.
+    let f = fit_reynolds_exponent();
+    assert_eq!(f.names[4], "n");
+    assert!((f.values[4] + 0.048).abs() < 0.01, "{:?}", f.values);
+    assert!(
+        (f.std_errors[4].unwrap() - 0.081).abs() < 0.01,
+        "{:?}",
+        f.std_errors
+    );
+    assert!(!exponent_determined(&f));
+}
+
+#[test]
+fn reynolds_scaling_at_the_reference_reynolds_number_changes_nothing() {
+    // Hand check of the scaling: at Re = Re_ref the factor is 1, and a
+    // rotor whose every station runs at Re_ref has the unscaled drag; the
+    // factor is (Re/Re_ref)^(−n) (here 2^(−0.2) = 0.870551).
+    use coax_bemt::models::reynolds_drag_factor;
+    assert_eq!(reynolds_drag_factor(3e6f64, 3e6, 0.2), 1.0);
+    assert!((reynolds_drag_factor(6e6f64, 3e6, 0.2) - 0.870_550_563_296_124).abs() < 1e-12);
+    assert!((reynolds_drag_factor(1.5e6f64, 3e6, 0.5) - 2f64.sqrt()).abs() < 1e-12);
 }

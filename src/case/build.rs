@@ -12,7 +12,7 @@ use crate::formulation::TrimTarget;
 use crate::formulation::nested::CouplingTolerance;
 use crate::inflow::PaperCoupling;
 use crate::models::{Chord, CoaxialRotor, LinearPolar, RotorGeometry, RotorModel, RotorSpec, Twist};
-use crate::models::{ReynoldsTables, TabulatedPolar};
+use crate::models::{ReynoldsTables, TabulatedPolar, reynolds_drag_factor};
 use crate::solve::CoaxialMethod;
 use crate::solve::SolverSettings;
 use crate::trim::Broyden;
@@ -123,6 +123,37 @@ fn reynolds_sections(
         .collect())
 }
 
+/// The linear polar with its drag scaled at each station's Reynolds number,
+/// c_d (Re/Re_ref)^(−n) ([`reynolds_drag_factor`]): one polar per station.
+fn reynolds_scaled_sections(
+    polar: LinearPolar<f64>,
+    (n, re_ref): (f64, f64),
+    field: &str,
+    dims: Option<&Dimensions>,
+    geometry: &RotorGeometry<f64>,
+) -> Result<Vec<(f64, PolarChoice)>, CaseError> {
+    finite(&format!("{field}.n"), n)?;
+    positive(&format!("{field}.Re_ref"), re_ref)?;
+    let dims = dims.ok_or_else(|| {
+        InputError::new(
+            format!("{field}.n"),
+            "needs operating.radius_m and operating.tip_speed_m_s (for station Reynolds numbers)",
+        )
+    })?;
+    let grid = geometry.grid();
+    Ok(grid
+        .r
+        .iter()
+        .map(|&r| {
+            let factor = reynolds_drag_factor(dims.reynolds(r, geometry.chord_at(r)), re_ref, n);
+            (
+                r - 0.5 * grid.dr,
+                PolarChoice::Linear(polar.with_drag_scaled(factor)),
+            )
+        })
+        .collect())
+}
+
 /// The polar sections (start r/R, polar) an airfoil table selects.
 fn polar_sections(
     airfoil: AirfoilInput,
@@ -132,11 +163,25 @@ fn polar_sections(
     geometry: &RotorGeometry<f64>,
 ) -> Result<Vec<(f64, PolarChoice)>, CaseError> {
     Ok(match airfoil {
-        AirfoilInput::Linear { lift_slope, cd } => {
-            vec![(
-                0.0,
-                PolarChoice::Linear(LinearPolar::new(lift_slope, cd).map_err(|e| e.within(field))?),
-            )]
+        AirfoilInput::Linear {
+            lift_slope,
+            cd,
+            n,
+            re_ref,
+        } => {
+            let polar = LinearPolar::new(lift_slope, cd).map_err(|e| e.within(field))?;
+            match (n, re_ref) {
+                (None, None) => vec![(0.0, PolarChoice::Linear(polar))],
+                (Some(n), Some(re_ref)) => {
+                    reynolds_scaled_sections(polar, (n, re_ref), field, dims, geometry)?
+                }
+                (Some(_), None) => {
+                    return Err(InputError::new(format!("{field}.Re_ref"), "needed with n").into());
+                }
+                (None, Some(_)) => {
+                    return Err(InputError::new(format!("{field}.n"), "needed with Re_ref").into());
+                }
+            }
         }
         AirfoilInput::Table { file, cd_add } => {
             vec![(0.0, PolarChoice::Table(table_polar(dir, field, &file, cd_add)?))]

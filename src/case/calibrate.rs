@@ -118,7 +118,7 @@ fn get(file: &mut CaseFile, p: CalibrationParameter) -> Result<f64, CaseError> {
         CalibrationParameter::B => c.b.unwrap_or(0.12),
         CalibrationParameter::Kt => c.kt.unwrap_or(0.78),
         _ => match airfoils(file).into_iter().next() {
-            Some(AirfoilInput::Linear { lift_slope, cd }) => match p {
+            Some(AirfoilInput::Linear { lift_slope, cd, .. }) => match p {
                 CalibrationParameter::LiftSlope => *lift_slope,
                 CalibrationParameter::Cd0 => cd[0],
                 CalibrationParameter::Cd1 => cd[1],
@@ -142,7 +142,7 @@ fn set(file: &mut CaseFile, p: CalibrationParameter, v: f64) {
         CalibrationParameter::Kt => file.coupling.kt = Some(v),
         _ => {
             for a in airfoils(file) {
-                if let AirfoilInput::Linear { lift_slope, cd } = a {
+                if let AirfoilInput::Linear { lift_slope, cd, .. } = a {
                     match p {
                         CalibrationParameter::LiftSlope => *lift_slope = v,
                         CalibrationParameter::Cd0 => cd[0] = v,

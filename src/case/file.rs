@@ -101,6 +101,15 @@ pub enum AirfoilInput {
         lift_slope: f64,
         /// Drag polynomial in α (radians).
         cd: [f64; 3],
+        /// Reynolds scaling of the profile drag, c_d(α, Re) = c_d(α)
+        /// (Re/Re_ref)^(−n), each station at its own Re = ρ ΩR r c R / μ
+        /// (needs `radius_m` and `tip_speed_m_s`); give `n` and `Re_ref`
+        /// together. Off by default (no scaling).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        n: Option<f64>,
+        /// The Reynolds number at which `cd` holds (with `n`).
+        #[serde(default, rename = "Re_ref", skip_serializing_if = "Option::is_none")]
+        re_ref: Option<f64>,
     },
     /// A tabulated polar from a file (CCBlade or AeroDyn format, told apart
     /// by the header), relative to the case file.

@@ -25,6 +25,15 @@ impl<T: Real> LinearPolar<T> {
         Ok(Self { lift_slope, drag })
     }
 
+    /// The same polar with every drag coefficient multiplied by `factor`
+    /// (a Reynolds scaling, [`reynolds_drag_factor`]).
+    pub fn with_drag_scaled(&self, factor: T) -> Self {
+        Self {
+            lift_slope: self.lift_slope,
+            drag: self.drag.map(|d| d * factor),
+        }
+    }
+
     /// Checks a polar built by hand (fields are public).
     pub fn validate(&self) -> Result<(), InputError> {
         Self::new(self.lift_slope, self.drag).map(|_| ())
@@ -50,4 +59,11 @@ impl<T: Real> Polar<T> for LinearPolar<T> {
     fn cd_slope(&self, alpha: T) -> T {
         self.drag[1] + T::constant(2.0) * self.drag[2] * alpha
     }
+}
+
+/// Reynolds scaling of profile drag, c_d(α, Re) = c_d(α) (Re/Re_ref)^(−n):
+/// the factor (Re/Re_ref)^(−n). n = 0.2 is the turbulent flat plate's
+/// skin-friction exponent (c_f ∝ Re^(−1/5)), n = 0.5 the laminar one's.
+pub fn reynolds_drag_factor<T: Real>(reynolds: T, reference: T, exponent: T) -> T {
+    (reynolds / reference).powf(-exponent)
 }

@@ -228,8 +228,9 @@ fn harrington_pair(
     a: f64,
     b: f64,
     kt: f64,
+    scaling: Option<super::DragScaling>,
 ) -> Option<HarringtonPair> {
-    let r = linear_rotor(rotor.geometry(), polar)?;
+    let r = super::reynolds::scaled_rotor(rotor.geometry(), polar, scaling)?;
     CoaxialRotor::new(r.clone(), r, Landgrebe::default(), coupling.model(a, b), kt).ok()
 }
 
@@ -243,8 +244,19 @@ pub fn harrington_coaxial(
     b: f64,
     kt: f64,
 ) -> Vec<PointError> {
+    harrington_coaxial_scaled(rotor, polar, coupling, [a, b, kt], None)
+}
+
+/// [`harrington_coaxial`] with the polar's drag Reynolds-scaled (or not).
+pub fn harrington_coaxial_scaled(
+    rotor: Harrington,
+    polar: &[f64],
+    coupling: CouplingOption,
+    [a, b, kt]: [f64; 3],
+    scaling: Option<super::DragScaling>,
+) -> Vec<PointError> {
     let s = SolverSettings::default();
-    let pair = harrington_pair(rotor, polar, coupling, a, b, kt);
+    let pair = harrington_pair(rotor, polar, coupling, a, b, kt, scaling);
     rotor
         .coaxial()
         .into_iter()
@@ -283,7 +295,7 @@ pub fn calibrate_coupling(rotor: Harrington, polar: &[f64], coupling: CouplingOp
             if !(COUPLING_BOX.iter().zip(p).all(|((lo, hi), v)| v >= lo && v <= hi)) {
                 return false;
             }
-            let Some(pair) = harrington_pair(rotor, polar, coupling, p[0], p[1], p[2]) else {
+            let Some(pair) = harrington_pair(rotor, polar, coupling, p[0], p[1], p[2], None) else {
                 return false;
             };
             for (i, pt) in pts.iter().enumerate() {

@@ -2,12 +2,12 @@
 //! Markdown tables of docs/VALIDATION.md and their SVG plots.
 
 use super::harrington::linear_rotor;
+use super::matrix::{MatrixRow, leave_one_rotor_out, matrix_table, validation_matrix};
 use super::{
     CouplingOption, Harrington, PeerRow, PointError, TmotorComparison, calibrate_coupling,
     ccblade_crosscheck, fit_single_polar, harrington_coaxial, ramasamy_claims, summarise, tmotor_coaxial,
     tmotor_single,
 };
-use super::matrix::{MatrixRow, leave_one_rotor_out, matrix_table, validation_matrix};
 use crate::error::SolveError;
 use crate::fit::FitResult;
 use crate::report::svg::{LinePlot, Series};
@@ -417,10 +417,13 @@ pub fn report() -> Result<Report, SolveError> {
 /// Section 0 (issue 16): which model to use, and the matrix behind it.
 fn matrix_section(md: &mut String, plots: &mut Plots, polars: &[(Harrington, Vec<f64>)]) {
     let rows = validation_matrix(polars);
+    let reynolds = reynolds_section(polars);
     md.push_str(include_str!("which_model.md"));
-    md.push_str("## 0. The validation matrix: every coupling model against every coaxial data set
+    md.push_str(
+        "## 0. The validation matrix: every coupling model against every coaxial data set
 
-");
+",
+    );
     md.push_str("Each cell: RMS / mean (bias) of the relative error, predicted − measured. Harrington: total C_Q at each measured total C_T ≥ 1e-4 (torque-balance trim, the report's separation, the single-rotor polar of section 2, no further fitting). T-Motor: each rotor's thrust and power against RPM at the prescribed collectives (section 4), and the lower-to-upper thrust ratio per RPM point (measured 0.59-0.64; the polars' common bias cancels from it). Constants A = 0.5, B = 0.12, K_t = 0.78 where a model has them; the vortex model has none. Goal: RMS ≤ 5 % on both Harrington sets and in the thrust ratio, every point converged.\n\n");
     matrix_table(md, &rows);
     md.push_str("### Leave one rotor out: the paper's constants fitted to one Harrington rotor\n\nA, B and K_t fitted (Levenberg-Marquardt, section 6's method) to one rotor's coaxial C_Q, then every data set predicted with them: the fitted rotor's column is a fit, not a check; the other rotor's and the T-Motor columns are checks. Only the paper's model has constants; no constant of any other model is fitted to coaxial data.\n\n");
@@ -457,4 +460,89 @@ fn matrix_section(md: &mut String, plots: &mut Plots, polars: &[(Harrington, Vec
         ));
     }
     plots.push(("matrix_rms".into(), plot));
+    md.push_str(&reynolds);
+}
+
+/// Section 0b: the Reynolds scaling of the profile drag, its exponent
+/// fitted to rotor 2's two tip speeds, and the Harrington columns of the
+/// matrix with it.
+fn reynolds_section(polars: &[(Harrington, Vec<f64>)]) -> String {
+    use super::{
+        CouplingOption, DragScaling, PRIOR_EXPONENT, coaxial_tip_speed, exponent_determined,
+        fit_reynolds_exponent, fit_scaled_polar, fit_scaled_polar_at, ft_s, harrington_coaxial_scaled,
+        reference_reynolds, rotor2_single_at,
+    };
+    let mut md = String::from(
+        "### Reynolds-scaled profile drag\n\nc_d(α, Re) = c_d(α) (Re/Re_ref)^(−n), each station at its own Re = ρ ΩR r c R / μ (sea-level air; the fit depends on Re ratios only), Re_ref at 0.75 R at the coaxial data's tip speed. Case keys `n` and `Re_ref` of a linear `[rotor.airfoil]` (off by default). The exponent n is fitted together with d_0, d_1, d_2 (a = 5.73 held) to Harrington rotor 2's single-rotor C_Q at 262 and 392 ft/s, the only data at two tip speeds:\n\n",
+    );
+    let fit = fit_reynolds_exponent();
+    fit_table(&mut md, &fit);
+    let determined = exponent_determined(&fit);
+    let n = if determined { fit.values[4] } else { PRIOR_EXPONENT };
+    md.push_str(&format!(
+        "n = {:.3} ± {} (standard error). {}\n\n",
+        fit.values[4],
+        fit.std_errors[4].map(|e| format!("{e:.3}")).unwrap_or("-".into()),
+        if determined {
+            format!("The data determine n (more than two standard errors from 0, inside 0-1); n = {n:.3} is used below.")
+        } else {
+            format!("The data cannot determine n (its standard error is more than half its value, or it falls outside 0-1): the prior n = {PRIOR_EXPONENT} (turbulent flat plate, c_f ∝ Re^(−1/5)) is used below.")
+        }
+    ));
+    // One tip speed predicted from the other, with and without the scaling.
+    md.push_str("Rotor 2 single-rotor C_Q at one tip speed predicted from a polar fitted at the other (RMS / bias):\n\n| fitted at | predicted at | unscaled (n = 0) | scaled (n used) |\n|---|---|---|---|\n");
+    for (at, other) in [(392.0, 262.0), (262.0, 392.0)] {
+        let mut cells = Vec::new();
+        for exponent in [0.0, n] {
+            let f = fit_scaled_polar_at(Harrington::Rotor2, exponent, Some(at));
+            let scaling = DragScaling {
+                exponent,
+                reference_reynolds: reference_reynolds(
+                    Harrington::Rotor2,
+                    coaxial_tip_speed(Harrington::Rotor2),
+                ),
+                tip_speed_m_s: ft_s(other),
+            };
+            let e = summarise(&rotor2_single_at(other, &f.values, Some(scaling)));
+            cells.push(format!(
+                "{:.1} / {} ",
+                100.0 * e.rms_relative,
+                pct(e.mean_relative)
+            ));
+        }
+        md.push_str(&format!(
+            "| {at} ft/s | {other} ft/s | {} | {} |\n",
+            cells[0], cells[1]
+        ));
+    }
+    md.push_str("\nThe Harrington columns of the matrix with the scaling (each rotor's polar refitted to its single-rotor data with n held; the T-Motor pair uses tabulated polars, which the scaling does not touch):\n\n| coupling | Harrington 1 C_Q | Harrington 2 C_Q |\n|---|---|---|\n");
+    let scaled: Vec<(Harrington, Vec<f64>, DragScaling)> = [Harrington::Rotor1, Harrington::Rotor2]
+        .into_iter()
+        .map(|r| {
+            let v = coaxial_tip_speed(r);
+            let f = fit_scaled_polar(r, n);
+            (
+                r,
+                f.values,
+                DragScaling {
+                    exponent: n,
+                    reference_reynolds: reference_reynolds(r, v),
+                    tip_speed_m_s: v,
+                },
+            )
+        })
+        .collect();
+    let _ = polars;
+    for c in CouplingOption::ALL {
+        let cells: Vec<String> = scaled
+            .iter()
+            .map(|(r, p, sc)| {
+                let s = summarise(&harrington_coaxial_scaled(*r, p, c, [0.5, 0.12, 0.78], Some(*sc)));
+                format!("{:.1} / {}", 100.0 * s.rms_relative, pct(s.mean_relative))
+            })
+            .collect();
+        md.push_str(&format!("| {} | {} | {} |\n", c.name(), cells[0], cells[1]));
+    }
+    md.push('\n');
+    md
 }

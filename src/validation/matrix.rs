@@ -64,7 +64,11 @@ fn row(
 ) -> MatrixRow {
     let [a, b, kt] = abk;
     let h = |r: Harrington| {
-        let polar = polars.iter().find(|(x, _)| *x == r).map(|(_, p)| p.clone()).unwrap_or_default();
+        let polar = polars
+            .iter()
+            .find(|(x, _)| *x == r)
+            .map(|(_, p)| p.clone())
+            .unwrap_or_default();
         summarise(&harrington_coaxial(r, &polar, coupling, a, b, kt))
     };
     let [up, low] = tmotor_coaxial(coupling, a, b, kt);
@@ -78,7 +82,8 @@ fn row(
         tmotor_thrust: [summarise(&up.thrust), summarise(&low.thrust)],
         tmotor_power: [summarise(&up.power), summarise(&low.power)],
         tmotor_ratio: summarise(&ratio),
-        tmotor_ratio_mean: (!predicted.is_empty()).then(|| predicted.iter().sum::<f64>() / predicted.len() as f64),
+        tmotor_ratio_mean: (!predicted.is_empty())
+            .then(|| predicted.iter().sum::<f64>() / predicted.len() as f64),
     }
 }
 
@@ -100,7 +105,11 @@ pub fn leave_one_rotor_out(polars: &[(Harrington, Vec<f64>)]) -> Vec<(MatrixRow,
     let mut out = Vec::new();
     for c in CouplingOption::ALL.into_iter().filter(|c| c.has_constants()) {
         for fit_on in [Harrington::Rotor1, Harrington::Rotor2] {
-            let polar = polars.iter().find(|(x, _)| *x == fit_on).map(|(_, p)| p.clone()).unwrap_or_default();
+            let polar = polars
+                .iter()
+                .find(|(x, _)| *x == fit_on)
+                .map(|(_, p)| p.clone())
+                .unwrap_or_default();
             let fit = calibrate_coupling(fit_on, &polar, c);
             let v = [fit.values[0], fit.values[1], fit.values[2]];
             let r = row(c, &format!("fitted on {}", fit_on.name()), polars, v);
@@ -140,7 +149,9 @@ pub(super) fn matrix_table(md: &mut String, rows: &[MatrixRow]) {
             cell(&r.tmotor_thrust[1]),
             cell(&r.tmotor_power[0]),
             cell(&r.tmotor_power[1]),
-            r.tmotor_ratio_mean.map(|v| format!("{v:.3}")).unwrap_or("-".into()),
+            r.tmotor_ratio_mean
+                .map(|v| format!("{v:.3}"))
+                .unwrap_or("-".into()),
             cell(&r.tmotor_ratio),
             if r.meets_goal() { "met" } else { "missed" },
         ));

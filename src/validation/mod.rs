@@ -14,6 +14,7 @@ pub mod data;
 mod harrington;
 mod markdown;
 mod matrix;
+mod reynolds;
 mod tmotor;
 
 pub use crate::case::calibrate::{
@@ -23,10 +24,15 @@ pub use ccblade::{PeerRow, ccblade_crosscheck, ccblade_rotor};
 pub use claims::{Claim, ramasamy_claims};
 pub use harrington::{
     CouplingOption, HARRINGTON_LIFT_SLOPE, Harrington, calibrate_coupling, fit_single_polar,
-    harrington_coaxial,
+    harrington_coaxial, harrington_coaxial_scaled,
 };
 pub use markdown::{Report, report};
 pub use matrix::{MatrixRow, leave_one_rotor_out, validation_matrix};
+pub use reynolds::{
+    DragScaling, HARRINGTON_AIR, HARRINGTON_RADIUS_M, PRIOR_EXPONENT, coaxial_tip_speed, exponent_determined,
+    fit_reynolds_exponent, fit_scaled_polar, fit_scaled_polar_at, ft_s, harrington_reynolds,
+    reference_reynolds, rotor2_single_at,
+};
 pub use tmotor::{
     RotorMeasurement, TMOTOR_DENSITY, TMOTOR_RADIUS, TmotorComparison, tmotor_coaxial, tmotor_rotor,
     tmotor_single,
