@@ -92,7 +92,9 @@ const char *coax_last_error(void);
 
 /* Cases: from case-file TOML, from JSON with the same keys, or built in
  * ("ramasamy", "harrington-1", "harrington-2"). base_dir (may be NULL)
- * resolves polar file paths. */
+ * resolves polar file paths. Every model a case file selects is selectable
+ * here, e.g. [coupling] model = "vortex" (the two-way vortex-theory
+ * coupling) or a linear airfoil's Reynolds drag keys n and Re_ref. */
 int coax_case_from_toml(const char *toml, const char *base_dir, uint64_t *out_case);
 int coax_case_from_json(const char *json, const char *base_dir, uint64_t *out_case);
 int coax_case_builtin(const char *name, uint64_t *out_case);

@@ -367,3 +367,37 @@ fn trim_sensitivities_name_every_output_and_parameter() {
     let plain = json(&run(&["trim", "ramasamy", "--json"]));
     assert!(plain.get("sensitivities").is_none());
 }
+
+#[test]
+fn the_vortex_coupling_runs_from_a_case_file() {
+    // Issue 16: [coupling] model = "vortex" through the CLI, trimmed; a
+    // different split from the paper's model at the same point.
+    let dir = temp_dir("vortex");
+    let path = dir.join("vortex.toml");
+    let text = ramasamy_text().replace("[coupling]\n", "[coupling]\nmodel = \"vortex\"\n");
+    assert!(text.contains("model = \"vortex\""), "{text}");
+    std::fs::write(&path, text).unwrap();
+    let args = ["--z-over-d", "0.25", "--ct", "0.014", "--json"];
+    let v = json(&run(&[&["trim", path.to_str().unwrap()][..], &args[..]].concat()));
+    let p = json(&run(&[&["trim", "ramasamy"][..], &args[..]].concat()));
+    let (vu, vl) = (
+        v["upper"]["ct"].as_f64().unwrap(),
+        v["lower"]["ct"].as_f64().unwrap(),
+    );
+    assert!((vu + vl - 0.014).abs() < 1e-8);
+    let ratio =
+        |j: &serde_json::Value| j["lower"]["ct"].as_f64().unwrap() / j["upper"]["ct"].as_f64().unwrap();
+    assert!(
+        (ratio(&v) - ratio(&p)).abs() > 0.01,
+        "{} vs {}",
+        ratio(&v),
+        ratio(&p)
+    );
+    // A misspelt model is named.
+    let bad = broken(
+        "vortexx",
+        &ramasamy_text().replace("[coupling]\n", "[coupling]\nmodel = \"vortexx\"\n"),
+    );
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("`vortex`"), "{}", stderr(&bad));
+}

@@ -210,3 +210,47 @@ fn every_built_in_case_trims_with_the_vortex_coupling_in_both_methods() {
         }
     }
 }
+
+/// Harrington rotor 2's built-in case with `keys` added to its linear
+/// airfoil table.
+fn harrington2_with(keys: &str, dims: bool) -> Result<coax_bemt::case::Case, String> {
+    let text = coax_bemt::case::builtin("harrington-2").unwrap().to_toml();
+    let mut text = text.replace("[rotor.airfoil]\n", &format!("[rotor.airfoil]\n{keys}\n"));
+    if !dims {
+        text = text
+            .lines()
+            .filter(|l| !l.starts_with("radius_m") && !l.starts_with("tip_speed_m_s"))
+            .collect::<Vec<_>>()
+            .join("\n");
+    }
+    coax_bemt::case::CaseFile::from_toml(&text)
+        .map_err(|e| e.to_string())?
+        .build()
+        .map_err(|e| e.to_string())
+}
+
+#[test]
+fn reynolds_drag_keys_scale_the_drag_and_name_their_errors() {
+    let plain = harrington2_with("", true).unwrap();
+    let cp = |c: &coax_bemt::case::Case| {
+        let t = c.coaxial.trim(0.004, 0.08, 0.0, &c.settings).unwrap();
+        t.solution.upper.cp + t.solution.lower.cp
+    };
+    let base = cp(&plain);
+    // n = 0 is no scaling at all.
+    assert_eq!(
+        cp(&harrington2_with("n = 0.0\nRe_ref = 2.0e6", true).unwrap()),
+        base
+    );
+    // Re_ref far above every station's Re: more drag everywhere, more power.
+    let scaled = cp(&harrington2_with("n = 0.2\nRe_ref = 1.0e9", true).unwrap());
+    assert!(scaled > 1.05 * base, "{scaled} vs {base}");
+    let e = harrington2_with("n = 0.2", true).unwrap_err();
+    assert!(e.contains("Re_ref") && e.contains("needed with n"), "{e}");
+    let e = harrington2_with("Re_ref = 2.0e6", true).unwrap_err();
+    assert!(e.contains("airfoil.n"), "{e}");
+    let e = harrington2_with("n = 0.2\nRe_ref = -1.0", true).unwrap_err();
+    assert!(e.contains("Re_ref"), "{e}");
+    let e = harrington2_with("n = 0.2\nRe_ref = 2.0e6", false).unwrap_err();
+    assert!(e.contains("airfoil.n") && e.contains("radius_m"), "{e}");
+}

@@ -125,3 +125,12 @@ def test_write_report_writes_the_folder_the_cli_writes(tmp_path):
         assert (out / name).read_bytes() == (tmp_path / "from-cli" / name).read_bytes(), name
     with pytest.raises(OSError, match="cannot write"):
         coax_bemt.Case.builtin("harrington-1").write_report(out / "sweep.csv" / "inside")
+
+
+def test_the_vortex_coupling_is_selectable_from_python():
+    # Issue 16: the two-way vortex-theory coupling by the case's keys.
+    case = coax_bemt.Case.builtin("ramasamy").with_changes(coupling={"model": "vortex"})
+    v = case.trim(ct=0.014, z_over_d=0.25)
+    p = coax_bemt.trim("ramasamy", ct=0.014, z_over_d=0.25)
+    assert abs(v["upper"]["ct"] + v["lower"]["ct"] - 0.014) < 1e-8
+    assert abs(v["lower"]["ct"] / v["upper"]["ct"] - p["lower"]["ct"] / p["upper"]["ct"]) > 0.01

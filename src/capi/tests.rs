@@ -46,3 +46,27 @@ fn handles_strings_and_errors_from_rust() {
         .to_string();
     assert!(msg.contains("name") && msg.contains("UTF-8"), "{msg}");
 }
+
+#[test]
+fn the_vortex_coupling_is_selectable_through_the_c_abi() {
+    // A case given as JSON with [coupling] model = "vortex" (issue 16):
+    // trimmed, and not the paper's model's answer.
+    let json = c"{\"rotor\": {\"blades\": 3, \"root_cutout\": 0.191, \"chord\": 0.088, \"stations\": 30, \"airfoil\": {\"kind\": \"linear\", \"lift_slope\": 5.73, \"cd\": [0.0087, -0.0216, 0.4]}}, \"coupling\": {\"model\": \"vortex\"}, \"operating\": {\"ct\": 0.012, \"z_over_d\": 0.25}}";
+    let paper = c"{\"rotor\": {\"blades\": 3, \"root_cutout\": 0.191, \"chord\": 0.088, \"stations\": 30, \"airfoil\": {\"kind\": \"linear\", \"lift_slope\": 5.73, \"cd\": [0.0087, -0.0216, 0.4]}}, \"operating\": {\"ct\": 0.012, \"z_over_d\": 0.25}}";
+    let mut results = Vec::new();
+    for text in [json, paper] {
+        let mut h = 0u64;
+        // SAFETY: NUL-terminated literals, a null base folder, a valid output.
+        assert_eq!(
+            unsafe { coax_case_from_json(text.as_ptr(), std::ptr::null(), &mut h) },
+            COAX_OK
+        );
+        let mut r = CoaxTrimResult::default();
+        // SAFETY: a valid output.
+        assert_eq!(unsafe { coax_trim(h, 0.012, 0.25, &mut r) }, COAX_OK);
+        assert!((r.upper.cp - r.lower.cp).abs() < 1e-8 && (r.upper.ct + r.lower.ct - 0.012).abs() < 1e-8);
+        assert_eq!(coax_case_free(h), COAX_OK);
+        results.push(r.lower.ct / r.upper.ct);
+    }
+    assert!((results[0] - results[1]).abs() > 0.01, "{results:?}");
+}
