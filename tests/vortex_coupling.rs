@@ -14,8 +14,10 @@ const METHODS: [CoaxialMethod; 2] = [CoaxialMethod::Nested, CoaxialMethod::Newto
 /// Settings of `method` with the nested solve's coupling and trim
 /// tolerances tightened so that both solves stop well inside 1e-10.
 fn settings(method: CoaxialMethod) -> SolverSettings<f64> {
-    let mut s = SolverSettings::<f64>::default();
-    s.method = method;
+    let mut s = SolverSettings::<f64> {
+        method,
+        ..SolverSettings::default()
+    };
     s.coupling.ct = 1e-14;
     s.coupling.cp = 1e-15;
     s.coupling.max_sweeps = 5000;
@@ -93,14 +95,14 @@ fn at_zero_separation_with_no_contraction_it_is_the_coplanar_rotor() {
     }
 }
 
+/// A Ramasamy pair with wake model `W` and coupling `C`.
+type Pair<W, C> = CoaxialRotor<f64, LinearPolar<f64>, PrandtlTipLoss, W, C>;
+
 /// The vortex pair and the one-way pair of the Ramasamy rotors with wake
 /// model `wake`.
 fn vortex_and_leishman<W: coax_bemt::traits::WakeContraction<f64> + Clone>(
     wake: W,
-) -> (
-    CoaxialRotor<f64, LinearPolar<f64>, PrandtlTipLoss, W, VortexCoupling>,
-    CoaxialRotor<f64, LinearPolar<f64>, PrandtlTipLoss, W, LeishmanCoupling>,
-) {
+) -> (Pair<W, VortexCoupling>, Pair<W, LeishmanCoupling>) {
     let base = cases::ramasamy::<f64>(30).unwrap();
     let v = CoaxialRotor::new(
         base.upper.clone(),

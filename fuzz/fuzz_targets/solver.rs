@@ -1,9 +1,11 @@
 //! The solver on arbitrary numbers, NaN, infinities, zeros, huge and tiny
 //! values included: construction rejects or accepts; an accepted rotor gives
-//! finite results or a typed error; never a panic or a hang.
+//! finite results or a typed error; never a panic or a hang. Both the
+//! paper's coupling and the vortex-theory one.
 #![no_main]
 
 use arbitrary::Arbitrary;
+use coax_bemt::case::CouplingChoice;
 use coax_bemt::inflow::{PaperCoupling, UpperPrefactor};
 use coax_bemt::models::{Chord, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist};
 use coax_bemt::solve::CoaxialMethod;
@@ -27,6 +29,8 @@ struct Input {
     b: f64,
     kt: f64,
     literal_kl2: bool,
+    /// The vortex-theory coupling instead of the paper's.
+    vortex: bool,
     ct: f64,
     z_over_d: f64,
     climb: f64,
@@ -59,6 +63,7 @@ fuzz_target!(|inp: Input| {
     if coupling.validate().is_err() {
         return;
     }
+    let coupling = if inp.vortex { CouplingChoice::Vortex } else { CouplingChoice::Paper(coupling) };
     let rotor = RotorModel::new(geometry, polar, PrandtlTipLoss);
     let Ok(pair) = CoaxialRotor::new(rotor.clone(), rotor, Landgrebe::default(), coupling, inp.kt) else { return };
     let mut settings = SolverSettings::default();
