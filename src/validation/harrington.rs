@@ -10,6 +10,7 @@ use crate::inflow::{
 };
 use crate::models::{
     Chord, CoaxialRotor, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist,
+    reynolds_drag_factor,
 };
 use crate::solve::SolverSettings;
 use crate::traits::CoaxialCoupling;
@@ -228,9 +229,9 @@ fn harrington_pair(
     a: f64,
     b: f64,
     kt: f64,
-    scaling: Option<super::DragScaling>,
+    scaling: Option<DragScaling>,
 ) -> Option<HarringtonPair> {
-    let r = super::reynolds::scaled_rotor(rotor.geometry(), polar, scaling)?;
+    let r = scaled_rotor(rotor.geometry(), polar, scaling)?;
     CoaxialRotor::new(r.clone(), r, Landgrebe::default(), coupling.model(a, b), kt).ok()
 }
 
@@ -253,7 +254,7 @@ pub fn harrington_coaxial_scaled(
     polar: &[f64],
     coupling: CouplingOption,
     [a, b, kt]: [f64; 3],
-    scaling: Option<super::DragScaling>,
+    scaling: Option<DragScaling>,
 ) -> Vec<PointError> {
     let s = SolverSettings::default();
     let pair = harrington_pair(rotor, polar, coupling, a, b, kt, scaling);
@@ -307,4 +308,53 @@ pub fn calibrate_coupling(rotor: Harrington, polar: &[f64], coupling: CouplingOp
             true
         },
     )
+}
+
+/// Harrington's rotor radius, 12.5 ft, in metres.
+pub const HARRINGTON_RADIUS_M: f64 = 3.81;
+/// Air density and viscosity taken for Harrington's tests (sea-level
+/// standard; the report's test-day values are not in the digitized data).
+/// They set Re_ref only: the fit depends on Re ratios.
+pub const HARRINGTON_AIR: (f64, f64) = (1.225, 1.81e-5);
+/// A drag scaling: exponent n, reference Reynolds number, and the tip
+/// speed at which the rotor runs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DragScaling {
+    /// n.
+    pub exponent: f64,
+    /// Re_ref.
+    pub reference_reynolds: f64,
+    /// Tip speed ΩR, m/s.
+    pub tip_speed_m_s: f64,
+}
+
+/// A station's Reynolds number ρ ΩR r c R / μ on a Harrington rotor.
+pub fn harrington_reynolds(tip_speed_m_s: f64, r: f64, chord: f64) -> f64 {
+    let (rho, mu) = HARRINGTON_AIR;
+    rho * tip_speed_m_s * r * chord * HARRINGTON_RADIUS_M / mu
+}
+
+/// The linear-polar rotor `p` = [a, d_0, d_1, d_2] with its drag scaled at
+/// each station's Reynolds number, or unscaled without `scaling`.
+pub(super) fn scaled_rotor(
+    spec: RotorSpec<f64>,
+    p: &[f64],
+    scaling: Option<DragScaling>,
+) -> Option<RotorModel<f64, LinearPolar<f64>, PrandtlTipLoss>> {
+    let Some(s) = scaling else {
+        return linear_rotor(spec, p);
+    };
+    let polar = LinearPolar::new(p[0], [p[1], p[2], p[3]]).ok()?;
+    let geometry = RotorGeometry::new(spec).ok()?;
+    let grid = geometry.grid();
+    let sections = grid
+        .r
+        .iter()
+        .map(|&r| {
+            let re = harrington_reynolds(s.tip_speed_m_s, r, geometry.chord_at(r));
+            let factor = reynolds_drag_factor(re, s.reference_reynolds, s.exponent);
+            (r - 0.5 * grid.dr, polar.with_drag_scaled(factor))
+        })
+        .collect();
+    RotorModel::with_sections(geometry, sections, PrandtlTipLoss).ok()
 }

@@ -26,12 +26,12 @@ pub use harrington::{
     CouplingOption, HARRINGTON_LIFT_SLOPE, Harrington, calibrate_coupling, fit_single_polar,
     harrington_coaxial, harrington_coaxial_scaled,
 };
+pub use harrington::{DragScaling, HARRINGTON_AIR, HARRINGTON_RADIUS_M, harrington_reynolds};
 pub use markdown::{Report, report};
 pub use matrix::{MatrixRow, leave_one_rotor_out, validation_matrix};
 pub use reynolds::{
-    DragScaling, HARRINGTON_AIR, HARRINGTON_RADIUS_M, PRIOR_EXPONENT, coaxial_tip_speed, exponent_determined,
-    fit_reynolds_exponent, fit_scaled_polar, fit_scaled_polar_at, ft_s, harrington_reynolds,
-    reference_reynolds, rotor2_single_at,
+    PRIOR_EXPONENT, coaxial_tip_speed, exponent_determined, fit_reynolds_exponent, fit_scaled_polar,
+    fit_scaled_polar_at, ft_s, reference_reynolds, rotor2_single_at,
 };
 pub use tmotor::{
     RotorMeasurement, TMOTOR_DENSITY, TMOTOR_RADIUS, TmotorComparison, tmotor_coaxial, tmotor_rotor,

@@ -3,22 +3,13 @@
 //! 2's single-rotor data at its two tip speeds (262 and 392 ft/s), with
 //! its standard error, and then held for every other prediction.
 
-use super::harrington::linear_rotor;
+use super::harrington::{DragScaling, harrington_reynolds, scaled_rotor};
 use super::{Harrington, PointError, data};
 use crate::case::calibrate::{SMALLEST_TRIMMED_CT, ThrustPower, harrington_points};
 use crate::fit::{FitResult, levenberg_marquardt};
-use crate::models::{
-    LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, reynolds_drag_factor,
-};
+use crate::models::RotorGeometry;
 use crate::solve::SolverSettings;
-use serde::{Deserialize, Serialize};
 
-/// Harrington's rotor radius, 12.5 ft, in metres.
-pub const HARRINGTON_RADIUS_M: f64 = 3.81;
-/// Air density and viscosity taken for Harrington's tests (sea-level
-/// standard; the report's test-day values are not in the digitized data).
-/// They set Re_ref only: the fit depends on Re ratios.
-pub const HARRINGTON_AIR: (f64, f64) = (1.225, 1.81e-5);
 /// The prior exponent where the data cannot determine n: the turbulent
 /// flat plate's skin friction, c_f ∝ Re^(−1/5).
 pub const PRIOR_EXPONENT: f64 = 0.2;
@@ -28,53 +19,10 @@ pub fn ft_s(v: f64) -> f64 {
     v * 0.3048
 }
 
-/// A drag scaling: exponent n, reference Reynolds number, and the tip
-/// speed at which the rotor runs.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct DragScaling {
-    /// n.
-    pub exponent: f64,
-    /// Re_ref.
-    pub reference_reynolds: f64,
-    /// Tip speed ΩR, m/s.
-    pub tip_speed_m_s: f64,
-}
-
-/// A station's Reynolds number ρ ΩR r c R / μ on a Harrington rotor.
-pub fn harrington_reynolds(tip_speed_m_s: f64, r: f64, chord: f64) -> f64 {
-    let (rho, mu) = HARRINGTON_AIR;
-    rho * tip_speed_m_s * r * chord * HARRINGTON_RADIUS_M / mu
-}
-
 /// The reference Reynolds number of a rotor: at 0.75 R at `tip_speed_m_s`.
 pub fn reference_reynolds(rotor: Harrington, tip_speed_m_s: f64) -> f64 {
     let g = RotorGeometry::new(rotor.geometry()).expect("valid geometry");
     harrington_reynolds(tip_speed_m_s, 0.75, g.chord_at(0.75))
-}
-
-/// The linear-polar rotor `p` = [a, d_0, d_1, d_2] with its drag scaled at
-/// each station's Reynolds number, or unscaled without `scaling`.
-pub(super) fn scaled_rotor(
-    spec: RotorSpec<f64>,
-    p: &[f64],
-    scaling: Option<DragScaling>,
-) -> Option<RotorModel<f64, LinearPolar<f64>, PrandtlTipLoss>> {
-    let Some(s) = scaling else {
-        return linear_rotor(spec, p);
-    };
-    let polar = LinearPolar::new(p[0], [p[1], p[2], p[3]]).ok()?;
-    let geometry = RotorGeometry::new(spec).ok()?;
-    let grid = geometry.grid();
-    let sections = grid
-        .r
-        .iter()
-        .map(|&r| {
-            let re = harrington_reynolds(s.tip_speed_m_s, r, geometry.chord_at(r));
-            let factor = reynolds_drag_factor(re, s.reference_reynolds, s.exponent);
-            (r - 0.5 * grid.dr, polar.with_drag_scaled(factor))
-        })
-        .collect();
-    RotorModel::with_sections(geometry, sections, PrandtlTipLoss).ok()
 }
 
 /// Rotor 2's single-rotor points at 262 and 392 ft/s (tip speed m/s, point).
