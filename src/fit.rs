@@ -77,11 +77,49 @@ where
     Some(j)
 }
 
+/// A fit has converged when an accepted step moves every parameter by less
+/// than this fraction of its standard error (or the cost by less than a
+/// relative 1e-10): in a flat valley (parameters the data barely tell
+/// apart) the cost keeps falling by tiny amounts along it, and further
+/// steps are far inside the parameters' uncertainty.
+pub const STEP_BY_UNCERTAINTY: f64 = 1e-3;
+
 /// Minimises ½‖r(p)‖² from `start` by Levenberg-Marquardt. `res(p, r)`
 /// writes the m residuals and returns false where they do not exist (a
 /// rejected point). `scale` is each parameter's typical size (for
 /// finite-difference steps). Always terminates.
-pub fn levenberg_marquardt<F>(names: &[&str], start: &[f64], scale: &[f64], m: usize, mut res: F) -> FitResult
+pub fn levenberg_marquardt<F>(names: &[&str], start: &[f64], scale: &[f64], m: usize, res: F) -> FitResult
+where
+    F: FnMut(&[f64], &mut [f64]) -> bool,
+{
+    minimise(names, start, scale, m, res, false)
+}
+
+/// As [`levenberg_marquardt`], and also converged when a step is
+/// negligible against the parameters' uncertainty
+/// ([`STEP_BY_UNCERTAINTY`]): the `calibrate` command's fit, whose
+/// parameters (A, B, K_t) the data often barely tell apart.
+pub fn levenberg_marquardt_within_uncertainty<F>(
+    names: &[&str],
+    start: &[f64],
+    scale: &[f64],
+    m: usize,
+    res: F,
+) -> FitResult
+where
+    F: FnMut(&[f64], &mut [f64]) -> bool,
+{
+    minimise(names, start, scale, m, res, true)
+}
+
+fn minimise<F>(
+    names: &[&str],
+    start: &[f64],
+    scale: &[f64],
+    m: usize,
+    mut res: F,
+    by_uncertainty: bool,
+) -> FitResult
 where
     F: FnMut(&[f64], &mut [f64]) -> bool,
 {
@@ -126,6 +164,13 @@ where
         let a = jt * &j;
         let rv = Mat::<f64>::from_fn(m, 1, |i, _| r[i]);
         let g = jt * &rv;
+        // The parameters' current uncertainty: a step far below it changes
+        // nothing the data can tell apart.
+        let uncertainty = if by_uncertainty {
+            standard_errors(Some(j.clone()), cost, m, n)
+        } else {
+            vec![None; n]
+        };
         last_j = Some(j);
         let mut accepted = false;
         for _ in 0..12 {
@@ -134,13 +179,17 @@ where
             if q.iter().all(|x| x.is_finite()) && res(&q, &mut trial) && trial.iter().all(|x| x.is_finite()) {
                 let c = trial.iter().map(|x| x * x).sum::<f64>();
                 if c < cost {
+                    let q_step: Vec<f64> = (0..n).map(|k| q[k] - p[k]).collect();
                     let gain = (cost - c) / cost.max(1e-300);
                     p = q;
                     r.copy_from_slice(&trial);
                     cost = c;
                     lambda = (lambda / 3.0).max(1e-12);
                     accepted = true;
-                    if gain < 1e-10 {
+                    let negligible = (0..n).all(|k| {
+                        uncertainty[k].is_some_and(|se| (q_step[k]).abs() <= STEP_BY_UNCERTAINTY * se)
+                    });
+                    if gain < 1e-10 || negligible {
                         stop = FitStop::Converged;
                     }
                     break;

@@ -41,17 +41,18 @@ enum Command {
         /// Case file or built-in case name.
         case: String,
         /// Separation (default: the case's first).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         z_over_d: Option<f64>,
         /// Required total C_T (default: the case's first).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         ct: Option<f64>,
         /// Print JSON.
         #[arg(long)]
         json: bool,
         /// Add exact derivatives of C_P, each rotor's C_T and collective and
-        /// the coaxial FM with respect to every model parameter (JSON).
-        #[arg(long, requires = "json")]
+        /// the coaxial FM with respect to every model parameter (printed
+        /// as JSON, so this implies --json).
+        #[arg(long)]
         sensitivities: bool,
     },
     /// The case's Z/d list at each of its C_T values.
@@ -65,15 +66,17 @@ enum Command {
         #[arg(long)]
         sections: bool,
     },
-    /// The upper rotor alone, at a collective or trimmed to a thrust.
+    /// The upper rotor alone, at a collective or trimmed to a thrust
+    /// (give exactly one of --pitch-deg and --ct).
+    #[command(group(clap::ArgGroup::new("point").required(true).args(["pitch_deg", "ct"])))]
     Single {
         /// Case file or built-in case name.
         case: String,
         /// Collective (pitch at 0.75 R), degrees.
-        #[arg(long, conflicts_with = "ct", required_unless_present = "ct")]
+        #[arg(long, allow_negative_numbers = true)]
         pitch_deg: Option<f64>,
         /// Thrust coefficient to trim to.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         ct: Option<f64>,
         /// Print JSON.
         #[arg(long)]
@@ -154,28 +157,13 @@ fn output_error(path: &Path, e: std::io::Error) -> Failure {
 /// A case file from a path (with its folder, for polar files), or a
 /// built-in case by name.
 fn case_file(arg: &str) -> Result<(case::CaseFile, Option<PathBuf>), Failure> {
-    let path = Path::new(arg);
-    if !path.exists() && case::BUILTIN.iter().any(|(n, _, _)| *n == arg) {
-        return Ok((case::builtin(arg)?, None));
-    }
-    let text = std::fs::read_to_string(path).map_err(|source| CaseError::Io {
-        path: path.display().to_string(),
-        source,
-    })?;
-    Ok((
-        case::CaseFile::from_toml(&text)?,
-        path.parent().map(Path::to_path_buf),
-    ))
+    Ok(case::resolve(arg)?)
 }
 
 /// A case from a file path, or a built-in case by name.
 fn load_case(arg: Option<&str>) -> Result<Case, Failure> {
-    let arg = arg.unwrap_or("ramasamy");
-    let path = Path::new(arg);
-    if !path.exists() && case::BUILTIN.iter().any(|(n, _, _)| *n == arg) {
-        return Ok(case::builtin(arg)?.build()?);
-    }
-    Ok(case::load(path)?)
+    let (file, dir) = case_file(arg.unwrap_or("ramasamy"))?;
+    Ok(file.build_in(dir.as_deref())?)
 }
 
 fn progress(total: usize, quiet: bool) -> ProgressBar {
@@ -205,48 +193,97 @@ fn json<T: serde::Serialize>(v: &T) -> String {
     serde_json::to_string_pretty(v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
 }
 
-fn print_trim(p: &CoaxialTrim<f64>) {
+fn print_trim(p: &CoaxialTrim<f64>, dims: Option<&case::Dimensions>) {
     let s = &p.solution;
     let opt = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
     println!(
-        "Z/d = {}, C_T,req = {}, climb ratio = {}",
+        "Z/d = {}, C_T,req = {}, climb ratio λ_c = {}",
         s.z_over_d, p.ct_required, s.climb_ratio
     );
-    println!("               upper       lower");
+    println!("                      upper       lower");
     println!(
-        "collective°  {:>10.4}  {:>10.4}",
+        "collective (°)   {:>10.4}  {:>10.4}",
         s.upper.collective_deg, s.lower.collective_deg
     );
-    println!("C_T          {:>10.6}  {:>10.6}", s.upper.ct, s.lower.ct);
-    println!("C_P          {:>10.7}  {:>10.7}", s.upper.cp, s.lower.cp);
+    println!("C_T              {:>10.6}  {:>10.6}", s.upper.ct, s.lower.ct);
+    println!("C_P (= C_Q)      {:>10.7}  {:>10.7}", s.upper.cp, s.lower.cp);
     println!(
-        "C_P induced  {:>10.7}  {:>10.7}",
+        "  induced        {:>10.7}  {:>10.7}",
         s.upper.cp_induced, s.lower.cp_induced
     );
     println!(
-        "C_P profile  {:>10.7}  {:>10.7}",
+        "  profile        {:>10.7}  {:>10.7}",
         s.upper.cp_profile, s.lower.cp_profile
     );
-    println!("FM           {:>10}  {:>10}", opt(s.upper.fm), opt(s.lower.fm));
     println!(
-        "κ_u/l        {:>10}  {:>10}",
+        "FM               {:>10}  {:>10}",
+        opt(s.upper.fm),
+        opt(s.lower.fm)
+    );
+    println!(
+        "κ (eq. 26)       {:>10}  {:>10}",
         opt(p.losses.kappa_upper),
         opt(p.losses.kappa_lower)
     );
+    if let Some(d) = dims {
+        println!(
+            "thrust (N)       {:>10}  {:>10}",
+            report::sig(d.thrust_n(s.upper.ct)),
+            report::sig(d.thrust_n(s.lower.ct))
+        );
+        println!(
+            "power (W)        {:>10}  {:>10}",
+            report::sig(d.power_w(s.upper.cp)),
+            report::sig(d.power_w(s.lower.cp))
+        );
+        println!(
+            "torque (N·m)     {:>10}  {:>10}",
+            report::sig(d.torque_n_m(s.upper.cp)),
+            report::sig(d.torque_n_m(s.lower.cp))
+        );
+    }
+    let (ct, cp) = (s.upper.ct + s.lower.ct, s.upper.cp + s.lower.cp);
     println!(
-        "K_u = {:.4}, K_l = {:.4}, thrust ratio = {}, FM eq.23 = {}, eq.24 = {}, κ_sep = {}, κ_int = {}",
-        s.ku,
-        s.kl,
+        "pair: C_T = {ct:.6}, C_P = {cp:.7}, thrust ratio C_Tl/C_Tu = {}, wake contraction K_u = {:.4}, K_l = {:.4}",
         opt(s.thrust_ratio),
+        s.ku,
+        s.kl
+    );
+    println!(
+        "      FM eq. 23 (total thrust) = {}, FM eq. 24 (Ramasamy's) = {}, κ_sep = {}, κ_int = {}",
         opt(s.fm_coax_eq23),
         opt(s.fm_coax_eq24),
         opt(p.losses.kappa_sep),
         opt(p.losses.kappa_int)
     );
+    if let Some(d) = dims {
+        let (t, pw) = (d.thrust_n(ct), d.power_w(cp));
+        println!(
+            "      R = {:.4} m, {:.0} RPM (ΩR = {:.2} m/s): thrust {} N ({} g), power {} W, \
+             power loading {} N/W, disk loading {} N/m²",
+            d.radius_m,
+            d.rpm(),
+            d.tip_speed_m_s,
+            report::sig(t),
+            report::sig(d.thrust_gf(ct)),
+            report::sig(pw),
+            case::power_loading_n_w(t, pw)
+                .map(|x| format!("{x:.4}"))
+                .unwrap_or_else(|| "-".into()),
+            report::sig(d.disk_loading_n_m2(ct))
+        );
+    }
     println!(
         "trim: {} iterations, ‖F‖ = {:.2e}, {} coupling sweeps",
         p.trim.iterations, p.trim.residual_norm, p.trim.coupling_sweeps
     );
+}
+
+/// Validity warnings on stderr (the results stand; see `report::warnings`).
+fn warn(what: &str, warnings: &[String]) {
+    for w in warnings {
+        eprintln!("coax-bemt: warning{what}: {w}");
+    }
 }
 
 fn write(path: &Path, text: &str) -> Result<(), Failure> {
@@ -263,8 +300,10 @@ fn run(case: &Case, out: &Path, quiet: bool) -> Result<bool, Failure> {
     );
     for s in &all {
         println!();
-        print!("{}", report::sweep_table(s));
+        print!("{}", report::sweep_table(s, case.dimensions.as_ref()));
     }
+    println!("\n{}", report::SWEEP_TABLE_LEGEND.trim_end());
+    sweep_warnings(case, &all);
     let folder = report::write_report_folder(case, &all, out)?;
     println!(
         "\nreport written to {}/ ({} files)",
@@ -272,6 +311,16 @@ fn run(case: &Case, out: &Path, quiet: bool) -> Result<bool, Failure> {
         folder.files.len()
     );
     Ok(folder.failures.is_empty())
+}
+
+/// Every point's validity warnings, on stderr.
+fn sweep_warnings(case: &Case, all: &[Sweep<f64>]) {
+    for s in all {
+        for p in &s.points {
+            let at = format!(" (C_T = {}, Z/d = {})", p.ct_required, p.solution.z_over_d);
+            warn(&at, &report::warnings::point(case, p));
+        }
+    }
 }
 
 /// `trim`: one point, printed as a table or as JSON (optionally with
@@ -286,8 +335,9 @@ fn trim(
     let c = load_case(Some(case_arg))?;
     let z = z_over_d.unwrap_or(c.z_over_d[0]);
     let ct = ct.unwrap_or(c.ct[0]);
-    if as_json {
+    if as_json || sensitivities {
         let mut j = report::trim_json(&c, Some(ct), Some(z))?;
+        warn("", &j.warnings);
         if sensitivities {
             use coax_bemt::sensitivity::{Parameter, trimmed_point};
             let (file, _) = case_file(case_arg)?;
@@ -295,7 +345,9 @@ fn trim(
         }
         println!("{}", json(&j));
     } else {
-        print_trim(&c.point(ct, z)?);
+        let p = c.point(ct, z)?;
+        print_trim(&p, c.dimensions.as_ref());
+        warn("", &report::warnings::point(&c, &p));
     }
     Ok(true)
 }
@@ -305,12 +357,14 @@ fn sweep(case_arg: &str, as_json: bool, sections: bool, quiet: bool) -> Result<b
     let c = load_case(Some(case_arg))?;
     let all = sweeps(&c, quiet)?;
     if as_json {
-        println!("{}", json(&SweepJson::new(&all, c.dimensions.as_ref(), sections)));
+        println!("{}", json(&SweepJson::for_case(&c, &all, sections)));
     } else {
         for s in &all {
-            print!("{}", report::sweep_table(s));
+            print!("{}", report::sweep_table(s, c.dimensions.as_ref()));
         }
+        println!("{}", report::SWEEP_TABLE_LEGEND.trim_end());
     }
+    sweep_warnings(&c, &all);
     Ok(all.iter().all(|s| s.failures.is_empty()))
 }
 
@@ -332,7 +386,24 @@ fn single(case_arg: &str, pitch_deg: Option<f64>, ct: Option<f64>, as_json: bool
             "θ_0 = {:.4}°, C_T = {:.6}, C_P = {:.7} (induced {:.7}, profile {:.7}), FM = {fm}",
             j.theta_deg, j.ct, j.cp, j.cp_induced, j.cp_profile
         );
+        if let Some(d) = &j.dimensional {
+            println!(
+                "R = {:.4} m, {:.0} RPM: thrust {} N ({} g), power {} W, torque {} N·m, \
+                 power loading {} N/W, disk loading {} N/m²",
+                d.radius_m,
+                d.rpm,
+                report::sig(d.thrust_n),
+                report::sig(d.thrust_gf),
+                report::sig(d.power_w),
+                report::sig(j.torque_n_m.unwrap_or(f64::NAN)),
+                d.power_loading_n_w
+                    .map(|x| format!("{x:.4}"))
+                    .unwrap_or_else(|| "-".into()),
+                report::sig(d.disk_loading_n_m2)
+            );
+        }
     }
+    warn("", &j.warnings);
     Ok(true)
 }
 
@@ -375,10 +446,7 @@ fn calibration_parameters(list: &str) -> Result<Vec<CalibrationParameter>, Failu
 /// optionally writes the calibrated case file.
 fn calibrate(name: &str, data: &Path, params: &str, target: Option<&Path>) -> Result<bool, Failure> {
     let (file, dir) = case_file(name)?;
-    let text = std::fs::read_to_string(data).map_err(|e| Failure {
-        code: 2,
-        message: format!("cannot read data file {}: {e}", data.display()),
-    })?;
+    let text = case::read_text(data, "data file")?;
     let points = harrington_points(&text);
     let params = calibration_parameters(params)?;
     let (fit, fitted) = calibrate_case(&file, dir.as_deref(), &points, &params)?;
@@ -403,11 +471,56 @@ fn calibrate(name: &str, data: &Path, params: &str, target: Option<&Path>) -> Re
             fit.names[i], fit.start[i], fit.values[i], se
         );
     }
+    // A fitted polar with negative drag inside the α range the fitted
+    // points use is accepted, and said.
+    if let Ok(c) = fitted.build_in(dir.as_deref()) {
+        let z = c.z_over_d[0];
+        let mut range = (f64::INFINITY, f64::NEG_INFINITY);
+        for p in points
+            .iter()
+            .filter(|p| p.ct >= case::calibrate::SMALLEST_TRIMMED_CT)
+        {
+            if let Ok(t) = c.point(p.ct, z) {
+                let s = &t.solution;
+                for a in s
+                    .upper_sections
+                    .alpha_deg
+                    .iter()
+                    .chain(&s.lower_sections.alpha_deg)
+                {
+                    range = (range.0.min(*a), range.1.max(*a));
+                }
+            }
+        }
+        if range.0 <= range.1
+            && let Some(w) = report::warnings::negative_drag(&fitted, range)
+        {
+            warn("", &[w]);
+        }
+    }
     if let Some(t) = target {
         write(t, &fitted.to_toml())?;
         println!("calibrated case written to {}", t.display());
     }
-    Ok(matches!(fit.stop, coax_bemt::fit::FitStop::Converged))
+    use coax_bemt::fit::FitStop;
+    let why = match &fit.stop {
+        FitStop::Converged => return Ok(true),
+        FitStop::IterationCap => format!(
+            "the fit stopped at its iteration cap ({} iterations) before the cost settled",
+            fit.iterations
+        ),
+        FitStop::NoProgress => "no damped step lowered the cost (the residuals could not be \
+                                evaluated near the current values)"
+            .to_string(),
+        FitStop::StartFailed(e) => format!("the fit could not start: {e}"),
+    };
+    Err(Failure {
+        code: 3,
+        message: format!(
+            "calibrate: {why}; the values printed{} are the best found, not a converged fit",
+            if target.is_some() { " (and written)" } else { "" }
+        ),
+    })
 }
 
 /// `cases`: the built-in cases, or one of them as a case file.
@@ -469,7 +582,9 @@ fn main() -> ExitCode {
     match execute(cli) {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => {
-            eprintln!("coax-bemt: some points could not be trimmed (see the table)");
+            eprintln!(
+                "coax-bemt: some points could not be trimmed (the \"not trimmed\" rows of the table, or `failures` in the JSON)"
+            );
             ExitCode::from(3)
         }
         Err(f) => {

@@ -10,6 +10,10 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+#[path = "common/temp.rs"]
+mod temp;
+use temp::TempDir;
+
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
@@ -209,8 +213,7 @@ fn compile_c(source: &str, lib: &Path, exe: &Path, libs: &[&str]) {
 #[test]
 fn a_c_program_trims_the_builtin_case_and_agrees_with_the_cli() {
     let lib = build_shared_library();
-    let dir = std::env::temp_dir().join(format!("coax-bemt-capi-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = TempDir::new("capi");
     let exe = dir.join("trim_ramasamy");
     compile_c("tests/c/trim_ramasamy.c", &lib, &exe, &["-lm"]);
     let run = Command::new(&exe).args(["0.014", "0.25"]).output().unwrap();
@@ -267,7 +270,6 @@ fn a_c_program_trims_the_builtin_case_and_agrees_with_the_cli() {
         seen += 1;
     }
     assert_eq!(seen, 10);
-    let _ = std::fs::remove_dir_all(Path::new(&dir));
 }
 
 /// The files of a folder, by name.
@@ -287,9 +289,7 @@ fn folder(dir: &Path) -> BTreeMap<String, Vec<u8>> {
 #[test]
 fn a_c_program_writes_the_report_folder_the_cli_writes() {
     let lib = build_shared_library();
-    let dir = std::env::temp_dir().join(format!("coax-bemt-capi-report-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = TempDir::new("capi-report");
     let exe = dir.join("write_report");
     compile_c("tests/c/write_report.c", &lib, &exe, &[]);
     let (from_c, from_cli) = (dir.join("from-c"), dir.join("from-cli"));
@@ -319,5 +319,5 @@ fn a_c_program_writes_the_report_folder_the_cli_writes() {
     for (name, bytes) in &a {
         assert!(bytes == &b[name], "{name} differs from the CLI's");
     }
-    let _ = std::fs::remove_dir_all(&dir);
+    drop(dir);
 }

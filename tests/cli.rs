@@ -1,7 +1,10 @@
 //! The command-line tool, run as a user runs it.
 
-use std::path::PathBuf;
 use std::process::{Command, Output};
+
+#[path = "common/temp.rs"]
+mod temp;
+use temp::TempDir;
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_coax-bemt"))
@@ -19,11 +22,8 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("coax-bemt-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn temp_dir(name: &str) -> TempDir {
+    TempDir::new(name)
 }
 
 fn json(o: &Output) -> serde_json::Value {
@@ -366,4 +366,39 @@ fn trim_sensitivities_name_every_output_and_parameter() {
     assert!(v.get("sensitivities").is_some());
     let plain = json(&run(&["trim", "ramasamy", "--json"]));
     assert!(plain.get("sensitivities").is_none());
+}
+
+#[test]
+fn temp_folders_are_removed_on_drop_pass_or_panic() {
+    let kept = TempDir::new("guard-pass");
+    let path = kept.join("x.txt");
+    std::fs::write(&path, "x").unwrap();
+    drop(kept);
+    assert!(!path.exists() && !path.parent().unwrap().exists());
+    let mut inside = None;
+    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let d = TempDir::new("guard-panic");
+        inside = Some(d.to_path_buf());
+        std::fs::write(d.join("y.txt"), "y").unwrap();
+        panic!("a failing test");
+    }));
+    assert!(r.is_err());
+    assert!(!inside.unwrap().exists(), "removed although the test panicked");
+}
+
+#[test]
+fn no_test_makes_a_temp_folder_without_the_guard() {
+    let tests = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests");
+    for entry in std::fs::read_dir(&tests).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "rs") {
+            let text = std::fs::read_to_string(&path).unwrap();
+            let needle = ["std::env::", "temp_dir()"].concat();
+            assert!(
+                !text.contains(&needle),
+                "{} makes a temp folder without tests/common/temp.rs's TempDir",
+                path.display()
+            );
+        }
+    }
 }

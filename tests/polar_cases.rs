@@ -4,6 +4,9 @@
 use coax_bemt::case::{CaseError, CaseFile};
 use coax_bemt::traits::Polar;
 
+#[path = "common/temp.rs"]
+mod temp;
+
 fn data(f: &str) -> String {
     format!("{}/validation/data/{f}", env!("CARGO_MANIFEST_DIR"))
 }
@@ -100,8 +103,7 @@ fn a_missing_or_broken_polar_file_is_an_error() {
         .build()
         .unwrap_err();
     assert!(matches!(e, CaseError::Io { .. }), "{e}");
-    let dir = std::env::temp_dir().join(format!("coax-bemt-polar-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = temp::TempDir::new("polar");
     let bad = dir.join("bad.dat");
     std::fs::write(&bad, "name\n0\n0\n0 0 0.01\n1 x 0.01\n").unwrap();
     let e = CaseFile::from_toml(&case_with(

@@ -76,10 +76,7 @@ fn table_polar(
         Some(d) => d.join(file),
         None => PathBuf::from(file),
     };
-    let text = std::fs::read_to_string(&path).map_err(|source| CaseError::Io {
-        path: path.display().to_string(),
-        source,
-    })?;
+    let text = super::read_text(&path, "polar file")?;
     let polar = TabulatedPolar::parse(&text).map_err(|error| CaseError::Polar {
         path: path.display().to_string(),
         error,
@@ -301,27 +298,96 @@ fn trim_mode(t: &TrimTable) -> Result<TrimMode, CaseError> {
     })
 }
 
+/// The tip radii: the upper rotor's radius is the unit of length (so
+/// `tip_radius` may be set only for the lower rotor, by the upper's
+/// radius), and a lower radius far from the upper's is a misreading (a
+/// radius in metres, say), not a coaxial rotor.
+fn check_tip_radii(file: &CaseFile) -> Result<(), InputError> {
+    const LOWER: (f64, f64) = (0.5, 2.0);
+    for (field, t) in [
+        ("rotor.tip_radius", Some(&file.rotor)),
+        ("upper.tip_radius", file.upper.as_ref()),
+    ] {
+        if let Some(r) = t.and_then(|t| t.tip_radius)
+            && r != 1.0
+        {
+            return Err(InputError::new(
+                field,
+                format!(
+                    "the upper rotor's radius is the unit of length (tip_radius = 1 by definition), got {r}; \
+                     set the radius in metres as operating.radius_m, and a lower rotor of another size as \
+                     [lower] tip_radius (its radius by the upper's)"
+                ),
+            ));
+        }
+    }
+    if let Some(r) = file.lower.as_ref().and_then(|t| t.tip_radius) {
+        finite("lower.tip_radius", r)?;
+        if !(LOWER.0..=LOWER.1).contains(&r) {
+            return Err(InputError::new(
+                "lower.tip_radius",
+                format!(
+                    "must lie within [{}, {}] (the lower rotor's radius by the upper's), got {r}; \
+                     a radius in metres goes in operating.radius_m",
+                    LOWER.0, LOWER.1
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 impl CaseFile {
-    /// Dimensional quantities, when `radius_m` and `tip_speed_m_s` are given.
+    /// Dimensional quantities, when a size (`radius_m` or `diameter_m`)
+    /// and a speed (`tip_speed_m_s` or `rpm`) are given.
     fn dimensions(&self) -> Result<Option<Dimensions>, CaseError> {
         let op = &self.operating;
-        let dimensions = match (op.radius_m, op.tip_speed_m_s) {
-            (Some(r), Some(v)) => Some(Dimensions {
-                radius_m: positive("operating.radius_m", r)?,
-                tip_speed_m_s: positive("operating.tip_speed_m_s", v)?,
-                density_kg_m3: positive("operating.density_kg_m3", op.density_kg_m3.unwrap_or(1.225))?,
-                viscosity_pa_s: positive("operating.viscosity_pa_s", op.viscosity_pa_s.unwrap_or(1.81e-5))?,
-            }),
+        let one_of =
+            |a: (&str, Option<f64>), b: (&str, Option<f64>)| -> Result<Option<(usize, f64)>, InputError> {
+                match (a.1, b.1) {
+                    (Some(_), Some(_)) => Err(InputError::new(
+                        format!("operating.{}", b.0),
+                        format!("give either {} or {}, not both", a.0, b.0),
+                    )),
+                    (Some(x), None) => Ok(Some((0, positive(&format!("operating.{}", a.0), x)?))),
+                    (None, Some(x)) => Ok(Some((1, positive(&format!("operating.{}", b.0), x)?))),
+                    (None, None) => Ok(None),
+                }
+            };
+        let size = one_of(("radius_m", op.radius_m), ("diameter_m", op.diameter_m))?;
+        let speed = one_of(("tip_speed_m_s", op.tip_speed_m_s), ("rpm", op.rpm))?;
+        let dimensions = match (size, speed) {
+            (Some((si, s)), Some((vi, v))) => {
+                let radius_m = if si == 0 { s } else { 0.5 * s };
+                let tip_speed_m_s = if vi == 0 {
+                    v
+                } else {
+                    v * std::f64::consts::TAU / 60.0 * radius_m
+                };
+                Some(Dimensions {
+                    radius_m,
+                    tip_speed_m_s,
+                    density_kg_m3: positive("operating.density_kg_m3", op.density_kg_m3.unwrap_or(1.225))?,
+                    viscosity_pa_s: positive(
+                        "operating.viscosity_pa_s",
+                        op.viscosity_pa_s.unwrap_or(1.81e-5),
+                    )?,
+                })
+            }
             (None, None) => None,
             (Some(_), None) => {
-                return Err(
-                    InputError::new("operating.tip_speed_m_s", "missing: needed with radius_m").into(),
-                );
+                return Err(InputError::new(
+                    "operating.tip_speed_m_s",
+                    "missing: a rotor size needs a speed (tip_speed_m_s or rpm)",
+                )
+                .into());
             }
             (None, Some(_)) => {
-                return Err(
-                    InputError::new("operating.radius_m", "missing: needed with tip_speed_m_s").into(),
-                );
+                return Err(InputError::new(
+                    "operating.radius_m",
+                    "missing: a rotor speed needs a size (radius_m or diameter_m)",
+                )
+                .into());
             }
         };
         Ok(dimensions)
@@ -330,6 +396,7 @@ impl CaseFile {
     /// Builds and validates the case; polar files are relative to `dir`.
     pub fn build_in(&self, dir: Option<&Path>) -> Result<Case, CaseError> {
         let dimensions = self.dimensions()?;
+        check_tip_radii(self)?;
         let upper = build_rotor(
             &merged(&self.rotor, self.upper.as_ref()),
             "upper",

@@ -4,7 +4,7 @@
 
 use super::{AirfoilInput, CaseError, CaseFile};
 use crate::error::InputError;
-use crate::fit::{FitResult, levenberg_marquardt};
+use crate::fit::{FitResult, levenberg_marquardt_within_uncertainty};
 use serde::{Deserialize, Serialize};
 
 /// A (C_T, C_Q) measurement.
@@ -192,7 +192,7 @@ pub fn calibrate_case(
     settings.coupling.max_sweeps = settings.coupling.max_sweeps.min(200);
     let names: Vec<&str> = params.iter().map(|p| p.name()).collect();
     let scale: Vec<f64> = params.iter().map(|p| p.scale_and_bounds().0).collect();
-    let fit = levenberg_marquardt(&names, &start, &scale, pts.len(), |v, r| {
+    let fit = levenberg_marquardt_within_uncertainty(&names, &start, &scale, pts.len(), |v, r| {
         for (&p, &x) in params.iter().zip(v) {
             let (_, lo, hi) = p.scale_and_bounds();
             if !(x >= lo && x <= hi) {

@@ -251,6 +251,13 @@ pub struct OperatingTable {
     /// Tip speed ΩR in m/s (for dimensional thrust and power).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tip_speed_m_s: Option<f64>,
+    /// Upper rotor diameter in metres (instead of `radius_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diameter_m: Option<f64>,
+    /// Rotational speed in revolutions per minute (instead of
+    /// `tip_speed_m_s`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rpm: Option<f64>,
     /// Air density in kg/m³ (default 1.225 when dimensions are given).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub density_kg_m3: Option<f64>,

@@ -23,7 +23,7 @@ pub use file::{
     RotorTable, SectionInput, SolverTable, TipLossName, TrimModeName, TrimSolverName, TrimTable, TwistInput,
     WakeChoiceInput, WakeName,
 };
-pub use run::{Case, Dimensions, TrimMode};
+pub use run::{Case, Dimensions, TrimMode, power_loading_n_w};
 
 use crate::error::InputError;
 use crate::models::TableError;
@@ -33,12 +33,23 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum CaseError {
     /// The file could not be read.
-    #[error("cannot read case file {path}: {source}")]
+    #[error("cannot read {what} {path}: {source}")]
     Io {
+        /// Which file: "case file", "polar file" or "data file".
+        what: &'static str,
         /// The path given.
         path: String,
         /// The OS error.
         source: std::io::Error,
+    },
+    /// The file is larger than [`MAX_FILE_BYTES`] (or never ends, like
+    /// `/dev/zero` or a pipe).
+    #[error("{what} {path} is too large: more than {} MiB (a case, polar or data file is a few kB)", MAX_FILE_BYTES >> 20)]
+    TooLarge {
+        /// Which file.
+        what: &'static str,
+        /// The path given.
+        path: String,
     },
     /// The TOML is malformed, has an unknown key or a wrong type (the
     /// message names the line and column).
@@ -56,17 +67,55 @@ pub enum CaseError {
         error: TableError,
     },
     /// No built-in case of that name.
-    #[error("no built-in case named `{0}` (try `coax-bemt cases`)")]
+    #[error("no built-in case named `{0}` (the built-in cases: {names}; `coax-bemt cases` lists them)", names = builtin_names())]
     UnknownBuiltin(String),
+    /// Neither a case file nor a built-in case.
+    #[error("no case file or built-in case named `{0}` (the built-in cases: {names}{hint})", names = builtin_names(), hint = closest_builtin(.0).map(|n| format!("; did you mean `{n}`?")).unwrap_or_default())]
+    NoSuchCase(String),
+}
+
+/// The largest file the tool reads (a case, polar or data file): 16 MiB.
+/// A file that never ends (`/dev/zero`, a pipe) stops there with
+/// [`CaseError::TooLarge`] instead of filling the memory.
+pub const MAX_FILE_BYTES: u64 = 16 << 20;
+
+/// Reads a text file of at most [`MAX_FILE_BYTES`]; `what` ("case file",
+/// "polar file", "data file") names it in errors.
+pub fn read_text(path: &std::path::Path, what: &'static str) -> Result<String, CaseError> {
+    use std::io::Read;
+    let io = |source| CaseError::Io {
+        what,
+        path: path.display().to_string(),
+        source,
+    };
+    let file = std::fs::File::open(path).map_err(io)?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(CaseError::TooLarge {
+            what,
+            path: path.display().to_string(),
+        });
+    }
+    String::from_utf8(bytes).map_err(|_| {
+        io(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            "not UTF-8 text",
+        ))
+    })
 }
 
 /// Reads and builds a case file from disk.
 pub fn load(path: &std::path::Path) -> Result<Case, CaseError> {
-    let text = std::fs::read_to_string(path).map_err(|source| CaseError::Io {
-        path: path.display().to_string(),
-        source,
-    })?;
+    let text = read_text(path, "case file")?;
     CaseFile::from_toml(&text)?.build_in(path.parent())
+}
+
+/// The built-in case names, for messages.
+pub fn builtin_names() -> String {
+    BUILTIN.iter().map(|(n, _, _)| *n).collect::<Vec<_>>().join(", ")
 }
 
 /// The built-in cases: (name, one-line description, TOML text).
@@ -95,4 +144,49 @@ pub fn builtin(name: &str) -> Result<CaseFile, CaseError> {
         .find(|(n, _, _)| *n == name)
         .ok_or_else(|| CaseError::UnknownBuiltin(name.into()))?;
     CaseFile::from_toml(text)
+}
+
+/// The built-in name closest to a mistyped one (at most 2 edits away).
+fn closest_builtin(name: &str) -> Option<&'static str> {
+    fn distance(a: &str, b: &str) -> usize {
+        let b: Vec<char> = b.chars().collect();
+        let mut row: Vec<usize> = (0..=b.len()).collect();
+        for (i, ca) in a.chars().enumerate() {
+            let mut prev = row[0];
+            row[0] = i + 1;
+            for (j, &cb) in b.iter().enumerate() {
+                let cur = row[j + 1];
+                row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
+                prev = cur;
+            }
+        }
+        row[b.len()]
+    }
+    BUILTIN
+        .iter()
+        .map(|(n, _, _)| (distance(name, n), *n))
+        .filter(|(d, _)| *d <= 2)
+        .min()
+        .map(|(_, n)| n)
+}
+
+/// A case argument: a case file's path, or a built-in case's name. A name
+/// that is neither gives [`CaseError::NoSuchCase`] (listing the built-in
+/// names) rather than a file error, unless it looks like a path.
+pub fn resolve(arg: &str) -> Result<(CaseFile, Option<std::path::PathBuf>), CaseError> {
+    let path = std::path::Path::new(arg);
+    if !path.exists() {
+        if BUILTIN.iter().any(|(n, _, _)| *n == arg) {
+            return Ok((builtin(arg)?, None));
+        }
+        let looks_like_path = arg.contains(['/', '\\', '.']);
+        if !looks_like_path {
+            return Err(CaseError::NoSuchCase(arg.to_string()));
+        }
+    }
+    let text = read_text(path, "case file")?;
+    Ok((
+        CaseFile::from_toml(&text)?,
+        path.parent().map(std::path::Path::to_path_buf),
+    ))
 }

@@ -45,6 +45,38 @@ impl Dimensions {
     pub fn power_w(&self, cp: f64) -> f64 {
         cp * self.density_kg_m3 * std::f64::consts::PI * self.radius_m.powi(2) * self.tip_speed_m_s.powi(3)
     }
+    /// Torque in N·m for a C_Q (= C_P): Q = C_Q ρ π R² (ΩR)² R.
+    pub fn torque_n_m(&self, cq: f64) -> f64 {
+        self.power_w(cq) / self.omega_rad_s()
+    }
+    /// Rotational speed Ω = ΩR / R, rad/s.
+    pub fn omega_rad_s(&self) -> f64 {
+        self.tip_speed_m_s / self.radius_m
+    }
+    /// Rotational speed in revolutions per minute.
+    pub fn rpm(&self) -> f64 {
+        self.omega_rad_s() * 60.0 / std::f64::consts::TAU
+    }
+    /// One rotor's disk area π R², m².
+    pub fn disk_area_m2(&self) -> f64 {
+        std::f64::consts::PI * self.radius_m.powi(2)
+    }
+    /// Disk loading T / (π R²) in N/m² for a C_T (one rotor's thrust over
+    /// one disk; for the pair, the total thrust over one disk, the
+    /// footprint of a coaxial rotor).
+    pub fn disk_loading_n_m2(&self, ct: f64) -> f64 {
+        self.thrust_n(ct) / self.disk_area_m2()
+    }
+    /// Thrust in grams-force (T / g₀, g₀ = 9.80665 m/s²), for the scale a
+    /// drone designer weighs with.
+    pub fn thrust_gf(&self, ct: f64) -> f64 {
+        self.thrust_n(ct) / 9.80665e-3
+    }
+}
+
+/// Power loading T / P in N/W (None where the power is not positive).
+pub fn power_loading_n_w(thrust_n: f64, power_w: f64) -> Option<f64> {
+    (power_w > 0.0).then(|| thrust_n / power_w)
 }
 
 /// A case ready to run.
