@@ -102,9 +102,12 @@ int coax_case_free(uint64_t case_handle);
 int coax_trim(uint64_t case_handle, double ct, double z_over_d, CoaxTrimResult *out);
 int coax_trim_json(uint64_t case_handle, double ct, double z_over_d, char **out_json);
 /* The case's Z/d list at one C_T: one result per separation into out
- * (room for `capacity`; *out_count = the number of separations, so call
- * with capacity 0 to size the buffer). Unsolved points have solved_by = 3
- * and make the call return COAX_ERROR_NO_CONVERGENCE after the rest. */
+ * (room for `capacity`; *out_count = the number of separations). Call with
+ * out = NULL and capacity = 0 to size the buffer: that call sets *out_count,
+ * solves nothing and returns COAX_OK. With a buffer smaller than the count,
+ * nothing is written and the call returns COAX_ERROR_INPUT. Unsolved points
+ * have solved_by = 3 and make the call return COAX_ERROR_NO_CONVERGENCE after
+ * the rest. */
 int coax_sweep(uint64_t case_handle, double ct, CoaxTrimResult *out, size_t capacity, size_t *out_count);
 /* The case's sweeps (its Z/d list at each of its C_T). */
 int coax_sweep_json(uint64_t case_handle, int sections, char **out_json);

@@ -317,9 +317,10 @@ pub unsafe extern "C" fn coax_sweep_json(case: u64, sections: c_int, out_json: *
 /// The case's Z/d list at thrust `ct`, one [`CoaxTrimResult`] per
 /// separation in the case's order, warm-started point to point. `out` has
 /// room for `capacity` results; `*out_count` receives the number of
-/// separations (when it exceeds `capacity`, nothing is written and the
-/// call is `COAX_ERROR_INPUT`, so a caller can size the buffer by calling
-/// with capacity 0). A separation that could not be trimmed has
+/// separations. A call with `out` null and `capacity` 0 is a size query:
+/// it sets `*out_count` and returns `COAX_OK` without solving. Otherwise,
+/// when the count exceeds `capacity`, nothing is written and the call is
+/// `COAX_ERROR_INPUT`. A separation that could not be trimmed has
 /// `solved_by` = 3 and every other field 0; the call then returns
 /// `COAX_ERROR_NO_CONVERGENCE` after filling the rest, with the failures in
 /// `coax_last_error()`.
@@ -340,6 +341,10 @@ pub unsafe extern "C" fn coax_sweep(
         let n = c.z_over_d.len();
         // SAFETY: forwarded caller contract on `out_count`.
         unsafe { write_out(out_count, n, "out_count") }?;
+        if capacity == 0 && out.is_null() {
+            // A size query: `*out_count` is all the caller asked for.
+            return Ok(());
+        }
         if n > capacity {
             return Err(failure(
                 COAX_ERROR_INPUT,

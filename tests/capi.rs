@@ -321,3 +321,49 @@ fn a_c_program_writes_the_report_folder_the_cli_writes() {
     }
     drop(dir);
 }
+
+/// The fenced block of `lang` that follows `after` in the README.
+fn readme_block(after: &str, lang: &str) -> String {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let from = readme.find(after).expect("the README's C section");
+    let rest = &readme[from..];
+    let open = format!("```{lang}\n");
+    let start = rest.find(&open).expect("a fenced block") + open.len();
+    let end = start + rest[start..].find("```").unwrap();
+    rest[start..end].to_string()
+}
+
+#[test]
+fn the_readme_c_example_compiles_and_runs_as_written() {
+    let lib = build_shared_library();
+    let dir = TempDir::new("readme-c");
+    // The README's commands run from the repository's root: here the
+    // folder holds the program and links to the root's include/ and to the
+    // target folder just built (the README's first command).
+    std::os::unix::fs::symlink(root().join("include"), dir.join("include")).unwrap();
+    std::os::unix::fs::symlink(lib.parent().unwrap(), dir.join("target")).unwrap();
+    std::fs::write(dir.join("my_program.c"), readme_block("**C and C++**", "c")).unwrap();
+    let commands = readme_block("**C and C++**", "sh");
+    let lines: Vec<&str> = commands.lines().collect();
+    assert!(lines[0].starts_with("cargo rustc --release --lib --features capi --crate-type cdylib"));
+    let mut stdout = String::new();
+    for line in &lines[1..] {
+        let o = Command::new("sh")
+            .arg("-c")
+            .arg(line)
+            .current_dir(dir.path())
+            .env_remove("LD_LIBRARY_PATH")
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "`{line}` failed: {}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    }
+    assert!(stdout.starts_with("collectives "), "{stdout}");
+    assert!(stdout.contains("\"theta_upper_deg\""), "{stdout}");
+    assert_eq!(stdout.matches("Z/d ").count(), 16, "the sweep: {stdout}");
+}

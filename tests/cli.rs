@@ -402,3 +402,310 @@ fn no_test_makes_a_temp_folder_without_the_guard() {
         }
     }
 }
+
+fn case_file(dir: &TempDir, name: &str, text: &str) -> String {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+// Item 1: a fit that converged exits 0 and a fit that did not says why,
+// never "some points could not be trimmed".
+#[test]
+fn calibrate_the_readme_fit_converges_and_exits_0() {
+    let o = run(&[
+        "calibrate",
+        "harrington-1",
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/validation/data/harrington/R1_coax_500.csv"
+        ),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("Converged"), "{}", stdout(&o));
+    assert!(!stderr(&o).contains("could not be trimmed"), "{}", stderr(&o));
+}
+
+// Item 3: a radius in metres is not read as r/R; negative numbers are
+// values, not flags.
+#[test]
+fn tip_radius_is_only_the_lower_rotors_and_in_range() {
+    let dir = temp_dir("tip-radius");
+    let base = ramasamy_text();
+    for (name, text, needles) in [
+        (
+            "metres",
+            base.replace("tip_radius = 1.0", "tip_radius = 0.18"),
+            vec!["rotor.tip_radius", "radius_m"],
+        ),
+        (
+            "half",
+            base.replace("tip_radius = 1.0", "tip_radius = 0.5"),
+            vec!["rotor.tip_radius", "unit of length"],
+        ),
+        (
+            "upper",
+            format!("{base}\n[upper]\ntip_radius = 0.9\n"),
+            vec!["upper.tip_radius"],
+        ),
+        (
+            "lower",
+            format!("{base}\n[lower]\ntip_radius = 0.18\n"),
+            vec!["lower.tip_radius", "[0.5, 2]"],
+        ),
+    ] {
+        let o = run(&["trim", &case_file(&dir, &format!("{name}.toml"), &text)]);
+        assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
+        for n in needles {
+            assert!(stderr(&o).contains(n), "{name}: `{n}` not in {}", stderr(&o));
+        }
+    }
+    let ok = format!("{base}\n[lower]\ntip_radius = 0.95\n");
+    let o = run(&["trim", &case_file(&dir, "ok.toml", &ok), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (arg, value) in [("--ct", "-0.001"), ("--z-over-d", "-0.1")] {
+        let o = run(&["trim", "ramasamy", arg, value]);
+        assert_eq!(o.status.code(), Some(2));
+        let e = stderr(&o);
+        assert!(
+            !e.contains("unexpected argument") && e.contains(value),
+            "{arg} {value}: {e}"
+        );
+    }
+}
+
+// Item 2: newtons, watts, N·m, RPM and the loadings wherever the case has
+// dimensions; a case in RPM and diameter.
+#[test]
+fn dimensional_results_everywhere_and_rpm_diameter_inputs() {
+    let dir = temp_dir("dimensions");
+    let rpm = ramasamy_text().replace(
+        "climb_ratio = 0.0",
+        "climb_ratio = 0.0\ndiameter_m = 1.322\nrpm = 800\ndensity_kg_m3 = 1.225",
+    );
+    let speed = ramasamy_text().replace(
+        "climb_ratio = 0.0",
+        "climb_ratio = 0.0\nradius_m = 0.661\ntip_speed_m_s = 55.375",
+    );
+    let (rpm, speed) = (
+        case_file(&dir, "rpm.toml", &rpm),
+        case_file(&dir, "speed.toml", &speed),
+    );
+    let a = json(&run(&[
+        "trim",
+        &rpm,
+        "--ct",
+        "0.014",
+        "--z-over-d",
+        "0.25",
+        "--json",
+    ]));
+    let b = json(&run(&[
+        "trim",
+        &speed,
+        "--ct",
+        "0.014",
+        "--z-over-d",
+        "0.25",
+        "--json",
+    ]));
+    // 800 RPM on R = 0.661 m: ΩR = 800·2π/60·0.661 = 55.3757 m/s.
+    let d = &a["dimensional"];
+    assert!((d["rpm"].as_f64().unwrap() - 800.0).abs() < 1e-9);
+    assert!((d["tip_speed_m_s"].as_f64().unwrap() - 55.375807).abs() < 1e-5);
+    assert!((b["dimensional"]["rpm"].as_f64().unwrap() - 799.99).abs() < 0.02);
+    // T = C_T ρ π R² (ΩR)², by hand from the JSON's own C_T.
+    let (r, v, rho) = (0.661_f64, 800.0 * std::f64::consts::TAU / 60.0 * 0.661, 1.225);
+    let ct = a["upper"]["ct"].as_f64().unwrap() + a["lower"]["ct"].as_f64().unwrap();
+    let cp = a["upper"]["cp"].as_f64().unwrap() + a["lower"]["cp"].as_f64().unwrap();
+    let area = std::f64::consts::PI * r * r;
+    let t = ct * rho * area * v * v;
+    let p = cp * rho * area * v.powi(3);
+    assert!((d["thrust_n"].as_f64().unwrap() - t).abs() < 1e-9 * t);
+    assert!((d["power_w"].as_f64().unwrap() - p).abs() < 1e-9 * p);
+    assert!((d["disk_loading_n_m2"].as_f64().unwrap() - t / area).abs() < 1e-9 * t);
+    assert!((d["power_loading_n_w"].as_f64().unwrap() - t / p).abs() < 1e-9);
+    let q = a["upper"]["cp"].as_f64().unwrap() * rho * area * v * v * r;
+    assert!((a["upper"]["torque_n_m"].as_f64().unwrap() - q).abs() < 1e-9 * q);
+    // Text tables.
+    let o = run(&["trim", &rpm, "--ct", "0.014", "--z-over-d", "0.25"]);
+    for n in [
+        "thrust (N)",
+        "power (W)",
+        "torque (N·m)",
+        "800 RPM",
+        "N/W",
+        "N/m²",
+    ] {
+        assert!(stdout(&o).contains(n), "trim text lacks {n}: {}", stdout(&o));
+    }
+    let o = run(&["sweep", &rpm]);
+    for n in ["T N", "P W", "Qu N·m", "T/P N/W", "DL N/m²", "800 RPM"] {
+        assert!(stdout(&o).contains(n), "sweep text lacks {n}");
+    }
+    let s = json(&run(&["single", &rpm, "--ct", "0.007", "--json"]));
+    assert!(s["dimensional"]["thrust_n"].as_f64().unwrap() > 0.0);
+    assert!(s["torque_n_m"].as_f64().unwrap() > 0.0);
+    let s = stdout(&run(&["single", &rpm, "--ct", "0.007"]));
+    assert!(s.contains(" N (") && s.contains(" W, torque"), "{s}");
+    let sweep = json(&run(&["sweep", &rpm, "--json"]));
+    assert!(sweep["points"][0]["dimensional"]["thrust_n"].is_number());
+    // The report's CSV.
+    let out = dir.join("report");
+    let o = run(&["run", &rpm, "--out", out.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let row: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+    for k in [
+        "rpm",
+        "thrust_n",
+        "power_w",
+        "torque_upper_n_m",
+        "disk_loading_n_m2",
+        "power_loading_n_w",
+    ] {
+        let i = header
+            .iter()
+            .position(|h| *h == k)
+            .unwrap_or_else(|| panic!("no {k} column"));
+        assert!(row[i].parse::<f64>().unwrap() > 0.0, "{k}");
+    }
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(html.contains("T (N)") && html.contains("P (W)"));
+    // Both size keys, or a size without a speed, are errors naming them.
+    let both = rpm.replace("rpm.toml", "both.toml");
+    std::fs::write(
+        &both,
+        ramasamy_text().replace(
+            "climb_ratio = 0.0",
+            "climb_ratio = 0.0\nradius_m = 1\ndiameter_m = 2\nrpm = 5",
+        ),
+    )
+    .unwrap();
+    let o = run(&["trim", &both]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("diameter_m") && stderr(&o).contains("not both"));
+}
+
+// Item 5: the printed summary has each rotor's thrust and the power, and
+// says what its columns mean.
+#[test]
+fn the_run_summary_has_power_per_rotor_thrust_and_a_legend() {
+    let o = run(&["sweep", "ramasamy"]);
+    let out = stdout(&o);
+    let head = out.lines().nth(1).unwrap();
+    for col in ["C_Tu", "C_Tl", "C_P", "FM23"] {
+        assert!(head.split_whitespace().any(|c| c == col), "{col} not in {head}");
+    }
+    for meaning in ["C_P = C_Pu + C_Pl", "eq. 23", "√2", "κ_sep, κ_int:"] {
+        assert!(out.contains(meaning), "legend lacks {meaning}");
+    }
+}
+
+// Item 8: warnings on stderr and in the JSON.
+#[test]
+fn points_outside_the_models_validity_warn() {
+    let dir = temp_dir("warnings");
+    let o = run(&["trim", "ramasamy", "--ct", "0.03", "--z-over-d", "0.25", "--json"]);
+    let v = json(&o);
+    let w = v["warnings"].as_array().unwrap();
+    assert!(
+        w.iter()
+            .any(|w| w.as_str().unwrap().contains("linear polar without stall")),
+        "{w:?}"
+    );
+    assert!(stderr(&o).contains("warning"), "{}", stderr(&o));
+    let v = json(&run(&[
+        "trim",
+        "ramasamy",
+        "--ct",
+        "0.007",
+        "--z-over-d",
+        "0.25",
+        "--json",
+    ]));
+    assert!(v["warnings"].as_array().unwrap().is_empty(), "{}", v["warnings"]);
+    let o = run(&["single", "ramasamy", "--pitch-deg", "60", "--json"]);
+    assert!(stderr(&o).contains("collective 60.0°"), "{}", stderr(&o));
+    // A fitted polar with negative drag in the α range used.
+    let negative = stdout(&run(&["cases", "harrington-1"])).replace(
+        "cd = [0.011348841914662665, -0.01994333476038598, 0.760787115770809]",
+        "cd = [0.011, -0.02, -0.5]",
+    );
+    let o = run(&[
+        "calibrate",
+        &case_file(&dir, "negative.toml", &negative),
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/validation/data/harrington/R1_coax_500.csv"
+        ),
+        "--params",
+        "a",
+    ]);
+    assert!(
+        stderr(&o).contains("drag") && stderr(&o).contains("negative"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+// Item 10: messages that say what the user got wrong.
+#[test]
+fn small_messages_say_what_is_wrong() {
+    let o = run(&["trim", "ramasamyy"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        !e.contains("cannot read case file")
+            && e.contains("did you mean `ramasamy`")
+            && e.contains("harrington-1"),
+        "{e}"
+    );
+    let o = run(&["single", "ramasamy"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--pitch-deg") && stderr(&o).contains("--ct"),
+        "{}",
+        stderr(&o)
+    );
+    let v = json(&run(&["trim", "ramasamy", "--sensitivities"]));
+    assert!(v["sensitivities"]["cp"]["a"].is_number());
+    let dir = temp_dir("messages");
+    let polar = ramasamy_text().replace(
+        "kind = \"linear\"\nlift_slope = 5.73\ncd = [0.0087, -0.0216, 0.4]",
+        "kind = \"table\"\nfile = \"no-such-polar.dat\"",
+    );
+    let o = run(&["trim", &case_file(&dir, "polar.toml", &polar)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("cannot read polar file") && stderr(&o).contains("no-such-polar.dat"),
+        "{}",
+        stderr(&o)
+    );
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    assert!(!readme.contains("names the key, line and allowed range"));
+    for f in ["ramasamy", "harrington-1", "harrington-2"] {
+        assert!(!stdout(&run(&["cases", f])).contains("SPEC"), "{f} cites SPEC");
+    }
+}
+
+// Item 11: a file that never ends is refused at a size cap, fast.
+#[test]
+fn endless_files_are_refused_with_exit_2() {
+    let dir = temp_dir("endless");
+    let polar = ramasamy_text().replace(
+        "kind = \"linear\"\nlift_slope = 5.73\ncd = [0.0087, -0.0216, 0.4]",
+        "kind = \"table\"\nfile = \"/dev/zero\"",
+    );
+    let polar = case_file(&dir, "endless.toml", &polar);
+    for args in [
+        vec!["trim", polar.as_str()],
+        vec!["trim", "/dev/zero"],
+        vec!["calibrate", "harrington-1", "/dev/zero"],
+    ] {
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("too large"), "{args:?}: {}", stderr(&o));
+    }
+}

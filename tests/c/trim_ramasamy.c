@@ -58,7 +58,9 @@ int main(int argc, char **argv) {
 
     /* The built-in case's Z/d list at this C_T, sized by a first call. */
     size_t count = 0;
-    if (coax_sweep(c, ct, NULL, 0, &count) != COAX_ERROR_INPUT || count < 2) return fail("sizing coax_sweep", -1);
+    if (coax_sweep(c, ct, NULL, 0, &count) != COAX_OK || count < 2) return fail("sizing coax_sweep", -1);
+    CoaxTrimResult one_slot;
+    if (coax_sweep(c, ct, &one_slot, 1, &count) != COAX_ERROR_INPUT) return fail("a too small buffer not rejected", -1);
     CoaxTrimResult *points = malloc(count * sizeof *points);
     if (!points) return 1;
     rc = coax_sweep(c, ct, points, count, &count);
