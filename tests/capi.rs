@@ -313,8 +313,8 @@ fn a_c_program_writes_the_report_folder_the_cli_writes() {
     assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
     assert_eq!(
         a.len(),
-        2 + 5 * 12,
-        "sweep.csv, sweep.json and 12 figures at each of 5 C_T"
+        3 + 5 * 12,
+        "sweep.csv, sweep.json, index.html and 12 figures at each of 5 C_T"
     );
     for (name, bytes) in &a {
         assert!(bytes == &b[name], "{name} differs from the CLI's");

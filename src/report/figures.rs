@@ -76,7 +76,14 @@ fn power_trim_and_losses(sweep: &Sweep<f64>, tag: &str) -> Vec<(String, LinePlot
         (
             "fig12_power".into(),
             LinePlot::new(format!("Rotor power, {tag}"), ZD, "C_P (-)")
-                .with(series("upper total", sweep, |p| Some(p.solution.upper.cp)))
+                .with(
+                    series(
+                        "upper total (wide: equal to the lower at torque balance)",
+                        sweep,
+                        |p| Some(p.solution.upper.cp),
+                    )
+                    .wide(),
+                )
                 .with(series("lower total", sweep, |p| Some(p.solution.lower.cp)))
                 .with(dashed("upper induced", sweep, |p| {
                     Some(p.solution.upper.cp_induced)
@@ -120,22 +127,55 @@ fn power_trim_and_losses(sweep: &Sweep<f64>, tag: &str) -> Vec<(String, LinePlot
     ]
 }
 
-/// Fig. 16: radial distributions of both rotors at Z/d = 0.08, 0.15 and
-/// 0.5, each point solved at `ct`.
-fn radial_figures(case: &Case, ct: f64, tag: &str) -> Result<Vec<(String, LinePlot)>, SolveError> {
-    let at = [0.08, 0.15, 0.5];
-    let points: Vec<CoaxialTrim<f64>> = at.iter().map(|&z| case.point(ct, z)).collect::<Result<_, _>>()?;
+/// The paper's separations for Fig. 16.
+pub const FIG16_PAPER_Z_OVER_D: [f64; 3] = [0.08, 0.15, 0.5];
+
+/// The separations of Fig. 16 from the case's own list: all of them when
+/// it has at most three, otherwise those nearest the paper's 0.08, 0.15
+/// and 0.5 (in order, without repeats).
+pub fn fig16_separations(z_over_d: &[f64]) -> Vec<f64> {
+    let mut sorted: Vec<f64> = z_over_d.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    sorted.dedup();
+    if sorted.len() <= 3 {
+        return sorted;
+    }
+    let mut picked: Vec<f64> = FIG16_PAPER_Z_OVER_D
+        .iter()
+        .filter_map(|&want| {
+            sorted
+                .iter()
+                .copied()
+                .min_by(|a, b| (a - want).abs().total_cmp(&(b - want).abs()))
+        })
+        .collect();
+    picked.dedup();
+    picked
+}
+
+/// Fig. 16: radial distributions of both rotors at up to three of the
+/// sweep's separations ([`fig16_separations`]), taken from the sweep's
+/// points (a separation that could not be trimmed is left out).
+fn radial_figures(case: &Case, sweep: &Sweep<f64>, tag: &str) -> Result<Vec<(String, LinePlot)>, SolveError> {
+    let at: Vec<f64> = fig16_separations(&case.z_over_d);
+    let points: Vec<(&CoaxialTrim<f64>, f64)> = at
+        .iter()
+        .filter_map(|&z| {
+            sweep
+                .points
+                .iter()
+                .find(|p| p.solution.z_over_d == z)
+                .map(|p| (p, z))
+        })
+        .collect();
     let radial = |title: &str, y: &str, pick: &dyn Fn(&Sections<f64>) -> Vec<f64>| {
         let mut plot = LinePlot::new(format!("{title}, {tag}"), "r/R (-)", y);
-        for (p, z) in points.iter().zip(at) {
+        for (i, &(p, z)) in points.iter().enumerate() {
             let s = &p.solution;
             let zip = |sec: &Sections<f64>| sec.r.iter().copied().zip(pick(sec)).collect();
             plot = plot
-                .with(Series::solid(format!("upper, Z/d = {z}"), zip(&s.upper_sections)))
-                .with(Series::dashed(
-                    format!("lower, Z/d = {z}"),
-                    zip(&s.lower_sections),
-                ));
+                .with(Series::solid(format!("upper, Z/d = {z}"), zip(&s.upper_sections)).in_color(i))
+                .with(Series::dashed(format!("lower, Z/d = {z}"), zip(&s.lower_sections)).in_color(i));
         }
         plot
     };
@@ -195,7 +235,7 @@ pub fn figures(case: &Case, sweep: &Sweep<f64>) -> Result<Vec<(String, LinePlot)
     let tag = format!("C_T = {ct}");
     let mut figs = wake_merit_and_thrust(sweep, &tag);
     figs.extend(power_trim_and_losses(sweep, &tag));
-    figs.extend(radial_figures(case, ct, &tag)?);
+    figs.extend(radial_figures(case, sweep, &tag)?);
     figs.push(("fig08_convergence".into(), convergence_figure(case, ct, &tag)?));
     Ok(figs
         .into_iter()

@@ -155,11 +155,11 @@ fn harrington_single_section(md: &mut String, plots: &mut Plots) -> Vec<(Harring
                 "C_T (-)",
                 "C_Q (-)",
             )
-            .with(Series::dashed(
+            .with(Series::measured(
                 "measured (NACA TN 2318)",
                 single.iter().map(|p| (p.ct, p.cq)).collect(),
             ))
-            .with(Series::solid("coax-bemt, fitted polar", curve)),
+            .with(Series::solid("coax-bemt, fitted polar", curve).in_color(0)),
         ));
         fits.push((rotor, f));
     }
@@ -180,7 +180,7 @@ fn harrington_coaxial_section(md: &mut String, plots: &mut Plots, fits: &[(Harri
             "C_T total (-)",
             "C_Q total (-)",
         )
-        .with(Series::dashed(
+        .with(Series::measured(
             "measured (NACA TN 2318)",
             rotor.coaxial().iter().map(|p| (p.ct, p.cq)).collect(),
         ));
@@ -292,12 +292,12 @@ fn tmotor_plots(plots: &mut Plots, up: &TmotorComparison, low: &TmotorComparison
                 "RPM",
                 format!("{name} ({unit})"),
             )
-            .with(Series::dashed("upper, measured", series(up, true)))
-            .with(Series::solid("upper, coax-bemt", series(up, false)))
-            .with(Series::dashed("lower, measured", series(low, true)))
-            .with(Series::solid("lower, coax-bemt", series(low, false)))
-            .with(Series::dashed("isolated, measured", series(single, true)))
-            .with(Series::solid("isolated, coax-bemt", series(single, false))),
+            .with(Series::measured("upper, measured", series(up, true)).in_color(0))
+            .with(Series::solid("upper, coax-bemt", series(up, false)).in_color(0))
+            .with(Series::measured("lower, measured", series(low, true)).in_color(1))
+            .with(Series::solid("lower, coax-bemt", series(low, false)).in_color(1))
+            .with(Series::measured("isolated, measured", series(single, true)).in_color(2))
+            .with(Series::solid("isolated, coax-bemt", series(single, false)).in_color(2)),
         ));
     }
 }
