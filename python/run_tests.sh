@@ -8,7 +8,7 @@ repo="$(dirname "$here")"
 venv="$repo/target/pyenv"
 rm -rf "$venv"
 python3 -m venv "$venv"
-"$venv/bin/pip" install --quiet --disable-pip-version-check "maturin>=1.5,<2" numpy pytest
+"$venv/bin/pip" install --quiet --disable-pip-version-check "maturin>=1.5,<2" numpy pytest pandas
 # Share the repository's target folder so the library's dependencies are
 # compiled once.
 PATH="$venv/bin:$PATH" CARGO_TARGET_DIR="$repo/target" "$venv/bin/pip" install --quiet --disable-pip-version-check \

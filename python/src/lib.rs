@@ -145,6 +145,106 @@ fn write_report(
     to_json(&folder)
 }
 
+/// A case parsed and built once, so that each call runs only the solve
+/// (not the parse, the checks and the polar files again).
+#[pyclass(frozen, name = "NativeCase")]
+struct NativeCase {
+    case: Case,
+    file_json: String,
+}
+
+impl NativeCase {
+    /// The case, with its climb ratio replaced when one is given (checked:
+    /// finite and ≥ 0).
+    fn at_climb(&self, climb_ratio: Option<f64>) -> PyResult<std::borrow::Cow<'_, Case>> {
+        match climb_ratio {
+            None => Ok(std::borrow::Cow::Borrowed(&self.case)),
+            Some(c) if c.is_finite() && c >= 0.0 => {
+                let mut case = self.case.clone();
+                case.climb_ratio = c;
+                Ok(std::borrow::Cow::Owned(case))
+            }
+            Some(c) => Err(PyValueError::new_err(format!(
+                "climb_ratio: must be finite and ≥ 0 (hover or climb), got {c}"
+            ))),
+        }
+    }
+}
+
+#[pymethods]
+impl NativeCase {
+    #[new]
+    #[pyo3(signature = (text, format, base_dir=None))]
+    fn new(text: &str, format: &str, base_dir: Option<&str>) -> PyResult<Self> {
+        let file = case_file(text, format)?;
+        let case = file
+            .build_in(base_dir.map(std::path::Path::new))
+            .map_err(input_error)?;
+        Ok(Self {
+            case,
+            file_json: to_json(&file)?,
+        })
+    }
+
+    /// The case file as JSON (keys as given, defaults not filled in).
+    fn file_json(&self) -> String {
+        self.file_json.clone()
+    }
+
+    /// A trimmed point as `trim --json` prints it.
+    #[pyo3(signature = (ct=None, z_over_d=None, climb_ratio=None))]
+    fn trim(
+        &self,
+        py: Python<'_>,
+        ct: Option<f64>,
+        z_over_d: Option<f64>,
+        climb_ratio: Option<f64>,
+    ) -> PyResult<String> {
+        let case = self.at_climb(climb_ratio)?;
+        let j = py
+            .detach(|| coax_bemt::report::trim_json(&case, ct, z_over_d))
+            .map_err(solve_error)?;
+        to_json(&j)
+    }
+
+    /// The case's sweeps as `sweep --json` prints them.
+    #[pyo3(signature = (sections=false, climb_ratio=None))]
+    fn sweep(&self, py: Python<'_>, sections: bool, climb_ratio: Option<f64>) -> PyResult<String> {
+        let case = self.at_climb(climb_ratio)?;
+        let j = py
+            .detach(|| coax_bemt::report::sweep_json(&case, sections))
+            .map_err(solve_error)?;
+        to_json(&j)
+    }
+
+    /// The upper rotor alone, as `single --json` prints it.
+    #[pyo3(signature = (pitch_deg=None, ct=None, climb_ratio=None))]
+    fn single(
+        &self,
+        py: Python<'_>,
+        pitch_deg: Option<f64>,
+        ct: Option<f64>,
+        climb_ratio: Option<f64>,
+    ) -> PyResult<String> {
+        let case = self.at_climb(climb_ratio)?;
+        let j = py
+            .detach(|| coax_bemt::report::single_json(&case, pitch_deg, ct))
+            .map_err(solve_error)?;
+        to_json(&j)
+    }
+
+    /// Writes the report folder (see [`write_report`]).
+    fn write_report(&self, py: Python<'_>, out: &str) -> PyResult<String> {
+        let folder = py
+            .detach(|| coax_bemt::report::write_report(&self.case, std::path::Path::new(out)))
+            .map_err(|e| match e {
+                ReportError::Solve(e) => solve_error(e),
+                ReportError::Write { .. } => PyOSError::new_err(e.to_string()),
+            })?;
+        to_json(&folder)
+    }
+}
+
 /// The library version.
 #[pyfunction]
 fn version() -> &'static str {
@@ -161,5 +261,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(single, m)?)?;
     m.add_function(wrap_pyfunction!(write_report, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
+    m.add_class::<NativeCase>()?;
     Ok(())
 }

@@ -125,3 +125,104 @@ def test_write_report_writes_the_folder_the_cli_writes(tmp_path):
         assert (out / name).read_bytes() == (tmp_path / "from-cli" / name).read_bytes(), name
     with pytest.raises(OSError, match="cannot write"):
         coax_bemt.Case.builtin("harrington-1").write_report(out / "sweep.csv" / "inside")
+
+
+# Issue 18, item 7: results as objects, arrays and DataFrames; climb_ratio;
+# errors naming the user's keys; the case parsed once.
+
+def test_results_are_objects_with_attributes_and_arrays():
+    r = coax_bemt.trim("ramasamy", ct=0.014, z_over_d=0.25)
+    assert isinstance(r, coax_bemt.TrimResult)
+    assert r.theta_upper_deg == r["theta_upper_deg"]
+    assert r.upper.cp == r["upper"]["cp"]
+    assert isinstance(r.sections.lower.inflow, np.ndarray)
+    d = r.to_dict()
+    assert type(d) is dict and type(d["sections"]["lower"]["inflow"]) is list
+    json.dumps(d)  # plain JSON types
+    with pytest.raises(AttributeError, match="theta_upper_deg"):
+        r.theta_upper
+    s = coax_bemt.single("ramasamy", ct=0.007)
+    assert isinstance(s, coax_bemt.SingleResult) and abs(s.ct - 0.007) < 1e-8
+
+
+def test_a_sweep_has_arrays_per_thrust_and_a_dataframe():
+    s = coax_bemt.sweep("ramasamy")
+    assert isinstance(s, coax_bemt.SweepResult)
+    assert s.thrusts == [0.014, 0.007]
+    high = s.at(0.014)
+    assert len(high.points) == 16
+    z = high.z_over_d
+    assert isinstance(z, np.ndarray) and z.shape == (16,) and z[0] == 0.02
+    ct = high.column("upper.ct") + high.column("lower.ct")
+    assert np.allclose(ct, 0.014, atol=1e-8)
+    df = s.to_dataframe()
+    assert len(df) == 32
+    for col in ["z_over_d", "ct_required", "upper_ct", "lower_cp", "fm_coax_eq23"]:
+        assert col in df.columns, col
+    assert np.allclose(df[df.ct_required == 0.014]["upper_ct"].to_numpy(), high.column("upper.ct"))
+
+
+def test_climb_ratio_is_an_argument():
+    hover = coax_bemt.trim("ramasamy", ct=0.014, z_over_d=0.25)
+    climb = coax_bemt.trim("ramasamy", ct=0.014, z_over_d=0.25, climb_ratio=0.02)
+    assert climb.climb_ratio == 0.02 and hover.climb_ratio == 0.0
+    # Climbing at the same thrust needs more power and more collective.
+    assert climb.upper.cp > hover.upper.cp and climb.theta_upper_deg > hover.theta_upper_deg
+    want = cli("trim", "ramasamy", "--ct", "0.014", "--z-over-d", "0.25", "--json")
+    assert_agree(hover, want)
+    with pytest.raises(coax_bemt.InputError, match="climb_ratio"):
+        coax_bemt.trim("ramasamy", climb_ratio=-0.1)
+    sw = coax_bemt.sweep("harrington-1", climb_ratio=0.01)
+    assert all(p.climb_ratio == 0.01 for p in sw.points)
+
+
+def test_dimensional_results_in_python():
+    case = coax_bemt.Case.builtin("ramasamy").with_changes(operating={"diameter_m": 1.322, "rpm": 800})
+    r = case.trim(ct=0.014, z_over_d=0.25)
+    assert abs(r.dimensional.rpm - 800) < 1e-9
+    assert r.dimensional.thrust_n > 0 and r.upper.torque_n_m > 0
+    assert "dimensional_thrust_n" in case.sweep().to_dataframe().columns
+
+
+def test_dict_errors_name_the_users_keys():
+    d = coax_bemt.Case.builtin("ramasamy").to_dict()
+    d["rotor"]["bladez"] = 3
+    with pytest.raises(coax_bemt.InputError) as e:
+        coax_bemt.Case.from_dict(d)
+    assert "rotor.bladez" in str(e.value) and "line 1" not in str(e.value)
+    d = coax_bemt.Case.builtin("ramasamy").to_dict()
+    d["rotor"]["airfoil"]["lift_slope"] = "steep"
+    with pytest.raises(coax_bemt.InputError) as e:
+        coax_bemt.Case.from_dict(d)
+    assert "rotor.airfoil" in str(e.value) and "column" not in str(e.value)
+
+
+def test_validity_warnings_are_python_warnings():
+    with pytest.warns(coax_bemt.CoaxBemtWarning, match="without stall"):
+        r = coax_bemt.trim("ramasamy", ct=0.03, z_over_d=0.25)
+    assert r.warnings
+
+
+def test_the_case_is_parsed_once(tmp_path):
+    # A case with a polar file: once the Case is made, the file is not read
+    # again (it is gone, and the solve still runs).
+    polar = tmp_path / "polar.dat"
+    lines = ["flat plate", "1", "0"] + [f"{a} {2 * np.pi * np.radians(a):.6f} {0.01 + 0.5 * np.radians(a) ** 2:.6f}" for a in range(-20, 21)]
+    polar.write_text("\n".join(lines) + "\n")
+    text = coax_bemt.Case.builtin("ramasamy").to_dict()
+    text["rotor"]["airfoil"] = {"kind": "table", "file": "polar.dat"}
+    case = coax_bemt.Case.from_dict(text, base_dir=str(tmp_path))
+    first = case.trim(ct=0.01, z_over_d=0.25)
+    polar.unlink()
+    again = case.trim(ct=0.01, z_over_d=0.25)
+    assert again.theta_upper_deg == first.theta_upper_deg
+
+
+def test_every_public_function_has_a_full_docstring():
+    for f in [coax_bemt.trim, coax_bemt.sweep, coax_bemt.single, coax_bemt.Case.trim,
+              coax_bemt.Case.sweep, coax_bemt.Case.single, coax_bemt.Case.from_dict]:
+        doc = f.__doc__ or ""
+        assert len(doc.split()) >= 15, f.__name__
+    assert "InputError" in coax_bemt.Case.trim.__doc__ and "climb_ratio" in coax_bemt.Case.trim.__doc__
+    for cls in [coax_bemt.TrimResult, coax_bemt.RotorResult, coax_bemt.SweepResult]:
+        assert len(cls.__doc__.split()) >= 30, cls.__name__

@@ -4,6 +4,7 @@
 use super::{Case, CaseError};
 use crate::inflow::UpperPrefactor;
 use serde::{Deserialize, Serialize};
+use serde_json::Value;
 
 /// One number or a list of numbers.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -371,8 +372,19 @@ impl CaseFile {
 
     /// Parses a case given as JSON, with the same keys and tables as the
     /// TOML form (for embedding: a Python dict or a C string).
+    /// A key or value that does not fit is named by its path in the
+    /// user's own tables (`rotor.bladez: unknown field ...`), not by a
+    /// line and column of JSON text the user may never have written (a
+    /// Python dict, say).
     pub fn from_json(text: &str) -> Result<Self, CaseError> {
-        serde_json::from_str(text).map_err(|e| CaseError::Parse(format!("case JSON: {e}")))
+        let value: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| CaseError::Parse(format!("case JSON: {e}")))?;
+        Self::deserialize(&value).map_err(|e| {
+            let at = json_error_path(&value)
+                .map(|p| format!("{p}: "))
+                .unwrap_or_default();
+            CaseError::Parse(format!("case: {at}{e}"))
+        })
     }
 
     /// The case file as TOML text.
@@ -385,4 +397,49 @@ impl CaseFile {
     pub fn build(&self) -> Result<Case, CaseError> {
         self.build_in(None)
     }
+}
+
+/// Whether `v` deserializes as `T`.
+fn fits<T: for<'de> Deserialize<'de>>(v: &Value) -> bool {
+    T::deserialize(v).is_ok()
+}
+
+/// The path (`rotor.airfoil`, `operating.ct`) of the first key of a case
+/// given as JSON that does not deserialize: each key of a table is tried
+/// alone (every key of these tables is optional but `operating`'s ct and
+/// z_over_d, which are supplied when another key is tried).
+fn json_error_path(case: &Value) -> Option<String> {
+    let Value::Object(top) = case else {
+        return None;
+    };
+    for (key, v) in top {
+        let table_fits = |alone: &Value| match key.as_str() {
+            "rotor" | "upper" | "lower" => fits::<RotorTable>(alone),
+            "coupling" => fits::<CouplingTable>(alone),
+            "operating" => fits::<OperatingTable>(alone),
+            "trim" => fits::<TrimTable>(alone),
+            "solver" => fits::<SolverTable>(alone),
+            "name" | "description" => fits::<Option<String>>(alone),
+            _ => false,
+        };
+        if table_fits(v) {
+            continue;
+        }
+        let Value::Object(keys) = v else {
+            return Some(key.clone());
+        };
+        for (k, x) in keys {
+            let mut alone = serde_json::Map::new();
+            if key == "operating" {
+                alone.insert("ct".into(), Value::from(0.01));
+                alone.insert("z_over_d".into(), Value::from(0.1));
+            }
+            alone.insert(k.clone(), x.clone());
+            if !table_fits(&Value::Object(alone)) {
+                return Some(format!("{key}.{k}"));
+            }
+        }
+        return Some(key.clone());
+    }
+    None
 }
