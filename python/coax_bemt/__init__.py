@@ -338,7 +338,7 @@ class Case:
         `ConvergenceError` when the trim fails; warns `CoaxBemtWarning` for a
         point outside the model's validity."""
         out = _call(self._native.trim, ct, z_over_d, climb_ratio)
-        return _warn(TrimResult(json.loads(out)))
+        return _warn(TrimResult(out))
 
     def sweep(self, sections: bool = False, climb_ratio: Optional[float] = None) -> SweepResult:
         """The case's Z/d list at each of its C_T (warm-started point to
@@ -346,7 +346,7 @@ class Case:
         climb_ratio: as in `trim`. Returns a `SweepResult`; points that
         cannot be trimmed are in its `failures`, not errors."""
         out = _call(self._native.sweep, sections, climb_ratio)
-        return _warn(SweepResult(json.loads(out)))
+        return _warn(SweepResult(out))
 
     def single(self, pitch_deg: Optional[float] = None, ct: Optional[float] = None,
                climb_ratio: Optional[float] = None) -> SingleResult:
@@ -355,7 +355,7 @@ class Case:
         two; `InputError` otherwise). climb_ratio: as in `trim`. Returns a
         `SingleResult`."""
         out = _call(self._native.single, pitch_deg, ct, climb_ratio)
-        return _warn(SingleResult(json.loads(out)))
+        return _warn(SingleResult(out))
 
     def write_report(self, out: Union[str, os.PathLike]) -> dict:
         """Runs the case's sweeps and writes the report folder `coax-bemt run`
@@ -424,8 +424,9 @@ def sweep(case: CaseLike, sections: bool = False, climb_ratio: Optional[float] =
 
 def single(case: CaseLike, pitch_deg: Optional[float] = None, ct: Optional[float] = None,
            climb_ratio: Optional[float] = None) -> SingleResult:
-    """The case's upper rotor alone, at `pitch_deg` or trimmed to `ct` (see
-    `Case.single`)."""
+    """The case's upper rotor alone (an isolated rotor), at the collective
+    `pitch_deg` (degrees at 0.75 R) or trimmed to the thrust coefficient
+    `ct`, exactly one of the two, as a `SingleResult` (see `Case.single`)."""
     return _case(case).single(pitch_deg=pitch_deg, ct=ct, climb_ratio=climb_ratio)
 
 

@@ -24,6 +24,43 @@ fn solve_error(e: SolveError) -> PyErr {
     }
 }
 
+/// A serde value as Python objects (dicts, lists, floats, ints, str,
+/// None): what `json.loads` of its JSON would give, without the text in
+/// between (the per-call cost of a trim's ten radial arrays).
+fn to_py<T: serde::Serialize>(py: Python<'_>, v: &T) -> PyResult<Py<PyAny>> {
+    let value = serde_json::to_value(v).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    value_to_py(py, &value)
+}
+
+fn value_to_py(py: Python<'_>, v: &serde_json::Value) -> PyResult<Py<PyAny>> {
+    use pyo3::types::{PyDict, PyList};
+    use serde_json::Value;
+    Ok(match v {
+        Value::Null => py.None(),
+        Value::Bool(b) => pyo3::types::PyBool::new(py, *b).to_owned().into_any().unbind(),
+        Value::Number(n) => match (n.as_i64(), n.as_f64()) {
+            (Some(i), _) if !n.is_f64() => i.into_pyobject(py)?.into_any().unbind(),
+            (_, Some(f)) => f.into_pyobject(py)?.into_any().unbind(),
+            _ => py.None(),
+        },
+        Value::String(s) => s.into_pyobject(py)?.into_any().unbind(),
+        Value::Array(a) => {
+            let items = a
+                .iter()
+                .map(|x| value_to_py(py, x))
+                .collect::<PyResult<Vec<_>>>()?;
+            PyList::new(py, items)?.into_any().unbind()
+        }
+        Value::Object(o) => {
+            let d = PyDict::new(py);
+            for (k, x) in o {
+                d.set_item(k, value_to_py(py, x)?)?;
+            }
+            d.into_any().unbind()
+        }
+    })
+}
+
 fn to_json<T: serde::Serialize>(v: &T) -> PyResult<String> {
     serde_json::to_string(v).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
@@ -199,22 +236,22 @@ impl NativeCase {
         ct: Option<f64>,
         z_over_d: Option<f64>,
         climb_ratio: Option<f64>,
-    ) -> PyResult<String> {
+    ) -> PyResult<Py<PyAny>> {
         let case = self.at_climb(climb_ratio)?;
         let j = py
             .detach(|| coax_bemt::report::trim_json(&case, ct, z_over_d))
             .map_err(solve_error)?;
-        to_json(&j)
+        to_py(py, &j)
     }
 
     /// The case's sweeps as `sweep --json` prints them.
     #[pyo3(signature = (sections=false, climb_ratio=None))]
-    fn sweep(&self, py: Python<'_>, sections: bool, climb_ratio: Option<f64>) -> PyResult<String> {
+    fn sweep(&self, py: Python<'_>, sections: bool, climb_ratio: Option<f64>) -> PyResult<Py<PyAny>> {
         let case = self.at_climb(climb_ratio)?;
         let j = py
             .detach(|| coax_bemt::report::sweep_json(&case, sections))
             .map_err(solve_error)?;
-        to_json(&j)
+        to_py(py, &j)
     }
 
     /// The upper rotor alone, as `single --json` prints it.
@@ -225,12 +262,12 @@ impl NativeCase {
         pitch_deg: Option<f64>,
         ct: Option<f64>,
         climb_ratio: Option<f64>,
-    ) -> PyResult<String> {
+    ) -> PyResult<Py<PyAny>> {
         let case = self.at_climb(climb_ratio)?;
         let j = py
             .detach(|| coax_bemt::report::single_json(&case, pitch_deg, ct))
             .map_err(solve_error)?;
-        to_json(&j)
+        to_py(py, &j)
     }
 
     /// Writes the report folder (see [`write_report`]).

@@ -116,7 +116,7 @@ def test_write_report_writes_the_folder_the_cli_writes(tmp_path):
     assert folder["failures"] == []
     assert folder["files"][:2] == ["sweep.csv", "sweep.json"]
     assert sorted(folder["files"]) == sorted(p.name for p in out.iterdir())
-    assert len(folder["files"]) == 2 + 5 * 12  # 12 figures at each of 5 C_T
+    assert len(folder["files"]) == 3 + 5 * 12  # index.html and 12 figures at each of 5 C_T
     exe = os.environ.get("COAX_BEMT_CLI")
     args = ["run", "harrington-1", "--quiet", "--out", str(tmp_path / "from-cli")]
     cmd = [exe, *args] if exe else ["cargo", "run", "--release", "--quiet", "--", *args]
