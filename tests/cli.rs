@@ -709,3 +709,85 @@ fn endless_files_are_refused_with_exit_2() {
         assert!(stderr(&o).contains("too large"), "{args:?}: {}", stderr(&o));
     }
 }
+
+/// The `width` attribute of an SVG document.
+fn svg_width(svg: &str) -> f64 {
+    svg.split("width=\"")
+        .nth(1)
+        .and_then(|w| w.split('"').next())
+        .and_then(|w| w.parse().ok())
+        .expect("an SVG width")
+}
+
+// Item 9: markers for measured data, nothing clipped or hidden, fig16 at
+// the case's separations, subscripts.
+#[test]
+fn figures_show_everything_at_the_cases_separations() {
+    let dir = temp_dir("figures");
+    let out = dir.join("report");
+    let o = run(&["run", "harrington-1", "--out", out.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let read = |stem: &str| std::fs::read_to_string(out.join(format!("{stem}_ct0.003.svg"))).unwrap();
+    // Harrington rotor 1 is run at its one separation, 0.093.
+    let fig16 = read("fig16a_dct_dr");
+    assert!(
+        fig16.contains("Z/d = 0.093") && !fig16.contains("Z/d = 0.15"),
+        "fig16"
+    );
+    assert_eq!(fig16.matches("class=\"series\"").count(), 2);
+    // Every legend label fits inside the SVG (13 px text, at most 7.6 px a
+    // character, starting 46 px right of the 546 px plot area at x = 84).
+    for stem in ["fig14_loss_factors", "fig10_figure_of_merit", "fig12_power"] {
+        let svg = read(stem);
+        let longest = svg
+            .split("data-name=\"")
+            .skip(1)
+            .map(|s| s.split('"').next().unwrap().replace("&amp;", "&").chars().count())
+            .max()
+            .unwrap();
+        assert!(
+            svg_width(&svg) >= 84.0 + 546.0 + 46.0 + 7.6 * longest as f64,
+            "{stem}: legend clipped"
+        );
+    }
+    // fig12: the upper total is drawn wide under the equal lower total.
+    assert!(read("fig12_power").contains("stroke-width=\"6\""));
+    // Subscripts, not underscores.
+    let fig11 = read("fig11b_thrust");
+    assert!(
+        fig11.contains("baseline-shift=\"sub\"") && !fig11.contains(">C_T"),
+        "subscripts"
+    );
+    // Measured data as markers (no line), coloured like their model.
+    let val = dir.join("validation");
+    let o = run(&["validate", "--quiet", "--out", val.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let tm = std::fs::read_to_string(val.join("tmotor_thrust.svg")).unwrap();
+    let line_of = |name: &str| {
+        let at = tm.find(&format!("data-name=\"{name}\"")).unwrap();
+        tm[at..].split('>').next().unwrap().to_string()
+    };
+    assert!(line_of("upper, measured").contains("stroke=\"none\""));
+    let colour = |s: &str| {
+        s.split("stroke=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .to_string()
+    };
+    let measured = &tm[tm.find("data-name=\"upper, measured\"").unwrap()..];
+    let marker_colour = measured
+        .split("stroke=\"")
+        .nth(2)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap();
+    assert_eq!(
+        marker_colour,
+        colour(&line_of("upper, coax-bemt")),
+        "model and data share a colour"
+    );
+}
