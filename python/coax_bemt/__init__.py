@@ -374,6 +374,9 @@ class Case:
 CaseLike = Union[Case, Mapping[str, Any], str, os.PathLike]
 
 
+_BUILTIN_CACHE: dict = {}
+
+
 def _case(case: CaseLike) -> Case:
     if isinstance(case, Case):
         return case
@@ -381,7 +384,10 @@ def _case(case: CaseLike) -> Case:
         return Case.from_dict(case)
     text = os.fspath(case)
     if text in builtin_cases() and not os.path.exists(text):
-        return Case.builtin(text)
+        # A built-in case never changes: built once per session.
+        if text not in _BUILTIN_CACHE:
+            _BUILTIN_CACHE[text] = Case.builtin(text)
+        return _BUILTIN_CACHE[text]
     if os.path.exists(text):
         return Case.from_toml(text)
     raise InputError(f"case: {text!r} is neither a file nor a built-in case ({', '.join(builtin_cases())})")
