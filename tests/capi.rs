@@ -10,6 +10,10 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+#[path = "common/temp.rs"]
+mod temp;
+use temp::TempDir;
+
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
@@ -209,8 +213,7 @@ fn compile_c(source: &str, lib: &Path, exe: &Path, libs: &[&str]) {
 #[test]
 fn a_c_program_trims_the_builtin_case_and_agrees_with_the_cli() {
     let lib = build_shared_library();
-    let dir = std::env::temp_dir().join(format!("coax-bemt-capi-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = TempDir::new("capi");
     let exe = dir.join("trim_ramasamy");
     compile_c("tests/c/trim_ramasamy.c", &lib, &exe, &["-lm"]);
     let run = Command::new(&exe).args(["0.014", "0.25"]).output().unwrap();
@@ -267,7 +270,6 @@ fn a_c_program_trims_the_builtin_case_and_agrees_with_the_cli() {
         seen += 1;
     }
     assert_eq!(seen, 10);
-    let _ = std::fs::remove_dir_all(Path::new(&dir));
 }
 
 /// The files of a folder, by name.
@@ -287,9 +289,7 @@ fn folder(dir: &Path) -> BTreeMap<String, Vec<u8>> {
 #[test]
 fn a_c_program_writes_the_report_folder_the_cli_writes() {
     let lib = build_shared_library();
-    let dir = std::env::temp_dir().join(format!("coax-bemt-capi-report-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = TempDir::new("capi-report");
     let exe = dir.join("write_report");
     compile_c("tests/c/write_report.c", &lib, &exe, &[]);
     let (from_c, from_cli) = (dir.join("from-c"), dir.join("from-cli"));
@@ -313,11 +313,57 @@ fn a_c_program_writes_the_report_folder_the_cli_writes() {
     assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
     assert_eq!(
         a.len(),
-        2 + 5 * 12,
-        "sweep.csv, sweep.json and 12 figures at each of 5 C_T"
+        3 + 5 * 12,
+        "sweep.csv, sweep.json, index.html and 12 figures at each of 5 C_T"
     );
     for (name, bytes) in &a {
         assert!(bytes == &b[name], "{name} differs from the CLI's");
     }
-    let _ = std::fs::remove_dir_all(&dir);
+    drop(dir);
+}
+
+/// The fenced block of `lang` that follows `after` in the README.
+fn readme_block(after: &str, lang: &str) -> String {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let from = readme.find(after).expect("the README's C section");
+    let rest = &readme[from..];
+    let open = format!("```{lang}\n");
+    let start = rest.find(&open).expect("a fenced block") + open.len();
+    let end = start + rest[start..].find("```").unwrap();
+    rest[start..end].to_string()
+}
+
+#[test]
+fn the_readme_c_example_compiles_and_runs_as_written() {
+    let lib = build_shared_library();
+    let dir = TempDir::new("readme-c");
+    // The README's commands run from the repository's root: here the
+    // folder holds the program and links to the root's include/ and to the
+    // target folder just built (the README's first command).
+    std::os::unix::fs::symlink(root().join("include"), dir.join("include")).unwrap();
+    std::os::unix::fs::symlink(lib.parent().unwrap(), dir.join("target")).unwrap();
+    std::fs::write(dir.join("my_program.c"), readme_block("**C and C++**", "c")).unwrap();
+    let commands = readme_block("**C and C++**", "sh");
+    let lines: Vec<&str> = commands.lines().collect();
+    assert!(lines[0].starts_with("cargo rustc --release --lib --features capi --crate-type cdylib"));
+    let mut stdout = String::new();
+    for line in &lines[1..] {
+        let o = Command::new("sh")
+            .arg("-c")
+            .arg(line)
+            .current_dir(dir.path())
+            .env_remove("LD_LIBRARY_PATH")
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "`{line}` failed: {}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    }
+    assert!(stdout.starts_with("collectives "), "{stdout}");
+    assert!(stdout.contains("\"theta_upper_deg\""), "{stdout}");
+    assert_eq!(stdout.matches("Z/d ").count(), 16, "the sweep: {stdout}");
 }
