@@ -101,6 +101,10 @@ int coax_case_free(uint64_t case_handle);
 /* A trimmed point (in the case's trim mode) at ct and z_over_d. */
 int coax_trim(uint64_t case_handle, double ct, double z_over_d, CoaxTrimResult *out);
 int coax_trim_json(uint64_t case_handle, double ct, double z_over_d, char **out_json);
+/* The same JSON with "sensitivities" (output -> parameter -> derivative,
+ * per-rotor parameters included) and "non_differentiable" (a list of
+ * reasons, empty when the point is differentiable). */
+int coax_trim_sensitivities_json(uint64_t case_handle, double ct, double z_over_d, char **out_json);
 /* The case's Z/d list at one C_T: one result per separation into out
  * (room for `capacity`; *out_count = the number of separations, so call
  * with capacity 0 to size the buffer). Unsolved points have solved_by = 3

@@ -299,6 +299,35 @@ pub unsafe extern "C" fn coax_trim_json(
     })
 }
 
+/// Trims the case at `ct` and `z_over_d` and writes the JSON of `trim
+/// --json --sensitivities` to `*out_json`: the trim JSON with
+/// `sensitivities.<output>.<parameter>` (every parameter that applies to
+/// the case, per-rotor geometry included) and `non_differentiable`; free it
+/// with [`coax_string_free`].
+///
+/// # Safety
+/// `out_json` is valid for a write of a pointer.
+#[cfg(feature = "derivatives")]
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn coax_trim_sensitivities_json(
+    case: u64,
+    ct: f64,
+    z_over_d: f64,
+    out_json: *mut *mut c_char,
+) -> c_int {
+    use crate::sensitivity::{Parameter, of_trim};
+    guard(|| {
+        let c = lookup(case)?;
+        let mut j = report::trim_json(&c, Some(ct), Some(z_over_d))?;
+        let s = of_trim(&c, &c.point(ct, z_over_d)?, &Parameter::applicable(&c))?;
+        j.sensitivities = Some(s.by_name());
+        j.non_differentiable = Some(s.non_differentiable);
+        let s = json_string(&j)?;
+        // SAFETY: forwarded caller contract on `out_json`.
+        unsafe { write_out(out_json, s, "out_json") }
+    })
+}
+
 /// Runs the case's sweeps (its Z/d list at each of its C_T) and writes the
 /// JSON of `sweep --json` (with distributions when `sections` ≠ 0).
 ///

@@ -289,9 +289,10 @@ fn trim(
     if as_json {
         let mut j = report::trim_json(&c, Some(ct), Some(z))?;
         if sensitivities {
-            use coax_bemt::sensitivity::{Parameter, trimmed_point};
-            let (file, _) = case_file(case_arg)?;
-            j.sensitivities = Some(trimmed_point(&file, ct, z, &Parameter::ALL)?.by_name());
+            use coax_bemt::sensitivity::{Parameter, of_trim};
+            let s = of_trim(&c, &c.point(ct, z)?, &Parameter::applicable(&c))?;
+            j.sensitivities = Some(s.by_name());
+            j.non_differentiable = Some(s.non_differentiable);
         }
         println!("{}", json(&j));
     } else {

@@ -321,3 +321,48 @@ fn a_c_program_writes_the_report_folder_the_cli_writes() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_c_abi_carries_the_clis_sensitivities() {
+    let lib = build_shared_library();
+    let dir = std::env::temp_dir().join(format!("coax-bemt-capi-sens-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let exe = dir.join("trim_sensitivities");
+    compile_c("tests/c/trim_sensitivities.c", &lib, &exe, &[]);
+    let run = Command::new(&exe).args(["0.014", "0.25"]).output().unwrap();
+    assert!(
+        run.status.success(),
+        "C program: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let cli = Command::new(env!("CARGO_BIN_EXE_coax-bemt"))
+        .args([
+            "trim",
+            "ramasamy",
+            "--ct",
+            "0.014",
+            "--z-over-d",
+            "0.25",
+            "--json",
+            "--sensitivities",
+        ])
+        .output()
+        .unwrap();
+    assert!(cli.status.success());
+    let cli: serde_json::Value = serde_json::from_slice(&cli.stdout).unwrap();
+    let from_c: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let (mut a, mut b) = (BTreeMap::new(), BTreeMap::new());
+    numbers(&cli["sensitivities"], "", &mut a);
+    numbers(&from_c["sensitivities"], "", &mut b);
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
+    assert!(
+        a.contains_key(".upper.cp.lower.twist_deg"),
+        "per-rotor parameters"
+    );
+    assert!(a.len() > 400, "{} numbers", a.len());
+    for (k, x) in &a {
+        assert!(close(*x, b[k]), "{k}: CLI {x} vs C {}", b[k]);
+    }
+    assert_eq!(cli["non_differentiable"], from_c["non_differentiable"]);
+    let _ = std::fs::remove_dir_all(Path::new(&dir));
+}

@@ -337,21 +337,35 @@ fn trim_sensitivities_name_every_output_and_parameter() {
     let s = &v["sensitivities"];
     for o in [
         "cp",
-        "ct_upper",
-        "ct_lower",
+        "ct",
+        "upper.ct",
+        "lower.ct",
+        "upper.cp",
+        "lower.fm",
         "theta_upper_deg",
         "theta_lower_deg",
         "fm_coax_eq23",
+        "fm_coax_eq24",
+        "kappa_sep",
+        "kappa_upper",
+        "ku",
     ] {
         for p in [
             "z_over_d",
             "ct_required",
+            "climb_ratio",
             "a",
             "b",
             "kt",
-            "chord_scale",
-            "twist_deg",
-            "root_cutout",
+            "upper.chord_scale",
+            "upper.taper",
+            "upper.twist_deg",
+            "upper.root_cutout",
+            "lower.chord_scale",
+            "lower.taper",
+            "lower.twist_deg",
+            "lower.root_cutout",
+            "lower.tip_radius",
             "lift_slope",
             "cd0",
             "cd1",
@@ -360,8 +374,9 @@ fn trim_sensitivities_name_every_output_and_parameter() {
             assert!(s[o][p].is_number(), "{o}/{p}");
         }
     }
+    assert_eq!(v["non_differentiable"], serde_json::json!([]));
     // d(C_Tu + C_Tl)/dC_T,req = 1 exactly (the thrust trim equation).
-    let sum = s["ct_upper"]["ct_required"].as_f64().unwrap() + s["ct_lower"]["ct_required"].as_f64().unwrap();
+    let sum = s["upper.ct"]["ct_required"].as_f64().unwrap() + s["lower.ct"]["ct_required"].as_f64().unwrap();
     assert!((sum - 1.0).abs() < 1e-9, "{sum}");
     assert!(v.get("sensitivities").is_some());
     let plain = json(&run(&["trim", "ramasamy", "--json"]));

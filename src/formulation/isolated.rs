@@ -160,6 +160,22 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
         step.iter().all(|v| v.is_finite()).then_some(())
     }
 
+    /// The tangent solves of the implicit function theorem at `x`: each
+    /// right-hand side g (∂R/∂p along one parameter direction) replaced by
+    /// −J⁻¹ g by the bordered step. An error when a pivot vanishes.
+    pub fn tangent_solves(&mut self, x: &[T], rhs: &mut [Vec<T>]) -> Result<(), ResidualFailure> {
+        let mut f = vec![T::zero(); x.len()];
+        self.assemble(x, &mut f, true)?;
+        let mut y = vec![T::zero(); x.len()];
+        for g in rhs.iter_mut() {
+            self.bordered_step(g, &mut y).ok_or_else(|| ResidualFailure {
+                reason: "the isolated rotor's Jacobian is singular at the trimmed point".into(),
+            })?;
+            g.copy_from_slice(&y);
+        }
+        Ok(())
+    }
+
     /// The rotor's stations at `x` as the isolated solve leaves them.
     pub fn state(&mut self, x: &[T]) -> Result<RotorInflow<T>, ResidualFailure> {
         // The solver's last evaluation is usually at `x` already.

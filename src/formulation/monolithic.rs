@@ -480,6 +480,142 @@ where
         lin.corner = [[du[0], dl[0]], [du[1], dl[1]]];
     }
 
+    /// The tangent solves of the implicit function theorem at `x`: each
+    /// right-hand side g (∂R/∂p along one parameter direction) is replaced
+    /// by −J⁻¹ g, with J = ∂R/∂x at `x` (the linearization Newton steps
+    /// with). The structured factors are formed once and reused for every
+    /// right-hand side, each solve refined once and accepted only when
+    /// J·y + g is at rounding level; otherwise the dense Jacobian is
+    /// inverted (once) and used instead. An error when J is singular.
+    pub fn tangent_solves(&mut self, x: &[T], rhs: &mut [Vec<T>]) -> Result<(), ResidualFailure> {
+        let n = x.len();
+        let mut f = vec![T::zero(); n];
+        self.residual(x, &mut f)?;
+        self.linearize(x);
+        self.factored_at_norm = None;
+        let (mut y, mut correction, mut check) = (vec![T::zero(); n], vec![T::zero(); n], vec![T::zero(); n]);
+        let mut factored: Option<bool> = None;
+        let mut dense: Option<Vec<T>> = None;
+        for g in rhs.iter_mut() {
+            let structured = match factored {
+                None => {
+                    let ok = self.lin.step(g, &mut y);
+                    factored = Some(ok);
+                    ok
+                }
+                Some(true) => self.lin.chord_step(g, &mut y),
+                Some(false) => false,
+            } && self.lin.solves(&y, g);
+            if structured {
+                // One step of refinement: y += −J⁻¹ (J y + g).
+                self.lin.apply(&y, &mut check);
+                check.iter_mut().zip(g.iter()).for_each(|(c, gi)| *c += *gi);
+                if self.lin.chord_step(&check, &mut correction) {
+                    y.iter_mut().zip(&correction).for_each(|(yi, ci)| *yi += *ci);
+                }
+                g.copy_from_slice(&y);
+                continue;
+            }
+            if dense.is_none() {
+                let mut jac = vec![T::zero(); n * n];
+                self.lin.expand(&mut jac);
+                if !crate::trim::invert_in_place(n, &mut jac) {
+                    return Err(ResidualFailure {
+                        reason: "the monolithic Jacobian is singular at the trimmed point".into(),
+                    });
+                }
+                dense = Some(jac);
+            }
+            let inv = dense.as_deref().unwrap_or_default();
+            for (i, yi) in y.iter_mut().enumerate() {
+                *yi = -inv[i * n..(i + 1) * n]
+                    .iter()
+                    .zip(g.iter())
+                    .fold(T::zero(), |a, (m, v)| a + *m * *v);
+            }
+            g.copy_from_slice(&y);
+        }
+        Ok(())
+    }
+
+    /// Where the residual at the point last evaluated is not differentiable
+    /// or nearly so, in words: a station whose momentum radicand S = E + T/F
+    /// is within `tolerance` λ² of zero (its root appears or vanishes
+    /// there; ∂R/∂S is unbounded at S = 0⁺), and a lower station within
+    /// `tolerance` (in r) of the upper wake's edge r = K_u r_tip (where its
+    /// coefficients jump). Empty when there is none.
+    pub fn kinks(&self, tolerance: T) -> Vec<String> {
+        let mut found = Vec::new();
+        let (nu, _) = self.sizes();
+        let lambda = &self.assembled_at;
+        let near_root = |at_radicand: T, inflow: T| at_radicand.abs() <= tolerance * inflow * inflow;
+        for (i, at) in self.upper_at.iter().enumerate() {
+            if lambda.len() > i && near_root(at.residual.radicand, lambda[i]) {
+                found.push(format!(
+                    "upper station {i}: momentum root at its limit (radicand {:e})",
+                    at.residual.radicand.to_f64()
+                ));
+            }
+        }
+        let edge = self
+            .contraction_at
+            .map(|k| k.value * self.rotor.upper.geometry().tip_radius());
+        let gl = self.rotor.lower.grid();
+        for (j, at) in self.lower_at.iter().enumerate() {
+            if lambda.len() > nu + j && near_root(at.residual.radicand, lambda[nu + j]) {
+                found.push(format!(
+                    "lower station {j}: momentum root at its limit (radicand {:e})",
+                    at.residual.radicand.to_f64()
+                ));
+            }
+            if let Some(e) = edge
+                && (gl.r[j] - e).abs() <= tolerance
+            {
+                found.push(format!(
+                    "lower station {j} (r = {}) on the upper wake's edge K_u r_tip = {}",
+                    gl.r[j].to_f64(),
+                    e.to_f64()
+                ));
+            }
+        }
+        found
+    }
+
+    /// The samples of the other rotor, at the point last evaluated, that
+    /// lie within `tolerance` (in interpolation weight) of a station of
+    /// that rotor, where the linear interpolation between its stations has
+    /// a kink: the sampling station in words and the weight t (near 0 or
+    /// 1). In dual numbers, t's dual part says whether a parameter moves
+    /// the sample across the station.
+    pub fn samples_near_stations(&self, tolerance: T) -> Vec<(String, T)> {
+        let near = |t: T| t.abs() <= tolerance || (T::one() - t).abs() <= tolerance;
+        let upper = self.upper_at.iter().enumerate().filter_map(|(i, at)| {
+            let w = &at.sample.weights;
+            near(w.t).then(|| {
+                (
+                    format!(
+                        "upper station {i} samples the lower rotor at its station {}",
+                        if w.t.abs() <= tolerance { w.j0 } else { w.j1 }
+                    ),
+                    w.t,
+                )
+            })
+        });
+        let lower = self.lower_at.iter().enumerate().filter_map(|(j, at)| {
+            let w = &at.sample.weights;
+            (at.sample.input.inside_upper_wake && near(w.t)).then(|| {
+                (
+                    format!(
+                        "lower station {j} samples the upper rotor at its station {}",
+                        if w.t.abs() <= tolerance { w.j0 } else { w.j1 }
+                    ),
+                    w.t,
+                )
+            })
+        });
+        upper.chain(lower).collect()
+    }
+
     /// The coupling state at `x` (inflow, tip loss, loading, α, roots and
     /// the integrated coefficients of both rotors, and K_u), as the
     /// coupling iteration would leave it at its fixed point.

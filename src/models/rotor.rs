@@ -115,6 +115,38 @@ impl<T: Real, P, L> RotorModel<T, P, L> {
         self.solidity
     }
 
+    /// The same rotor over another geometry with as many stations (in
+    /// another number type, say), each section polar mapped by `polar`
+    /// and the tip-loss model `tip_loss`: every station keeps its section.
+    /// An error when the station counts differ.
+    pub fn mapped<U: Real, Q, M>(
+        &self,
+        geometry: RotorGeometry<U>,
+        polar: impl Fn(&P) -> Q,
+        tip_loss: M,
+    ) -> Result<RotorModel<U, Q, M>, InputError> {
+        let grid = geometry.grid();
+        if grid.len() != self.grid.len() {
+            return Err(InputError::new(
+                "stations",
+                format!(
+                    "the mapped rotor has {} stations, not {}",
+                    grid.len(),
+                    self.grid.len()
+                ),
+            ));
+        }
+        let solidity = geometry.thrust_weighted_solidity();
+        Ok(RotorModel {
+            geometry,
+            grid,
+            solidity,
+            polars: self.polars.iter().map(polar).collect(),
+            station_polar: self.station_polar.clone(),
+            tip_loss,
+        })
+    }
+
     /// The same rotor with another blade count.
     pub fn with_blades(&self, blades: usize) -> Result<Self, InputError>
     where

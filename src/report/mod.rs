@@ -146,6 +146,10 @@ pub struct TrimJson {
     /// With `trim --sensitivities`: output → parameter → derivative.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub sensitivities: Option<std::collections::BTreeMap<String, std::collections::BTreeMap<String, f64>>>,
+    /// With `trim --sensitivities`: why the point is not differentiable
+    /// (empty when it is; the sensitivities are then one-sided).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub non_differentiable: Option<Vec<String>>,
 }
 
 impl TrimJson {
@@ -180,6 +184,7 @@ impl TrimJson {
                 lower: (&s.lower_sections).into(),
             }),
             sensitivities: None,
+            non_differentiable: None,
         }
     }
 }

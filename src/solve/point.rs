@@ -308,7 +308,10 @@ where
         Ok((Self::trimmed(ct_required, solution, reference, trim), state))
     }
 
-    pub(super) fn solution(
+    /// The solution a coupling state at `collectives` stands for: each
+    /// rotor's performance, K_u and K_l, the thrust ratio and the coaxial
+    /// FMs (eqs. 23-24), and the distributions.
+    pub fn solution(
         &self,
         z_over_d: T,
         climb: T,

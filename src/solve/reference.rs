@@ -62,7 +62,7 @@ where
 
     /// Loss and interference factors (SPEC §10, eqs. 26-27); eq. 25's
     /// single-rotor factor κ cancels in eq. 26 and is not formed.
-    pub(super) fn loss_factors(
+    pub fn loss_factors(
         ct_required: T,
         sol: &CoaxialSolution<T>,
         reference: &ReferenceRotors<T>,

@@ -1,0 +1,419 @@
+//! Exact sensitivities of a trimmed point (feature `derivatives`), by the
+//! implicit function theorem on the monolithic system.
+//!
+//! A trimmed point is a root x* of the monolithic residual R(x, p) = 0
+//! (every station inflow of both rotors and the two collectives;
+//! [`crate::formulation::monolithic`]). Along a parameter p,
+//!
+//! ```text
+//! dx*/dp = −(∂R/∂x)⁻¹ ∂R/∂p,      dY/dp = ∂Y/∂p + ∂Y/∂x · dx*/dp
+//! ```
+//!
+//! for every output Y. ∂R/∂x is the Jacobian the Newton solve factors (its
+//! structured factors, formed once for all parameters); ∂R/∂p is the
+//! residual evaluated at x* in dual numbers with p seeded (one evaluation a
+//! parameter); and dY/dp is the dual part of the outputs evaluated in dual
+//! numbers at x* + ε dx*/dp with p seeded (one more). The loss factors
+//! (eqs. 26-27) need the isolated reference rotors: they are differentiated
+//! the same way on their own bordered system.
+//!
+//! The model in dual numbers is the case's own ([`models`]): every
+//! coupling, wake, tip-loss and polar model the Newton solve runs is
+//! covered, a coupling model added later through its station partials.
+//! Where the residual is not differentiable at the point (a station's
+//! momentum root at its limit, a lower station on the upper wake's edge),
+//! [`Sensitivities::non_differentiable`] says so; the numbers are then
+//! one-sided.
+
+mod models;
+mod parameters;
+#[cfg(test)]
+mod tests;
+
+pub use parameters::{DesignPoint, Geometry, Parameter, Which};
+
+use crate::case::{Case, CaseFile, TrimMode};
+use crate::error::{InputError, SolveError};
+use crate::formulation::TrimTarget;
+use crate::formulation::isolated::IsolatedSystem;
+use crate::formulation::monolithic::MonolithicResidual;
+use crate::formulation::nested::CouplingReport;
+use crate::solve::{CoaxialSolution, CoaxialTrim, LossFactors, ReferenceRotors};
+use crate::traits::{Real, Residual, ResidualFailure, TrimSolver};
+use crate::trim::Newton;
+use models::{DualPair, dual_pair, seed};
+use num_dual::Dual64;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// The outputs differentiated: every scalar of the trim JSON that depends
+/// on the parameters. `ct` and `cp` are the pair's totals; `upper.*` and
+/// `lower.*` each rotor's.
+pub const OUTPUTS: [&str; 25] = [
+    "theta_upper_deg",
+    "theta_lower_deg",
+    "ku",
+    "kl",
+    "thrust_ratio",
+    "ct",
+    "cp",
+    "fm_coax_eq23",
+    "fm_coax_eq24",
+    "kappa_sep",
+    "kappa_int",
+    "kappa_upper",
+    "kappa_lower",
+    "induced_power_ratio_upper",
+    "induced_power_ratio_lower",
+    "upper.ct",
+    "upper.cp",
+    "upper.cp_induced",
+    "upper.cp_profile",
+    "upper.fm",
+    "lower.ct",
+    "lower.cp",
+    "lower.cp_induced",
+    "lower.cp_profile",
+    "lower.fm",
+];
+
+/// The outputs of [`OUTPUTS`] of a solution and its loss factors, in any
+/// number type (`None` where the output is undefined).
+fn outputs<T: Real>(sol: &CoaxialSolution<T>, losses: &LossFactors<T>) -> [Option<T>; 25] {
+    let (u, l) = (&sol.upper, &sol.lower);
+    [
+        Some(u.collective_deg),
+        Some(l.collective_deg),
+        Some(sol.ku),
+        Some(sol.kl),
+        sol.thrust_ratio,
+        Some(u.ct + l.ct),
+        Some(u.cp + l.cp),
+        sol.fm_coax_eq23,
+        sol.fm_coax_eq24,
+        losses.kappa_sep,
+        losses.kappa_int,
+        losses.kappa_upper,
+        losses.kappa_lower,
+        losses.induced_power_ratio_upper,
+        losses.induced_power_ratio_lower,
+        Some(u.ct),
+        Some(u.cp),
+        Some(u.cp_induced),
+        Some(u.cp_profile),
+        u.fm,
+        Some(l.ct),
+        Some(l.cp),
+        Some(l.cp_induced),
+        Some(l.cp_profile),
+        l.fm,
+    ]
+}
+
+/// The values of [`OUTPUTS`] at a trimmed point (NaN where undefined), in
+/// the order of the rows of [`Sensitivities`].
+pub fn output_values(trim: &CoaxialTrim<f64>) -> Vec<f64> {
+    outputs(&trim.solution, &trim.losses)
+        .iter()
+        .map(|v| v.unwrap_or(f64::NAN))
+        .collect()
+}
+
+/// d(output)/d(parameter) for each output (rows, in [`OUTPUTS`] order) and
+/// parameter (columns), at one trimmed point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sensitivities {
+    /// Parameters, in column order.
+    pub parameters: Vec<Parameter>,
+    /// `rows[o][k]` = d output o / d parameter k (NaN where output o is
+    /// undefined, e.g. an FM at C_P ≤ 0).
+    pub rows: Vec<Vec<f64>>,
+    /// Why the point is not differentiable (empty when it is): the numbers
+    /// are then one-sided derivatives, on the branch the point is on.
+    pub non_differentiable: Vec<String>,
+}
+
+impl Sensitivities {
+    /// As nested maps, output → parameter → derivative (the JSON form;
+    /// undefined outputs left out).
+    pub fn by_name(&self) -> BTreeMap<String, BTreeMap<String, f64>> {
+        OUTPUTS
+            .iter()
+            .zip(&self.rows)
+            .filter(|(_, row)| row.iter().all(|v| v.is_finite()))
+            .map(|(o, row)| {
+                (
+                    o.to_string(),
+                    self.parameters
+                        .iter()
+                        .zip(row)
+                        .map(|(p, v)| (p.name(), *v))
+                        .collect(),
+                )
+            })
+            .collect()
+    }
+
+    /// d `output` / d `parameter`.
+    pub fn get(&self, output: &str, parameter: Parameter) -> Option<f64> {
+        let o = OUTPUTS.iter().position(|n| *n == output)?;
+        let k = self.parameters.iter().position(|p| *p == parameter)?;
+        self.rows.get(o)?.get(k).copied().filter(|v| v.is_finite())
+    }
+}
+
+/// A stations'-residual failure at the trimmed point, as a solve error.
+fn failure(e: ResidualFailure) -> SolveError {
+    SolveError::NonFinite {
+        what: e.reason,
+        sweeps: 0,
+    }
+}
+
+/// How far from a kink (relative, see [`MonolithicResidual::kinks`]) a
+/// point counts as not differentiable.
+const KINK_TOLERANCE: f64 = 1e-9;
+
+/// Sensitivities of the case's point at `ct` and `z_over_d` (trimmed in the
+/// case's trim mode) with respect to `parameters` ([`Parameter::applicable`]
+/// lists those that apply).
+pub fn trimmed_point(
+    file: &CaseFile,
+    ct: f64,
+    z_over_d: f64,
+    parameters: &[Parameter],
+) -> Result<Sensitivities, SolveError> {
+    let case = file.build().map_err(|e| InputError::new("case", e.to_string()))?;
+    let trim = case.point(ct, z_over_d)?;
+    of_trim(&case, &trim, parameters)
+}
+
+/// Newton from `x` on `problem` to its rounding floor (a few steps at most
+/// from a converged trim); an error unless it gets below 1e-10.
+fn polished<R: Residual<f64>>(
+    problem: &mut R,
+    x: &[f64],
+    newton: &Newton<f64>,
+) -> Result<Vec<f64>, SolveError> {
+    let tight = Newton {
+        tolerance: 0.0,
+        max_iterations: 6,
+        ..*newton
+    };
+    let out = tight.solve(problem, x);
+    if out.residual_norm <= 1e-10 {
+        Ok(out.x)
+    } else {
+        Err(SolveError::NonFinite {
+            what: format!(
+                "the trimmed point is not a root of the monolithic system (‖R‖ = {:e})",
+                out.residual_norm
+            ),
+            sweeps: 0,
+        })
+    }
+}
+
+/// x + ε dx.
+fn dual_vector(x: &[f64], dx: Option<&[f64]>) -> Vec<Dual64> {
+    match dx {
+        Some(d) => x.iter().zip(d).map(|(v, e)| Dual64::new(*v, *e)).collect(),
+        None => x.iter().map(|v| Dual64::from_re(*v)).collect(),
+    }
+}
+
+/// ∂R/∂p of `problem` at `x` (its dual parts).
+fn residual_tangent<R: Residual<Dual64>>(problem: &mut R, x: &[f64]) -> Result<Vec<f64>, SolveError> {
+    let mut f = vec![Dual64::from_re(0.0); x.len()];
+    problem.evaluate(&dual_vector(x, None), &mut f).map_err(failure)?;
+    Ok(f.iter().map(|v| v.eps).collect())
+}
+
+/// One isolated reference rotor of the loss factors: its f64 system's
+/// root and, per parameter, dx/dp.
+struct Reference {
+    x: Vec<f64>,
+    tangents: Vec<Vec<f64>>,
+}
+
+/// The parameter's operating point in dual numbers: C_T,req, Z/d, λ_c.
+fn dual_point(p: Parameter, ct: f64, z: f64, climb: f64) -> (Dual64, Dual64, Dual64) {
+    (
+        seed(ct, p == Parameter::CtRequired),
+        seed(z, p == Parameter::ZOverD),
+        seed(climb, p == Parameter::ClimbRatio),
+    )
+}
+
+fn dual_target(t: TrimTarget<f64>) -> TrimTarget<Dual64> {
+    match t {
+        TrimTarget::TorqueBalance => TrimTarget::TorqueBalance,
+        TrimTarget::ThrustRatio(r) => TrimTarget::ThrustRatio(Dual64::from_re(r)),
+    }
+}
+
+/// The sensitivities of an already trimmed point `trim` of `case` (from
+/// [`Case::point`] or a sweep) with respect to `parameters`.
+pub fn of_trim(
+    case: &Case,
+    trim: &CoaxialTrim<f64>,
+    parameters: &[Parameter],
+) -> Result<Sensitivities, SolveError> {
+    for p in parameters {
+        if let Some(why) = p.not_applicable(case) {
+            return Err(InputError::new(p.name(), why).into());
+        }
+    }
+    let TrimMode::Trim(target) = case.trim else {
+        return Err(InputError::new(
+            "trim.mode",
+            "sensitivities need a trimmed point (torque balance or a thrust ratio), not prescribed collectives",
+        )
+        .into());
+    };
+    let pair = &case.coaxial;
+    let sol = &trim.solution;
+    let (ct, z, climb) = (trim.ct_required, sol.z_over_d, sol.climb_ratio);
+    let newton = &case.settings.newton;
+
+    // The trimmed point as a root of the monolithic system.
+    let mut x0 = sol.upper_sections.inflow.clone();
+    x0.extend_from_slice(&sol.lower_sections.inflow);
+    x0.extend([
+        sol.upper.collective_deg.to_radians(),
+        sol.lower.collective_deg.to_radians(),
+    ]);
+    let mut problem = MonolithicResidual::trimmed(pair, target, ct, z, climb);
+    let x = polished(&mut problem, &x0, newton)?;
+
+    // The reference rotors (N_b blades at C_T,req/2, 2N_b at C_T,req).
+    let doubled = pair.upper.with_blades(2 * pair.upper.geometry().blades())?;
+    let reference_start = |inflow: &[f64], collective_deg: f64| {
+        let mut v = inflow.to_vec();
+        v.push(collective_deg.to_radians());
+        v
+    };
+    let mut half_system = IsolatedSystem::new(&pair.upper, 0.5 * ct, climb);
+    let mut double_system = IsolatedSystem::new(&doubled, ct, climb);
+    let r = &trim.reference;
+    let mut half = Reference {
+        x: polished(
+            &mut half_system,
+            &reference_start(&r.inflow_half_thrust, r.collective_half_thrust_deg),
+            newton,
+        )?,
+        tangents: Vec::new(),
+    };
+    let mut double = Reference {
+        x: polished(
+            &mut double_system,
+            &reference_start(&r.inflow_double_blades, r.collective_double_blades_deg),
+            newton,
+        )?,
+        tangents: Vec::new(),
+    };
+
+    // ∂R/∂p, one dual residual a parameter (and a reference rotor's where
+    // the parameter moves it).
+    let target_d = dual_target(target);
+    let mut pairs: Vec<DualPair> = Vec::with_capacity(parameters.len());
+    let mut tangents = Vec::with_capacity(parameters.len());
+    let mut moved = Vec::new();
+    for &p in parameters {
+        let pd = dual_pair(pair, Some(p))?;
+        let (ct_d, z_d, climb_d) = dual_point(p, ct, z, climb);
+        let mut r = MonolithicResidual::trimmed(&pd, target_d, ct_d, z_d, climb_d);
+        tangents.push(residual_tangent(&mut r, &x)?);
+        if p.moves_reference() {
+            let half_ct = ct_d * 0.5;
+            half.tangents.push(residual_tangent(
+                &mut IsolatedSystem::new(&pd.upper, half_ct, climb_d),
+                &half.x,
+            )?);
+            let doubled_d = pd.upper.with_blades(2 * pd.upper.geometry().blades())?;
+            double.tangents.push(residual_tangent(
+                &mut IsolatedSystem::new(&doubled_d, ct_d, climb_d),
+                &double.x,
+            )?);
+            moved.push(p);
+        }
+        pairs.push(pd);
+    }
+    // dx/dp = −J⁻¹ ∂R/∂p, with J factored once.
+    problem.tangent_solves(&x, &mut tangents).map_err(failure)?;
+    half_system
+        .tangent_solves(&half.x, &mut half.tangents)
+        .map_err(failure)?;
+    double_system
+        .tangent_solves(&double.x, &mut double.tangents)
+        .map_err(failure)?;
+    let mut non_differentiable = problem.kinks(KINK_TOLERANCE);
+
+    // dY/dp: the outputs in dual numbers at x + ε dx/dp.
+    let mut rows = vec![vec![0.0; parameters.len()]; OUTPUTS.len()];
+    for (k, (&p, pd)) in parameters.iter().zip(&pairs).enumerate() {
+        let (ct_d, z_d, climb_d) = dual_point(p, ct, z, climb);
+        let xk = dual_vector(&x, Some(&tangents[k]));
+        let mut r = MonolithicResidual::trimmed(pd, target_d, ct_d, z_d, climb_d);
+        let state = r.state(&xk).map_err(failure)?;
+        let collectives = r.collectives(&xk);
+        for (what, t) in r.samples_near_stations(Dual64::from_re(KINK_TOLERANCE)) {
+            if t.eps != 0.0 {
+                non_differentiable.push(format!("along {}: {what} (the interpolation's kink)", p.name()));
+            }
+        }
+        let report = CouplingReport {
+            sweeps: 0,
+            delta_ct: Dual64::from_re(0.0),
+            delta_cp: Dual64::from_re(0.0),
+        };
+        let solution = pd.solution(z_d, climb_d, collectives, &state, report);
+        let reference = dual_reference(pd, trim, p, &moved, (&half, &double), (ct_d, climb_d))?;
+        let losses = DualPair::loss_factors(ct_d, &solution, &reference);
+        for (row, v) in rows.iter_mut().zip(outputs(&solution, &losses)) {
+            row[k] = v.map(|d| d.eps).unwrap_or(f64::NAN);
+        }
+    }
+    Ok(Sensitivities {
+        parameters: parameters.to_vec(),
+        rows,
+        non_differentiable,
+    })
+}
+
+/// The reference rotors' induced powers in dual numbers along `p`
+/// (constants where `p` does not move them).
+fn dual_reference(
+    pd: &DualPair,
+    trim: &CoaxialTrim<f64>,
+    p: Parameter,
+    moved: &[Parameter],
+    (half, double): (&Reference, &Reference),
+    (ct_d, climb_d): (Dual64, Dual64),
+) -> Result<ReferenceRotors<Dual64>, SolveError> {
+    let r = &trim.reference;
+    let d = Dual64::from_re;
+    let (mut cp_half, mut cp_double) = (d(r.cp_induced_half_thrust), d(r.cp_induced_double_blades));
+    if let Some(j) = moved.iter().position(|q| *q == p) {
+        let xh = dual_vector(&half.x, Some(&half.tangents[j]));
+        cp_half = IsolatedSystem::new(&pd.upper, ct_d * 0.5, climb_d)
+            .state(&xh)
+            .map_err(failure)?
+            .cp_induced;
+        let doubled = pd.upper.with_blades(2 * pd.upper.geometry().blades())?;
+        let xd = dual_vector(&double.x, Some(&double.tangents[j]));
+        cp_double = IsolatedSystem::new(&doubled, ct_d, climb_d)
+            .state(&xd)
+            .map_err(failure)?
+            .cp_induced;
+    }
+    Ok(ReferenceRotors {
+        cp_induced_double_blades: cp_double,
+        cp_induced_half_thrust: cp_half,
+        fm_half_thrust: r.fm_half_thrust.map(d),
+        collective_half_thrust_deg: d(r.collective_half_thrust_deg),
+        inflow_half_thrust: Vec::new(),
+        collective_double_blades_deg: d(r.collective_double_blades_deg),
+        inflow_double_blades: Vec::new(),
+    })
+}

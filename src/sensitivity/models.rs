@@ -1,0 +1,454 @@
+//! A case's models in dual numbers, with one parameter direction seeded:
+//! the pair whose monolithic residual, evaluated at the trimmed unknowns,
+//! gives ∂R/∂p in its dual parts.
+//!
+//! Models with numeric constants that are parameters (the linear polar,
+//! the paper's coupling, the wake models) are rebuilt in dual numbers.
+//! Any other polar or coupling model (a tabulated polar, a coupling model
+//! added later) is *lifted*: evaluated in f64 at the real parts, its dual
+//! part the chain rule through its own exact partial derivatives (the
+//! cubic Hermite slopes of a tabulated polar; the station partials
+//! every coupling model gives the Newton solve), so that every model the
+//! monolithic Newton solve can run is differentiated without a change
+//! here. The slopes a lifted model returns carry no dual part: they enter
+//! only the Jacobian, which the sensitivities form in f64.
+
+use super::parameters::{Geometry, Parameter, Which};
+use crate::case::{CaseCoaxial, CouplingChoice, PolarChoice, TipLossChoice, WakeChoice};
+use crate::error::InputError;
+use crate::inflow::{CoplanarCoupling, IndependentCoupling, LeishmanCoupling, PaperCoupling};
+use crate::models::{
+    Chord, CoaxialRotor, LinearPolar, NoTipLoss, PrandtlTipLoss, PrandtlTipRootLoss, RotorGeometry,
+    RotorModel, RotorSpec, Twist,
+};
+use crate::traits::{
+    CoaxialCoupling, LinearLift, LowerStationInput, LowerStationPartials, Polar, StationCoefficients,
+    TipLoss, TipLossInput, UpperStationInput, UpperStationPartials, WakeContraction, WakeInput, WakeSlopes,
+    central_difference,
+};
+use crate::wake::{ConstantContraction, IdealContraction, Landgrebe};
+use num_dual::Dual64;
+
+/// `v` seeded (dual part 1) when `on`, a constant otherwise.
+pub(super) fn seed(v: f64, on: bool) -> Dual64 {
+    if on {
+        Dual64::new(v, 1.0)
+    } else {
+        Dual64::from_re(v)
+    }
+}
+
+/// f(x) with derivative f′(x) at a dual argument (the chain rule).
+fn chain(value: f64, slope: f64, x: Dual64) -> Dual64 {
+    Dual64::new(value, slope * x.eps)
+}
+
+/// A polar in dual numbers.
+#[derive(Debug, Clone)]
+pub(super) enum DualPolar {
+    /// A linear polar, its coefficients possibly seeded.
+    Linear(LinearPolar<Dual64>),
+    /// Any other polar, lifted through its slopes.
+    Lifted(PolarChoice),
+}
+
+impl Polar<Dual64> for DualPolar {
+    fn cl(&self, alpha: Dual64) -> Dual64 {
+        match self {
+            Self::Linear(p) => p.cl(alpha),
+            Self::Lifted(p) => chain(p.cl(alpha.re), p.cl_slope(alpha.re), alpha),
+        }
+    }
+    fn cd(&self, alpha: Dual64) -> Dual64 {
+        match self {
+            Self::Linear(p) => p.cd(alpha),
+            Self::Lifted(p) => chain(p.cd(alpha.re), p.cd_slope(alpha.re), alpha),
+        }
+    }
+    fn linear_lift(&self) -> Option<LinearLift<Dual64>> {
+        match self {
+            Self::Linear(p) => p.linear_lift(),
+            Self::Lifted(_) => None,
+        }
+    }
+    fn cl_slope(&self, alpha: Dual64) -> Dual64 {
+        match self {
+            Self::Linear(p) => p.cl_slope(alpha),
+            Self::Lifted(p) => Dual64::from_re(p.cl_slope(alpha.re)),
+        }
+    }
+    fn cd_slope(&self, alpha: Dual64) -> Dual64 {
+        match self {
+            Self::Linear(p) => p.cd_slope(alpha),
+            Self::Lifted(p) => Dual64::from_re(p.cd_slope(alpha.re)),
+        }
+    }
+}
+
+/// The tip-loss model in dual numbers (the built-in models are generic).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct DualTipLoss(pub(super) TipLossChoice);
+
+impl TipLoss<Dual64> for DualTipLoss {
+    fn factor(&self, input: &TipLossInput<Dual64>) -> Dual64 {
+        match self.0 {
+            TipLossChoice::Prandtl => PrandtlTipLoss.factor(input),
+            TipLossChoice::PrandtlTipRoot => PrandtlTipRootLoss.factor(input),
+            TipLossChoice::None => TipLoss::<Dual64>::factor(&NoTipLoss, input),
+        }
+    }
+    fn is_constant(&self) -> bool {
+        matches!(self.0, TipLossChoice::None)
+    }
+    fn inflow_slope(&self, input: &TipLossInput<Dual64>) -> Dual64 {
+        match self.0 {
+            TipLossChoice::Prandtl => PrandtlTipLoss.inflow_slope(input),
+            TipLossChoice::PrandtlTipRoot => PrandtlTipRootLoss.inflow_slope(input),
+            TipLossChoice::None => Dual64::from_re(0.0),
+        }
+    }
+}
+
+/// The wake model in dual numbers, its constant possibly seeded.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum DualWake {
+    Landgrebe(Landgrebe<Dual64>),
+    Ideal,
+    Constant(ConstantContraction<Dual64>),
+}
+
+impl WakeContraction<Dual64> for DualWake {
+    fn upper_to_lower_contraction(&self, input: &WakeInput<Dual64>) -> Dual64 {
+        match self {
+            Self::Landgrebe(w) => w.upper_to_lower_contraction(input),
+            Self::Ideal => IdealContraction.upper_to_lower_contraction(input),
+            Self::Constant(w) => w.upper_to_lower_contraction(input),
+        }
+    }
+    fn contraction_slopes(&self, input: &WakeInput<Dual64>) -> WakeSlopes<Dual64> {
+        match self {
+            Self::Landgrebe(w) => w.contraction_slopes(input),
+            Self::Ideal => IdealContraction.contraction_slopes(input),
+            Self::Constant(w) => w.contraction_slopes(input),
+        }
+    }
+}
+
+/// The coupling model in dual numbers: the built-in ones rebuilt (the
+/// paper's constants possibly seeded), any other lifted through its station
+/// partials.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum DualCoupling {
+    Paper(PaperCoupling<Dual64>),
+    Leishman,
+    Independent,
+    Coplanar,
+    Lifted(CouplingChoice),
+}
+
+fn re_upper(s: &UpperStationInput<Dual64>) -> UpperStationInput<f64> {
+    UpperStationInput {
+        climb: s.climb.re,
+        contraction: s.contraction.re,
+        far_wake_contraction: s.far_wake_contraction.re,
+        own_induced_previous: s.own_induced_previous.re,
+        lower_loading: s.lower_loading.re,
+        lower_inflow: s.lower_inflow.re,
+        lower_tip_loss: s.lower_tip_loss.re,
+    }
+}
+
+fn re_lower(s: &LowerStationInput<Dual64>) -> LowerStationInput<f64> {
+    LowerStationInput {
+        climb: s.climb.re,
+        contraction: s.contraction.re,
+        far_wake_contraction: s.far_wake_contraction.re,
+        inside_upper_wake: s.inside_upper_wake,
+        upper_loading: s.upper_loading.re,
+        upper_induced: s.upper_induced.re,
+        upper_tip_loss: s.upper_tip_loss.re,
+    }
+}
+
+/// Σ partial · dual part, as the dual parts of the coefficients.
+fn lifted(
+    value: StationCoefficients<f64>,
+    terms: &[(StationCoefficients<f64>, f64)],
+) -> StationCoefficients<Dual64> {
+    let sum =
+        |pick: fn(&StationCoefficients<f64>) -> f64| terms.iter().map(|(d, e)| pick(d) * e).sum::<f64>();
+    StationCoefficients {
+        prefactor: Dual64::new(value.prefactor, sum(|c| c.prefactor)),
+        offset: Dual64::new(value.offset, sum(|c| c.offset)),
+        radicand: Dual64::new(value.radicand, sum(|c| c.radicand)),
+    }
+}
+
+/// ∂(P, D, E) with respect to an input the station partials leave out
+/// (the climb ratio, K_t), by central differences, only when that input
+/// carries a dual part.
+fn difference(
+    eps: f64,
+    at: f64,
+    f: impl Fn(f64) -> StationCoefficients<f64>,
+) -> Option<(StationCoefficients<f64>, f64)> {
+    (eps != 0.0).then(|| {
+        let d = StationCoefficients {
+            prefactor: central_difference(|v| f(v).prefactor, at),
+            offset: central_difference(|v| f(v).offset, at),
+            radicand: central_difference(|v| f(v).radicand, at),
+        };
+        (d, eps)
+    })
+}
+
+fn constant_coefficients(c: StationCoefficients<f64>) -> StationCoefficients<Dual64> {
+    StationCoefficients {
+        prefactor: Dual64::from_re(c.prefactor),
+        offset: Dual64::from_re(c.offset),
+        radicand: Dual64::from_re(c.radicand),
+    }
+}
+
+fn lift_upper_partials(d: UpperStationPartials<f64>) -> UpperStationPartials<Dual64> {
+    UpperStationPartials {
+        own_induced: constant_coefficients(d.own_induced),
+        lower_loading: constant_coefficients(d.lower_loading),
+        lower_inflow: constant_coefficients(d.lower_inflow),
+        lower_tip_loss: constant_coefficients(d.lower_tip_loss),
+        contraction: constant_coefficients(d.contraction),
+    }
+}
+
+fn lift_lower_partials(d: LowerStationPartials<f64>) -> LowerStationPartials<Dual64> {
+    LowerStationPartials {
+        upper_loading: constant_coefficients(d.upper_loading),
+        upper_induced: constant_coefficients(d.upper_induced),
+        upper_tip_loss: constant_coefficients(d.upper_tip_loss),
+        contraction: constant_coefficients(d.contraction),
+    }
+}
+
+fn upper_lifted(c: &CouplingChoice, s: &UpperStationInput<Dual64>) -> StationCoefficients<Dual64> {
+    let x = re_upper(s);
+    let d = c.upper_station_partials(&x);
+    let mut terms = vec![
+        (d.own_induced, s.own_induced_previous.eps),
+        (d.lower_loading, s.lower_loading.eps),
+        (d.lower_inflow, s.lower_inflow.eps),
+        (d.lower_tip_loss, s.lower_tip_loss.eps),
+        (d.contraction, s.contraction.eps),
+    ];
+    terms.extend(difference(s.climb.eps, x.climb, |v| {
+        c.upper_station(&UpperStationInput { climb: v, ..x })
+    }));
+    terms.extend(difference(
+        s.far_wake_contraction.eps,
+        x.far_wake_contraction,
+        |v| {
+            c.upper_station(&UpperStationInput {
+                far_wake_contraction: v,
+                ..x
+            })
+        },
+    ));
+    lifted(c.upper_station(&x), &terms)
+}
+
+fn lower_lifted(c: &CouplingChoice, s: &LowerStationInput<Dual64>) -> StationCoefficients<Dual64> {
+    let x = re_lower(s);
+    let d = c.lower_station_partials(&x);
+    let mut terms = vec![
+        (d.upper_loading, s.upper_loading.eps),
+        (d.upper_induced, s.upper_induced.eps),
+        (d.upper_tip_loss, s.upper_tip_loss.eps),
+        (d.contraction, s.contraction.eps),
+    ];
+    terms.extend(difference(s.climb.eps, x.climb, |v| {
+        c.lower_station(&LowerStationInput { climb: v, ..x })
+    }));
+    terms.extend(difference(
+        s.far_wake_contraction.eps,
+        x.far_wake_contraction,
+        |v| {
+            c.lower_station(&LowerStationInput {
+                far_wake_contraction: v,
+                ..x
+            })
+        },
+    ));
+    lifted(c.lower_station(&x), &terms)
+}
+
+impl CoaxialCoupling<Dual64> for DualCoupling {
+    fn upper_station(&self, s: &UpperStationInput<Dual64>) -> StationCoefficients<Dual64> {
+        match self {
+            Self::Paper(c) => c.upper_station(s),
+            Self::Leishman => LeishmanCoupling.upper_station(s),
+            Self::Independent => IndependentCoupling.upper_station(s),
+            Self::Coplanar => CoplanarCoupling.upper_station(s),
+            Self::Lifted(c) => upper_lifted(c, s),
+        }
+    }
+    fn lower_station(&self, s: &LowerStationInput<Dual64>) -> StationCoefficients<Dual64> {
+        match self {
+            Self::Paper(c) => c.lower_station(s),
+            Self::Leishman => LeishmanCoupling.lower_station(s),
+            Self::Independent => IndependentCoupling.lower_station(s),
+            Self::Coplanar => CoplanarCoupling.lower_station(s),
+            Self::Lifted(c) => lower_lifted(c, s),
+        }
+    }
+    fn fixed_contraction(&self) -> Option<Dual64> {
+        match self {
+            Self::Coplanar => CoaxialCoupling::<Dual64>::fixed_contraction(&CoplanarCoupling),
+            Self::Lifted(c) => c.fixed_contraction().map(Dual64::from_re),
+            _ => None,
+        }
+    }
+    fn upper_station_partials(&self, s: &UpperStationInput<Dual64>) -> UpperStationPartials<Dual64> {
+        match self {
+            Self::Paper(c) => c.upper_station_partials(s),
+            Self::Leishman => LeishmanCoupling.upper_station_partials(s),
+            Self::Independent => IndependentCoupling.upper_station_partials(s),
+            Self::Coplanar => CoplanarCoupling.upper_station_partials(s),
+            Self::Lifted(c) => lift_upper_partials(c.upper_station_partials(&re_upper(s))),
+        }
+    }
+    fn lower_station_partials(&self, s: &LowerStationInput<Dual64>) -> LowerStationPartials<Dual64> {
+        match self {
+            Self::Paper(c) => c.lower_station_partials(s),
+            Self::Leishman => LeishmanCoupling.lower_station_partials(s),
+            Self::Independent => IndependentCoupling.lower_station_partials(s),
+            Self::Coplanar => CoplanarCoupling.lower_station_partials(s),
+            Self::Lifted(c) => lift_lower_partials(c.lower_station_partials(&re_lower(s))),
+        }
+    }
+}
+
+/// The pair in dual numbers.
+pub(super) type DualPair = CoaxialRotor<Dual64, DualPolar, DualTipLoss, DualWake, DualCoupling>;
+
+/// A chord distribution scaled by `scale` and, with `taper`, made linear
+/// with tip/root ratio `taper` at the same mean chord (root + tip)/2.
+fn dual_chord(c: &Chord<f64>, scale: Dual64, taper: Option<Dual64>) -> Result<Chord<Dual64>, InputError> {
+    let d = Dual64::from_re;
+    let linear = |mean: Dual64, t: Dual64| {
+        let root = mean * 2.0 / (t + 1.0);
+        Chord::Linear {
+            root: root * scale,
+            tip: root * t * scale,
+        }
+    };
+    Ok(match (c, taper) {
+        (Chord::Constant(c), None) => Chord::Constant(d(*c) * scale),
+        (Chord::Constant(c), Some(t)) => linear(d(*c), t),
+        (Chord::Linear { root, tip }, None) => Chord::Linear {
+            root: d(*root) * scale,
+            tip: d(*tip) * scale,
+        },
+        (Chord::Linear { root, tip }, Some(t)) => linear(d(0.5 * (root + tip)), t),
+        (Chord::Table { r, chord }, None) => Chord::Table {
+            r: r.iter().copied().map(d).collect(),
+            chord: chord.iter().map(|c| d(*c) * scale).collect(),
+        },
+        (Chord::Table { .. }, Some(_)) => {
+            return Err(InputError::new(
+                "taper",
+                "a taper ratio needs a constant or linear chord",
+            ));
+        }
+    })
+}
+
+/// The taper ratio tip/root of a chord distribution (1 for a constant one).
+pub(super) fn taper_of(c: &Chord<f64>) -> Option<f64> {
+    match c {
+        Chord::Constant(_) => Some(1.0),
+        Chord::Linear { root, tip } => Some(tip / root),
+        Chord::Table { .. } => None,
+    }
+}
+
+/// One rotor in dual numbers, with `p` seeded when it is one of this
+/// rotor's parameters (or a shared polar coefficient).
+fn dual_rotor(
+    rotor: &RotorModel<f64, PolarChoice, TipLossChoice>,
+    which: Which,
+    p: Option<Parameter>,
+) -> Result<RotorModel<Dual64, DualPolar, DualTipLoss>, InputError> {
+    let own = |g: Geometry| p == Some(Parameter::Rotor(which, g));
+    let s: &RotorSpec<f64> = rotor.geometry().spec();
+    let taper = own(Geometry::Taper)
+        .then(|| taper_of(&s.chord).map(|t| seed(t, true)))
+        .flatten();
+    if own(Geometry::Taper) && taper.is_none() {
+        return Err(InputError::new(
+            format!("{}.taper", which.name()),
+            "a taper ratio needs a constant or linear chord",
+        ));
+    }
+    let chord = dual_chord(&s.chord, seed(1.0, own(Geometry::ChordScale)), taper)?;
+    let twist = match &s.twist {
+        Twist::Linear(t) => Twist::Linear(seed(*t, own(Geometry::TwistDeg))),
+        Twist::Ideal => Twist::Ideal,
+        Twist::Table { r, deg } => Twist::Table {
+            r: r.iter().copied().map(Dual64::from_re).collect(),
+            deg: deg.iter().copied().map(Dual64::from_re).collect(),
+        },
+    };
+    let spec = RotorSpec {
+        blades: s.blades,
+        root_cutout: seed(s.root_cutout, own(Geometry::RootCutout)),
+        tip_radius: seed(s.tip_radius, own(Geometry::TipRadius)),
+        chord,
+        twist,
+        stations: s.stations,
+    };
+    let on = |q: Parameter| p == Some(q);
+    let polar = |pc: &PolarChoice| match pc {
+        PolarChoice::Linear(l) => DualPolar::Linear(LinearPolar {
+            lift_slope: seed(l.lift_slope, on(Parameter::LiftSlope)),
+            drag: [
+                seed(l.drag[0], on(Parameter::Cd0)),
+                seed(l.drag[1], on(Parameter::Cd1)),
+                seed(l.drag[2], on(Parameter::Cd2)),
+            ],
+        }),
+        other => DualPolar::Lifted(other.clone()),
+    };
+    rotor.mapped(RotorGeometry::new(spec)?, polar, DualTipLoss(rotor.tip_loss))
+}
+
+/// The case's pair in dual numbers with parameter `p` seeded (or none).
+pub(super) fn dual_pair(pair: &CaseCoaxial, p: Option<Parameter>) -> Result<DualPair, InputError> {
+    let on = |q: Parameter| p == Some(q);
+    let wake = match pair.wake {
+        WakeChoice::Landgrebe(w) => DualWake::Landgrebe(Landgrebe {
+            asymptotic_radius: Dual64::from_re(w.asymptotic_radius),
+        }),
+        WakeChoice::Ideal => DualWake::Ideal,
+        WakeChoice::Constant(w) => {
+            DualWake::Constant(ConstantContraction(seed(w.0, on(Parameter::WakeConstant))))
+        }
+    };
+    let coupling = match pair.coupling {
+        CouplingChoice::Paper(c) => DualCoupling::Paper(PaperCoupling {
+            lower_on_upper: seed(c.lower_on_upper, on(Parameter::A)),
+            upper_on_lower: seed(c.upper_on_lower, on(Parameter::B)),
+            upper_prefactor: c.upper_prefactor,
+        }),
+        CouplingChoice::Leishman => DualCoupling::Leishman,
+        CouplingChoice::Independent => DualCoupling::Independent,
+        CouplingChoice::Coplanar => DualCoupling::Coplanar,
+        #[allow(unreachable_patterns)] // a coupling model added later is lifted
+        other => DualCoupling::Lifted(other),
+    };
+    CoaxialRotor::new(
+        dual_rotor(&pair.upper, Which::Upper, p)?,
+        dual_rotor(&pair.lower, Which::Lower, p)?,
+        wake,
+        coupling,
+        seed(pair.far_wake_contraction(), on(Parameter::Kt)),
+    )
+}
