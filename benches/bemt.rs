@@ -156,6 +156,23 @@ fn coax_sweep_parallel(c: &mut Criterion) {
     g.finish();
 }
 
+/// All sensitivities of one trimmed point of the built-in Ramasamy case
+/// (50 stations; every parameter that applies: 19) by the implicit function
+/// theorem, against the case's own trim of that point (the same models
+/// through the case's run-time choices) in the same run.
+fn trim_sensitivities_ramasamy_50(c: &mut Criterion) {
+    use coax_bemt::sensitivity::{Parameter, of_trim};
+    let case = coax_bemt::case::builtin("ramasamy").unwrap().build().unwrap();
+    let params = Parameter::applicable(&case);
+    let trim = case.point(0.014, 0.25).unwrap();
+    c.bench_function("trim_sensitivities_ramasamy_50", |b| {
+        b.iter(|| of_trim(&case, black_box(&trim), &params).unwrap().rows.len())
+    });
+    c.bench_function("case_trim_ramasamy_50", |b| {
+        b.iter(|| case.point(black_box(0.014), 0.25).unwrap().solution.upper.ct)
+    });
+}
+
 fn scaling_stations(c: &mut Criterion) {
     let s = SolverSettings::default();
     let mut g = c.benchmark_group("scaling_stations");
@@ -182,6 +199,7 @@ criterion_group!(
     coax_sweep_ramasamy_50x50,
     coax_sweep_parallel,
     scaling_stations,
-    coax_newton
+    coax_newton,
+    trim_sensitivities_ramasamy_50
 );
 criterion_main!(benches);

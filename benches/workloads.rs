@@ -67,6 +67,19 @@ fn main() {
                 sink += pair.sweep(black_box(0.014), 0.0, &z, s).unwrap().points.len() as f64;
             }
         }
+        "trim_sensitivities_ramasamy_50" | "case_trim_ramasamy_50" => {
+            use coax_bemt::sensitivity::{Parameter, of_trim};
+            let case = coax_bemt::case::builtin("ramasamy").unwrap().build().unwrap();
+            let params = Parameter::applicable(&case);
+            let trim = case.point(0.014, 0.25).unwrap();
+            for _ in 0..count {
+                sink += if name.starts_with("trim_sens") {
+                    of_trim(&case, black_box(&trim), &params).unwrap().rows.len() as f64
+                } else {
+                    case.point(black_box(0.014), 0.25).unwrap().solution.upper.ct
+                };
+            }
+        }
         _ => {
             eprintln!("unknown workload {name}");
             std::process::exit(2);

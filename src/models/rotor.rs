@@ -147,6 +147,22 @@ impl<T: Real, P, L> RotorModel<T, P, L> {
         })
     }
 
+    /// The same rotor with each section polar mapped by `polar` (geometry,
+    /// grid and tip loss kept).
+    pub fn with_polars<Q>(&self, polar: impl Fn(&P) -> Q) -> RotorModel<T, Q, L>
+    where
+        L: Clone,
+    {
+        RotorModel {
+            geometry: self.geometry.clone(),
+            grid: self.grid.clone(),
+            solidity: self.solidity,
+            polars: self.polars.iter().map(polar).collect(),
+            station_polar: self.station_polar.clone(),
+            tip_loss: self.tip_loss.clone(),
+        }
+    }
+
     /// The same rotor with another blade count.
     pub fn with_blades(&self, blades: usize) -> Result<Self, InputError>
     where

@@ -41,7 +41,7 @@ use crate::formulation::nested::CouplingReport;
 use crate::solve::{CoaxialSolution, CoaxialTrim, LossFactors, ReferenceRotors};
 use crate::traits::{Real, Residual, ResidualFailure, TrimSolver};
 use crate::trim::Newton;
-use models::{DualPair, dual_pair, seed};
+use models::{DualPair, DualRotor, dual_pair, dual_pair_along, seed};
 use num_dual::Dual64;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -318,9 +318,10 @@ pub fn of_trim(
     let target_d = dual_target(target);
     let mut pairs: Vec<DualPair> = Vec::with_capacity(parameters.len());
     let mut tangents = Vec::with_capacity(parameters.len());
-    let mut moved = Vec::new();
+    let mut moved: Vec<(Parameter, DualRotor)> = Vec::new();
+    let base = dual_pair(pair, None)?;
     for &p in parameters {
-        let pd = dual_pair(pair, Some(p))?;
+        let pd = dual_pair_along(pair, &base, p)?;
         let (ct_d, z_d, climb_d) = dual_point(p, ct, z, climb);
         let mut r = MonolithicResidual::trimmed(&pd, target_d, ct_d, z_d, climb_d);
         tangents.push(residual_tangent(&mut r, &x)?);
@@ -335,7 +336,7 @@ pub fn of_trim(
                 &mut IsolatedSystem::new(&doubled_d, ct_d, climb_d),
                 &double.x,
             )?);
-            moved.push(p);
+            moved.push((p, doubled_d));
         }
         pairs.push(pd);
     }
@@ -387,22 +388,21 @@ fn dual_reference(
     pd: &DualPair,
     trim: &CoaxialTrim<f64>,
     p: Parameter,
-    moved: &[Parameter],
+    moved: &[(Parameter, DualRotor)],
     (half, double): (&Reference, &Reference),
     (ct_d, climb_d): (Dual64, Dual64),
 ) -> Result<ReferenceRotors<Dual64>, SolveError> {
     let r = &trim.reference;
     let d = Dual64::from_re;
     let (mut cp_half, mut cp_double) = (d(r.cp_induced_half_thrust), d(r.cp_induced_double_blades));
-    if let Some(j) = moved.iter().position(|q| *q == p) {
+    if let Some(j) = moved.iter().position(|(q, _)| *q == p) {
         let xh = dual_vector(&half.x, Some(&half.tangents[j]));
         cp_half = IsolatedSystem::new(&pd.upper, ct_d * 0.5, climb_d)
             .state(&xh)
             .map_err(failure)?
             .cp_induced;
-        let doubled = pd.upper.with_blades(2 * pd.upper.geometry().blades())?;
         let xd = dual_vector(&double.x, Some(&double.tangents[j]));
-        cp_double = IsolatedSystem::new(&doubled, ct_d, climb_d)
+        cp_double = IsolatedSystem::new(&moved[j].1, ct_d, climb_d)
             .state(&xd)
             .map_err(failure)?
             .cp_induced;

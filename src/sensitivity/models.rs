@@ -326,6 +326,9 @@ impl CoaxialCoupling<Dual64> for DualCoupling {
     }
 }
 
+/// One rotor in dual numbers.
+pub(super) type DualRotor = RotorModel<Dual64, DualPolar, DualTipLoss>;
+
 /// The pair in dual numbers.
 pub(super) type DualPair = CoaxialRotor<Dual64, DualPolar, DualTipLoss, DualWake, DualCoupling>;
 
@@ -422,17 +425,74 @@ fn dual_rotor(
 
 /// The case's pair in dual numbers with parameter `p` seeded (or none).
 pub(super) fn dual_pair(pair: &CaseCoaxial, p: Option<Parameter>) -> Result<DualPair, InputError> {
-    let on = |q: Parameter| p == Some(q);
-    let wake = match pair.wake {
+    CoaxialRotor::new(
+        dual_rotor(&pair.upper, Which::Upper, p)?,
+        dual_rotor(&pair.lower, Which::Lower, p)?,
+        dual_wake(pair, p),
+        dual_coupling(pair, p),
+        seed(pair.far_wake_contraction(), p == Some(Parameter::Kt)),
+    )
+}
+
+/// [`dual_pair`] along `p`, from the unseeded pair `base`: only what `p`
+/// seeds is built again (a rotor's geometry and grid only for its own
+/// geometry parameters).
+pub(super) fn dual_pair_along(
+    pair: &CaseCoaxial,
+    base: &DualPair,
+    p: Parameter,
+) -> Result<DualPair, InputError> {
+    let reseeded = |r: &RotorModel<Dual64, DualPolar, DualTipLoss>| {
+        r.with_polars(|pc| match pc {
+            DualPolar::Linear(l) => DualPolar::Linear(LinearPolar {
+                lift_slope: seed(l.lift_slope.re, p == Parameter::LiftSlope),
+                drag: [
+                    seed(l.drag[0].re, p == Parameter::Cd0),
+                    seed(l.drag[1].re, p == Parameter::Cd1),
+                    seed(l.drag[2].re, p == Parameter::Cd2),
+                ],
+            }),
+            other => other.clone(),
+        })
+    };
+    let (upper, lower) = match p {
+        Parameter::Rotor(Which::Upper, _) => (
+            dual_rotor(&pair.upper, Which::Upper, Some(p))?,
+            base.lower.clone(),
+        ),
+        Parameter::Rotor(Which::Lower, _) => (
+            base.upper.clone(),
+            dual_rotor(&pair.lower, Which::Lower, Some(p))?,
+        ),
+        Parameter::LiftSlope | Parameter::Cd0 | Parameter::Cd1 | Parameter::Cd2 => {
+            (reseeded(&base.upper), reseeded(&base.lower))
+        }
+        _ => (base.upper.clone(), base.lower.clone()),
+    };
+    CoaxialRotor::new(
+        upper,
+        lower,
+        dual_wake(pair, Some(p)),
+        dual_coupling(pair, Some(p)),
+        seed(pair.far_wake_contraction(), p == Parameter::Kt),
+    )
+}
+
+fn dual_wake(pair: &CaseCoaxial, p: Option<Parameter>) -> DualWake {
+    match pair.wake {
         WakeChoice::Landgrebe(w) => DualWake::Landgrebe(Landgrebe {
             asymptotic_radius: Dual64::from_re(w.asymptotic_radius),
         }),
         WakeChoice::Ideal => DualWake::Ideal,
         WakeChoice::Constant(w) => {
-            DualWake::Constant(ConstantContraction(seed(w.0, on(Parameter::WakeConstant))))
+            DualWake::Constant(ConstantContraction(seed(w.0, p == Some(Parameter::WakeConstant))))
         }
-    };
-    let coupling = match pair.coupling {
+    }
+}
+
+fn dual_coupling(pair: &CaseCoaxial, p: Option<Parameter>) -> DualCoupling {
+    let on = |q: Parameter| p == Some(q);
+    match pair.coupling {
         CouplingChoice::Paper(c) => DualCoupling::Paper(PaperCoupling {
             lower_on_upper: seed(c.lower_on_upper, on(Parameter::A)),
             upper_on_lower: seed(c.upper_on_lower, on(Parameter::B)),
@@ -443,12 +503,5 @@ pub(super) fn dual_pair(pair: &CaseCoaxial, p: Option<Parameter>) -> Result<Dual
         CouplingChoice::Coplanar => DualCoupling::Coplanar,
         #[allow(unreachable_patterns)] // a coupling model added later is lifted
         other => DualCoupling::Lifted(other),
-    };
-    CoaxialRotor::new(
-        dual_rotor(&pair.upper, Which::Upper, p)?,
-        dual_rotor(&pair.lower, Which::Lower, p)?,
-        wake,
-        coupling,
-        seed(pair.far_wake_contraction(), on(Parameter::Kt)),
-    )
+    }
 }
