@@ -107,6 +107,13 @@ impl TipLoss<Dual64> for DualTipLoss {
             TipLossChoice::None => Dual64::from_re(0.0),
         }
     }
+    fn factor_and_slope(&self, input: &TipLossInput<Dual64>) -> (Dual64, Dual64) {
+        match self.0 {
+            TipLossChoice::Prandtl => PrandtlTipLoss.factor_and_slope(input),
+            TipLossChoice::PrandtlTipRoot => PrandtlTipRootLoss.factor_and_slope(input),
+            TipLossChoice::None => (Dual64::from_re(1.0), Dual64::from_re(0.0)),
+        }
+    }
 }
 
 /// The wake model in dual numbers, its constant possibly seeded.
