@@ -9,6 +9,9 @@ venv="$repo/target/pyenv"
 rm -rf "$venv"
 python3 -m venv "$venv"
 "$venv/bin/pip" install --quiet --disable-pip-version-check "maturin>=1.5,<2" numpy pytest
+# The optional extras' tests (issue 17): OpenMDAO, and pandas with Dask for
+# the studies.
+"$venv/bin/pip" install --quiet --disable-pip-version-check openmdao pandas "dask[distributed]"
 # Share the repository's target folder so the library's dependencies are
 # compiled once.
 PATH="$venv/bin:$PATH" CARGO_TARGET_DIR="$repo/target" "$venv/bin/pip" install --quiet --disable-pip-version-check \

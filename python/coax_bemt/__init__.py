@@ -107,9 +107,15 @@ class Case:
     def name(self) -> str:
         return self._file.get("name", "case")
 
-    def trim(self, ct: Optional[float] = None, z_over_d: Optional[float] = None) -> dict:
+    def trim(self, ct: Optional[float] = None, z_over_d: Optional[float] = None, sensitivities=None) -> dict:
         """One point, trimmed in the case's trim mode (defaults: the case's
-        first C_T and Z/d)."""
+        first C_T and Z/d). With `sensitivities` (parameter names, or
+        "all"), also their exact derivatives (`coax_bemt.derivatives`)."""
+        if sensitivities is not None:
+            from .derivatives import trim_with_sensitivities
+
+            names = None if isinstance(sensitivities, str) and sensitivities == "all" else sensitivities
+            return trim_with_sensitivities(self, ct, z_over_d, names)
         out = _call(_native.trim, self._text, self._format, self._base_dir, ct, z_over_d)
         return _with_arrays(json.loads(out))
 
@@ -173,9 +179,11 @@ def builtin_cases() -> list:
     return list(_native.builtin_names())
 
 
-def trim(case: CaseLike, ct: Optional[float] = None, z_over_d: Optional[float] = None) -> dict:
-    """A trimmed point: `coax_bemt.trim("ramasamy", ct=0.014, z_over_d=0.25)`."""
-    return _case(case).trim(ct=ct, z_over_d=z_over_d)
+def trim(case: CaseLike, ct: Optional[float] = None, z_over_d: Optional[float] = None, sensitivities=None) -> dict:
+    """A trimmed point: `coax_bemt.trim("ramasamy", ct=0.014, z_over_d=0.25)`;
+    with `sensitivities=["upper.twist_deg", ...]` (or "all") also their
+    exact derivatives under "sensitivities" (see `coax_bemt.derivatives`)."""
+    return _case(case).trim(ct=ct, z_over_d=z_over_d, sensitivities=sensitivities)
 
 
 def sweep(case: CaseLike, sections: bool = False) -> dict:
@@ -193,3 +201,9 @@ def write_report(case: CaseLike, out: Union[str, os.PathLike]) -> dict:
     does: `coax_bemt.write_report("ramasamy", "coax-bemt-report")`. Returns
     {"files": [...], "failures": [...]} (see `Case.write_report`)."""
     return _case(case).write_report(out)
+
+
+# Sensitivities and batches (issue 17): coax_bemt.derivatives.
+from .derivatives import BatchResult, design_parameters, trim_batch  # noqa: E402
+
+__all__ += ["BatchResult", "design_parameters", "trim_batch"]

@@ -13,6 +13,8 @@ use coax_bemt::report::ReportError;
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
+mod batch;
+
 fn input_error(e: CaseError) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
@@ -161,5 +163,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(single, m)?)?;
     m.add_function(wrap_pyfunction!(write_report, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::trim_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::trim_sensitivities, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::design_parameters, m)?)?;
     Ok(())
 }
