@@ -195,9 +195,13 @@ fn polished<R: Residual<f64>>(
     x: &[f64],
     newton: &Newton<f64>,
 ) -> Result<Vec<f64>, SolveError> {
+    // One or two steps from a trim converged to 1e-11; a step is taken
+    // only above 1e-13 (the rounding floor of ‖R‖ is about 6e-14 at 100
+    // unknowns, where Newton would stall and backtrack).
     let tight = Newton {
-        tolerance: 0.0,
-        max_iterations: 6,
+        tolerance: 1e-13,
+        max_iterations: 3,
+        max_backtracks: 4,
         ..*newton
     };
     let out = tight.solve(problem, x);
