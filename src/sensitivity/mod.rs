@@ -17,7 +17,7 @@
 //! (eqs. 26-27) need the isolated reference rotors: they are differentiated
 //! the same way on their own bordered system.
 //!
-//! The model in dual numbers is the case's own ([`models`]): every
+//! The model in dual numbers is the case's own (`sensitivity::models`): every
 //! coupling, wake, tip-loss and polar model the Newton solve runs is
 //! covered, a coupling model added later through its station partials.
 //! Where the residual is not differentiable at the point (a station's
