@@ -328,7 +328,7 @@ class Case:
         return self._file.get("name", "case")
 
     def trim(self, ct: Optional[float] = None, z_over_d: Optional[float] = None,
-             climb_ratio: Optional[float] = None) -> TrimResult:
+             climb_ratio: Optional[float] = None, sensitivities=None) -> TrimResult:
         """One point, trimmed in the case's trim mode.
 
         ct: required total C_T (default: the case's first); z_over_d:
@@ -336,7 +336,17 @@ class Case:
         λ_c = V_c/ΩR ≥ 0 (default: the case's, hover unless it says).
         Returns a `TrimResult`. Raises `InputError` for a bad argument,
         `ConvergenceError` when the trim fails; warns `CoaxBemtWarning` for a
-        point outside the model's validity."""
+        point outside the model's validity. sensitivities: parameter names
+        (see `coax_bemt.derivatives.design_parameters`) or "all"; with it the
+        result is the trim's dict plus "sensitivities" (output -> parameter ->
+        exact derivative) and "non_differentiable" (reasons, empty when the
+        point is differentiable)."""
+        if sensitivities is not None:
+            from .derivatives import trim_with_sensitivities
+
+            case = self if climb_ratio is None else self.with_changes(operating={"climb_ratio": climb_ratio})
+            names = None if isinstance(sensitivities, str) and sensitivities == "all" else sensitivities
+            return trim_with_sensitivities(case, ct, z_over_d, names)
         out = _call(self._native.trim, ct, z_over_d, climb_ratio)
         return _warn(TrimResult(out))
 
@@ -412,14 +422,16 @@ def builtin_cases() -> list:
 
 
 def trim(case: CaseLike, ct: Optional[float] = None, z_over_d: Optional[float] = None,
-         climb_ratio: Optional[float] = None) -> TrimResult:
+         climb_ratio: Optional[float] = None, sensitivities=None) -> TrimResult:
     """A trimmed point: `coax_bemt.trim("ramasamy", ct=0.014, z_over_d=0.25)`.
 
     case: a `Case`, a built-in name, a case file path or a dict; the rest as
     `Case.trim` (defaults: the case's first C_T and Z/d, its climb ratio).
-    For many calls, make the `Case` once: `c = coax_bemt.Case.builtin(...)`,
-    then `c.trim(...)`."""
-    return _case(case).trim(ct=ct, z_over_d=z_over_d, climb_ratio=climb_ratio)
+    With `sensitivities=["upper.twist_deg", ...]` (or "all"), the result is
+    the trim's dict with their exact derivatives under "sensitivities" (see
+    `coax_bemt.derivatives`). For many calls, make the `Case` once:
+    `c = coax_bemt.Case.builtin(...)`, then `c.trim(...)`."""
+    return _case(case).trim(ct=ct, z_over_d=z_over_d, climb_ratio=climb_ratio, sensitivities=sensitivities)
 
 
 def sweep(case: CaseLike, sections: bool = False, climb_ratio: Optional[float] = None) -> SweepResult:
@@ -441,3 +453,9 @@ def write_report(case: CaseLike, out: Union[str, os.PathLike]) -> dict:
     does: `coax_bemt.write_report("ramasamy", "coax-bemt-report")`. Returns
     {"files": [...], "failures": [...]} (see `Case.write_report`)."""
     return _case(case).write_report(out)
+
+
+# Sensitivities and batches (issue 17): coax_bemt.derivatives.
+from .derivatives import BatchResult, design_parameters, trim_batch  # noqa: E402
+
+__all__ += ["BatchResult", "design_parameters", "trim_batch"]
