@@ -16,7 +16,7 @@
 use super::parameters::{Geometry, Parameter, Which};
 use crate::case::{CaseCoaxial, CouplingChoice, PolarChoice, TipLossChoice, WakeChoice};
 use crate::error::InputError;
-use crate::inflow::{CoplanarCoupling, IndependentCoupling, LeishmanCoupling, PaperCoupling};
+use crate::inflow::{CoplanarCoupling, IndependentCoupling, LeishmanCoupling, PaperCoupling, VortexCoupling};
 use crate::models::{
     Chord, CoaxialRotor, LinearPolar, NoTipLoss, PrandtlTipLoss, PrandtlTipRootLoss, RotorGeometry,
     RotorModel, RotorSpec, Twist,
@@ -150,6 +150,7 @@ pub(super) enum DualCoupling {
     Leishman,
     Independent,
     Coplanar,
+    Vortex,
     Lifted(CouplingChoice),
 }
 
@@ -162,6 +163,7 @@ fn re_upper(s: &UpperStationInput<Dual64>) -> UpperStationInput<f64> {
         lower_loading: s.lower_loading.re,
         lower_inflow: s.lower_inflow.re,
         lower_tip_loss: s.lower_tip_loss.re,
+        separation_over_radius: s.separation_over_radius.re,
     }
 }
 
@@ -174,6 +176,7 @@ fn re_lower(s: &LowerStationInput<Dual64>) -> LowerStationInput<f64> {
         upper_loading: s.upper_loading.re,
         upper_induced: s.upper_induced.re,
         upper_tip_loss: s.upper_tip_loss.re,
+        separation_over_radius: s.separation_over_radius.re,
     }
 }
 
@@ -259,6 +262,16 @@ fn upper_lifted(c: &CouplingChoice, s: &UpperStationInput<Dual64>) -> StationCoe
             })
         },
     ));
+    terms.extend(difference(
+        s.separation_over_radius.eps,
+        x.separation_over_radius,
+        |v| {
+            c.upper_station(&UpperStationInput {
+                separation_over_radius: v,
+                ..x
+            })
+        },
+    ));
     lifted(c.upper_station(&x), &terms)
 }
 
@@ -284,6 +297,16 @@ fn lower_lifted(c: &CouplingChoice, s: &LowerStationInput<Dual64>) -> StationCoe
             })
         },
     ));
+    terms.extend(difference(
+        s.separation_over_radius.eps,
+        x.separation_over_radius,
+        |v| {
+            c.lower_station(&LowerStationInput {
+                separation_over_radius: v,
+                ..x
+            })
+        },
+    ));
     lifted(c.lower_station(&x), &terms)
 }
 
@@ -294,6 +317,7 @@ impl CoaxialCoupling<Dual64> for DualCoupling {
             Self::Leishman => LeishmanCoupling.upper_station(s),
             Self::Independent => IndependentCoupling.upper_station(s),
             Self::Coplanar => CoplanarCoupling.upper_station(s),
+            Self::Vortex => VortexCoupling.upper_station(s),
             Self::Lifted(c) => upper_lifted(c, s),
         }
     }
@@ -303,6 +327,7 @@ impl CoaxialCoupling<Dual64> for DualCoupling {
             Self::Leishman => LeishmanCoupling.lower_station(s),
             Self::Independent => IndependentCoupling.lower_station(s),
             Self::Coplanar => CoplanarCoupling.lower_station(s),
+            Self::Vortex => VortexCoupling.lower_station(s),
             Self::Lifted(c) => lower_lifted(c, s),
         }
     }
@@ -319,6 +344,7 @@ impl CoaxialCoupling<Dual64> for DualCoupling {
             Self::Leishman => LeishmanCoupling.upper_station_partials(s),
             Self::Independent => IndependentCoupling.upper_station_partials(s),
             Self::Coplanar => CoplanarCoupling.upper_station_partials(s),
+            Self::Vortex => VortexCoupling.upper_station_partials(s),
             Self::Lifted(c) => lift_upper_partials(c.upper_station_partials(&re_upper(s))),
         }
     }
@@ -328,6 +354,7 @@ impl CoaxialCoupling<Dual64> for DualCoupling {
             Self::Leishman => LeishmanCoupling.lower_station_partials(s),
             Self::Independent => IndependentCoupling.lower_station_partials(s),
             Self::Coplanar => CoplanarCoupling.lower_station_partials(s),
+            Self::Vortex => VortexCoupling.lower_station_partials(s),
             Self::Lifted(c) => lift_lower_partials(c.lower_station_partials(&re_lower(s))),
         }
     }
@@ -508,6 +535,7 @@ fn dual_coupling(pair: &CaseCoaxial, p: Option<Parameter>) -> DualCoupling {
         CouplingChoice::Leishman => DualCoupling::Leishman,
         CouplingChoice::Independent => DualCoupling::Independent,
         CouplingChoice::Coplanar => DualCoupling::Coplanar,
+        CouplingChoice::Vortex => DualCoupling::Vortex,
         #[allow(unreachable_patterns)] // a coupling model added later is lifted
         other => DualCoupling::Lifted(other),
     }

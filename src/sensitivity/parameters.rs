@@ -175,6 +175,8 @@ impl Parameter {
             matches!(
                 rotor_table(&case.file, w).airfoil,
                 Some(AirfoilInput::Reynolds { .. })
+                    | Some(AirfoilInput::Linear { n: Some(_), .. })
+                    | Some(AirfoilInput::Linear { re_ref: Some(_), .. })
             )
         };
         let linear_polars = pair
@@ -192,8 +194,9 @@ impl Parameter {
                 let spec = rotor.geometry().spec();
                 if reynolds(w) {
                     return Some(
-                        "the rotor's polars are interpolated by Reynolds number, which moves with its geometry; \
-                         geometry sensitivities hold them fixed and are not offered"
+                        "the rotor's polars depend on the station Reynolds number (interpolated tables or \
+                         the drag scaling n, Re_ref), which moves with its geometry; geometry sensitivities \
+                         would hold them fixed and are not offered"
                             .into(),
                     );
                 }
@@ -218,6 +221,15 @@ impl Parameter {
             }
             Self::LiftSlope | Self::Cd0 | Self::Cd1 | Self::Cd2 if !linear_polars => {
                 Some("polar coefficients need linear polars on both rotors".into())
+            }
+            Self::LiftSlope | Self::Cd0 | Self::Cd1 | Self::Cd2
+                if reynolds(Which::Upper) || reynolds(Which::Lower) =>
+            {
+                Some(
+                    "polar coefficients are not offered with the Reynolds drag scaling (each station's \
+                      drag is the case's scaled by its own factor)"
+                        .into(),
+                )
             }
             _ => None,
         }
@@ -417,7 +429,7 @@ impl DesignPoint {
                 let delta = value - self.value(p)?;
                 let tables = [Some(&mut f.rotor), f.upper.as_mut(), f.lower.as_mut()];
                 for table in tables.into_iter().flatten() {
-                    if let Some(AirfoilInput::Linear { lift_slope, cd }) = table.airfoil.as_mut() {
+                    if let Some(AirfoilInput::Linear { lift_slope, cd, .. }) = table.airfoil.as_mut() {
                         match p {
                             Parameter::LiftSlope => *lift_slope += delta,
                             Parameter::Cd0 => cd[0] += delta,

@@ -153,6 +153,13 @@ fn coplanar_coupling_on_ramasamy() {
 }
 
 #[test]
+fn vortex_coupling_on_ramasamy() {
+    // The two-way vortex coupling reads Z/R at every station (its upstream
+    // weight), so the Z/d derivative goes through it as well.
+    println!("worst {:e}", check(&ramasamy_with(CouplingName::Vortex), &HOVER));
+}
+
+#[test]
 fn harrington_cases() {
     for name in ["harrington-1", "harrington-2"] {
         let mut d = builtin(name);
@@ -192,6 +199,7 @@ fn tapered_twisted_pair_in_climb_every_coupling() {
         CouplingName::Leishman,
         CouplingName::Independent,
         CouplingName::Coplanar,
+        CouplingName::Vortex,
     ] {
         let mut d = tapered_twisted();
         d.file.coupling.model = Some(model);
@@ -259,4 +267,33 @@ fn the_thrust_trim_equation_gives_exact_identities() {
             assert!(s.get("ct", p).unwrap().abs() < 1e-9, "{}", p.name());
         }
     }
+}
+
+#[test]
+fn the_reynolds_drag_scaling_refuses_what_it_would_get_wrong() {
+    // Each station's drag is the case's scaled by (Re/Re_ref)^(−n), and Re
+    // moves with the chord and the radius: polar coefficients and geometry
+    // are not offered; the operating point still is, and is exact.
+    let mut d = builtin("ramasamy");
+    d.file.operating.radius_m = Some(0.661);
+    d.file.operating.tip_speed_m_s = Some(55.4);
+    d.file.rotor.airfoil = Some(AirfoilInput::Linear {
+        lift_slope: 5.73,
+        cd: [0.0087, -0.0216, 0.4],
+        n: Some(0.2),
+        re_ref: Some(3.0e5),
+    });
+    (d.ct_required, d.z_over_d) = (0.014, 0.25);
+    let case = d.case().unwrap();
+    let params = Parameter::applicable(&case);
+    for p in [
+        Parameter::Cd0,
+        Parameter::LiftSlope,
+        Parameter::Rotor(Which::Upper, Geometry::ChordScale),
+        Parameter::Rotor(Which::Lower, Geometry::TwistDeg),
+    ] {
+        assert!(!params.contains(&p), "{} offered", p.name());
+    }
+    assert!(params.contains(&Parameter::CtRequired) && params.contains(&Parameter::ZOverD));
+    println!("worst {:e}", check(&d, &HOVER));
 }
