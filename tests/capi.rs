@@ -371,8 +371,7 @@ fn the_readme_c_example_compiles_and_runs_as_written() {
 #[test]
 fn the_c_abi_carries_the_clis_sensitivities() {
     let lib = build_shared_library();
-    let dir = std::env::temp_dir().join(format!("coax-bemt-capi-sens-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = TempDir::new("capi-sens");
     let exe = dir.join("trim_sensitivities");
     compile_c("tests/c/trim_sensitivities.c", &lib, &exe, &[]);
     let run = Command::new(&exe).args(["0.014", "0.25"]).output().unwrap();
@@ -410,5 +409,5 @@ fn the_c_abi_carries_the_clis_sensitivities() {
         assert!(close(*x, b[k]), "{k}: CLI {x} vs C {}", b[k]);
     }
     assert_eq!(cli["non_differentiable"], from_c["non_differentiable"]);
-    let _ = std::fs::remove_dir_all(Path::new(&dir));
+    drop(dir);
 }

@@ -13,7 +13,7 @@
 //! here. The slopes a lifted model returns carry no dual part: they enter
 //! only the Jacobian, which the sensitivities form in f64.
 
-use super::parameters::{Geometry, Parameter, Which};
+use super::parameters::{Geometry, Parameter, Which, taper_of};
 use crate::case::{CaseCoaxial, CouplingChoice, PolarChoice, TipLossChoice, WakeChoice};
 use crate::error::InputError;
 use crate::inflow::{CoplanarCoupling, IndependentCoupling, LeishmanCoupling, PaperCoupling, VortexCoupling};
@@ -396,15 +396,6 @@ fn dual_chord(c: &Chord<f64>, scale: Dual64, taper: Option<Dual64>) -> Result<Ch
             ));
         }
     })
-}
-
-/// The taper ratio tip/root of a chord distribution (1 for a constant one).
-pub(super) fn taper_of(c: &Chord<f64>) -> Option<f64> {
-    match c {
-        Chord::Constant(_) => Some(1.0),
-        Chord::Linear { root, tip } => Some(tip / root),
-        Chord::Table { .. } => None,
-    }
 }
 
 /// One rotor in dual numbers, with `p` seeded when it is one of this

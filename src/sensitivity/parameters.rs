@@ -3,13 +3,12 @@
 //! another value of one (the design variables of an optimization, and the
 //! central differences the tests check against).
 
-use super::models::taper_of;
 use crate::case::{
     AirfoilInput, Case, CaseFile, ChordInput, CouplingChoice, PolarChoice, RotorTable, TwistInput,
     WakeChoice, WakeChoiceInput,
 };
 use crate::error::InputError;
-use crate::models::Twist;
+use crate::models::{Chord, Twist};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// Which rotor a geometry parameter belongs to.
@@ -441,5 +440,14 @@ impl DesignPoint {
             }
         }
         Ok(d)
+    }
+}
+
+/// The taper ratio tip/root of a chord distribution (1 for a constant one).
+pub(super) fn taper_of(c: &Chord<f64>) -> Option<f64> {
+    match c {
+        Chord::Constant(_) => Some(1.0),
+        Chord::Linear { root, tip } => Some(tip / root),
+        Chord::Table { .. } => None,
     }
 }
