@@ -30,6 +30,15 @@ impl Real for Dual64 {
     fn acos(self) -> Self {
         DualNum::acos(&self)
     }
+    fn decay_arccos(self) -> (Self, Self) {
+        // The value from f64's kernel, as the f64 physics has it.
+        let (u, a) = self.re.decay_arccos();
+        let da = u / (1.0 - u * u).sqrt();
+        (
+            Dual64::new(u, -u * self.eps),
+            Dual64::new(a, da * self.eps),
+        )
+    }
     fn powf(self, n: Self) -> Self {
         DualNum::powd(&self, n)
     }

@@ -10,6 +10,7 @@ use crate::traits::{
     UpperStationPartials, WakeSlopes,
 };
 use crate::traits::{LinearLift, Polar, TipLoss, TipLossInput, WakeContraction, WakeInput};
+use crate::traits::kernels::LANES;
 use crate::wake::IdealContraction;
 use crate::wake::{ConstantContraction, Landgrebe};
 
@@ -89,6 +90,20 @@ impl TipLoss<f64> for TipLossChoice {
             Self::Prandtl => PrandtlTipLoss.factor_and_slope(input),
             Self::PrandtlTipRoot => PrandtlTipRootLoss.factor_and_slope(input),
             Self::None => (1.0, 0.0),
+        }
+    }
+    fn factor_lanes(&self, inputs: &[TipLossInput<f64>; LANES], active: &[bool; LANES], out: &mut [f64; LANES]) {
+        match self {
+            Self::Prandtl => PrandtlTipLoss.factor_lanes(inputs, active, out),
+            Self::PrandtlTipRoot => PrandtlTipRootLoss.factor_lanes(inputs, active, out),
+            Self::None => NoTipLoss.factor_lanes(inputs, active, out),
+        }
+    }
+    fn factor_and_slope_lanes(&self, inputs: &[TipLossInput<f64>; LANES], count: usize, out: &mut [(f64, f64); LANES]) {
+        match self {
+            Self::Prandtl => PrandtlTipLoss.factor_and_slope_lanes(inputs, count, out),
+            Self::PrandtlTipRoot => PrandtlTipRootLoss.factor_and_slope_lanes(inputs, count, out),
+            Self::None => NoTipLoss.factor_and_slope_lanes(inputs, count, out),
         }
     }
 }

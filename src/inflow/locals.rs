@@ -8,6 +8,7 @@ use crate::inflow::element::{BladeSums, element_scales};
 use crate::inflow::station::{StationResidual, angle_of_attack};
 use crate::inflow::{CtCp, RotorInflow};
 use crate::models::{RotorModel, StationGrid};
+use crate::traits::kernels::LANES;
 use crate::traits::{Polar, Real, TipLoss, TipLossInput};
 
 /// One rotor's station quantities at given inflows and collective, with
@@ -86,23 +87,37 @@ pub(crate) fn rotor_locals<T, P, L>(
         let profile = profile_scale * cd;
         let dprofile_dl = -q_scale * g.dr * cd1;
         let dprofile_dt = profile_scale * cd1 * pitch_scale;
-        let input = TipLossInput {
-            r,
-            inflow: lam,
-            blades: g.blades,
-            root_radius: g.root_radius,
-            tip_radius: g.tip_radius,
-        };
         q_out[k] = q;
         dq_dl_out[k] = dq_dl;
         dq_dt_out[k] = dq_dt;
-        (tip_out[k], dtip_out[k]) = rotor.tip_loss.factor_and_slope(&input);
         alpha_out[k] = alpha;
         roots_out[k] = true;
         dcp_out[k] = (q + lam * dq_dl) * g.dr + dprofile_dl;
         sums.add(lam, q, profile, g.dr);
         dct += dq_dt * g.dr;
         dcp += lam * dq_dt * g.dr + dprofile_dt;
+    }
+    // The tip loss and its slope in groups of LANES stations, each group
+    // one batch for the model (`TipLoss::factor_and_slope_lanes`).
+    let input = |k: usize| TipLossInput {
+        r: radii[k],
+        inflow: inflow[k],
+        blades: g.blades,
+        root_radius: g.root_radius,
+        tip_radius: g.tip_radius,
+    };
+    for first in (0..n).step_by(LANES) {
+        let count = LANES.min(n - first);
+        let mut inputs = [input(first); LANES];
+        for (lane, v) in inputs.iter_mut().enumerate().take(count) {
+            *v = input(first + lane);
+        }
+        let mut lanes = [(T::zero(), T::zero()); LANES];
+        rotor.tip_loss.factor_and_slope_lanes(&inputs, count, &mut lanes);
+        for (lane, &(f, d)) in lanes.iter().enumerate().take(count) {
+            tip_out[first + lane] = f;
+            dtip_out[first + lane] = d;
+        }
     }
     out.ct = sums.ct;
     out.dct_dtheta = dct;

@@ -2,8 +2,9 @@
 //! thrust and power (SPEC §3).
 
 use super::element::{BladeSums, element_scales};
-use super::station::{StationIteration, StationTolerance, angle_of_attack, station_tip_loss};
+use super::station::{StationIteration, StationTolerance, angle_of_attack};
 use crate::models::{SectionPolars, StationGrid};
+use crate::traits::kernels::LANES;
 use crate::traits::{Polar, Real, StationCoefficients, TipLoss};
 
 /// A rotor's integrated thrust and power coefficients, as the trim
@@ -115,7 +116,6 @@ pub fn solve_rotor_stations<T, P, L, C>(
     // loss, root, secant), so interleaving independent stations lets the
     // processor overlap them. Every station takes exactly the steps it
     // would alone.
-    const LANES: usize = 8;
     let n = grid.len();
     for first in (0..n).step_by(LANES) {
         let lanes = LANES.min(n - first);
@@ -129,18 +129,23 @@ pub fn solve_rotor_stations<T, P, L, C>(
         }
         // Each round evaluates the tip loss of every unfinished lane first,
         // then their roots: the evaluations are independent of one another.
+        // The round's tip losses go to the model as one batch
+        // (`TipLoss::factor_lanes`), lanes without a pending step inactive.
+        let idle = grid.station_setup(first, collective).tip_loss_input(T::zero());
         loop {
             let mut factors = [T::zero(); LANES];
-            let mut pending = false;
+            let mut inputs = [idle; LANES];
+            let mut active = [false; LANES];
             for (lane, (s, _, it)) in group.iter().flatten().enumerate() {
                 if let Some(x) = it.pending(tol) {
-                    factors[lane] = station_tip_loss(tip, s, x);
-                    pending = true;
+                    inputs[lane] = s.tip_loss_input(x);
+                    active[lane] = true;
                 }
             }
-            if !pending {
+            if !active.contains(&true) {
                 break;
             }
+            tip.factor_lanes(&inputs, &active, &mut factors);
             for (lane, (s, coeffs, it)) in group.iter_mut().flatten().enumerate() {
                 it.advance(polars.at(first + lane), s, coeffs, tol, factors[lane]);
             }

@@ -1,5 +1,6 @@
 //! Tip-loss models (SPEC §4).
 
+use crate::traits::kernels::LANES;
 use crate::traits::{Real, Tangent, TipLoss, TipLossInput};
 use serde::{Deserialize, Serialize};
 
@@ -48,16 +49,17 @@ fn prandtl_exponent<T: Real>(num: T, inflow: T) -> Result<T, T> {
     Ok(num / phi_r)
 }
 
-/// Prandtl's factor from u = e^{−f}: (2/π) arccos(u).
-fn prandtl_factor_from_decay<T: Real>(u: T) -> T {
-    T::constant(2.0) / T::PI() * u.acos()
+/// Prandtl's factor from arccos(e^{−f}) ([`Real::decay_arccos`]):
+/// (2/π) arccos(u).
+fn prandtl_factor_from_arccos<T: Real>(arccos: T) -> T {
+    T::constant(2.0) / T::PI() * arccos
 }
 
 /// Prandtl's factor at `num` and `inflow` ([`prandtl_exponent`]), held at
 /// the floor.
 fn prandtl_factor<T: Real>(num: T, inflow: T) -> T {
     match prandtl_exponent(num, inflow) {
-        Ok(f) => prandtl_factor_from_decay((-f).exp()).max(T::constant(PRANDTL_FLOOR)),
+        Ok(f) => prandtl_factor_from_arccos(f.decay_arccos().1).max(T::constant(PRANDTL_FLOOR)),
         Err(fixed) => fixed,
     }
 }
@@ -70,18 +72,76 @@ impl<T: Real> TipLoss<T> for PrandtlTipLoss {
     fn inflow_slope(&self, input: &TipLossInput<T>) -> T {
         self.factor_and_slope(input).1
     }
+    /// The lanes' exponents first, then their decays and arc cosines as one
+    /// batch ([`Real::decay_arccos_lanes`]; a lane whose factor the limits
+    /// fix computes a dummy exponent and takes its fixed value), so that
+    /// each lane's factor is bit for bit [`TipLoss::factor`]'s.
+    fn factor_lanes(&self, inputs: &[TipLossInput<T>; LANES], active: &[bool; LANES], out: &mut [T; LANES]) {
+        let mut exponents = [T::one(); LANES];
+        let mut fixed = [None; LANES];
+        for k in 0..LANES {
+            if !active[k] {
+                fixed[k] = Some(out[k]);
+                continue;
+            }
+            let i = &inputs[k];
+            let num = prandtl_exponent_numerator(i.blades, i.tip_radius, i.r);
+            match prandtl_exponent(num, i.inflow) {
+                Ok(f) => exponents[k] = f,
+                Err(v) => fixed[k] = Some(v),
+            }
+        }
+        let (_, arccos) = T::decay_arccos_lanes(&exponents);
+        for k in 0..LANES {
+            out[k] = fixed[k]
+                .unwrap_or_else(|| prandtl_factor_from_arccos(arccos[k]).max(T::constant(PRANDTL_FLOOR)));
+        }
+    }
     fn factor_and_slope(&self, input: &TipLossInput<T>) -> (T, T) {
         let num = prandtl_exponent_numerator(input.blades, input.tip_radius, input.r);
         let f = match prandtl_exponent(num, input.inflow) {
             Ok(f) => f,
             Err(fixed) => return (fixed, T::zero()),
         };
-        let u = (-f).exp();
-        let factor = prandtl_factor_from_decay(u);
+        let (u, arccos) = f.decay_arccos();
+        let factor = prandtl_factor_from_arccos(arccos);
         if !(factor > T::constant(PRANDTL_FLOOR)) {
             return (T::constant(PRANDTL_FLOOR), T::zero());
         }
         (factor, prandtl_slope(u, f, input.inflow))
+    }
+    /// As [`TipLoss::factor_lanes`]: the exponents, then one batch of
+    /// decays and arc cosines, then each lane's factor and slope as
+    /// [`TipLoss::factor_and_slope`] forms them.
+    fn factor_and_slope_lanes(&self, inputs: &[TipLossInput<T>; LANES], count: usize, out: &mut [(T, T); LANES]) {
+        let mut exponents = [T::one(); LANES];
+        let mut fixed = [None; LANES];
+        for k in 0..LANES {
+            if k >= count {
+                fixed[k] = Some(T::one());
+                continue;
+            }
+            let i = &inputs[k];
+            let num = prandtl_exponent_numerator(i.blades, i.tip_radius, i.r);
+            match prandtl_exponent(num, i.inflow) {
+                Ok(f) => exponents[k] = f,
+                Err(v) => fixed[k] = Some(v),
+            }
+        }
+        let (u, arccos) = T::decay_arccos_lanes(&exponents);
+        for k in 0..count.min(LANES) {
+            out[k] = match fixed[k] {
+                Some(v) => (v, T::zero()),
+                None => {
+                    let factor = prandtl_factor_from_arccos(arccos[k]);
+                    if factor > T::constant(PRANDTL_FLOOR) {
+                        (factor, prandtl_slope(u[k], exponents[k], inputs[k].inflow))
+                    } else {
+                        (T::constant(PRANDTL_FLOOR), T::zero())
+                    }
+                }
+            };
+        }
     }
 }
 

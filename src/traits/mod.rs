@@ -9,6 +9,7 @@
 //! [`crate::inflow::PaperCoupling`] and [`crate::trim::Broyden`].
 
 mod coupling;
+pub mod kernels;
 mod polar;
 mod real;
 mod tangent;

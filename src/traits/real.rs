@@ -10,6 +10,7 @@
 //! casts a value back to `f64`. [`Real::to_f64`] exists only for reporting
 //! (error messages, tables).
 
+use super::kernels::{self, LANES};
 use num_traits::{FloatConst, FromPrimitive, Num, One, Signed, Zero};
 use std::fmt::Debug;
 use std::ops::{AddAssign, DivAssign, MulAssign, SubAssign};
@@ -82,10 +83,29 @@ pub trait Real:
     fn pow_three_halves(self) -> Self {
         self * self.sqrt()
     }
+    /// Prandtl's decay u = e^{−f} and arccos(u), for an exponent f in
+    /// [0, 50] (SPEC §4). The default is `exp` and `acos`; `f64` evaluates
+    /// the crate's kernel ([`crate::traits::kernels`]), within its tested
+    /// ulp bounds of libm.
+    fn decay_arccos(self) -> (Self, Self) {
+        let u = (-self).exp();
+        (u, u.acos())
+    }
+    /// [`Real::decay_arccos`] of a batch of lanes (a lockstep round of a
+    /// rotor's stations): lane by lane by default; for `f64` the kernel's
+    /// vector form, equal lane for lane to the scalar kernel.
+    fn decay_arccos_lanes(f: &[Self; LANES]) -> ([Self; LANES], [Self; LANES]) {
+        let mut u = [Self::zero(); LANES];
+        let mut a = [Self::zero(); LANES];
+        for k in 0..LANES {
+            (u[k], a[k]) = f[k].decay_arccos();
+        }
+        (u, a)
+    }
 }
 
 macro_rules! impl_real_for_float {
-    ($t:ty) => {
+    ($t:ty $(, $extra:item)*) => {
         impl Real for $t {
             #[inline]
             fn constant(v: f64) -> Self {
@@ -123,12 +143,24 @@ macro_rules! impl_real_for_float {
             fn is_finite(self) -> bool {
                 <$t>::is_finite(self)
             }
+            $($extra)*
         }
     };
 }
 
 impl_real_for_float!(f32);
-impl_real_for_float!(f64);
+impl_real_for_float!(
+    f64,
+    #[inline]
+    fn decay_arccos(self) -> (Self, Self) {
+        let u = kernels::decay(self);
+        (u, kernels::arccos(u))
+    },
+    #[inline]
+    fn decay_arccos_lanes(f: &[Self; LANES]) -> ([Self; LANES], [Self; LANES]) {
+        kernels::decay_and_arccos_lanes(f)
+    }
+);
 
 #[cfg(test)]
 mod tests {

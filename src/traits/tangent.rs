@@ -251,6 +251,12 @@ impl<T: Real> Real for Tangent<T> {
         let d = -T::one() / (T::one() - self.value * self.value).sqrt();
         self.chain(self.value.acos(), d)
     }
+    fn decay_arccos(self) -> (Self, Self) {
+        // u = e^{−f}: du/df = −u; arccos u: d/df = u/√(1 − u²).
+        let (u, a) = self.value.decay_arccos();
+        let da = u / (T::one() - u * u).sqrt();
+        (self.chain(u, -u), self.chain(a, da))
+    }
     fn powf(self, n: Self) -> Self {
         // x^n = exp(n ln x): d = n x^(n−1) dx + x^n ln x dn.
         let v = self.value.powf(n.value);

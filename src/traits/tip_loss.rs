@@ -1,6 +1,7 @@
 //! Tip-loss models: the factor F that divides a station's own loading.
 
 use super::Real;
+use super::kernels::LANES;
 use super::tangent::central_difference;
 
 /// What a tip-loss model may use at one station.
@@ -46,6 +47,27 @@ pub trait TipLoss<T: Real> {
     fn factor_and_slope(&self, input: &TipLossInput<T>) -> (T, T) {
         (self.factor(input), self.inflow_slope(input))
     }
+    /// The factors of a batch of stations at once (a lockstep round of a
+    /// rotor's stations), into the lanes of `out` that are `active` (the
+    /// others are left as they are, their inputs any valid input). Each
+    /// active lane must equal [`TipLoss::factor`] of its input exactly; the
+    /// default evaluates them one by one, [`crate::models::PrandtlTipLoss`]
+    /// as one vector batch.
+    fn factor_lanes(&self, inputs: &[TipLossInput<T>; LANES], active: &[bool; LANES], out: &mut [T; LANES]) {
+        for k in 0..LANES {
+            if active[k] {
+                out[k] = self.factor(&inputs[k]);
+            }
+        }
+    }
+    /// [`TipLoss::factor_and_slope`] of the first `count` lanes at once
+    /// (a Jacobian assembly's stations in groups), each lane equal to the
+    /// one-station result exactly; the default evaluates them one by one.
+    fn factor_and_slope_lanes(&self, inputs: &[TipLossInput<T>; LANES], count: usize, out: &mut [(T, T); LANES]) {
+        for k in 0..count.min(LANES) {
+            out[k] = self.factor_and_slope(&inputs[k]);
+        }
+    }
 }
 
 impl<T: Real, L: TipLoss<T> + ?Sized> TipLoss<T> for &L {
@@ -61,6 +83,12 @@ impl<T: Real, L: TipLoss<T> + ?Sized> TipLoss<T> for &L {
     fn factor_and_slope(&self, input: &TipLossInput<T>) -> (T, T) {
         (**self).factor_and_slope(input)
     }
+    fn factor_lanes(&self, inputs: &[TipLossInput<T>; LANES], active: &[bool; LANES], out: &mut [T; LANES]) {
+        (**self).factor_lanes(inputs, active, out)
+    }
+    fn factor_and_slope_lanes(&self, inputs: &[TipLossInput<T>; LANES], count: usize, out: &mut [(T, T); LANES]) {
+        (**self).factor_and_slope_lanes(inputs, count, out)
+    }
 }
 
 impl<T: Real, L: TipLoss<T> + ?Sized> TipLoss<T> for Box<L> {
@@ -75,5 +103,11 @@ impl<T: Real, L: TipLoss<T> + ?Sized> TipLoss<T> for Box<L> {
     }
     fn factor_and_slope(&self, input: &TipLossInput<T>) -> (T, T) {
         (**self).factor_and_slope(input)
+    }
+    fn factor_lanes(&self, inputs: &[TipLossInput<T>; LANES], active: &[bool; LANES], out: &mut [T; LANES]) {
+        (**self).factor_lanes(inputs, active, out)
+    }
+    fn factor_and_slope_lanes(&self, inputs: &[TipLossInput<T>; LANES], count: usize, out: &mut [(T, T); LANES]) {
+        (**self).factor_and_slope_lanes(inputs, count, out)
     }
 }
