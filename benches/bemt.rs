@@ -6,6 +6,7 @@ use common::{hover_rotor, separations};
 use coax_bemt::inflow::{isolated_coefficients, solve_linear_lift};
 use coax_bemt::models::PrandtlTipLoss;
 use coax_bemt::solve::CoaxialMethod;
+use coax_bemt::traits::kernels::LANES;
 use coax_bemt::traits::{TipLoss, TipLossInput};
 use coax_bemt::{SolverSettings, cases};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
@@ -38,8 +39,9 @@ impl TipLoss<f64> for Recording {
 }
 
 /// The floor under `single_hover_40`: the tip-loss evaluations that solve
-/// makes (recorded from it), replayed as one independent batch so that
-/// nothing waits on anything; the exp and acos of the same inputs alone;
+/// makes (recorded from it), replayed as independent batches of `LANES`
+/// (and one by one) so that nothing waits on anything; libm's exp and acos
+/// of the same inputs alone;
 /// and the closed-form station roots at the same tip-loss factors. What
 /// the solve costs beyond these is the iteration and the outputs.
 fn single_hover_40_floor(c: &mut Criterion) {
@@ -64,8 +66,29 @@ fn single_hover_40_floor(c: &mut Criterion) {
         .filter(|i| i.inflow != 0.0)
         .map(|i| 0.5 * i.blades * (i.tip_radius - i.r) / i.inflow.abs())
         .collect();
+    // The same inputs in batches of LANES, as a lockstep round hands them
+    // to the model (`TipLoss::factor_lanes`), every lane active.
+    let batches: Vec<([TipLossInput<f64>; LANES], [bool; LANES])> = inputs
+        .chunks(LANES)
+        .map(|c| {
+            let mut lanes = [c[0]; LANES];
+            lanes[..c.len()].copy_from_slice(c);
+            (lanes, std::array::from_fn(|k| k < c.len()))
+        })
+        .collect();
     let mut g = c.benchmark_group("single_hover_40_floor");
     g.bench_function(format!("tip_loss_{}_evaluations", inputs.len()), |b| {
+        b.iter(|| {
+            let mut sum = 0.0;
+            for (lanes, active) in black_box(&batches) {
+                let mut out = [0.0; LANES];
+                PrandtlTipLoss.factor_lanes(lanes, active, &mut out);
+                sum += out.iter().sum::<f64>();
+            }
+            sum
+        })
+    });
+    g.bench_function(format!("tip_loss_{}_one_by_one", inputs.len()), |b| {
         b.iter(|| {
             black_box(&inputs)
                 .iter()

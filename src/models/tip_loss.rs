@@ -78,23 +78,22 @@ impl<T: Real> TipLoss<T> for PrandtlTipLoss {
     /// each lane's factor is bit for bit [`TipLoss::factor`]'s.
     fn factor_lanes(&self, inputs: &[TipLossInput<T>; LANES], active: &[bool; LANES], out: &mut [T; LANES]) {
         let mut exponents = [T::one(); LANES];
-        let mut fixed = [None; LANES];
+        let mut needed = [false; LANES];
         for k in 0..LANES {
-            if !active[k] {
-                fixed[k] = Some(out[k]);
-                continue;
-            }
-            let i = &inputs[k];
-            let num = prandtl_exponent_numerator(i.blades, i.tip_radius, i.r);
-            match prandtl_exponent(num, i.inflow) {
-                Ok(f) => exponents[k] = f,
-                Err(v) => fixed[k] = Some(v),
+            if active[k] {
+                let i = &inputs[k];
+                let num = prandtl_exponent_numerator(i.blades, i.tip_radius, i.r);
+                match prandtl_exponent(num, i.inflow) {
+                    Ok(f) => (exponents[k], needed[k]) = (f, true),
+                    Err(v) => out[k] = v,
+                }
             }
         }
-        let (_, arccos) = T::decay_arccos_lanes(&exponents);
+        let (_, arccos) = T::decay_arccos_lanes(&exponents, &needed);
         for k in 0..LANES {
-            out[k] = fixed[k]
-                .unwrap_or_else(|| prandtl_factor_from_arccos(arccos[k]).max(T::constant(PRANDTL_FLOOR)));
+            if needed[k] {
+                out[k] = prandtl_factor_from_arccos(arccos[k]).max(T::constant(PRANDTL_FLOOR));
+            }
         }
     }
     fn factor_and_slope(&self, input: &TipLossInput<T>) -> (T, T) {
@@ -115,32 +114,25 @@ impl<T: Real> TipLoss<T> for PrandtlTipLoss {
     /// [`TipLoss::factor_and_slope`] forms them.
     fn factor_and_slope_lanes(&self, inputs: &[TipLossInput<T>; LANES], count: usize, out: &mut [(T, T); LANES]) {
         let mut exponents = [T::one(); LANES];
-        let mut fixed = [None; LANES];
-        for k in 0..LANES {
-            if k >= count {
-                fixed[k] = Some(T::one());
-                continue;
-            }
+        let mut needed = [false; LANES];
+        for k in 0..count.min(LANES) {
             let i = &inputs[k];
             let num = prandtl_exponent_numerator(i.blades, i.tip_radius, i.r);
             match prandtl_exponent(num, i.inflow) {
-                Ok(f) => exponents[k] = f,
-                Err(v) => fixed[k] = Some(v),
+                Ok(f) => (exponents[k], needed[k]) = (f, true),
+                Err(v) => out[k] = (v, T::zero()),
             }
         }
-        let (u, arccos) = T::decay_arccos_lanes(&exponents);
-        for k in 0..count.min(LANES) {
-            out[k] = match fixed[k] {
-                Some(v) => (v, T::zero()),
-                None => {
-                    let factor = prandtl_factor_from_arccos(arccos[k]);
-                    if factor > T::constant(PRANDTL_FLOOR) {
-                        (factor, prandtl_slope(u[k], exponents[k], inputs[k].inflow))
-                    } else {
-                        (T::constant(PRANDTL_FLOOR), T::zero())
-                    }
-                }
-            };
+        let (u, arccos) = T::decay_arccos_lanes(&exponents, &needed);
+        for k in 0..LANES {
+            if needed[k] {
+                let factor = prandtl_factor_from_arccos(arccos[k]);
+                out[k] = if factor > T::constant(PRANDTL_FLOOR) {
+                    (factor, prandtl_slope(u[k], exponents[k], inputs[k].inflow))
+                } else {
+                    (T::constant(PRANDTL_FLOOR), T::zero())
+                };
+            }
         }
     }
 }
@@ -225,6 +217,37 @@ mod tests {
             );
         }
         assert_eq!(PrandtlTipLoss.factor_and_slope(&input(0.5, 1e-4)), (1.0, 0.0));
+    }
+
+    #[test]
+    fn lanes_are_the_one_station_results_exactly() {
+        // Two batches: inboard and outboard stations, the cut (λ = 0, far
+        // inboard), the floor's neighbourhood (r = 1) and upwash; in the
+        // second, only some lanes active or counted.
+        let cases = [
+            [(0.3, 0.05), (0.9, 0.05), (0.99, -0.02), (1.0, 0.05), (0.5, 0.0), (0.97, 0.2), (0.6, 0.011), (0.5, 1e-4)],
+            [(0.999, 0.3), (0.95, 0.04), (0.95, -0.04), (0.2, 0.01), (0.99, 0.001), (0.7, 0.5), (0.8, 0.05), (0.9, 0.02)],
+        ];
+        for (batch, pairs) in cases.iter().enumerate() {
+            let inputs = pairs.map(|(r, l)| input(r, l));
+            let active: [bool; LANES] = std::array::from_fn(|k| batch == 0 || k % 3 != 1);
+            let mut out = [-1.0; LANES];
+            PrandtlTipLoss.factor_lanes(&inputs, &active, &mut out);
+            let count = if batch == 0 { LANES } else { 5 };
+            let mut with_slope = [(-1.0, -1.0); LANES];
+            PrandtlTipLoss.factor_and_slope_lanes(&inputs, count, &mut with_slope);
+            for k in 0..LANES {
+                let alone = PrandtlTipLoss.factor(&inputs[k]);
+                let expect = if active[k] { alone } else { -1.0 };
+                assert_eq!(out[k].to_bits(), expect.to_bits(), "lane {k}");
+                let expect = if k < count {
+                    PrandtlTipLoss.factor_and_slope(&inputs[k])
+                } else {
+                    (-1.0, -1.0)
+                };
+                assert_eq!(with_slope[k], expect, "lane {k}");
+            }
+        }
     }
 
     #[test]

@@ -27,7 +27,7 @@
 //! it is below 6e-17/f relative (6e-15 at f = 0.01, the tip station of a
 //! 400-station grid at λ = 0.1), and zero wherever both decays round alike.
 
-use wide::{CmpGt, CmpLt, Select, f64x4, u64x4};
+use wide::{f64x4, u64x4};
 
 /// Lanes of one batch: the lockstep round of a rotor's stations.
 pub const LANES: usize = 8;
@@ -129,11 +129,15 @@ pub fn arccos(u: f64) -> f64 {
     arccos4(f64x4::splat(u)).to_array()[0]
 }
 
-/// [`decay`] and [`arccos`] of it over a batch of lanes.
+/// [`decay`] and [`arccos`] of it over a batch of lanes, four at a time:
+/// a group of four without a `needed` lane is skipped (its results 0).
 #[inline]
-pub fn decay_and_arccos_lanes(f: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
+pub fn decay_and_arccos_lanes(f: &[f64; LANES], needed: &[bool; LANES]) -> ([f64; LANES], [f64; LANES]) {
     let (mut u, mut a) = ([0.0; LANES], [0.0; LANES]);
     for h in 0..LANES / 4 {
+        if !needed[4 * h..4 * h + 4].contains(&true) {
+            continue;
+        }
         let fh = f64x4::from_array([f[4 * h], f[4 * h + 1], f[4 * h + 2], f[4 * h + 3]]);
         let uh = decay4(fh);
         u[4 * h..4 * h + 4].copy_from_slice(&uh.to_array());
@@ -226,7 +230,7 @@ mod tests {
     #[test]
     fn lanes_equal_the_one_value_kernel_exactly() {
         let f = [1e-9, 0.3, 0.7, 1.0, 2.5, 7.0, 21.0, 49.9];
-        let (u, a) = decay_and_arccos_lanes(&f);
+        let (u, a) = decay_and_arccos_lanes(&f, &[true; LANES]);
         for k in 0..LANES {
             assert_eq!(u[k].to_bits(), decay(f[k]).to_bits());
             assert_eq!(a[k].to_bits(), arccos(decay(f[k])).to_bits());

@@ -91,14 +91,18 @@ pub trait Real:
         let u = (-self).exp();
         (u, u.acos())
     }
-    /// [`Real::decay_arccos`] of a batch of lanes (a lockstep round of a
-    /// rotor's stations): lane by lane by default; for `f64` the kernel's
-    /// vector form, equal lane for lane to the scalar kernel.
-    fn decay_arccos_lanes(f: &[Self; LANES]) -> ([Self; LANES], [Self; LANES]) {
+    /// [`Real::decay_arccos`] of the `needed` lanes of a batch (a lockstep
+    /// round of a rotor's stations; the other lanes' results are not
+    /// specified): lane by lane by default; for `f64` the kernel's vector
+    /// form over the groups of four lanes with a needed lane, equal lane
+    /// for lane to the one-value kernel.
+    fn decay_arccos_lanes(f: &[Self; LANES], needed: &[bool; LANES]) -> ([Self; LANES], [Self; LANES]) {
         let mut u = [Self::zero(); LANES];
         let mut a = [Self::zero(); LANES];
         for k in 0..LANES {
-            (u[k], a[k]) = f[k].decay_arccos();
+            if needed[k] {
+                (u[k], a[k]) = f[k].decay_arccos();
+            }
         }
         (u, a)
     }
@@ -157,8 +161,8 @@ impl_real_for_float!(
         (u, kernels::arccos(u))
     },
     #[inline]
-    fn decay_arccos_lanes(f: &[Self; LANES]) -> ([Self; LANES], [Self; LANES]) {
-        kernels::decay_and_arccos_lanes(f)
+    fn decay_arccos_lanes(f: &[Self; LANES], needed: &[bool; LANES]) -> ([Self; LANES], [Self; LANES]) {
+        kernels::decay_and_arccos_lanes(f, needed)
     }
 );
 
