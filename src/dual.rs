@@ -34,10 +34,7 @@ impl Real for Dual64 {
         // The value from f64's kernel, as the f64 physics has it.
         let (u, a) = self.re.decay_arccos();
         let da = u / (1.0 - u * u).sqrt();
-        (
-            Dual64::new(u, -u * self.eps),
-            Dual64::new(a, da * self.eps),
-        )
+        (Dual64::new(u, -u * self.eps), Dual64::new(a, da * self.eps))
     }
     fn powf(self, n: Self) -> Self {
         DualNum::powd(&self, n)

@@ -5,10 +5,10 @@
 //! 0.01 in magnitude, where forming them cancels), residual norms aside
 //! (they are the solver's rounding noise, not results).
 
+use coax_bemt::SolverSettings;
 use coax_bemt::cases;
 use coax_bemt::models::{CoaxialRotor, LinearPolar, PrandtlTipLoss, RotorModel};
 use coax_bemt::traits::{TipLoss, TipLossInput};
-use coax_bemt::SolverSettings;
 use serde_json::Value;
 
 /// Prandtl's tip loss on libm: F = (2/π) acos(exp(−f)), f = (N_b/2)(r_tip −
@@ -97,7 +97,9 @@ fn json<S: serde::Serialize>(v: &S) -> Value {
 #[test]
 fn solves_with_the_kernel_match_solves_on_libm() {
     let kernel = cases::ramasamy::<f64>(50).unwrap();
-    let rotor = |r: &RotorModel<f64, LinearPolar<f64>, PrandtlTipLoss>| RotorModel::new(r.geometry().clone(), r.polar_at(0).clone(), LibmPrandtl);
+    let rotor = |r: &RotorModel<f64, LinearPolar<f64>, PrandtlTipLoss>| {
+        RotorModel::new(r.geometry().clone(), r.polar_at(0).clone(), LibmPrandtl)
+    };
     let libm = CoaxialRotor::new(
         rotor(&kernel.upper),
         rotor(&kernel.lower),

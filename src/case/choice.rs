@@ -5,12 +5,12 @@ use crate::inflow::{CoplanarCoupling, IndependentCoupling, LeishmanCoupling, Pap
 use crate::models::{
     CoaxialRotor, LinearPolar, NoTipLoss, PrandtlTipLoss, PrandtlTipRootLoss, TabulatedPolar,
 };
+use crate::traits::kernels::LANES;
 use crate::traits::{
     CoaxialCoupling, LowerStationInput, LowerStationPartials, StationCoefficients, UpperStationInput,
     UpperStationPartials, WakeSlopes,
 };
 use crate::traits::{LinearLift, Polar, TipLoss, TipLossInput, WakeContraction, WakeInput};
-use crate::traits::kernels::LANES;
 use crate::wake::IdealContraction;
 use crate::wake::{ConstantContraction, Landgrebe};
 
@@ -92,14 +92,24 @@ impl TipLoss<f64> for TipLossChoice {
             Self::None => (1.0, 0.0),
         }
     }
-    fn factor_lanes(&self, inputs: &[TipLossInput<f64>; LANES], active: &[bool; LANES], out: &mut [f64; LANES]) {
+    fn factor_lanes(
+        &self,
+        inputs: &[TipLossInput<f64>; LANES],
+        active: &[bool; LANES],
+        out: &mut [f64; LANES],
+    ) {
         match self {
             Self::Prandtl => PrandtlTipLoss.factor_lanes(inputs, active, out),
             Self::PrandtlTipRoot => PrandtlTipRootLoss.factor_lanes(inputs, active, out),
             Self::None => NoTipLoss.factor_lanes(inputs, active, out),
         }
     }
-    fn factor_and_slope_lanes(&self, inputs: &[TipLossInput<f64>; LANES], count: usize, out: &mut [(f64, f64); LANES]) {
+    fn factor_and_slope_lanes(
+        &self,
+        inputs: &[TipLossInput<f64>; LANES],
+        count: usize,
+        out: &mut [(f64, f64); LANES],
+    ) {
         match self {
             Self::Prandtl => PrandtlTipLoss.factor_and_slope_lanes(inputs, count, out),
             Self::PrandtlTipRoot => PrandtlTipRootLoss.factor_and_slope_lanes(inputs, count, out),

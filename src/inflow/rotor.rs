@@ -131,10 +131,10 @@ pub fn solve_rotor_stations<T, P, L, C>(
         // then their roots: the evaluations are independent of one another.
         // The round's tip losses go to the model as one batch
         // (`TipLoss::factor_lanes`), lanes without a pending step inactive.
-        let idle = grid.station_setup(first, collective).tip_loss_input(T::zero());
+        // (An inactive lane keeps its last input; the model ignores it.)
+        let mut inputs = [grid.station_setup(first, collective).tip_loss_input(T::zero()); LANES];
+        let mut factors = [T::zero(); LANES];
         loop {
-            let mut factors = [T::zero(); LANES];
-            let mut inputs = [idle; LANES];
             let mut active = [false; LANES];
             for (lane, (s, _, it)) in group.iter().flatten().enumerate() {
                 if let Some(x) = it.pending(tol) {

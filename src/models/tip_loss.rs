@@ -112,7 +112,12 @@ impl<T: Real> TipLoss<T> for PrandtlTipLoss {
     /// As [`TipLoss::factor_lanes`]: the exponents, then one batch of
     /// decays and arc cosines, then each lane's factor and slope as
     /// [`TipLoss::factor_and_slope`] forms them.
-    fn factor_and_slope_lanes(&self, inputs: &[TipLossInput<T>; LANES], count: usize, out: &mut [(T, T); LANES]) {
+    fn factor_and_slope_lanes(
+        &self,
+        inputs: &[TipLossInput<T>; LANES],
+        count: usize,
+        out: &mut [(T, T); LANES],
+    ) {
         let mut exponents = [T::one(); LANES];
         let mut needed = [false; LANES];
         for k in 0..count.min(LANES) {
@@ -225,8 +230,26 @@ mod tests {
         // inboard), the floor's neighbourhood (r = 1) and upwash; in the
         // second, only some lanes active or counted.
         let cases = [
-            [(0.3, 0.05), (0.9, 0.05), (0.99, -0.02), (1.0, 0.05), (0.5, 0.0), (0.97, 0.2), (0.6, 0.011), (0.5, 1e-4)],
-            [(0.999, 0.3), (0.95, 0.04), (0.95, -0.04), (0.2, 0.01), (0.99, 0.001), (0.7, 0.5), (0.8, 0.05), (0.9, 0.02)],
+            [
+                (0.3, 0.05),
+                (0.9, 0.05),
+                (0.99, -0.02),
+                (1.0, 0.05),
+                (0.5, 0.0),
+                (0.97, 0.2),
+                (0.6, 0.011),
+                (0.5, 1e-4),
+            ],
+            [
+                (0.999, 0.3),
+                (0.95, 0.04),
+                (0.95, -0.04),
+                (0.2, 0.01),
+                (0.99, 0.001),
+                (0.7, 0.5),
+                (0.8, 0.05),
+                (0.9, 0.02),
+            ],
         ];
         for (batch, pairs) in cases.iter().enumerate() {
             let inputs = pairs.map(|(r, l)| input(r, l));

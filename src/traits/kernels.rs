@@ -126,7 +126,13 @@ mod tests {
         let n = 500_000;
         let mut v: Vec<f64> = (1..=n).map(|i| 50.0 * i as f64 / n as f64).collect();
         v.extend((0..n).map(|i| 10f64.powf(-300.0 + 301.69 * i as f64 / n as f64)));
-        v.extend([f64::MIN_POSITIVE, 1e-17, 0.5 * f64::EPSILON, 50.0, std::f64::consts::LN_2]);
+        v.extend([
+            f64::MIN_POSITIVE,
+            1e-17,
+            0.5 * f64::EPSILON,
+            50.0,
+            std::f64::consts::LN_2,
+        ]);
         v
     }
 

@@ -63,7 +63,12 @@ pub trait TipLoss<T: Real> {
     /// [`TipLoss::factor_and_slope`] of the first `count` lanes at once
     /// (a Jacobian assembly's stations in groups), each lane equal to the
     /// one-station result exactly; the default evaluates them one by one.
-    fn factor_and_slope_lanes(&self, inputs: &[TipLossInput<T>; LANES], count: usize, out: &mut [(T, T); LANES]) {
+    fn factor_and_slope_lanes(
+        &self,
+        inputs: &[TipLossInput<T>; LANES],
+        count: usize,
+        out: &mut [(T, T); LANES],
+    ) {
         for k in 0..count.min(LANES) {
             out[k] = self.factor_and_slope(&inputs[k]);
         }
@@ -86,7 +91,12 @@ impl<T: Real, L: TipLoss<T> + ?Sized> TipLoss<T> for &L {
     fn factor_lanes(&self, inputs: &[TipLossInput<T>; LANES], active: &[bool; LANES], out: &mut [T; LANES]) {
         (**self).factor_lanes(inputs, active, out)
     }
-    fn factor_and_slope_lanes(&self, inputs: &[TipLossInput<T>; LANES], count: usize, out: &mut [(T, T); LANES]) {
+    fn factor_and_slope_lanes(
+        &self,
+        inputs: &[TipLossInput<T>; LANES],
+        count: usize,
+        out: &mut [(T, T); LANES],
+    ) {
         (**self).factor_and_slope_lanes(inputs, count, out)
     }
 }
@@ -107,7 +117,12 @@ impl<T: Real, L: TipLoss<T> + ?Sized> TipLoss<T> for Box<L> {
     fn factor_lanes(&self, inputs: &[TipLossInput<T>; LANES], active: &[bool; LANES], out: &mut [T; LANES]) {
         (**self).factor_lanes(inputs, active, out)
     }
-    fn factor_and_slope_lanes(&self, inputs: &[TipLossInput<T>; LANES], count: usize, out: &mut [(T, T); LANES]) {
+    fn factor_and_slope_lanes(
+        &self,
+        inputs: &[TipLossInput<T>; LANES],
+        count: usize,
+        out: &mut [(T, T); LANES],
+    ) {
         (**self).factor_and_slope_lanes(inputs, count, out)
     }
 }
