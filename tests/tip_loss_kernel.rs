@@ -5,6 +5,9 @@
 //! 0.01 in magnitude, where forming them cancels), residual norms aside
 //! (they are the solver's rounding noise, not results).
 
+// The guards are written as the library writes them: false for NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use coax_bemt::SolverSettings;
 use coax_bemt::cases;
 use coax_bemt::models::{CoaxialRotor, LinearPolar, PrandtlTipLoss, RotorModel};
@@ -98,13 +101,13 @@ fn json<S: serde::Serialize>(v: &S) -> Value {
 fn solves_with_the_kernel_match_solves_on_libm() {
     let kernel = cases::ramasamy::<f64>(50).unwrap();
     let rotor = |r: &RotorModel<f64, LinearPolar<f64>, PrandtlTipLoss>| {
-        RotorModel::new(r.geometry().clone(), r.polar_at(0).clone(), LibmPrandtl)
+        RotorModel::new(r.geometry().clone(), *r.polar_at(0), LibmPrandtl)
     };
     let libm = CoaxialRotor::new(
         rotor(&kernel.upper),
         rotor(&kernel.lower),
-        kernel.wake.clone(),
-        kernel.coupling.clone(),
+        kernel.wake,
+        kernel.coupling,
         kernel.far_wake_contraction(),
     )
     .unwrap();

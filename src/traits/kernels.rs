@@ -40,8 +40,8 @@ pub const DECAY_ULP_BOUND: u64 = 1;
 const LOG2_E: f64 = std::f64::consts::LOG2_E;
 /// ln 2 in two parts: the high part has 32 trailing zero bits, so k·LN2_HI
 /// is exact for |k| < 2^{20}.
-const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
-const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
 /// 1.5 · 2^52: adding and subtracting it rounds to the nearest integer.
 const ROUNDER: f64 = 6_755_399_441_055_744.0;
 
