@@ -74,8 +74,8 @@ impl<T: Real> TipLoss<T> for PrandtlTipLoss {
     }
     /// The lanes' exponents first, then their decays and arc cosines as one
     /// batch ([`Real::decay_arccos_lanes`]; a lane whose factor the limits
-    /// fix computes a dummy exponent and takes its fixed value), so that
-    /// each lane's factor is bit for bit [`TipLoss::factor`]'s.
+    /// fix takes its fixed value and no exponential), so that each lane's
+    /// factor is bit for bit [`TipLoss::factor`]'s.
     fn factor_lanes(&self, inputs: &[TipLossInput<T>; LANES], active: &[bool; LANES], out: &mut [T; LANES]) {
         let mut exponents = [T::one(); LANES];
         let mut needed = [false; LANES];

@@ -8,7 +8,7 @@
 //! bits alone or in a batch.
 //!
 //! e^{−f}: Cody-Waite reduction −f = k ln 2 + r, |r| ≤ ln 2 / 2 (ln 2 split
-//! in a high part exact for |k| < 2^{20} and a low part), e^r by its Taylor
+//! in a high part, k times which is exact, and a low part), e^r by its Taylor
 //! polynomial to degree 13 (truncation below 5e-18 relative), and 2^k
 //! built in the exponent bits (k ≥ −73, so no subnormal result).
 //!
@@ -17,8 +17,9 @@
 //! 1e-300): e^{−f} within [`DECAY_ULP_BOUND`] ulp of libm's `exp(−f)`, so
 //! arccos(e^{−f}) within that ulp of u carried through arccos's slope,
 //! ulp(u)/√(1 − u²), plus one ulp of the result, of libm's
-//! `acos(exp(−f))` (exactly libm's where the two decays round alike). Near f = 0 (a station at the tip) one ulp of u
-//! is many ulp of arccos, in libm's result as in this one: in F it is below
+//! `acos(exp(−f))` (exactly libm's where the two decays round alike).
+//! Near f = 0 (a station at the tip) one ulp of u is many ulp of arccos,
+//! in libm's result as in this one: in F it is below
 //! 6e-17/f relative (6e-15 at f = 0.01, the tip station of a 400-station
 //! grid at λ = 0.1).
 //!
@@ -38,8 +39,8 @@ pub const LANES: usize = 8;
 pub const DECAY_ULP_BOUND: u64 = 1;
 
 const LOG2_E: f64 = std::f64::consts::LOG2_E;
-/// ln 2 in two parts: the high part has 32 trailing zero bits, so k·LN2_HI
-/// is exact for |k| < 2^{20}.
+/// ln 2 in two parts: the high part has 32 significant bits (21 trailing
+/// zero bits), so k·LN2_HI is exact for |k| < 2^21.
 const LN2_HI: f64 = 6.931_471_803_691_238e-1;
 const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
 /// 1.5 · 2^52: adding and subtracting it rounds to the nearest integer.
