@@ -10,6 +10,7 @@
 //! casts a value back to `f64`. [`Real::to_f64`] exists only for reporting
 //! (error messages, tables).
 
+use super::kernels::{self, LANES};
 use num_traits::{FloatConst, FromPrimitive, Num, One, Signed, Zero};
 use std::fmt::Debug;
 use std::ops::{AddAssign, DivAssign, MulAssign, SubAssign};
@@ -82,10 +83,33 @@ pub trait Real:
     fn pow_three_halves(self) -> Self {
         self * self.sqrt()
     }
+    /// Prandtl's decay u = e^{−f} and arccos(u), for an exponent f in
+    /// [0, 50] (SPEC §4). The default is `exp` and `acos`; `f64` evaluates
+    /// the decay by the crate's vector kernel ([`crate::traits::kernels`]),
+    /// within its tested ulp bound of libm.
+    fn decay_arccos(self) -> (Self, Self) {
+        let u = (-self).exp();
+        (u, u.acos())
+    }
+    /// [`Real::decay_arccos`] of the `needed` lanes of a batch (a lockstep
+    /// round of a rotor's stations; the other lanes' results are not
+    /// specified): lane by lane by default; for `f64` the kernel's vector
+    /// form over the groups of four lanes with a needed lane, equal lane
+    /// for lane to the one-value kernel.
+    fn decay_arccos_lanes(f: &[Self; LANES], needed: &[bool; LANES]) -> ([Self; LANES], [Self; LANES]) {
+        let mut u = [Self::zero(); LANES];
+        let mut a = [Self::zero(); LANES];
+        for k in 0..LANES {
+            if needed[k] {
+                (u[k], a[k]) = f[k].decay_arccos();
+            }
+        }
+        (u, a)
+    }
 }
 
 macro_rules! impl_real_for_float {
-    ($t:ty) => {
+    ($t:ty $(, $extra:item)*) => {
         impl Real for $t {
             #[inline]
             fn constant(v: f64) -> Self {
@@ -123,12 +147,24 @@ macro_rules! impl_real_for_float {
             fn is_finite(self) -> bool {
                 <$t>::is_finite(self)
             }
+            $($extra)*
         }
     };
 }
 
 impl_real_for_float!(f32);
-impl_real_for_float!(f64);
+impl_real_for_float!(
+    f64,
+    #[inline]
+    fn decay_arccos(self) -> (Self, Self) {
+        let u = kernels::decay(self);
+        (u, u.acos())
+    },
+    #[inline]
+    fn decay_arccos_lanes(f: &[Self; LANES], needed: &[bool; LANES]) -> ([Self; LANES], [Self; LANES]) {
+        kernels::decay_and_arccos_lanes(f, needed)
+    }
+);
 
 #[cfg(test)]
 mod tests {
