@@ -7,7 +7,7 @@ use super::harrington::{DragScaling, harrington_reynolds, scaled_rotor};
 use super::{Harrington, PointError, data};
 use crate::case::calibrate::{SMALLEST_TRIMMED_CT, ThrustPower, harrington_points};
 use crate::fit::{FitResult, levenberg_marquardt};
-use crate::models::RotorGeometry;
+use crate::models::{RotorGeometry, RotorSpec};
 use crate::solve::SolverSettings;
 
 /// The prior exponent where the data cannot determine n: the turbulent
@@ -42,30 +42,48 @@ pub fn fit_reynolds_exponent() -> FitResult {
     let spec = Harrington::Rotor2.geometry();
     let re_ref = reference_reynolds(Harrington::Rotor2, ft_s(392.0));
     let s = SolverSettings::default();
-    let mut fit = levenberg_marquardt(
+    let fit = levenberg_marquardt(
         &["cd0", "cd1", "cd2", "n"],
         &[0.0087, -0.0216, 0.4, PRIOR_EXPONENT],
         &[0.01, 0.01, 0.1, 0.1],
         pts.len(),
-        |p, r| {
-            let polar = [super::HARRINGTON_LIFT_SLOPE, p[0], p[1], p[2]];
-            for (i, (v, pt)) in pts.iter().enumerate() {
-                let scaling = DragScaling {
-                    exponent: p[3],
-                    reference_reynolds: re_ref,
-                    tip_speed_m_s: *v,
-                };
-                let Some(model) = scaled_rotor(spec.clone(), &polar, Some(scaling)) else {
-                    return false;
-                };
-                match model.trim_isolated(pt.ct, 0.0, &s) {
-                    Ok(sol) => r[i] = sol.performance.cp - pt.cq,
-                    Err(_) => return false,
-                }
-            }
-            true
-        },
+        |p, r| cq_residuals(&pts, &spec, [p[0], p[1], p[2]], p[3], re_ref, &s, r),
     );
+    with_held_lift_slope(fit)
+}
+
+/// The residuals C_P − C_Q of a rotor with the drag polynomial `drag`
+/// (a = 5.73 held) scaled by `exponent` at each point's tip speed; false
+/// when a rotor cannot be built or trimmed.
+fn cq_residuals(
+    pts: &[(f64, ThrustPower)],
+    spec: &RotorSpec<f64>,
+    drag: [f64; 3],
+    exponent: f64,
+    re_ref: f64,
+    s: &SolverSettings<f64>,
+    r: &mut [f64],
+) -> bool {
+    let polar = [super::HARRINGTON_LIFT_SLOPE, drag[0], drag[1], drag[2]];
+    for (i, (v, pt)) in pts.iter().enumerate() {
+        let scaling = DragScaling {
+            exponent,
+            reference_reynolds: re_ref,
+            tip_speed_m_s: *v,
+        };
+        let Some(model) = scaled_rotor(spec.clone(), &polar, Some(scaling)) else {
+            return false;
+        };
+        match model.trim_isolated(pt.ct, 0.0, s) {
+            Ok(sol) => r[i] = sol.performance.cp - pt.cq,
+            Err(_) => return false,
+        }
+    }
+    true
+}
+
+/// A fit of d_0, d_1, d_2 (and n) with the held lift slope listed first.
+fn with_held_lift_slope(mut fit: FitResult) -> FitResult {
     fit.names.insert(0, "lift_slope (held)".into());
     fit.start.insert(0, super::HARRINGTON_LIFT_SLOPE);
     fit.values.insert(0, super::HARRINGTON_LIFT_SLOPE);
@@ -106,35 +124,14 @@ pub fn fit_scaled_polar_at(rotor: Harrington, exponent: f64, only: Option<f64>) 
     let re_ref = reference_reynolds(rotor, coaxial_tip_speed(rotor));
     let spec = rotor.geometry();
     let s = SolverSettings::default();
-    let mut fit = levenberg_marquardt(
+    let fit = levenberg_marquardt(
         &["cd0", "cd1", "cd2"],
         &[0.0087, -0.0216, 0.4],
         &[0.01, 0.01, 0.1],
         pts.len(),
-        |p, r| {
-            let polar = [super::HARRINGTON_LIFT_SLOPE, p[0], p[1], p[2]];
-            for (i, (v, pt)) in pts.iter().enumerate() {
-                let scaling = DragScaling {
-                    exponent,
-                    reference_reynolds: re_ref,
-                    tip_speed_m_s: *v,
-                };
-                let Some(model) = scaled_rotor(spec.clone(), &polar, Some(scaling)) else {
-                    return false;
-                };
-                match model.trim_isolated(pt.ct, 0.0, &s) {
-                    Ok(sol) => r[i] = sol.performance.cp - pt.cq,
-                    Err(_) => return false,
-                }
-            }
-            true
-        },
+        |p, r| cq_residuals(&pts, &spec, [p[0], p[1], p[2]], exponent, re_ref, &s, r),
     );
-    fit.names.insert(0, "lift_slope (held)".into());
-    fit.start.insert(0, super::HARRINGTON_LIFT_SLOPE);
-    fit.values.insert(0, super::HARRINGTON_LIFT_SLOPE);
-    fit.std_errors.insert(0, None);
-    fit
+    with_held_lift_slope(fit)
 }
 
 /// The tip speed of a rotor's coaxial data, m/s (rotor 1 500 ft/s, rotor
