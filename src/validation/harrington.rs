@@ -4,7 +4,7 @@
 
 use super::{PointError, data};
 use crate::case::calibrate::{COUPLING_BOX, SMALLEST_TRIMMED_CT, ThrustPower, harrington_points};
-use crate::fit::{FitResult, levenberg_marquardt};
+use crate::fit::{FitResult, levenberg_marquardt, levenberg_marquardt_within_uncertainty};
 use crate::inflow::{
     CoplanarCoupling, IndependentCoupling, LeishmanCoupling, PaperCoupling, UpperPrefactor, VortexCoupling,
 };
@@ -131,8 +131,10 @@ pub fn fit_single_polar(rotor: Harrington, fit_slope: bool) -> FitResult {
         true
     };
     if fit_slope {
+        // Four parameters C_Q(C_T) barely tells apart: stop when a step is
+        // negligible against their uncertainty, not at the iteration cap.
         let mut residual = residual;
-        levenberg_marquardt(
+        levenberg_marquardt_within_uncertainty(
             &["lift_slope", "cd0", "cd1", "cd2"],
             &[HARRINGTON_LIFT_SLOPE, 0.0087, -0.0216, 0.4],
             &[1.0, 0.01, 0.01, 0.1],
@@ -285,7 +287,12 @@ pub fn calibrate_coupling(rotor: Harrington, polar: &[f64], coupling: CouplingOp
     let s = SolverSettings::default();
     let mut s = s;
     s.coupling.max_sweeps = 200;
-    levenberg_marquardt(
+    // A, B and K_t are poorly determined by one rotor's C_Q (standard errors
+    // of the order of the values): stop when a step is negligible against
+    // that uncertainty, as `calibrate` does, instead of running along the
+    // flat valley to the iteration cap (where the end point moved with any
+    // rounding change).
+    levenberg_marquardt_within_uncertainty(
         &["a", "b", "kt"],
         &[0.5, 0.12, 0.78],
         &[0.1, 0.1, 0.1],
