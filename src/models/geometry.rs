@@ -112,6 +112,33 @@ fn check_table<T: Real>(field: &str, r: &[T], values: &[T], value_name: &str) ->
     Ok(())
 }
 
+/// Rejects a blade count below one.
+fn check_blades(blades: usize) -> Result<(), InputError> {
+    if blades < 1 {
+        return Err(InputError::new("blades", format!("must be ≥ 1, got {blades}")));
+    }
+    Ok(())
+}
+
+/// Rejects a grid whose solidity is not positive and finite at some station
+/// (the chord law must be positive at every station actually used).
+fn check_station_solidity<T: Real>(grid: &StationGrid<T>) -> Result<(), InputError> {
+    if let Some(i) = grid
+        .solidity
+        .iter()
+        .position(|s| !(*s > T::zero()) || !s.is_finite())
+    {
+        return Err(InputError::new(
+            "chord",
+            format!(
+                "must be positive at every station; not at r = {}",
+                grid.r[i].to_f64()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 impl<T: Real> RotorGeometry<T> {
     /// Validates a rotor description.
     ///
@@ -119,12 +146,7 @@ impl<T: Real> RotorGeometry<T> {
     /// outside [0, tip), a chord that is not positive at some station or
     /// table entry, fewer than 2 stations, malformed tables.
     pub fn new(spec: RotorSpec<T>) -> Result<Self, InputError> {
-        if spec.blades < 1 {
-            return Err(InputError::new(
-                "blades",
-                format!("must be ≥ 1, got {}", spec.blades),
-            ));
-        }
+        check_blades(spec.blades)?;
         let tip = positive("tip_radius", spec.tip_radius)?;
         let root = finite("root_cutout", spec.root_cutout)?;
         if !(root >= T::zero() && root < tip) {
@@ -173,20 +195,7 @@ impl<T: Real> RotorGeometry<T> {
         }
         let geometry = Self { spec };
         // The chord law must be positive at every station actually used.
-        let grid = geometry.grid();
-        if let Some(i) = grid
-            .solidity
-            .iter()
-            .position(|s| !(*s > T::zero()) || !s.is_finite())
-        {
-            return Err(InputError::new(
-                "chord",
-                format!(
-                    "must be positive at every station; not at r = {}",
-                    grid.r[i].to_f64()
-                ),
-            ));
-        }
+        check_station_solidity(&geometry.grid())?;
         Ok(geometry)
     }
 
@@ -217,6 +226,28 @@ impl<T: Real> RotorGeometry<T> {
         let mut spec = self.spec.clone();
         spec.blades = blades;
         Self::new(spec)
+    }
+
+    /// [`Self::with_blades`] together with its grid, from this geometry's
+    /// `grid`: the station radii and the pitch law do not depend on N_b, so
+    /// only the blade count and σ(r) are formed again (the same numbers
+    /// [`Self::grid`] would give), and only what N_b changes is checked.
+    pub(crate) fn with_blades_and_grid(
+        &self,
+        grid: &StationGrid<T>,
+        blades: usize,
+    ) -> Result<(Self, StationGrid<T>), InputError> {
+        check_blades(blades)?;
+        let mut spec = self.spec.clone();
+        spec.blades = blades;
+        let geometry = Self { spec };
+        let mut grid = grid.clone();
+        grid.blades = T::from_count(blades);
+        for (s, &r) in grid.solidity.iter_mut().zip(&grid.r) {
+            *s = geometry.local_solidity(r);
+        }
+        check_station_solidity(&grid)?;
+        Ok((geometry, grid))
     }
 
     /// Chord c(r)/R, the law extended beyond the blade where needed.

@@ -169,11 +169,10 @@ impl<T: Real, P, L> RotorModel<T, P, L> {
         P: Clone,
         L: Clone,
     {
-        // A new blade count changes the grid's solidity and blade count:
-        // rebuild both from the geometry (station radii, and so the polar of
-        // each station, stay the same).
-        let geometry = self.geometry.with_blades(blades)?;
-        let grid = geometry.grid();
+        // A new blade count changes the grid's solidity and blade count
+        // only: the station radii, the pitch law and so the polar of each
+        // station stay the same.
+        let (geometry, grid) = self.geometry.with_blades_and_grid(&self.grid, blades)?;
         // σ is proportional to N_b: scale the thrust-weighted solidity
         // rather than integrate it again (1000 Simpson points).
         let solidity = self.solidity * T::from_count(blades) / T::from_count(self.geometry.blades());
