@@ -170,8 +170,10 @@ where
             lower: RotorLocals::empty(),
             lin: StructuredJacobian::default(),
             assembled_at: Vec::new(),
-            upper_at: Vec::new(),
-            lower_at: Vec::new(),
+            // Sized at once: pushed station by station, they would grow
+            // by reallocation in every residual built afresh (a cold trim).
+            upper_at: Vec::with_capacity(rotor.upper.grid().len()),
+            lower_at: Vec::with_capacity(rotor.lower.grid().len()),
             contraction_at: None,
             factored_at_norm: None,
         }
@@ -185,10 +187,13 @@ where
             lower,
             lin,
             mut assembled_at,
-            upper_at,
-            lower_at,
+            mut upper_at,
+            mut lower_at,
         } = workspace;
         assembled_at.clear();
+        let (nu, nl) = self.sizes();
+        upper_at.reserve(nu);
+        lower_at.reserve(nl);
         (self.upper, self.lower, self.lin) = (upper, lower, lin);
         (self.assembled_at, self.upper_at, self.lower_at) = (assembled_at, upper_at, lower_at);
         self.contraction_at = None;

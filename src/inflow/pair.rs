@@ -113,6 +113,7 @@ impl<T: Real> PairMap<T> {
     /// An upper station at radius `r` with inflow `own_inflow` samples the
     /// lower rotor at r_l = K_u r. `hint` speeds up a pass over increasing
     /// radii ([`weights_from`]); any value gives the same sample.
+    #[inline(always)]
     pub(crate) fn upper_sample(
         &self,
         r: T,

@@ -103,7 +103,8 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         );
         let mut state = RotorInflow::unloaded(self.grid().len(), climb);
         isolated_pass(self, theta0, climb, &settings.station, &mut state);
-        let mut x0 = state.inflow;
+        let mut x0 = Vec::with_capacity(state.inflow.len() + 1);
+        x0.extend_from_slice(&state.inflow);
         x0.push(theta0);
         let mut problem = IsolatedSystem::new(self, ct, climb);
         let out = settings.newton.solve(&mut problem, &x0);
