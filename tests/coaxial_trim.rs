@@ -252,3 +252,35 @@ fn the_double_blade_reference_is_a_true_six_bladed_rotor() {
     let r = pair.reference_rotors(0.014, 0.0, &s).unwrap();
     assert!((r.cp_induced_double_blades - direct.performance.cp_induced).abs() < 1e-12);
 }
+
+// Reference rotors held by the caller (`CoaxialRotor::trim_references`,
+// `trim_with_references`): the same trim as `trim` from nothing, and
+// rejected by a pair they were not made for.
+
+#[test]
+fn trim_with_held_references_is_the_trim_from_nothing() {
+    let pair = cases::ramasamy::<f64>(30).unwrap();
+    let s = SolverSettings::default();
+    let references = pair.trim_references(0.014, 0.01, &s).unwrap();
+    assert_eq!((references.ct_required(), references.climb()), (0.014, 0.01));
+    for z in [0.05, 0.25, 1.0] {
+        let cold = pair.trim(0.014, z, 0.01, &s).unwrap();
+        let held = pair.trim_with_references(&references, z, &s).unwrap();
+        assert_eq!(held, cold, "Z/d = {z}");
+        assert_eq!(&held.reference, references.rotors());
+    }
+}
+
+#[test]
+fn references_of_another_rotor_are_rejected() {
+    let s = SolverSettings::default();
+    let references = cases::ramasamy::<f64>(30).unwrap().trim_references(0.014, 0.0, &s).unwrap();
+    let other = cases::ramasamy::<f64>(31).unwrap();
+    match other.trim_with_references(&references, 0.25, &s) {
+        Err(SolveError::Input(e)) => {
+            assert_eq!(e.field, "references");
+            assert!(e.problem.contains("30 stations"), "{}", e.problem);
+        }
+        other => panic!("expected an input error, got {other:?}"),
+    }
+}

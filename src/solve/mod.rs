@@ -15,7 +15,7 @@ pub mod settings;
 mod starts;
 mod sweep;
 
-pub use reference::{induced_power_ratio, interference_factor};
+pub use reference::{TrimReferences, induced_power_ratio, interference_factor};
 pub use results::{
     CoaxialSolution, CoaxialTrim, IsolatedSolution, LossFactors, ReferenceRotors, RotorPerformance, Sections,
     SolvedBy, Sweep, SweepFailure, TrimReport, coaxial_figure_of_merit_eq23, coaxial_figure_of_merit_eq24,

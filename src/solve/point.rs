@@ -5,6 +5,7 @@
 
 use super::converged;
 use super::fallback::by_method;
+use super::reference::TrimReferences;
 use super::results::{
     CoaxialSolution, CoaxialTrim, ReferenceRotors, RotorPerformance, Sections, SolvedBy, TrimReport,
     coaxial_figure_of_merit_eq23, coaxial_figure_of_merit_eq24, finite_value,
@@ -66,14 +67,44 @@ where
         target.check()?;
         check_thrust(ct_required)?;
         check_point(z_over_d, climb)?;
-        let reference = self.reference_rotors(ct_required, climb, settings)?;
+        let references = self.trim_references(ct_required, climb, settings)?;
+        self.trim_to_with_references(target, &references, z_over_d, settings)
+    }
+
+    /// [`CoaxialRotor::trim`] at the thrust and climb ratio of reference
+    /// rotors the caller already has ([`CoaxialRotor::trim_references`]),
+    /// which are then not trimmed again: the same result as `trim` at
+    /// `references.ct_required()` and `references.climb()`. An error when
+    /// they were made for an upper rotor of other station or blade counts.
+    pub fn trim_with_references<S: TrimSolver<T>>(
+        &self,
+        references: &TrimReferences<T>,
+        z_over_d: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<CoaxialTrim<T>, SolveError> {
+        self.trim_to_with_references(TrimTarget::TorqueBalance, references, z_over_d, settings)
+    }
+
+    /// [`CoaxialRotor::trim_with_references`] to another first trim
+    /// equation (a thrust ratio instead of torque balance).
+    pub fn trim_to_with_references<S: TrimSolver<T>>(
+        &self,
+        target: TrimTarget<T>,
+        references: &TrimReferences<T>,
+        z_over_d: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<CoaxialTrim<T>, SolveError> {
+        target.check()?;
+        self.check_references(references)?;
+        let (ct_required, climb) = (references.ct_required(), references.climb());
+        check_point(z_over_d, climb)?;
         self.trim_point(
             target,
             ct_required,
             z_over_d,
             climb,
             None,
-            &reference,
+            references.rotors(),
             settings,
             &Cell::default(),
         )

@@ -4,7 +4,7 @@
 use super::results::{CoaxialSolution, LossFactors, ReferenceRotors, positive_ratio};
 use super::settings::SolverSettings;
 use crate::checks::{check_climb, check_thrust};
-use crate::error::SolveError;
+use crate::error::{InputError, SolveError};
 use crate::models::CoaxialRotor;
 use crate::traits::{CoaxialCoupling, Polar, Real, TipLoss, TrimSolver, WakeContraction};
 
@@ -23,6 +23,38 @@ pub fn interference_factor<T: Real>(induced_power_ratio: Option<T>, ct_required:
         induced_power_ratio.and_then(|r| positive_ratio(r * half_ct, ct.pow_three_halves()))
     } else {
         None
+    }
+}
+
+/// The reference rotors of a trim ([`ReferenceRotors`]) with the required
+/// thrust and climb ratio they were trimmed to, made by
+/// [`CoaxialRotor::trim_references`] and held by the caller. A trim with
+/// them ([`CoaxialRotor::trim_with_references`]) takes C_T,req and λ_c
+/// from them, so they cannot be used at another thrust or climb; they
+/// record the upper rotor's station and blade counts, and a pair of other
+/// counts rejects them. Nothing else is checked: after changing the
+/// pair's rotors (geometry, polar, tip loss) make them again.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrimReferences<T> {
+    ct_required: T,
+    climb: T,
+    stations: usize,
+    blades: usize,
+    rotors: ReferenceRotors<T>,
+}
+
+impl<T: Real> TrimReferences<T> {
+    /// The required thrust C_T,req they were trimmed to.
+    pub fn ct_required(&self) -> T {
+        self.ct_required
+    }
+    /// The climb ratio λ_c.
+    pub fn climb(&self) -> T {
+        self.climb
+    }
+    /// The reference rotors.
+    pub fn rotors(&self) -> &ReferenceRotors<T> {
+        &self.rotors
     }
 }
 
@@ -58,6 +90,41 @@ where
             collective_double_blades_deg: doubled.performance.collective_deg,
             inflow_double_blades: doubled.sections.inflow,
         })
+    }
+
+    /// The reference rotors at C_T,req and climb λ_c
+    /// ([`Self::reference_rotors`]) as a value the caller keeps, for
+    /// [`Self::trim_with_references`]: a caller that trims this pair at
+    /// many separations (or targets) at one thrust trims them once.
+    pub fn trim_references<S: TrimSolver<T>>(
+        &self,
+        ct_required: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<TrimReferences<T>, SolveError> {
+        Ok(TrimReferences {
+            ct_required,
+            climb,
+            stations: self.upper.grid().len(),
+            blades: self.upper.geometry().blades(),
+            rotors: self.reference_rotors(ct_required, climb, settings)?,
+        })
+    }
+
+    /// Rejects references made for a rotor of another station or blade
+    /// count than this pair's upper rotor.
+    pub(super) fn check_references(&self, references: &TrimReferences<T>) -> Result<(), InputError> {
+        let (stations, blades) = (self.upper.grid().len(), self.upper.geometry().blades());
+        if references.stations != stations || references.blades != blades {
+            return Err(InputError::new(
+                "references",
+                format!(
+                    "made for an upper rotor of {} stations and {} blades, this pair's has {stations} and {blades}",
+                    references.stations, references.blades
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// Loss and interference factors (SPEC §10, eqs. 26-27); eq. 25's
