@@ -9,7 +9,8 @@
 //!
 //! e^{−f}: Cody-Waite reduction −f = k ln 2 + r, |r| ≤ ln 2 / 2 (ln 2 split
 //! in a high part, k times which is exact, and a low part), e^r by its Taylor
-//! polynomial to degree 13 (truncation below 5e-18 relative), and 2^k
+//! polynomial to degree 13 (truncation below 5e-18 relative; its tail by
+//! Estrin's scheme, a short dependency chain), and 2^k
 //! built in the exponent bits (k ≥ −73, so no subnormal result).
 //!
 //! Error bound, tested in this module against the platform's libm over the
@@ -71,11 +72,15 @@ fn decay4(f: f64x4) -> f64x4 {
     let k = t - rounder;
     let k_bits = t.to_bits() - rounder.to_bits();
     let r = (x - k * f64x4::splat(LN2_HI)) - k * f64x4::splat(LN2_LO);
-    let mut p = f64x4::splat(INV_FACTORIAL[11]);
-    for c in INV_FACTORIAL[..11].iter().rev() {
-        p = p * r + f64x4::splat(*c);
-    }
-    let er = f64x4::splat(1.0) + (r + r * r * p);
+    // The tail p(r) = Σ r^i/(i+2)!, i = 0..=11, by Estrin's scheme: pairs
+    // c_2j + c_2j+1 r, combined by r², r⁴ and r⁸, about a third of
+    // Horner's chain of twelve dependent steps (the lockstep waits on it).
+    let c = |i: usize| f64x4::splat(INV_FACTORIAL[i]);
+    let (r2, pair) = (r * r, |i: usize| c(i) + c(i + 1) * r);
+    let (r4, q) = (r2 * r2, [pair(0), pair(2), pair(4), pair(6), pair(8), pair(10)]);
+    let (s0, s1, s2) = (q[0] + q[1] * r2, q[2] + q[3] * r2, q[4] + q[5] * r2);
+    let p = (s0 + s1 * r4) + s2 * (r4 * r4);
+    let er = f64x4::splat(1.0) + (r + r2 * p);
     let scale = f64x4::from_bits((k_bits + u64x4::splat(1023)) << 52u64);
     er * scale
 }
