@@ -181,7 +181,7 @@ mod tests {
 
     #[test]
     fn lockstep_stations_equal_stations_solved_alone() {
-        // 13 stations: one full group of eight and a partial one; warm
+        // LANES + 5 stations: one full group and a partial one; warm
         // starts that differ station by station.
         let rotor = RotorModel::new(
             RotorGeometry::new(RotorSpec {
@@ -190,7 +190,7 @@ mod tests {
                 tip_radius: 1.0,
                 chord: Chord::Constant(0.07),
                 twist: Twist::Linear(-10.0),
-                stations: 13,
+                stations: LANES + 5,
             })
             .unwrap(),
             LinearPolar {

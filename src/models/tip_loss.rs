@@ -252,7 +252,11 @@ mod tests {
             ],
         ];
         for (batch, pairs) in cases.iter().enumerate() {
-            let inputs = pairs.map(|(r, l)| input(r, l));
+            // The listed pairs repeated to fill the batch.
+            let inputs: [TipLossInput<f64>; LANES] = std::array::from_fn(|k| {
+                let (r, l) = pairs[k % pairs.len()];
+                input(r, l)
+            });
             let active: [bool; LANES] = std::array::from_fn(|k| batch == 0 || k % 3 != 1);
             let mut out = [-1.0; LANES];
             PrandtlTipLoss.factor_lanes(&inputs, &active, &mut out);

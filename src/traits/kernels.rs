@@ -33,7 +33,7 @@
 use wide::{f64x4, u64x4};
 
 /// Lanes of one batch: the lockstep round of a rotor's stations.
-pub const LANES: usize = 8;
+pub const LANES: usize = 16;
 
 /// Largest distance of the kernel's e^{−f} from libm's `exp(−f)`, in ulp of
 /// the result, over f in (0, 50] (tested).
@@ -185,7 +185,8 @@ mod tests {
 
     #[test]
     fn lanes_equal_the_one_value_kernel_exactly() {
-        let f = [1e-9, 0.3, 0.7, 1.0, 2.5, 7.0, 21.0, 49.9];
+        let listed = [1e-9, 0.3, 0.7, 1.0, 2.5, 7.0, 21.0, 49.9];
+        let f: [f64; LANES] = std::array::from_fn(|k| listed[k % 8] * (1.0 - 1e-3 * (k / 8) as f64));
         let (u, a) = decay_and_arccos_lanes(&f, &[true; LANES]);
         for k in 0..LANES {
             assert_eq!(u[k].to_bits(), decay(f[k]).to_bits());
