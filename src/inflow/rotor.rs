@@ -119,26 +119,36 @@ pub fn solve_rotor_stations<T, P, L, C>(
     let n = grid.len();
     for first in (0..n).step_by(LANES) {
         let lanes = LANES.min(n - first);
-        let mut group = [None; LANES];
-        for (lane, slot) in group.iter_mut().enumerate().take(lanes) {
-            let i = first + lane;
+        // Each lane's station data, polar and iteration, started in
+        // station order; a group's lanes beyond `lanes` hold copies of
+        // lane 0 and are never visited.
+        let start = |i: usize, coefficients: &mut C| {
             let s = grid.station_setup(i, collective);
             let coeffs = coefficients(i, state.inflow[i]);
             let it = StationIteration::start(polars.at(i), tip, &s, &coeffs, state.inflow[i], tol);
-            *slot = Some((s, coeffs, it));
+            (s, coeffs, it)
+        };
+        let (s0, c0, it0) = start(first, &mut coefficients);
+        let (mut setups, mut coeffs, mut its) = ([s0; LANES], [c0; LANES], [it0; LANES]);
+        let mut lane_polars = [polars.at(first); LANES];
+        for lane in 1..lanes {
+            (setups[lane], coeffs[lane], its[lane]) = start(first + lane, &mut coefficients);
+            lane_polars[lane] = polars.at(first + lane);
         }
         // Each round evaluates the tip loss of every unfinished lane first,
         // then their roots: the evaluations are independent of one another.
         // The round's tip losses go to the model as one batch
         // (`TipLoss::factor_lanes`), lanes without a pending step inactive.
-        // (An inactive lane keeps its last input; the model ignores it.)
-        let mut inputs = [grid.station_setup(first, collective).tip_loss_input(T::zero()); LANES];
+        // A lane's input is its station's, only the inflow changing from
+        // round to round (an inactive lane keeps its last; the model
+        // ignores it).
+        let mut inputs = setups.map(|s| s.tip_loss_input(T::zero()));
         let mut factors = [T::zero(); LANES];
         loop {
             let mut active = [false; LANES];
-            for (lane, (s, _, it)) in group.iter().flatten().enumerate() {
-                if let Some(x) = it.pending(tol) {
-                    inputs[lane] = s.tip_loss_input(x);
+            for lane in 0..lanes {
+                if let Some(x) = its[lane].pending(tol) {
+                    inputs[lane].inflow = x;
                     active[lane] = true;
                 }
             }
@@ -146,13 +156,13 @@ pub fn solve_rotor_stations<T, P, L, C>(
                 break;
             }
             tip.factor_lanes(&inputs, &active, &mut factors);
-            for (lane, (s, coeffs, it)) in group.iter_mut().flatten().enumerate() {
-                it.advance(polars.at(first + lane), s, coeffs, tol, factors[lane]);
+            for lane in 0..lanes {
+                its[lane].advance(lane_polars[lane], &setups[lane], &coeffs[lane], tol, factors[lane]);
             }
         }
-        for (lane, (s, _, it)) in group.iter().flatten().enumerate() {
-            let i = first + lane;
-            let (polar, sol) = (polars.at(i), it.solution());
+        for lane in 0..lanes {
+            let (i, s) = (first + lane, &setups[lane]);
+            let (polar, sol) = (lane_polars[lane], its[lane].solution());
             let alpha = angle_of_attack(s.pitch, sol.inflow, s.r);
             let scales = element_scales(s.solidity, s.r, grid.dr);
             let q = scales.loading * polar.cl(alpha);
