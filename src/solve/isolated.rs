@@ -19,14 +19,14 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         &self,
         collective: T,
         climb: T,
-        state: &RotorInflow<T>,
+        state: RotorInflow<T>,
         iterations: usize,
         residual: T,
     ) -> Result<IsolatedSolution<T>, SolveError> {
         let solution = IsolatedSolution {
             climb_ratio: climb,
-            performance: RotorPerformance::from_inflow(state, collective),
-            sections: Sections::from_inflow(self.grid(), state),
+            performance: RotorPerformance::from_inflow(&state, collective),
+            sections: Sections::from_owned_inflow(self.grid(), state),
             trim_iterations: iterations,
             trim_residual: residual,
         };
@@ -52,7 +52,7 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         check_climb(climb)?;
         let mut state = RotorInflow::unloaded(self.grid().len(), climb);
         isolated_pass(self, collective, climb, &settings.station, &mut state);
-        self.isolated_result(collective, climb, &state, 0, T::zero())
+        self.isolated_result(collective, climb, state, 0, T::zero())
     }
 
     /// The isolated rotor trimmed to thrust `ct` at climb ratio λ_c, by the
@@ -115,7 +115,8 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
             what: e.reason,
             sweeps: 0,
         })?;
-        self.isolated_result(theta, climb, &state, out.iterations, (state.ct - ct).abs())
+        let residual = (state.ct - ct).abs();
+        self.isolated_result(theta, climb, state, out.iterations, residual)
     }
 
     /// [`RotorModel::trim_isolated`] by the trim solver of the settings
@@ -145,6 +146,7 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         let theta = out.x[0];
         let mut state = problem.state;
         isolated_pass(self, theta, climb, &settings.station, &mut state);
-        self.isolated_result(theta, climb, &state, out.iterations, (state.ct - ct).abs())
+        let residual = (state.ct - ct).abs();
+        self.isolated_result(theta, climb, state, out.iterations, residual)
     }
 }

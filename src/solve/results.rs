@@ -131,6 +131,26 @@ impl<T: Real> Sections<T> {
 }
 
 impl<T: Real> Sections<T> {
+    /// [`Self::from_inflow`] in the state's own buffers (moved, not
+    /// copied; α turned into degrees in place).
+    pub(crate) fn from_owned_inflow(grid: &StationGrid<T>, state: RotorInflow<T>) -> Self {
+        let RotorInflow {
+            inflow,
+            tip_loss,
+            loading,
+            mut alpha,
+            ..
+        } = state;
+        alpha.iter_mut().for_each(|a| *a = a.to_degrees());
+        Self {
+            r: grid.r.clone(),
+            dct_dr: loading,
+            inflow,
+            alpha_deg: alpha,
+            tip_loss,
+        }
+    }
+
     /// Whether every number is finite.
     pub fn is_finite(&self) -> bool {
         [
