@@ -274,7 +274,10 @@ fn trim_with_held_references_is_the_trim_from_nothing() {
 #[test]
 fn references_of_another_rotor_are_rejected() {
     let s = SolverSettings::default();
-    let references = cases::ramasamy::<f64>(30).unwrap().trim_references(0.014, 0.0, &s).unwrap();
+    let references = cases::ramasamy::<f64>(30)
+        .unwrap()
+        .trim_references(0.014, 0.0, &s)
+        .unwrap();
     let other = cases::ramasamy::<f64>(31).unwrap();
     match other.trim_with_references(&references, 0.25, &s) {
         Err(SolveError::Input(e)) => {

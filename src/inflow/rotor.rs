@@ -157,7 +157,13 @@ pub fn solve_rotor_stations<T, P, L, C>(
             }
             tip.factor_lanes(&inputs, &active, &mut factors);
             for lane in 0..lanes {
-                its[lane].advance(lane_polars[lane], &setups[lane], &coeffs[lane], tol, factors[lane]);
+                its[lane].advance(
+                    lane_polars[lane],
+                    &setups[lane],
+                    &coeffs[lane],
+                    tol,
+                    factors[lane],
+                );
             }
         }
         for lane in 0..lanes {
