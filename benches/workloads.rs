@@ -55,6 +55,20 @@ fn main() {
                     .ct;
             }
         }
+        "coax_trim_ramasamy_50_held_references" => {
+            // The trim with reference rotors the caller holds
+            // (`trim_with_references`), made once outside the loop.
+            let pair = cases::ramasamy::<f64>(50).unwrap();
+            let references = pair.trim_references(0.014, 0.0, &default).unwrap();
+            for _ in 0..count {
+                sink += pair
+                    .trim_with_references(black_box(&references), 0.25, &default)
+                    .unwrap()
+                    .solution
+                    .upper
+                    .ct;
+            }
+        }
         "coax_sweep_ramasamy_50x50" | "coax_sweep_ramasamy_50x50_newton" => {
             let pair = cases::ramasamy::<f64>(50).unwrap();
             let s = if name.ends_with("newton") {
