@@ -129,6 +129,24 @@ fn coax_trim_ramasamy_50(c: &mut Criterion) {
     });
 }
 
+/// The same point trimmed with its reference rotors held by the caller
+/// (`trim_references` once, outside the loop): the coaxial solve alone, as
+/// at every separation after the first at one thrust. Not a cold trim.
+fn coax_trim_ramasamy_50_held_references(c: &mut Criterion) {
+    let pair = cases::ramasamy::<f64>(50).unwrap();
+    let s = SolverSettings::default();
+    let references = pair.trim_references(0.014, 0.0, &s).unwrap();
+    c.bench_function("coax_trim_ramasamy_50_held_references", |b| {
+        b.iter(|| {
+            pair.trim_with_references(&references, black_box(0.25), &s)
+                .unwrap()
+                .solution
+                .upper
+                .ct
+        })
+    });
+}
+
 /// The same trim by the monolithic Newton solve (issue 5's comparison),
 /// and the Newton sweep.
 fn coax_newton(c: &mut Criterion) {
@@ -219,6 +237,7 @@ criterion_group!(
     single_hover_40,
     single_hover_40_floor,
     coax_trim_ramasamy_50,
+    coax_trim_ramasamy_50_held_references,
     coax_sweep_ramasamy_50x50,
     coax_sweep_parallel,
     scaling_stations,
