@@ -196,6 +196,31 @@ fn trim_sensitivities_ramasamy_50(c: &mut Criterion) {
     });
 }
 
+/// The Python batch's core (`sensitivity::batch::trim_batch`, one thread,
+/// no sensitivities) over the 50 separations of `coax_sweep_ramasamy_50x50`
+/// on the built-in Ramasamy case, against that case's own sweep (the same
+/// models through the case's run-time choices) in the same run.
+fn trim_batch_ramasamy_50(c: &mut Criterion) {
+    use coax_bemt::sensitivity::batch::{OperatingPoint, trim_batch};
+    let case = coax_bemt::case::builtin("ramasamy").unwrap().build().unwrap();
+    let points: Vec<OperatingPoint> = separations(50, 0.02, 1.0)
+        .into_iter()
+        .map(|z| OperatingPoint {
+            ct_required: 0.014,
+            z_over_d: z,
+            climb_ratio: 0.0,
+        })
+        .collect();
+    c.bench_function("trim_batch_ramasamy_50", |b| {
+        b.iter(|| trim_batch(&case, black_box(&points), &[], 1).len())
+    });
+    let mut swept = case.clone();
+    swept.z_over_d = separations(50, 0.02, 1.0);
+    c.bench_function("case_sweep_ramasamy_50", |b| {
+        b.iter(|| swept.sweep(black_box(0.014), |_, _| {}).unwrap().points.len())
+    });
+}
+
 fn scaling_stations(c: &mut Criterion) {
     let s = SolverSettings::default();
     let mut g = c.benchmark_group("scaling_stations");
@@ -223,6 +248,7 @@ criterion_group!(
     coax_sweep_parallel,
     scaling_stations,
     coax_newton,
-    trim_sensitivities_ramasamy_50
+    trim_sensitivities_ramasamy_50,
+    trim_batch_ramasamy_50
 );
 criterion_main!(benches);

@@ -80,6 +80,27 @@ fn main() {
                 };
             }
         }
+        "trim_batch_ramasamy_50" | "case_sweep_ramasamy_50" => {
+            use coax_bemt::sensitivity::batch::{OperatingPoint, trim_batch};
+            let mut case = coax_bemt::case::builtin("ramasamy").unwrap().build().unwrap();
+            let z = separations(50, 0.02, 1.0);
+            let points: Vec<OperatingPoint> = z
+                .iter()
+                .map(|&z| OperatingPoint {
+                    ct_required: 0.014,
+                    z_over_d: z,
+                    climb_ratio: 0.0,
+                })
+                .collect();
+            case.z_over_d = z;
+            for _ in 0..count {
+                sink += if name.starts_with("trim_batch") {
+                    trim_batch(&case, black_box(&points), &[], 1).len() as f64
+                } else {
+                    case.sweep(black_box(0.014), |_, _| {}).unwrap().points.len() as f64
+                };
+            }
+        }
         _ => {
             eprintln!("unknown workload {name}");
             std::process::exit(2);

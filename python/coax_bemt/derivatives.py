@@ -98,9 +98,11 @@ def trim_batch(case, ct, z_over_d, climb_ratio=None, design: Optional[Mapping[st
     {"upper.twist_deg": -8, "lower.taper": 0.7}) at each operating point
     (`ct`, `z_over_d`, `climb_ratio`: arrays of one length, or scalars
     broadcast to it) in one native call with the GIL released, on
-    `threads` threads (default: the machine's cores). Consecutive points at
-    one C_T,req and λ_c form one warm-started sweep over their Z/d, so sort
-    the batch that way for speed. A point that cannot be trimmed does not
+    `threads` threads (default: the machine's cores; the batch is cut into
+    contiguous chunks, one a thread). Within a chunk the points at one
+    C_T,req and λ_c share their reference rotors and form one warm-started
+    sweep over their Z/d in batch order, so order the batch along Z/d for
+    speed. A point that cannot be trimmed does not
     stop the batch: its row is NaN and `errors` says why. `newton_tolerance`
     replaces the Newton solve's tolerance on the residual norm (1e-11;
     1e-14 converges to rounding, for finite-difference checks)."""
@@ -111,8 +113,9 @@ def trim_batch(case, ct, z_over_d, climb_ratio=None, design: Optional[Mapping[st
     ct_a, z_a, climb_a = (np.broadcast_to(a, (n,)).astype(float) for a in (ct_a, z_a, climb_a))
     names = [] if sensitivities is None else [str(s) for s in sensitivities]
     threads = threads or os.cpu_count() or 1
+    # On the case parsed once (its NativeCase), not its text.
     outputs, params, values, sens, errors, kinks = call(
-        _native.trim_batch, c._text, c._format, c._base_dir, ct_a.tolist(), z_a.tolist(), climb_a.tolist(),
+        c._native.trim_batch, ct_a.tolist(), z_a.tolist(), climb_a.tolist(),
         [(str(k), float(v)) for k, v in (design or {}).items()], names, int(threads), newton_tolerance)
     no, np_ = len(outputs), len(params)
     return BatchResult(

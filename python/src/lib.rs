@@ -190,6 +190,7 @@ fn write_report(
 struct NativeCase {
     case: Case,
     file_json: String,
+    base_dir: Option<String>,
 }
 
 impl NativeCase {
@@ -222,6 +223,7 @@ impl NativeCase {
         Ok(Self {
             case,
             file_json: to_json(&file)?,
+            base_dir: base_dir.map(str::to_string),
         })
     }
 
@@ -270,6 +272,34 @@ impl NativeCase {
             .detach(|| coax_bemt::report::single_json(&case, pitch_deg, ct))
             .map_err(solve_error)?;
         to_py(py, &j)
+    }
+
+    /// `coax_bemt.trim_batch` on this parsed case (see `batch::run_batch`).
+    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (ct, z_over_d, climb_ratio, design, parameters, threads=1, newton_tolerance=None))]
+    fn trim_batch(
+        &self,
+        py: Python<'_>,
+        ct: Vec<f64>,
+        z_over_d: Vec<f64>,
+        climb_ratio: Vec<f64>,
+        design: Vec<(String, f64)>,
+        parameters: Vec<String>,
+        threads: usize,
+        newton_tolerance: Option<f64>,
+    ) -> PyResult<batch::BatchResult> {
+        batch::run_batch(
+            py,
+            &self.case,
+            self.base_dir.as_deref(),
+            ct,
+            z_over_d,
+            climb_ratio,
+            design,
+            parameters,
+            threads,
+            newton_tolerance,
+        )
     }
 
     /// Writes the report folder (see [`write_report`]).

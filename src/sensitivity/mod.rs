@@ -25,6 +25,7 @@
 //! [`Sensitivities::non_differentiable`] says so; the numbers are then
 //! one-sided.
 
+pub mod batch;
 mod models;
 mod parameters;
 #[cfg(test)]
