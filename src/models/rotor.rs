@@ -125,6 +125,20 @@ impl<T: Real, P, L> RotorModel<T, P, L> {
         polar: impl Fn(&P) -> Q,
         tip_loss: M,
     ) -> Result<RotorModel<U, Q, M>, InputError> {
+        let solidity = geometry.thrust_weighted_solidity();
+        self.mapped_with_solidity(geometry, solidity, polar, tip_loss)
+    }
+
+    /// [`RotorModel::mapped`] with the geometry's thrust-weighted solidity
+    /// given (computed by the caller, e.g. in closed form where the chord
+    /// law allows it, instead of by the 1000-point integral).
+    pub fn mapped_with_solidity<U: Real, Q, M>(
+        &self,
+        geometry: RotorGeometry<U>,
+        solidity: U,
+        polar: impl Fn(&P) -> Q,
+        tip_loss: M,
+    ) -> Result<RotorModel<U, Q, M>, InputError> {
         let grid = geometry.grid();
         if grid.len() != self.grid.len() {
             return Err(InputError::new(
@@ -136,7 +150,6 @@ impl<T: Real, P, L> RotorModel<T, P, L> {
                 ),
             ));
         }
-        let solidity = geometry.thrust_weighted_solidity();
         Ok(RotorModel {
             geometry,
             grid,

@@ -26,6 +26,7 @@
 //! one-sided.
 
 pub mod batch;
+mod lanes;
 mod models;
 mod parameters;
 #[cfg(test)]
@@ -34,6 +35,7 @@ mod tests;
 pub use parameters::{DesignPoint, Geometry, Parameter, Which};
 
 use crate::case::{Case, CaseFile, TrimMode};
+use crate::case::{CaseCoaxial, CouplingChoice, PolarChoice, TipLossChoice, WakeChoice};
 use crate::error::{InputError, SolveError};
 use crate::formulation::TrimTarget;
 use crate::formulation::isolated::IsolatedSystem;
@@ -42,8 +44,8 @@ use crate::formulation::nested::CouplingReport;
 use crate::solve::{CoaxialSolution, CoaxialTrim, LossFactors, ReferenceRotors};
 use crate::traits::{Real, Residual, ResidualFailure, TrimSolver};
 use crate::trim::Newton;
-use models::{DualPair, DualRotor, dual_pair, dual_pair_along, seed};
-use num_dual::Dual64;
+use lanes::{D, WIDTH};
+use models::{DualPair, LaneOf, dual_pair, seed};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -219,41 +221,52 @@ fn polished<R: Residual<f64>>(
     }
 }
 
-/// x + ε dx.
-fn dual_vector(x: &[f64], dx: Option<&[f64]>) -> Vec<Dual64> {
-    match dx {
-        Some(d) => x.iter().zip(d).map(|(v, e)| Dual64::new(*v, *e)).collect(),
-        None => x.iter().map(|v| Dual64::from_re(*v)).collect(),
-    }
+/// x + Σ_k ε_k dx_k (lane k of each entry from `dx[k]`).
+fn dual_vector(x: &[f64], dx: &[Vec<f64>]) -> Vec<D> {
+    x.iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let mut d = D::from_re(*v);
+            for (e, t) in d.eps.iter_mut().zip(dx) {
+                *e = t[i];
+            }
+            d
+        })
+        .collect()
 }
 
-/// ∂R/∂p of `problem` at `x` (its dual parts).
-fn residual_tangent<R: Residual<Dual64>>(problem: &mut R, x: &[f64]) -> Result<Vec<f64>, SolveError> {
-    let mut f = vec![Dual64::from_re(0.0); x.len()];
-    problem.evaluate(&dual_vector(x, None), &mut f).map_err(failure)?;
-    Ok(f.iter().map(|v| v.eps).collect())
+/// ∂R/∂p of `problem` at `x` for each of the first `lanes` lanes.
+fn residual_tangents<R: Residual<D>>(
+    problem: &mut R,
+    x: &[f64],
+    lanes: usize,
+) -> Result<Vec<Vec<f64>>, SolveError> {
+    let mut f = vec![D::from_re(0.0); x.len()];
+    problem.evaluate(&dual_vector(x, &[]), &mut f).map_err(failure)?;
+    Ok((0..lanes).map(|k| f.iter().map(|v| v.eps[k]).collect()).collect())
 }
 
 /// One isolated reference rotor of the loss factors: its f64 system's
-/// root and, per parameter, dx/dp.
+/// root and, per lane, dx/dp (zero for parameters that do not move it).
 struct Reference {
     x: Vec<f64>,
     tangents: Vec<Vec<f64>>,
 }
 
-/// The parameter's operating point in dual numbers: C_T,req, Z/d, λ_c.
-fn dual_point(p: Parameter, ct: f64, z: f64, climb: f64) -> (Dual64, Dual64, Dual64) {
+/// The operating point in dual numbers, each of C_T,req, Z/d, λ_c seeded
+/// in its lane.
+fn dual_point(lane: LaneOf, ct: f64, z: f64, climb: f64) -> (D, D, D) {
     (
-        seed(ct, p == Parameter::CtRequired),
-        seed(z, p == Parameter::ZOverD),
-        seed(climb, p == Parameter::ClimbRatio),
+        seed(ct, lane(Parameter::CtRequired)),
+        seed(z, lane(Parameter::ZOverD)),
+        seed(climb, lane(Parameter::ClimbRatio)),
     )
 }
 
-fn dual_target(t: TrimTarget<f64>) -> TrimTarget<Dual64> {
+fn dual_target(t: TrimTarget<f64>) -> TrimTarget<D> {
     match t {
         TrimTarget::TorqueBalance => TrimTarget::TorqueBalance,
-        TrimTarget::ThrustRatio(r) => TrimTarget::ThrustRatio(Dual64::from_re(r)),
+        TrimTarget::ThrustRatio(r) => TrimTarget::ThrustRatio(D::from_re(r)),
     }
 }
 
@@ -301,7 +314,7 @@ pub fn of_trim(
     let mut half_system = IsolatedSystem::new(&pair.upper, 0.5 * ct, climb);
     let mut double_system = IsolatedSystem::new(&doubled, ct, climb);
     let r = &trim.reference;
-    let mut half = Reference {
+    let half = Reference {
         x: polished(
             &mut half_system,
             &reference_start(&r.inflow_half_thrust, r.collective_half_thrust_deg),
@@ -309,7 +322,7 @@ pub fn of_trim(
         )?,
         tangents: Vec::new(),
     };
-    let mut double = Reference {
+    let double = Reference {
         x: polished(
             &mut double_system,
             &reference_start(&r.inflow_double_blades, r.collective_double_blades_deg),
@@ -318,100 +331,190 @@ pub fn of_trim(
         tangents: Vec::new(),
     };
 
-    // ∂R/∂p, one dual residual a parameter (and a reference rotor's where
-    // the parameter moves it).
+    // The parameters in passes of at most WIDTH, each parameter one lane.
     let target_d = dual_target(target);
-    let mut pairs: Vec<DualPair> = Vec::with_capacity(parameters.len());
-    let mut tangents = Vec::with_capacity(parameters.len());
-    let mut moved: Vec<(Parameter, DualRotor)> = Vec::new();
-    let base = dual_pair(pair, None)?;
-    for &p in parameters {
-        let pd = dual_pair_along(pair, &base, p)?;
-        let (ct_d, z_d, climb_d) = dual_point(p, ct, z, climb);
-        let mut r = MonolithicResidual::trimmed(&pd, target_d, ct_d, z_d, climb_d);
-        tangents.push(residual_tangent(&mut r, &x)?);
-        if p.moves_reference() {
-            let half_ct = ct_d * 0.5;
-            half.tangents.push(residual_tangent(
-                &mut IsolatedSystem::new(&pd.upper, half_ct, climb_d),
-                &half.x,
-            )?);
-            let doubled_d = pd.upper.with_blades(2 * pd.upper.geometry().blades())?;
-            double.tangents.push(residual_tangent(
-                &mut IsolatedSystem::new(&doubled_d, ct_d, climb_d),
-                &double.x,
-            )?);
-            moved.push((p, doubled_d));
-        }
-        pairs.push(pd);
-    }
-    // dx/dp = −J⁻¹ ∂R/∂p, with J factored once.
-    problem.tangent_solves(&x, &mut tangents).map_err(failure)?;
-    half_system
-        .tangent_solves(&half.x, &mut half.tangents)
-        .map_err(failure)?;
-    double_system
-        .tangent_solves(&double.x, &mut double.tangents)
-        .map_err(failure)?;
-    let mut non_differentiable = problem.kinks(KINK_TOLERANCE);
-
-    // dY/dp: the outputs in dual numbers at x + ε dx/dp.
+    let mut non_differentiable = Vec::new();
     let mut rows = vec![vec![0.0; parameters.len()]; OUTPUTS.len()];
-    for (k, (&p, pd)) in parameters.iter().zip(&pairs).enumerate() {
-        let (ct_d, z_d, climb_d) = dual_point(p, ct, z, climb);
-        let xk = dual_vector(&x, Some(&tangents[k]));
-        let mut r = MonolithicResidual::trimmed(pd, target_d, ct_d, z_d, climb_d);
-        let state = r.state(&xk).map_err(failure)?;
-        let collectives = r.collectives(&xk);
-        for (what, t) in r.samples_near_stations(Dual64::from_re(KINK_TOLERANCE)) {
-            if t.eps != 0.0 {
-                non_differentiable.push(format!("along {}: {what} (the interpolation's kink)", p.name()));
-            }
-        }
-        let report = CouplingReport {
-            sweeps: 0,
-            delta_ct: Dual64::from_re(0.0),
-            delta_cp: Dual64::from_re(0.0),
-        };
-        let solution = pd.solution(z_d, climb_d, collectives, &state, report);
-        let reference = dual_reference(pd, trim, p, &moved, (&half, &double), (ct_d, climb_d))?;
-        let losses = DualPair::loss_factors(ct_d, &solution, &reference);
-        for (row, v) in rows.iter_mut().zip(outputs(&solution, &losses)) {
-            row[k] = v.map(|d| d.eps).unwrap_or(f64::NAN);
+    let mut references = (half, double, half_system, double_system);
+    for (pass, chunk) in parameters.chunks(WIDTH).enumerate() {
+        let columns = lanes_pass(
+            pair,
+            trim,
+            (&mut problem, &x),
+            &mut references,
+            target_d,
+            chunk,
+            &mut non_differentiable,
+        )?;
+        for (row, column) in rows.iter_mut().zip(columns) {
+            row[pass * WIDTH..pass * WIDTH + chunk.len()].copy_from_slice(&column[..chunk.len()]);
         }
     }
+    let mut kinks = problem.kinks(KINK_TOLERANCE);
+    kinks.extend(non_differentiable);
     Ok(Sensitivities {
         parameters: parameters.to_vec(),
         rows,
-        non_differentiable,
+        non_differentiable: kinks,
     })
 }
 
-/// The reference rotors' induced powers in dual numbers along `p`
-/// (constants where `p` does not move them).
-fn dual_reference(
-    pd: &DualPair,
+/// The isolated reference rotors: their roots and f64 systems.
+type References<'a> = (
+    Reference,
+    Reference,
+    IsolatedSystem<'a, f64, PolarChoice, TipLossChoice>,
+    IsolatedSystem<'a, f64, PolarChoice, TipLossChoice>,
+);
+
+/// One pass of at most [`WIDTH`] parameters `chunk`, each in its own lane:
+/// ∂R/∂p by one dual evaluation of the residual at x*, dx*/dp by the
+/// factored Jacobian, and dY/dp by one dual evaluation of the outputs at
+/// x* + Σ ε_k dx*/dp_k. Returns, for each output, the derivative a lane.
+#[allow(clippy::too_many_arguments)]
+fn lanes_pass(
+    pair: &CaseCoaxial,
     trim: &CoaxialTrim<f64>,
-    p: Parameter,
-    moved: &[(Parameter, DualRotor)],
-    (half, double): (&Reference, &Reference),
-    (ct_d, climb_d): (Dual64, Dual64),
-) -> Result<ReferenceRotors<Dual64>, SolveError> {
-    let r = &trim.reference;
-    let d = Dual64::from_re;
-    let (mut cp_half, mut cp_double) = (d(r.cp_induced_half_thrust), d(r.cp_induced_double_blades));
-    if let Some(j) = moved.iter().position(|(q, _)| *q == p) {
-        let xh = dual_vector(&half.x, Some(&half.tangents[j]));
-        cp_half = IsolatedSystem::new(&pd.upper, ct_d * 0.5, climb_d)
+    (problem, x): (
+        &mut MonolithicResidual<'_, f64, PolarChoice, TipLossChoice, WakeChoice, CouplingChoice>,
+        &[f64],
+    ),
+    (half, double, half_system, double_system): &mut References<'_>,
+    target_d: TrimTarget<D>,
+    chunk: &[Parameter],
+    non_differentiable: &mut Vec<String>,
+) -> Result<Vec<[f64; WIDTH]>, SolveError> {
+    let sol = &trim.solution;
+    let (ct, z, climb) = (trim.ct_required, sol.z_over_d, sol.climb_ratio);
+    let lane_of = |q: Parameter| chunk.iter().position(|p| *p == q);
+    let lane: LaneOf = &lane_of;
+    let n = chunk.len();
+    let pd = dual_pair(pair, lane)?;
+    let (ct_d, z_d, climb_d) = dual_point(lane, ct, z, climb);
+
+    // ∂R/∂p: one dual residual for every lane.
+    let mut r = MonolithicResidual::trimmed(&pd, target_d, ct_d, z_d, climb_d);
+    let mut tangents = residual_tangents(&mut r, x, n)?;
+    // The reference rotors, where a parameter of the pass moves them.
+    let moving: Vec<bool> = chunk.iter().map(|p| p.moves_reference()).collect();
+    let any_moving = moving.iter().any(|m| *m);
+    let doubled_d = if any_moving {
+        Some(pd.upper.with_blades(2 * pd.upper.geometry().blades())?)
+    } else {
+        None
+    };
+    if let Some(doubled_d) = &doubled_d {
+        let keep = |mut t: Vec<Vec<f64>>| {
+            for (v, m) in t.iter_mut().zip(&moving) {
+                if !*m {
+                    v.iter_mut().for_each(|e| *e = 0.0);
+                }
+            }
+            t
+        };
+        half.tangents = keep(residual_tangents(
+            &mut IsolatedSystem::new(&pd.upper, ct_d * 0.5, climb_d),
+            &half.x,
+            n,
+        )?);
+        double.tangents = keep(residual_tangents(
+            &mut IsolatedSystem::new(doubled_d, ct_d, climb_d),
+            &double.x,
+            n,
+        )?);
+    }
+    // dx/dp = −J⁻¹ ∂R/∂p, with J factored once.
+    problem.tangent_solves(x, &mut tangents).map_err(failure)?;
+    if any_moving {
+        let solve = |system: &mut IsolatedSystem<'_, f64, PolarChoice, TipLossChoice>, r: &mut Reference| {
+            let mut moved: Vec<Vec<f64>> = r
+                .tangents
+                .iter()
+                .zip(&moving)
+                .filter(|(_, m)| **m)
+                .map(|(t, _)| t.clone())
+                .collect();
+            system.tangent_solves(&r.x, &mut moved).map_err(failure)?;
+            let mut solved = moved.into_iter();
+            for (t, m) in r.tangents.iter_mut().zip(&moving) {
+                if *m {
+                    *t = solved.next().unwrap_or_default();
+                }
+            }
+            Ok::<(), SolveError>(())
+        };
+        solve(half_system, half)?;
+        solve(double_system, double)?;
+    }
+
+    // dY/dp: the outputs in dual numbers at x + Σ ε_k dx/dp_k.
+    let xk = dual_vector(x, &tangents);
+    // A fresh residual: `state` skips the evaluation when the real parts
+    // are those of the last one (the ∂R/∂p one, at x with no lanes).
+    let mut r = MonolithicResidual::trimmed(&pd, target_d, ct_d, z_d, climb_d);
+    let state = r.state(&xk).map_err(failure)?;
+    let collectives = r.collectives(&xk);
+    let near = r.samples_near_stations(D::from_re(KINK_TOLERANCE));
+    for (k, p) in chunk.iter().enumerate() {
+        for (what, t) in &near {
+            if t.eps[k] != 0.0 {
+                non_differentiable.push(format!("along {}: {what} (the interpolation's kink)", p.name()));
+            }
+        }
+    }
+    let report = CouplingReport {
+        sweeps: 0,
+        delta_ct: D::from_re(0.0),
+        delta_cp: D::from_re(0.0),
+    };
+    let solution = pd.solution(z_d, climb_d, collectives, &state, report);
+    // The loss factors with the reference rotors held (the parameters that
+    // do not move them) and moved with the parameters (those that do).
+    let held = DualPair::loss_factors(ct_d, &solution, &dual_reference(trim, None)?);
+    let moved = if let Some(doubled_d) = &doubled_d {
+        let xh = dual_vector(&half.x, &half.tangents);
+        let cp_half = IsolatedSystem::new(&pd.upper, ct_d * 0.5, climb_d)
             .state(&xh)
             .map_err(failure)?
             .cp_induced;
-        let xd = dual_vector(&double.x, Some(&double.tangents[j]));
-        cp_double = IsolatedSystem::new(&moved[j].1, ct_d, climb_d)
+        let xd = dual_vector(&double.x, &double.tangents);
+        let cp_double = IsolatedSystem::new(doubled_d, ct_d, climb_d)
             .state(&xd)
             .map_err(failure)?
             .cp_induced;
-    }
+        Some(DualPair::loss_factors(
+            ct_d,
+            &solution,
+            &dual_reference(trim, Some((cp_half, cp_double)))?,
+        ))
+    } else {
+        None
+    };
+    let values = outputs(&solution, &held);
+    let values_moved = moved.as_ref().map(|m| outputs(&solution, m));
+    Ok(values
+        .iter()
+        .enumerate()
+        .map(|(o, v)| {
+            let mut column = [0.0; WIDTH];
+            for (k, c) in column.iter_mut().enumerate().take(n) {
+                let v = match &values_moved {
+                    Some(m) if moving[k] => m[o],
+                    _ => *v,
+                };
+                *c = v.map(|d| d.eps[k]).unwrap_or(f64::NAN);
+            }
+            column
+        })
+        .collect())
+}
+
+/// The reference rotors in dual numbers: their induced powers as given
+/// (`moved`), or the trim's constants.
+fn dual_reference(trim: &CoaxialTrim<f64>, moved: Option<(D, D)>) -> Result<ReferenceRotors<D>, SolveError> {
+    let r = &trim.reference;
+    let d = D::from_re;
+    let (cp_half, cp_double) = moved.unwrap_or((d(r.cp_induced_half_thrust), d(r.cp_induced_double_blades)));
     Ok(ReferenceRotors {
         cp_induced_double_blades: cp_double,
         cp_induced_half_thrust: cp_half,

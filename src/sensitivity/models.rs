@@ -1,4 +1,4 @@
-//! A case's models in dual numbers, with one parameter direction seeded:
+//! A case's models in dual numbers, every parameter seeded in its own lane:
 //! the pair whose monolithic residual, evaluated at the trimmed unknowns,
 //! gives ∂R/∂p in its dual parts.
 //!
@@ -13,6 +13,7 @@
 //! here. The slopes a lifted model returns carry no dual part: they enter
 //! only the Jacobian, which the sensitivities form in f64.
 
+use super::lanes::{D, WIDTH};
 use super::parameters::{Geometry, Parameter, Which, taper_of};
 use crate::case::{CaseCoaxial, CouplingChoice, PolarChoice, TipLossChoice, WakeChoice};
 use crate::error::InputError;
@@ -27,60 +28,58 @@ use crate::traits::{
     central_difference,
 };
 use crate::wake::{ConstantContraction, IdealContraction, Landgrebe};
-use num_dual::Dual64;
 
-/// `v` seeded (dual part 1) when `on`, a constant otherwise.
-pub(super) fn seed(v: f64, on: bool) -> Dual64 {
-    if on {
-        Dual64::new(v, 1.0)
-    } else {
-        Dual64::from_re(v)
-    }
+/// `v` seeded in lane `lane` (derivative 1 there), a constant for `None`.
+pub(super) fn seed(v: f64, lane: Option<usize>) -> D {
+    D::seeded(v, lane)
 }
 
 /// f(x) with derivative f′(x) at a dual argument (the chain rule).
-fn chain(value: f64, slope: f64, x: Dual64) -> Dual64 {
-    Dual64::new(value, slope * x.eps)
+fn chain(value: f64, slope: f64, x: D) -> D {
+    x.chain(value, slope)
 }
+
+/// The lane of each parameter of a pass (`None`: not seeded).
+pub(super) type LaneOf<'a> = &'a dyn Fn(Parameter) -> Option<usize>;
 
 /// A polar in dual numbers.
 #[derive(Debug, Clone)]
 pub(super) enum DualPolar {
     /// A linear polar, its coefficients possibly seeded.
-    Linear(LinearPolar<Dual64>),
+    Linear(LinearPolar<D>),
     /// Any other polar, lifted through its slopes.
     Lifted(PolarChoice),
 }
 
-impl Polar<Dual64> for DualPolar {
-    fn cl(&self, alpha: Dual64) -> Dual64 {
+impl Polar<D> for DualPolar {
+    fn cl(&self, alpha: D) -> D {
         match self {
             Self::Linear(p) => p.cl(alpha),
             Self::Lifted(p) => chain(p.cl(alpha.re), p.cl_slope(alpha.re), alpha),
         }
     }
-    fn cd(&self, alpha: Dual64) -> Dual64 {
+    fn cd(&self, alpha: D) -> D {
         match self {
             Self::Linear(p) => p.cd(alpha),
             Self::Lifted(p) => chain(p.cd(alpha.re), p.cd_slope(alpha.re), alpha),
         }
     }
-    fn linear_lift(&self) -> Option<LinearLift<Dual64>> {
+    fn linear_lift(&self) -> Option<LinearLift<D>> {
         match self {
             Self::Linear(p) => p.linear_lift(),
             Self::Lifted(_) => None,
         }
     }
-    fn cl_slope(&self, alpha: Dual64) -> Dual64 {
+    fn cl_slope(&self, alpha: D) -> D {
         match self {
             Self::Linear(p) => p.cl_slope(alpha),
-            Self::Lifted(p) => Dual64::from_re(p.cl_slope(alpha.re)),
+            Self::Lifted(p) => D::from_re(p.cl_slope(alpha.re)),
         }
     }
-    fn cd_slope(&self, alpha: Dual64) -> Dual64 {
+    fn cd_slope(&self, alpha: D) -> D {
         match self {
             Self::Linear(p) => p.cd_slope(alpha),
-            Self::Lifted(p) => Dual64::from_re(p.cd_slope(alpha.re)),
+            Self::Lifted(p) => D::from_re(p.cd_slope(alpha.re)),
         }
     }
 }
@@ -89,29 +88,29 @@ impl Polar<Dual64> for DualPolar {
 #[derive(Debug, Clone, Copy)]
 pub(super) struct DualTipLoss(pub(super) TipLossChoice);
 
-impl TipLoss<Dual64> for DualTipLoss {
-    fn factor(&self, input: &TipLossInput<Dual64>) -> Dual64 {
+impl TipLoss<D> for DualTipLoss {
+    fn factor(&self, input: &TipLossInput<D>) -> D {
         match self.0 {
             TipLossChoice::Prandtl => PrandtlTipLoss.factor(input),
             TipLossChoice::PrandtlTipRoot => PrandtlTipRootLoss.factor(input),
-            TipLossChoice::None => TipLoss::<Dual64>::factor(&NoTipLoss, input),
+            TipLossChoice::None => TipLoss::<D>::factor(&NoTipLoss, input),
         }
     }
     fn is_constant(&self) -> bool {
         matches!(self.0, TipLossChoice::None)
     }
-    fn inflow_slope(&self, input: &TipLossInput<Dual64>) -> Dual64 {
+    fn inflow_slope(&self, input: &TipLossInput<D>) -> D {
         match self.0 {
             TipLossChoice::Prandtl => PrandtlTipLoss.inflow_slope(input),
             TipLossChoice::PrandtlTipRoot => PrandtlTipRootLoss.inflow_slope(input),
-            TipLossChoice::None => Dual64::from_re(0.0),
+            TipLossChoice::None => D::from_re(0.0),
         }
     }
-    fn factor_and_slope(&self, input: &TipLossInput<Dual64>) -> (Dual64, Dual64) {
+    fn factor_and_slope(&self, input: &TipLossInput<D>) -> (D, D) {
         match self.0 {
             TipLossChoice::Prandtl => PrandtlTipLoss.factor_and_slope(input),
             TipLossChoice::PrandtlTipRoot => PrandtlTipRootLoss.factor_and_slope(input),
-            TipLossChoice::None => (Dual64::from_re(1.0), Dual64::from_re(0.0)),
+            TipLossChoice::None => (D::from_re(1.0), D::from_re(0.0)),
         }
     }
 }
@@ -119,20 +118,20 @@ impl TipLoss<Dual64> for DualTipLoss {
 /// The wake model in dual numbers, its constant possibly seeded.
 #[derive(Debug, Clone, Copy)]
 pub(super) enum DualWake {
-    Landgrebe(Landgrebe<Dual64>),
+    Landgrebe(Landgrebe<D>),
     Ideal,
-    Constant(ConstantContraction<Dual64>),
+    Constant(ConstantContraction<D>),
 }
 
-impl WakeContraction<Dual64> for DualWake {
-    fn upper_to_lower_contraction(&self, input: &WakeInput<Dual64>) -> Dual64 {
+impl WakeContraction<D> for DualWake {
+    fn upper_to_lower_contraction(&self, input: &WakeInput<D>) -> D {
         match self {
             Self::Landgrebe(w) => w.upper_to_lower_contraction(input),
             Self::Ideal => IdealContraction.upper_to_lower_contraction(input),
             Self::Constant(w) => w.upper_to_lower_contraction(input),
         }
     }
-    fn contraction_slopes(&self, input: &WakeInput<Dual64>) -> WakeSlopes<Dual64> {
+    fn contraction_slopes(&self, input: &WakeInput<D>) -> WakeSlopes<D> {
         match self {
             Self::Landgrebe(w) => w.contraction_slopes(input),
             Self::Ideal => IdealContraction.contraction_slopes(input),
@@ -146,7 +145,7 @@ impl WakeContraction<Dual64> for DualWake {
 /// partials.
 #[derive(Debug, Clone, Copy)]
 pub(super) enum DualCoupling {
-    Paper(PaperCoupling<Dual64>),
+    Paper(PaperCoupling<D>),
     Leishman,
     Independent,
     Coplanar,
@@ -154,7 +153,7 @@ pub(super) enum DualCoupling {
     Lifted(CouplingChoice),
 }
 
-fn re_upper(s: &UpperStationInput<Dual64>) -> UpperStationInput<f64> {
+fn re_upper(s: &UpperStationInput<D>) -> UpperStationInput<f64> {
     UpperStationInput {
         climb: s.climb.re,
         contraction: s.contraction.re,
@@ -167,7 +166,7 @@ fn re_upper(s: &UpperStationInput<Dual64>) -> UpperStationInput<f64> {
     }
 }
 
-fn re_lower(s: &LowerStationInput<Dual64>) -> LowerStationInput<f64> {
+fn re_lower(s: &LowerStationInput<D>) -> LowerStationInput<f64> {
     LowerStationInput {
         climb: s.climb.re,
         contraction: s.contraction.re,
@@ -183,14 +182,22 @@ fn re_lower(s: &LowerStationInput<Dual64>) -> LowerStationInput<f64> {
 /// Σ partial · dual part, as the dual parts of the coefficients.
 fn lifted(
     value: StationCoefficients<f64>,
-    terms: &[(StationCoefficients<f64>, f64)],
-) -> StationCoefficients<Dual64> {
-    let sum =
-        |pick: fn(&StationCoefficients<f64>) -> f64| terms.iter().map(|(d, e)| pick(d) * e).sum::<f64>();
+    terms: &[(StationCoefficients<f64>, [f64; WIDTH])],
+) -> StationCoefficients<D> {
+    let sum = |re: f64, pick: fn(&StationCoefficients<f64>) -> f64| {
+        let mut v = D::from_re(re);
+        for (d, e) in terms {
+            let p = pick(d);
+            for (a, b) in v.eps.iter_mut().zip(e) {
+                *a += p * b;
+            }
+        }
+        v
+    };
     StationCoefficients {
-        prefactor: Dual64::new(value.prefactor, sum(|c| c.prefactor)),
-        offset: Dual64::new(value.offset, sum(|c| c.offset)),
-        radicand: Dual64::new(value.radicand, sum(|c| c.radicand)),
+        prefactor: sum(value.prefactor, |c| c.prefactor),
+        offset: sum(value.offset, |c| c.offset),
+        radicand: sum(value.radicand, |c| c.radicand),
     }
 }
 
@@ -198,11 +205,11 @@ fn lifted(
 /// (the climb ratio, K_t), by central differences, only when that input
 /// carries a dual part.
 fn difference(
-    eps: f64,
+    eps: [f64; WIDTH],
     at: f64,
     f: impl Fn(f64) -> StationCoefficients<f64>,
-) -> Option<(StationCoefficients<f64>, f64)> {
-    (eps != 0.0).then(|| {
+) -> Option<(StationCoefficients<f64>, [f64; WIDTH])> {
+    eps.iter().any(|e| *e != 0.0).then(|| {
         let d = StationCoefficients {
             prefactor: central_difference(|v| f(v).prefactor, at),
             offset: central_difference(|v| f(v).offset, at),
@@ -212,15 +219,15 @@ fn difference(
     })
 }
 
-fn constant_coefficients(c: StationCoefficients<f64>) -> StationCoefficients<Dual64> {
+fn constant_coefficients(c: StationCoefficients<f64>) -> StationCoefficients<D> {
     StationCoefficients {
-        prefactor: Dual64::from_re(c.prefactor),
-        offset: Dual64::from_re(c.offset),
-        radicand: Dual64::from_re(c.radicand),
+        prefactor: D::from_re(c.prefactor),
+        offset: D::from_re(c.offset),
+        radicand: D::from_re(c.radicand),
     }
 }
 
-fn lift_upper_partials(d: UpperStationPartials<f64>) -> UpperStationPartials<Dual64> {
+fn lift_upper_partials(d: UpperStationPartials<f64>) -> UpperStationPartials<D> {
     UpperStationPartials {
         own_induced: constant_coefficients(d.own_induced),
         lower_loading: constant_coefficients(d.lower_loading),
@@ -230,7 +237,7 @@ fn lift_upper_partials(d: UpperStationPartials<f64>) -> UpperStationPartials<Dua
     }
 }
 
-fn lift_lower_partials(d: LowerStationPartials<f64>) -> LowerStationPartials<Dual64> {
+fn lift_lower_partials(d: LowerStationPartials<f64>) -> LowerStationPartials<D> {
     LowerStationPartials {
         upper_loading: constant_coefficients(d.upper_loading),
         upper_induced: constant_coefficients(d.upper_induced),
@@ -239,7 +246,7 @@ fn lift_lower_partials(d: LowerStationPartials<f64>) -> LowerStationPartials<Dua
     }
 }
 
-fn upper_lifted(c: &CouplingChoice, s: &UpperStationInput<Dual64>) -> StationCoefficients<Dual64> {
+fn upper_lifted(c: &CouplingChoice, s: &UpperStationInput<D>) -> StationCoefficients<D> {
     let x = re_upper(s);
     let d = c.upper_station_partials(&x);
     let mut terms = vec![
@@ -275,7 +282,7 @@ fn upper_lifted(c: &CouplingChoice, s: &UpperStationInput<Dual64>) -> StationCoe
     lifted(c.upper_station(&x), &terms)
 }
 
-fn lower_lifted(c: &CouplingChoice, s: &LowerStationInput<Dual64>) -> StationCoefficients<Dual64> {
+fn lower_lifted(c: &CouplingChoice, s: &LowerStationInput<D>) -> StationCoefficients<D> {
     let x = re_lower(s);
     let d = c.lower_station_partials(&x);
     let mut terms = vec![
@@ -310,8 +317,8 @@ fn lower_lifted(c: &CouplingChoice, s: &LowerStationInput<Dual64>) -> StationCoe
     lifted(c.lower_station(&x), &terms)
 }
 
-impl CoaxialCoupling<Dual64> for DualCoupling {
-    fn upper_station(&self, s: &UpperStationInput<Dual64>) -> StationCoefficients<Dual64> {
+impl CoaxialCoupling<D> for DualCoupling {
+    fn upper_station(&self, s: &UpperStationInput<D>) -> StationCoefficients<D> {
         match self {
             Self::Paper(c) => c.upper_station(s),
             Self::Leishman => LeishmanCoupling.upper_station(s),
@@ -321,7 +328,7 @@ impl CoaxialCoupling<Dual64> for DualCoupling {
             Self::Lifted(c) => upper_lifted(c, s),
         }
     }
-    fn lower_station(&self, s: &LowerStationInput<Dual64>) -> StationCoefficients<Dual64> {
+    fn lower_station(&self, s: &LowerStationInput<D>) -> StationCoefficients<D> {
         match self {
             Self::Paper(c) => c.lower_station(s),
             Self::Leishman => LeishmanCoupling.lower_station(s),
@@ -331,14 +338,14 @@ impl CoaxialCoupling<Dual64> for DualCoupling {
             Self::Lifted(c) => lower_lifted(c, s),
         }
     }
-    fn fixed_contraction(&self) -> Option<Dual64> {
+    fn fixed_contraction(&self) -> Option<D> {
         match self {
-            Self::Coplanar => CoaxialCoupling::<Dual64>::fixed_contraction(&CoplanarCoupling),
-            Self::Lifted(c) => c.fixed_contraction().map(Dual64::from_re),
+            Self::Coplanar => CoaxialCoupling::<D>::fixed_contraction(&CoplanarCoupling),
+            Self::Lifted(c) => c.fixed_contraction().map(D::from_re),
             _ => None,
         }
     }
-    fn upper_station_partials(&self, s: &UpperStationInput<Dual64>) -> UpperStationPartials<Dual64> {
+    fn upper_station_partials(&self, s: &UpperStationInput<D>) -> UpperStationPartials<D> {
         match self {
             Self::Paper(c) => c.upper_station_partials(s),
             Self::Leishman => LeishmanCoupling.upper_station_partials(s),
@@ -348,7 +355,7 @@ impl CoaxialCoupling<Dual64> for DualCoupling {
             Self::Lifted(c) => lift_upper_partials(c.upper_station_partials(&re_upper(s))),
         }
     }
-    fn lower_station_partials(&self, s: &LowerStationInput<Dual64>) -> LowerStationPartials<Dual64> {
+    fn lower_station_partials(&self, s: &LowerStationInput<D>) -> LowerStationPartials<D> {
         match self {
             Self::Paper(c) => c.lower_station_partials(s),
             Self::Leishman => LeishmanCoupling.lower_station_partials(s),
@@ -360,17 +367,14 @@ impl CoaxialCoupling<Dual64> for DualCoupling {
     }
 }
 
-/// One rotor in dual numbers.
-pub(super) type DualRotor = RotorModel<Dual64, DualPolar, DualTipLoss>;
-
 /// The pair in dual numbers.
-pub(super) type DualPair = CoaxialRotor<Dual64, DualPolar, DualTipLoss, DualWake, DualCoupling>;
+pub(super) type DualPair = CoaxialRotor<D, DualPolar, DualTipLoss, DualWake, DualCoupling>;
 
 /// A chord distribution scaled by `scale` and, with `taper`, made linear
 /// with tip/root ratio `taper` at the same mean chord (root + tip)/2.
-fn dual_chord(c: &Chord<f64>, scale: Dual64, taper: Option<Dual64>) -> Result<Chord<Dual64>, InputError> {
-    let d = Dual64::from_re;
-    let linear = |mean: Dual64, t: Dual64| {
+fn dual_chord(c: &Chord<f64>, scale: D, taper: Option<D>) -> Result<Chord<D>, InputError> {
+    let d = D::from_re;
+    let linear = |mean: D, t: D| {
         let root = mean * 2.0 / (t + 1.0);
         Chord::Linear {
             root: root * scale,
@@ -398,19 +402,18 @@ fn dual_chord(c: &Chord<f64>, scale: Dual64, taper: Option<Dual64>) -> Result<Ch
     })
 }
 
-/// One rotor in dual numbers, with `p` seeded when it is one of this
-/// rotor's parameters (or a shared polar coefficient).
+/// One rotor in dual numbers, each of this rotor's parameters (and the
+/// shared polar coefficients) seeded in its lane.
 fn dual_rotor(
     rotor: &RotorModel<f64, PolarChoice, TipLossChoice>,
     which: Which,
-    p: Option<Parameter>,
-) -> Result<RotorModel<Dual64, DualPolar, DualTipLoss>, InputError> {
-    let own = |g: Geometry| p == Some(Parameter::Rotor(which, g));
+    lane: LaneOf,
+) -> Result<RotorModel<D, DualPolar, DualTipLoss>, InputError> {
+    let own = |g: Geometry| lane(Parameter::Rotor(which, g));
     let s: &RotorSpec<f64> = rotor.geometry().spec();
-    let taper = own(Geometry::Taper)
-        .then(|| taper_of(&s.chord).map(|t| seed(t, true)))
-        .flatten();
-    if own(Geometry::Taper) && taper.is_none() {
+    let taper_lane = own(Geometry::Taper);
+    let taper = taper_lane.and_then(|k| taper_of(&s.chord).map(|t| seed(t, Some(k))));
+    if taper_lane.is_some() && taper.is_none() {
         return Err(InputError::new(
             format!("{}.taper", which.name()),
             "a taper ratio needs a constant or linear chord",
@@ -421,8 +424,8 @@ fn dual_rotor(
         Twist::Linear(t) => Twist::Linear(seed(*t, own(Geometry::TwistDeg))),
         Twist::Ideal => Twist::Ideal,
         Twist::Table { r, deg } => Twist::Table {
-            r: r.iter().copied().map(Dual64::from_re).collect(),
-            deg: deg.iter().copied().map(Dual64::from_re).collect(),
+            r: r.iter().copied().map(D::from_re).collect(),
+            deg: deg.iter().copied().map(D::from_re).collect(),
         },
     };
     let spec = RotorSpec {
@@ -433,7 +436,7 @@ fn dual_rotor(
         twist,
         stations: s.stations,
     };
-    let on = |q: Parameter| p == Some(q);
+    let on = lane;
     let polar = |pc: &PolarChoice| match pc {
         PolarChoice::Linear(l) => DualPolar::Linear(LinearPolar {
             lift_slope: seed(l.lift_slope, on(Parameter::LiftSlope)),
@@ -445,78 +448,59 @@ fn dual_rotor(
         }),
         other => DualPolar::Lifted(other.clone()),
     };
-    rotor.mapped(RotorGeometry::new(spec)?, polar, DualTipLoss(rotor.tip_loss))
+    let geometry = RotorGeometry::new(spec)?;
+    let solidity = thrust_weighted_solidity(rotor, &geometry);
+    rotor.mapped_with_solidity(geometry, solidity, polar, DualTipLoss(rotor.tip_loss))
 }
 
-/// The case's pair in dual numbers with parameter `p` seeded (or none).
-pub(super) fn dual_pair(pair: &CaseCoaxial, p: Option<Parameter>) -> Result<DualPair, InputError> {
-    CoaxialRotor::new(
-        dual_rotor(&pair.upper, Which::Upper, p)?,
-        dual_rotor(&pair.lower, Which::Lower, p)?,
-        dual_wake(pair, p),
-        dual_coupling(pair, p),
-        seed(pair.far_wake_contraction(), p == Some(Parameter::Kt)),
-    )
-}
-
-/// [`dual_pair`] along `p`, from the unseeded pair `base`: only what `p`
-/// seeds is built again (a rotor's geometry and grid only for its own
-/// geometry parameters).
-pub(super) fn dual_pair_along(
-    pair: &CaseCoaxial,
-    base: &DualPair,
-    p: Parameter,
-) -> Result<DualPair, InputError> {
-    let reseeded = |r: &RotorModel<Dual64, DualPolar, DualTipLoss>| {
-        r.with_polars(|pc| match pc {
-            DualPolar::Linear(l) => DualPolar::Linear(LinearPolar {
-                lift_slope: seed(l.lift_slope.re, p == Parameter::LiftSlope),
-                drag: [
-                    seed(l.drag[0].re, p == Parameter::Cd0),
-                    seed(l.drag[1].re, p == Parameter::Cd1),
-                    seed(l.drag[2].re, p == Parameter::Cd2),
-                ],
-            }),
-            other => other.clone(),
-        })
-    };
-    let (upper, lower) = match p {
-        Parameter::Rotor(Which::Upper, _) => (
-            dual_rotor(&pair.upper, Which::Upper, Some(p))?,
-            base.lower.clone(),
-        ),
-        Parameter::Rotor(Which::Lower, _) => (
-            base.upper.clone(),
-            dual_rotor(&pair.lower, Which::Lower, Some(p))?,
-        ),
-        Parameter::LiftSlope | Parameter::Cd0 | Parameter::Cd1 | Parameter::Cd2 => {
-            (reseeded(&base.upper), reseeded(&base.lower))
+/// The thrust-weighted solidity 3 ∫₀^{r_tip} σ r² dr of `geometry` in dual
+/// numbers: its value the f64 rotor's (the same geometry), its lanes by
+/// Simpson's rule on two intervals where the chord is constant or linear
+/// (σ r² a cubic, which Simpson integrates exactly, as the rotor's
+/// 1000-point rule does), by that 1000-point rule for a chord table.
+fn thrust_weighted_solidity(
+    rotor: &RotorModel<f64, PolarChoice, TipLossChoice>,
+    geometry: &RotorGeometry<D>,
+) -> D {
+    let mut s = match geometry.spec().chord {
+        Chord::Table { .. } => geometry.thrust_weighted_solidity(),
+        Chord::Constant(_) | Chord::Linear { .. } => {
+            let tip = geometry.spec().tip_radius;
+            let f = |r: D| geometry.local_solidity(r) * r * r;
+            // 3 · (h/3)(f(0) + 4 f(h) + f(2h)), h = r_tip/2.
+            let h = tip * 0.5;
+            (f(D::from_re(0.0)) + f(h) * 4.0 + f(tip)) * h
         }
-        _ => (base.upper.clone(), base.lower.clone()),
     };
+    s.re = rotor.solidity();
+    s
+}
+
+/// The case's pair in dual numbers, each parameter seeded in its lane.
+pub(super) fn dual_pair(pair: &CaseCoaxial, lane: LaneOf) -> Result<DualPair, InputError> {
     CoaxialRotor::new(
-        upper,
-        lower,
-        dual_wake(pair, Some(p)),
-        dual_coupling(pair, Some(p)),
-        seed(pair.far_wake_contraction(), p == Parameter::Kt),
+        dual_rotor(&pair.upper, Which::Upper, lane)?,
+        dual_rotor(&pair.lower, Which::Lower, lane)?,
+        dual_wake(pair, lane),
+        dual_coupling(pair, lane),
+        seed(pair.far_wake_contraction(), lane(Parameter::Kt)),
     )
 }
 
-fn dual_wake(pair: &CaseCoaxial, p: Option<Parameter>) -> DualWake {
+fn dual_wake(pair: &CaseCoaxial, lane: LaneOf) -> DualWake {
     match pair.wake {
         WakeChoice::Landgrebe(w) => DualWake::Landgrebe(Landgrebe {
-            asymptotic_radius: Dual64::from_re(w.asymptotic_radius),
+            asymptotic_radius: D::from_re(w.asymptotic_radius),
         }),
         WakeChoice::Ideal => DualWake::Ideal,
         WakeChoice::Constant(w) => {
-            DualWake::Constant(ConstantContraction(seed(w.0, p == Some(Parameter::WakeConstant))))
+            DualWake::Constant(ConstantContraction(seed(w.0, lane(Parameter::WakeConstant))))
         }
     }
 }
 
-fn dual_coupling(pair: &CaseCoaxial, p: Option<Parameter>) -> DualCoupling {
-    let on = |q: Parameter| p == Some(q);
+fn dual_coupling(pair: &CaseCoaxial, lane: LaneOf) -> DualCoupling {
+    let on = lane;
     match pair.coupling {
         CouplingChoice::Paper(c) => DualCoupling::Paper(PaperCoupling {
             lower_on_upper: seed(c.lower_on_upper, on(Parameter::A)),
