@@ -449,9 +449,10 @@ fn lanes_pass(
 
     // dY/dp: the outputs in dual numbers at x + Σ ε_k dx/dp_k.
     let xk = dual_vector(x, &tangents);
-    // A fresh residual: `state` skips the evaluation when the real parts
-    // are those of the last one (the ∂R/∂p one, at x with no lanes).
-    let mut r = MonolithicResidual::trimmed(&pd, target_d, ct_d, z_d, climb_d);
+    // Evaluated here: `state` alone would skip the evaluation, the real
+    // parts being those of the last one (the ∂R/∂p one, at x, no lanes).
+    let mut f = vec![D::from_re(0.0); x.len()];
+    r.evaluate(&xk, &mut f).map_err(failure)?;
     let state = r.state(&xk).map_err(failure)?;
     let collectives = r.collectives(&xk);
     let near = r.samples_near_stations(D::from_re(KINK_TOLERANCE));
