@@ -6,8 +6,8 @@
 
 use crate::checks::collectives_in_range;
 use crate::inflow::{
-    RotorInflow, RotorLocals, StationTolerance, isolated_coefficients, rotor_locals, solve_rotor_stations,
-    station_residual,
+    RotorInflow, RotorLocals, StationTolerance, isolated_coefficients, rotor_locals, rotor_values,
+    solve_rotor_stations, station_residual,
 };
 use crate::models::RotorModel;
 use crate::traits::{Polar, Real, Residual, ResidualFailure, TipLoss};
@@ -83,6 +83,8 @@ pub struct IsolatedSystem<'a, T: Real, P, L> {
     column: Vec<T>,
     /// The point the locals were last assembled at (empty: none).
     assembled_at: Vec<T>,
+    /// Evaluations without the blade-element slopes ([`Self::values_only`]).
+    values_only: bool,
 }
 
 impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
@@ -96,7 +98,16 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
             diag: Vec::new(),
             column: Vec::new(),
             assembled_at: Vec::new(),
+            values_only: false,
         }
+    }
+
+    /// The same system for evaluations only, never linearized (the
+    /// sensitivities' dual-number passes): the blade-element slopes that
+    /// only the Jacobian needs are not computed.
+    pub fn values_only(mut self) -> Self {
+        self.values_only = true;
+        self
     }
 
     /// Evaluates R at `x`; with `linearize`, also the diagonal and the
@@ -106,7 +117,11 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
         let theta = x[n];
         collectives_in_range(&[theta])?;
         self.assembled_at.clear();
-        rotor_locals(self.rotor, &x[..n], theta, &mut self.locals);
+        if self.values_only && !linearize {
+            rotor_values(self.rotor, &x[..n], theta, &mut self.locals);
+        } else {
+            rotor_locals(self.rotor, &x[..n], theta, &mut self.locals);
+        }
         let (g, loc) = (self.rotor.grid(), &mut self.locals);
         let c = isolated_coefficients(self.climb);
         if linearize {

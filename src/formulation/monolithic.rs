@@ -34,7 +34,7 @@
 use super::TrimTarget;
 use crate::checks::collectives_in_range;
 use crate::inflow::{
-    CoaxialState, CtCp, PairMap, RotorLocals, RotorView, Sample, StationResidual, rotor_locals,
+    CoaxialState, CtCp, PairMap, RotorLocals, RotorView, Sample, StationResidual, rotor_locals, rotor_values,
     station_residual,
 };
 use crate::models::{CoaxialRotor, StationGrid};
@@ -68,6 +68,8 @@ pub struct MonolithicResidual<'a, T: Real, P, L, W, C> {
     /// ‖R‖ where the factors in `lin` were formed (`None`: no factors, or
     /// `lin` linearized since without them).
     factored_at_norm: Option<T>,
+    /// Evaluations without the blade-element slopes ([`Self::values_only`]).
+    values_only: bool,
 }
 
 /// The work space of a [`MonolithicResidual`] (station locals, the
@@ -174,7 +176,16 @@ where
             lower_at: Vec::new(),
             contraction_at: None,
             factored_at_norm: None,
+            values_only: false,
         }
+    }
+
+    /// The same residual for evaluations only, never linearized (the
+    /// sensitivities' dual-number passes): the blade-element slopes that
+    /// only the Jacobian needs are not computed.
+    pub fn values_only(mut self) -> Self {
+        self.values_only = true;
+        self
     }
 
     /// The same residual working in `workspace`'s buffers (kept from an
@@ -269,8 +280,13 @@ where
         collectives_in_range(&[theta_u, theta_l])?;
         self.assembled_at.clear();
         let (lam_u, lam_l) = (&x[..nu], &x[nu..nu + nl]);
-        rotor_locals(&rotor.upper, lam_u, theta_u, &mut self.upper);
-        rotor_locals(&rotor.lower, lam_l, theta_l, &mut self.lower);
+        if self.values_only {
+            rotor_values(&rotor.upper, lam_u, theta_u, &mut self.upper);
+            rotor_values(&rotor.lower, lam_l, theta_l, &mut self.lower);
+        } else {
+            rotor_locals(&rotor.upper, lam_u, theta_u, &mut self.upper);
+            rotor_locals(&rotor.lower, lam_l, theta_l, &mut self.lower);
+        }
         let k = self.contraction(self.upper.ct, theta_u)?;
         let map = PairMap {
             climb: self.climb,

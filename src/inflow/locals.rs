@@ -126,6 +126,52 @@ pub(crate) fn rotor_locals<T, P, L>(
     out.dcp_dtheta = dcp;
 }
 
+/// [`rotor_locals`] without the slopes: the values a residual that is not
+/// linearized needs (q, F, α, the roots' flags reset, C_T, C_P), for the
+/// sensitivities' dual-number evaluations, whose Jacobian is formed in
+/// f64. The slope entries of `out` are left as they were (not valid).
+pub(crate) fn rotor_values<T, P, L>(
+    rotor: &RotorModel<T, P, L>,
+    inflow: &[T],
+    theta: T,
+    out: &mut RotorLocals<T>,
+) where
+    T: Real,
+    P: Polar<T>,
+    L: TipLoss<T>,
+{
+    let g = rotor.grid();
+    let polars = rotor.section_polars();
+    let n = g.len();
+    out.has_root.resize(n, true);
+    for v in [&mut out.q, &mut out.tip, &mut out.alpha] {
+        v.resize(n, T::zero());
+    }
+    let mut sums = BladeSums::zero();
+    for k in 0..n {
+        let (r, sigma, lam) = (g.r[k], g.solidity[k], inflow[k]);
+        let polar = &polars.polars[polars.by_station[k]];
+        let alpha = angle_of_attack(g.pitch(k, theta), lam, r);
+        let scales = element_scales(sigma, r, g.dr);
+        let q = scales.loading * polar.cl(alpha);
+        let profile = scales.profile * polar.cd(alpha);
+        out.q[k] = q;
+        out.alpha[k] = alpha;
+        out.has_root[k] = true;
+        out.tip[k] = rotor.tip_loss.factor(&TipLossInput {
+            r,
+            inflow: lam,
+            blades: g.blades,
+            root_radius: g.root_radius,
+            tip_radius: g.tip_radius,
+        });
+        sums.add(lam, q, profile, g.dr);
+    }
+    out.ct = sums.ct;
+    out.cp_induced = sums.cp_induced;
+    out.cp_profile = sums.cp_profile;
+}
+
 impl<T: Real> RotorLocals<T> {
     pub(crate) fn empty() -> Self {
         Self {

@@ -393,7 +393,7 @@ fn lanes_pass(
     let (ct_d, z_d, climb_d) = dual_point(lane, ct, z, climb);
 
     // ∂R/∂p: one dual residual for every lane.
-    let mut r = MonolithicResidual::trimmed(&pd, target_d, ct_d, z_d, climb_d);
+    let mut r = MonolithicResidual::trimmed(&pd, target_d, ct_d, z_d, climb_d).values_only();
     let mut tangents = residual_tangents(&mut r, x, n)?;
     // The reference rotors, where a parameter of the pass moves them.
     let moving: Vec<bool> = chunk.iter().map(|p| p.moves_reference()).collect();
@@ -413,12 +413,12 @@ fn lanes_pass(
             t
         };
         half.tangents = keep(residual_tangents(
-            &mut IsolatedSystem::new(&pd.upper, ct_d * 0.5, climb_d),
+            &mut IsolatedSystem::new(&pd.upper, ct_d * 0.5, climb_d).values_only(),
             &half.x,
             n,
         )?);
         double.tangents = keep(residual_tangents(
-            &mut IsolatedSystem::new(doubled_d, ct_d, climb_d),
+            &mut IsolatedSystem::new(doubled_d, ct_d, climb_d).values_only(),
             &double.x,
             n,
         )?);
@@ -475,11 +475,13 @@ fn lanes_pass(
     let moved = if let Some(doubled_d) = &doubled_d {
         let xh = dual_vector(&half.x, &half.tangents);
         let cp_half = IsolatedSystem::new(&pd.upper, ct_d * 0.5, climb_d)
+            .values_only()
             .state(&xh)
             .map_err(failure)?
             .cp_induced;
         let xd = dual_vector(&double.x, &double.tangents);
         let cp_double = IsolatedSystem::new(doubled_d, ct_d, climb_d)
+            .values_only()
             .state(&xd)
             .map_err(failure)?
             .cp_induced;
