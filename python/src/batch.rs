@@ -75,7 +75,11 @@ pub fn run_batch(
         Some(d.case().map_err(|e| PyValueError::new_err(e.to_string()))?)
     };
     if let Some(t) = newton_tolerance {
-        built.get_or_insert_with(|| case.clone()).settings.newton.tolerance = t;
+        built
+            .get_or_insert_with(|| case.clone())
+            .settings
+            .newton
+            .tolerance = t;
     }
     let case = built.as_ref().unwrap_or(case);
     let params: Vec<Parameter> = parameters

@@ -148,6 +148,7 @@ pub(crate) fn rotor_values<T, P, L>(
         v.resize(n, T::zero());
     }
     let mut sums = BladeSums::zero();
+    #[allow(clippy::needless_range_loop)] // k indexes the grid's and the outputs' arrays
     for k in 0..n {
         let (r, sigma, lam) = (g.r[k], g.solidity[k], inflow[k]);
         let polar = &polars.polars[polars.by_station[k]];

@@ -9,6 +9,9 @@
 //! Each lane's arithmetic is the one of a one-direction dual number
 //! (num-dual's `Dual64`), lane for lane.
 
+// The lane loops index two or three arrays of one width N.
+#![allow(clippy::needless_range_loop)]
+
 use crate::traits::Real;
 use num_traits::{FloatConst, FromPrimitive, Num, One, Signed, Zero};
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Rem, Sub, SubAssign};

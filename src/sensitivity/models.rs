@@ -42,8 +42,10 @@ fn chain(value: f64, slope: f64, x: D) -> D {
 /// The lane of each parameter of a pass (`None`: not seeded).
 pub(super) type LaneOf<'a> = &'a dyn Fn(Parameter) -> Option<usize>;
 
-/// A polar in dual numbers.
+/// A polar in dual numbers (one a section, built once a pass: the size of
+/// the lanes is no concern).
 #[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)]
 pub(super) enum DualPolar {
     /// A linear polar, its coefficients possibly seeded.
     Linear(LinearPolar<D>),
@@ -144,6 +146,7 @@ impl WakeContraction<D> for DualWake {
 /// paper's constants possibly seeded), any other lifted through its station
 /// partials.
 #[derive(Debug, Clone, Copy)]
+#[allow(clippy::large_enum_variant)] // one a pass
 pub(super) enum DualCoupling {
     Paper(PaperCoupling<D>),
     Leishman,
