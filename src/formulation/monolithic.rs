@@ -514,7 +514,7 @@ where
         let mut factored: Option<bool> = None;
         let mut dense: Option<Vec<T>> = None;
         for g in rhs.iter_mut() {
-            let structured = match factored {
+            let stepped = match factored {
                 None => {
                     let ok = self.lin.step(g, &mut y);
                     factored = Some(ok);
@@ -522,11 +522,18 @@ where
                 }
                 Some(true) => self.lin.chord_step(g, &mut y),
                 Some(false) => false,
-            } && self.lin.solves(&y, g);
-            if structured {
-                // One step of refinement: y += −J⁻¹ (J y + g).
+            };
+            // J y + g, once: the acceptance test (that of
+            // `StructuredJacobian::solves`: ‖J y + g‖ ≤ 1e-9 ‖g‖ + ε/1000)
+            // and the refinement's right-hand side.
+            let structured = stepped && {
                 self.lin.apply(&y, &mut check);
                 check.iter_mut().zip(g.iter()).for_each(|(c, gi)| *c += *gi);
+                let norm = |v: &[T]| v.iter().fold(T::zero(), |a, v| a + *v * *v).sqrt();
+                norm(&check) <= T::constant(1e-9) * norm(g) + T::epsilon() * T::constant(1e-3)
+            };
+            if structured {
+                // One step of refinement: y += −J⁻¹ (J y + g).
                 if self.lin.chord_step(&check, &mut correction) {
                     y.iter_mut().zip(&correction).for_each(|(yi, ci)| *yi += *ci);
                 }
