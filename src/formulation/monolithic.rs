@@ -510,34 +510,60 @@ where
         self.residual(x, &mut f)?;
         self.linearize(x);
         self.factored_at_norm = None;
-        let (mut y, mut correction, mut check) = (vec![T::zero(); n], vec![T::zero(); n], vec![T::zero(); n]);
-        let mut factored: Option<bool> = None;
+        // The first right-hand side factors J (the structured step); the
+        // others, and then the refinements, go through the factors together.
+        let factored = rhs.first().map(|g| {
+            let mut y = vec![T::zero(); n];
+            let ok = self.lin.step(g, &mut y);
+            (ok, y)
+        });
+        let mut steps: Vec<Vec<T>> = Vec::with_capacity(rhs.len());
+        let mut stepped = vec![false; rhs.len()];
+        if let Some((ok, y)) = factored {
+            stepped[0] = ok;
+            steps.push(y);
+            if ok {
+                let mut rest = vec![vec![T::zero(); n]; rhs.len() - 1];
+                let flags = self.lin.chord_steps(&rhs[1..], &mut rest);
+                stepped[1..].copy_from_slice(&flags);
+                steps.extend(rest);
+            } else {
+                steps.extend((1..rhs.len()).map(|_| vec![T::zero(); n]));
+            }
+        }
+        // J y + g, once a right-hand side: the acceptance test (that of
+        // `StructuredJacobian::solves`: ‖J y + g‖ ≤ 1e-9 ‖g‖ + ε/1000) and
+        // the refinement's right-hand side.
+        let norm = |v: &[T]| v.iter().fold(T::zero(), |a, v| a + *v * *v).sqrt();
+        let mut checks: Vec<Vec<T>> = Vec::new();
+        let mut accepted = Vec::new();
+        for (k, g) in rhs.iter().enumerate() {
+            if !stepped[k] {
+                continue;
+            }
+            let mut check = vec![T::zero(); n];
+            self.lin.apply(&steps[k], &mut check);
+            check.iter_mut().zip(g.iter()).for_each(|(c, gi)| *c += *gi);
+            if norm(&check) <= T::constant(1e-9) * norm(g) + T::epsilon() * T::constant(1e-3) {
+                checks.push(check);
+                accepted.push(k);
+            }
+        }
+        // One step of refinement: y += −J⁻¹ (J y + g).
+        let mut corrections = vec![vec![T::zero(); n]; checks.len()];
+        let refined = self.lin.chord_steps(&checks, &mut corrections);
+        let mut structured = vec![false; rhs.len()];
+        for ((&k, c), ok) in accepted.iter().zip(&corrections).zip(refined) {
+            if ok {
+                steps[k].iter_mut().zip(c).for_each(|(yi, ci)| *yi += *ci);
+            }
+            structured[k] = true;
+        }
+        let mut y = vec![T::zero(); n];
         let mut dense: Option<Vec<T>> = None;
-        for g in rhs.iter_mut() {
-            let stepped = match factored {
-                None => {
-                    let ok = self.lin.step(g, &mut y);
-                    factored = Some(ok);
-                    ok
-                }
-                Some(true) => self.lin.chord_step(g, &mut y),
-                Some(false) => false,
-            };
-            // J y + g, once: the acceptance test (that of
-            // `StructuredJacobian::solves`: ‖J y + g‖ ≤ 1e-9 ‖g‖ + ε/1000)
-            // and the refinement's right-hand side.
-            let structured = stepped && {
-                self.lin.apply(&y, &mut check);
-                check.iter_mut().zip(g.iter()).for_each(|(c, gi)| *c += *gi);
-                let norm = |v: &[T]| v.iter().fold(T::zero(), |a, v| a + *v * *v).sqrt();
-                norm(&check) <= T::constant(1e-9) * norm(g) + T::epsilon() * T::constant(1e-3)
-            };
-            if structured {
-                // One step of refinement: y += −J⁻¹ (J y + g).
-                if self.lin.chord_step(&check, &mut correction) {
-                    y.iter_mut().zip(&correction).for_each(|(yi, ci)| *yi += *ci);
-                }
-                g.copy_from_slice(&y);
+        for (k, g) in rhs.iter_mut().enumerate() {
+            if structured[k] {
+                g.copy_from_slice(&steps[k]);
                 continue;
             }
             if dense.is_none() {

@@ -214,6 +214,51 @@ impl<T: Real> StructuredJacobian<T> {
         ok
     }
 
+    /// [`StructuredJacobian::chord_step`] for many right-hand sides at once
+    /// (the implicit function theorem's tangent solves), the same numbers
+    /// bit for bit: the three columns every right-hand side shares (u and
+    /// the two bordering columns) go through S⁻¹ once, the right-hand sides
+    /// four at a time (the lanes are independent). Whether each step is
+    /// finite; all false when the small system is singular.
+    pub(crate) fn chord_steps(&mut self, rhs: &[Vec<T>], out: &mut [Vec<T>]) -> Vec<bool> {
+        let mut sc = std::mem::take(&mut self.scratch);
+        let m = self.block_dim();
+        sc.y.clear();
+        sc.y.extend((0..m).map(|i| {
+            let border = self.border_columns[i];
+            [T::zero(), self.rank_one_left[i], border[0], border[1]]
+        }));
+        self.solve_blocks_in(&mut sc);
+        let shared = sc.y.clone();
+        let mut ok = vec![false; rhs.len()];
+        let mut lanes = Vec::with_capacity(m);
+        for (group, (fs, outs)) in rhs.chunks(4).zip(out.chunks_mut(4)).enumerate() {
+            sc.y.clear();
+            sc.y.extend((0..m).map(|i| {
+                let mut row = [T::zero(); 4];
+                for (r, f) in row.iter_mut().zip(fs) {
+                    *r = f[i];
+                }
+                row
+            }));
+            self.solve_blocks_in(&mut sc);
+            for (k, (f, o)) in fs.iter().zip(outs.iter_mut()).enumerate() {
+                lanes.clear();
+                lanes.extend(shared.iter().zip(&sc.y).map(|(c, y)| [y[k], c[1], c[2], c[3]]));
+                let sums = self.lane_sums(&lanes);
+                let (order, mut sys) = self.small_system(&sums, f);
+                let Some(small) = solve_small(order, &mut sys) else {
+                    self.scratch = sc;
+                    return vec![false; rhs.len()];
+                };
+                self.assemble_step(&lanes, &small, o);
+                ok[4 * group + k] = o.iter().all(|v| v.is_finite());
+            }
+        }
+        self.scratch = sc;
+        ok
+    }
+
     /// The factors of [`StructuredJacobian::step`]: D₁⁻¹ and the LU of the
     /// Schur band M, into the work space.
     fn factor_in(&self, sc: &mut StepScratch<T>) -> Option<()> {
