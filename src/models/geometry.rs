@@ -119,6 +119,12 @@ impl<T: Real> RotorGeometry<T> {
     /// outside [0, tip), a chord that is not positive at some station or
     /// table entry, fewer than 2 stations, malformed tables.
     pub fn new(spec: RotorSpec<T>) -> Result<Self, InputError> {
+        Self::new_with_grid(spec).map(|(geometry, _)| geometry)
+    }
+
+    /// [`RotorGeometry::new`], with the station grid its checks build
+    /// ([`RotorGeometry::grid`]), for a caller that needs both.
+    pub fn new_with_grid(spec: RotorSpec<T>) -> Result<(Self, StationGrid<T>), InputError> {
         if spec.blades < 1 {
             return Err(InputError::new(
                 "blades",
@@ -187,7 +193,7 @@ impl<T: Real> RotorGeometry<T> {
                 ),
             ));
         }
-        Ok(geometry)
+        Ok((geometry, grid))
     }
 
     /// The description this geometry was built from.

@@ -126,20 +126,22 @@ impl<T: Real, P, L> RotorModel<T, P, L> {
         tip_loss: M,
     ) -> Result<RotorModel<U, Q, M>, InputError> {
         let solidity = geometry.thrust_weighted_solidity();
-        self.mapped_with_solidity(geometry, solidity, polar, tip_loss)
+        let grid = geometry.grid();
+        self.mapped_with(geometry, grid, solidity, polar, tip_loss)
     }
 
-    /// [`RotorModel::mapped`] with the geometry's thrust-weighted solidity
-    /// given (computed by the caller, e.g. in closed form where the chord
-    /// law allows it, instead of by the 1000-point integral).
-    pub fn mapped_with_solidity<U: Real, Q, M>(
+    /// [`RotorModel::mapped`] with the geometry's grid and thrust-weighted
+    /// solidity given (from [`RotorGeometry::new_with_grid`], and computed
+    /// by the caller, e.g. in closed form where the chord law allows it,
+    /// instead of by the 1000-point integral).
+    pub fn mapped_with<U: Real, Q, M>(
         &self,
         geometry: RotorGeometry<U>,
+        grid: StationGrid<U>,
         solidity: U,
         polar: impl Fn(&P) -> Q,
         tip_loss: M,
     ) -> Result<RotorModel<U, Q, M>, InputError> {
-        let grid = geometry.grid();
         if grid.len() != self.grid.len() {
             return Err(InputError::new(
                 "stations",

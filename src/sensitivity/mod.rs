@@ -45,7 +45,7 @@ use crate::solve::{CoaxialSolution, CoaxialTrim, LossFactors, ReferenceRotors};
 use crate::traits::{Real, Residual, ResidualFailure, TrimSolver};
 use crate::trim::Newton;
 use lanes::{D, WIDTH};
-use models::{DualPair, LaneOf, dual_pair, seed};
+use models::{DualPair, LaneOf, doubled_upper, dual_pair, seed};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -399,7 +399,7 @@ fn lanes_pass(
     let moving: Vec<bool> = chunk.iter().map(|p| p.moves_reference()).collect();
     let any_moving = moving.iter().any(|m| *m);
     let doubled_d = if any_moving {
-        Some(pd.upper.with_blades(2 * pd.upper.geometry().blades())?)
+        Some(doubled_upper(pair, lane)?)
     } else {
         None
     };

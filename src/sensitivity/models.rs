@@ -370,6 +370,9 @@ impl CoaxialCoupling<D> for DualCoupling {
     }
 }
 
+/// One rotor in dual numbers.
+pub(super) type DualRotor = RotorModel<D, DualPolar, DualTipLoss>;
+
 /// The pair in dual numbers.
 pub(super) type DualPair = CoaxialRotor<D, DualPolar, DualTipLoss, DualWake, DualCoupling>;
 
@@ -451,9 +454,17 @@ fn dual_rotor(
         }),
         other => DualPolar::Lifted(other.clone()),
     };
-    let geometry = RotorGeometry::new(spec)?;
+    let (geometry, grid) = RotorGeometry::new_with_grid(spec)?;
     let solidity = thrust_weighted_solidity(rotor, &geometry);
-    rotor.mapped_with_solidity(geometry, solidity, polar, DualTipLoss(rotor.tip_loss))
+    rotor.mapped_with(geometry, grid, solidity, polar, DualTipLoss(rotor.tip_loss))
+}
+
+/// The upper rotor with twice its blades (the 2N_b reference of κ_sep, eq.
+/// 27) in dual numbers, each parameter in its lane (as [`dual_pair`]'s
+/// upper rotor with twice the blades, its grid built once).
+pub(super) fn doubled_upper(pair: &CaseCoaxial, lane: LaneOf) -> Result<DualRotor, InputError> {
+    let doubled = pair.upper.with_blades(2 * pair.upper.geometry().blades())?;
+    dual_rotor(&doubled, Which::Upper, lane)
 }
 
 /// The thrust-weighted solidity 3 ∫₀^{r_tip} σ r² dr of `geometry` in dual
