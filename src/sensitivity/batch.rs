@@ -10,8 +10,9 @@
 //! chunks, one a thread (each chunk grouped the same way).
 
 use super::{Parameter, Sensitivities, of_trim};
-use crate::case::Case;
-use crate::solve::CoaxialTrim;
+use crate::case::{Case, TrimMode};
+use crate::error::SolveError;
+use crate::solve::{CoaxialTrim, Sweep};
 
 /// One operating point of a batch.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -92,11 +93,48 @@ fn run_chunk(case: &Case, chunk: &[OperatingPoint], parameters: &[Parameter]) ->
 /// One sweep of the case at (`ct`, `climb`) over `z`, each trimmed point
 /// differentiated.
 fn run_group(case: &Case, ct: f64, climb: f64, z: &[f64], parameters: &[Parameter]) -> Vec<BatchPoint> {
-    let mut case = case.clone();
-    case.climb_ratio = climb;
-    case.z_over_d = z.to_vec();
+    let trims = match case.trim {
+        // The pair's sweep at this climb ratio (what `Case::sweep` runs),
+        // without a copy of the case.
+        TrimMode::Trim(target) => swept(
+            z,
+            |observe| {
+                case.coaxial
+                    .sweep_observed(target, ct, climb, z, &case.settings, observe)
+            },
+            |zi| case.coaxial.trim_to(target, ct, zi, climb, &case.settings),
+        ),
+        TrimMode::Collectives(_) => {
+            let mut c = case.clone();
+            c.climb_ratio = climb;
+            c.z_over_d = z.to_vec();
+            swept(z, |observe| c.sweep(ct, observe), |zi| c.point(ct, zi))
+        }
+    };
+    trims
+        .into_iter()
+        .map(|t| {
+            let t = t?;
+            if parameters.is_empty() {
+                return Ok((t, None));
+            }
+            let s = of_trim(&case, &t, parameters).map_err(|e| e.to_string())?;
+            Ok((t, Some(s)))
+        })
+        .collect()
+}
+
+/// The points of a sweep (`sweep`, calling its observer after each point)
+/// in order, a failed point as its error; each point alone (`point`) when
+/// the sweep is refused up front (an input of one point), each with its
+/// own error.
+fn swept(
+    z: &[f64],
+    sweep: impl FnOnce(&mut dyn FnMut(usize, bool)) -> Result<Sweep<f64>, SolveError>,
+    point: impl Fn(f64) -> Result<CoaxialTrim<f64>, SolveError>,
+) -> Vec<Result<CoaxialTrim<f64>, String>> {
     let mut solved = Vec::with_capacity(z.len());
-    let trims: Vec<Result<CoaxialTrim<f64>, String>> = match case.sweep(ct, |_, ok| solved.push(ok)) {
+    match sweep(&mut |_, ok| solved.push(ok)) {
         Ok(sweep) => {
             let mut points = sweep.points.into_iter();
             let mut failures = sweep.failures.into_iter();
@@ -116,22 +154,52 @@ fn run_group(case: &Case, ct: f64, climb: f64, z: &[f64], parameters: &[Paramete
                 })
                 .collect()
         }
-        // A sweep refused up front (an input of one point): each point
-        // alone, each with its own error.
-        Err(_) => z
-            .iter()
-            .map(|&zi| case.point(ct, zi).map_err(|e| e.to_string()))
-            .collect(),
-    };
-    trims
-        .into_iter()
-        .map(|t| {
-            let t = t?;
-            if parameters.is_empty() {
-                return Ok((t, None));
+        Err(_) => z.iter().map(|&zi| point(zi).map_err(|e| e.to_string())).collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sensitivity::output_values;
+
+    fn at(ct_required: f64, z_over_d: f64) -> OperatingPoint {
+        OperatingPoint {
+            ct_required,
+            z_over_d,
+            climb_ratio: 0.0,
+        }
+    }
+
+    /// The batch's points are the case's own points (to the trim's
+    /// convergence), in the batch's order, whatever the grouping and the
+    /// thread count; a bad point fails alone.
+    #[test]
+    fn batch_points_are_the_case_points_in_order() {
+        let case = crate::case::builtin("ramasamy").unwrap().build().unwrap();
+        let points = [
+            at(0.014, 0.25),
+            at(0.007, 0.5),
+            at(0.014, 0.5),
+            at(0.014, -1.0),
+            at(0.007, 0.25),
+        ];
+        for threads in [1, 2] {
+            let out = trim_batch(&case, &points, &[Parameter::CtRequired], threads);
+            assert_eq!(out.len(), points.len());
+            for (p, r) in points.iter().zip(&out) {
+                if p.z_over_d < 0.0 {
+                    assert!(r.as_ref().is_err_and(|e| e.contains("z_over_d")), "{r:?}");
+                    continue;
+                }
+                let (t, s) = r.as_ref().unwrap();
+                let want = output_values(&case.point(p.ct_required, p.z_over_d).unwrap());
+                for (a, b) in output_values(t).iter().zip(&want) {
+                    assert!((a - b).abs() <= 1e-8 * b.abs().max(1e-3), "{a} vs {b}");
+                }
+                let d = s.as_ref().unwrap().get("ct", Parameter::CtRequired).unwrap();
+                assert!((d - 1.0).abs() < 1e-9, "d ct / d ct_required = {d}");
             }
-            let s = of_trim(&case, &t, parameters).map_err(|e| e.to_string())?;
-            Ok((t, Some(s)))
-        })
-        .collect()
+        }
+    }
 }
