@@ -3,7 +3,8 @@
 `trim_batch` call over 50 separations at C_T = 0.014, a Python loop of
 single `Case.trim` calls over the same points, and `Case.sweep` of a case
 whose Z/d list is those 50 separations (its JSON turned into Python
-objects). Medians of interleaved rounds; a measurement, not a test.
+objects). Medians of interleaved rounds, then of rounds of the batch
+alone; a measurement, not a test.
 
     python python/examples/time_batch.py [--rounds 15] [--threads 1]
 """
@@ -50,6 +51,15 @@ def main():
             t = time.perf_counter()
             f()
             times[k].append(time.perf_counter() - t)
+    # The batch again, in rounds of its own (no other call in between:
+    # the loop's and the sweep's Python objects are not allocated and freed
+    # around it).
+    alone = []
+    for _ in range(args.rounds):
+        t = time.perf_counter()
+        batch()
+        alone.append(time.perf_counter() - t)
+    times["trim_batch, alone"] = alone
     for k, v in times.items():
         m = statistics.median(v)
         print(f"{k:20s} {m * 1e3:8.3f} ms for {n} points, {m / n * 1e6:8.1f} us a point")
