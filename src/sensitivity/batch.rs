@@ -118,7 +118,7 @@ fn run_group(case: &Case, ct: f64, climb: f64, z: &[f64], parameters: &[Paramete
             if parameters.is_empty() {
                 return Ok((t, None));
             }
-            let s = of_trim(&case, &t, parameters).map_err(|e| e.to_string())?;
+            let s = of_trim(case, &t, parameters).map_err(|e| e.to_string())?;
             Ok((t, Some(s)))
         })
         .collect()
