@@ -34,7 +34,7 @@
 use super::TrimTarget;
 use crate::checks::collectives_in_range;
 use crate::inflow::{
-    CoaxialState, CtCp, PairMap, RotorLocals, RotorView, Sample, StationResidual, rotor_locals,
+    CoaxialState, CtCp, PairMap, RotorLocals, RotorView, Sample, StationResidual, rotor_locals, rotor_values,
     station_residual,
 };
 use crate::models::{CoaxialRotor, StationGrid};
@@ -68,6 +68,8 @@ pub struct MonolithicResidual<'a, T: Real, P, L, W, C> {
     /// ‖R‖ where the factors in `lin` were formed (`None`: no factors, or
     /// `lin` linearized since without them).
     factored_at_norm: Option<T>,
+    /// Evaluations without the blade-element slopes ([`Self::values_only`]).
+    values_only: bool,
 }
 
 /// The work space of a [`MonolithicResidual`] (station locals, the
@@ -176,7 +178,16 @@ where
             lower_at: Vec::with_capacity(rotor.lower.grid().len()),
             contraction_at: None,
             factored_at_norm: None,
+            values_only: false,
         }
+    }
+
+    /// The same residual for evaluations only, never linearized (the
+    /// sensitivities' dual-number passes): the blade-element slopes that
+    /// only the Jacobian needs are not computed.
+    pub fn values_only(mut self) -> Self {
+        self.values_only = true;
+        self
     }
 
     /// The same residual working in `workspace`'s buffers (kept from an
@@ -274,8 +285,13 @@ where
         collectives_in_range(&[theta_u, theta_l])?;
         self.assembled_at.clear();
         let (lam_u, lam_l) = (&x[..nu], &x[nu..nu + nl]);
-        rotor_locals(&rotor.upper, lam_u, theta_u, &mut self.upper);
-        rotor_locals(&rotor.lower, lam_l, theta_l, &mut self.lower);
+        if self.values_only {
+            rotor_values(&rotor.upper, lam_u, theta_u, &mut self.upper);
+            rotor_values(&rotor.lower, lam_l, theta_l, &mut self.lower);
+        } else {
+            rotor_locals(&rotor.upper, lam_u, theta_u, &mut self.upper);
+            rotor_locals(&rotor.lower, lam_l, theta_l, &mut self.lower);
+        }
         let k = self.contraction(self.upper.ct, theta_u)?;
         let map = PairMap {
             climb: self.climb,
@@ -499,27 +515,60 @@ where
         self.residual(x, &mut f)?;
         self.linearize(x);
         self.factored_at_norm = None;
-        let (mut y, mut correction, mut check) = (vec![T::zero(); n], vec![T::zero(); n], vec![T::zero(); n]);
-        let mut factored: Option<bool> = None;
+        // The first right-hand side factors J (the structured step); the
+        // others, and then the refinements, go through the factors together.
+        let factored = rhs.first().map(|g| {
+            let mut y = vec![T::zero(); n];
+            let ok = self.lin.step(g, &mut y);
+            (ok, y)
+        });
+        let mut steps: Vec<Vec<T>> = Vec::with_capacity(rhs.len());
+        let mut stepped = vec![false; rhs.len()];
+        if let Some((ok, y)) = factored {
+            stepped[0] = ok;
+            steps.push(y);
+            if ok {
+                let mut rest = vec![vec![T::zero(); n]; rhs.len() - 1];
+                let flags = self.lin.chord_steps(&rhs[1..], &mut rest);
+                stepped[1..].copy_from_slice(&flags);
+                steps.extend(rest);
+            } else {
+                steps.extend((1..rhs.len()).map(|_| vec![T::zero(); n]));
+            }
+        }
+        // J y + g, once a right-hand side: the acceptance test (that of
+        // `StructuredJacobian::solves`: ‖J y + g‖ ≤ 1e-9 ‖g‖ + ε/1000) and
+        // the refinement's right-hand side.
+        let norm = |v: &[T]| v.iter().fold(T::zero(), |a, v| a + *v * *v).sqrt();
+        let mut checks: Vec<Vec<T>> = Vec::new();
+        let mut accepted = Vec::new();
+        for (k, g) in rhs.iter().enumerate() {
+            if !stepped[k] {
+                continue;
+            }
+            let mut check = vec![T::zero(); n];
+            self.lin.apply(&steps[k], &mut check);
+            check.iter_mut().zip(g.iter()).for_each(|(c, gi)| *c += *gi);
+            if norm(&check) <= T::constant(1e-9) * norm(g) + T::epsilon() * T::constant(1e-3) {
+                checks.push(check);
+                accepted.push(k);
+            }
+        }
+        // One step of refinement: y += −J⁻¹ (J y + g).
+        let mut corrections = vec![vec![T::zero(); n]; checks.len()];
+        let refined = self.lin.chord_steps(&checks, &mut corrections);
+        let mut structured = vec![false; rhs.len()];
+        for ((&k, c), ok) in accepted.iter().zip(&corrections).zip(refined) {
+            if ok {
+                steps[k].iter_mut().zip(c).for_each(|(yi, ci)| *yi += *ci);
+            }
+            structured[k] = true;
+        }
+        let mut y = vec![T::zero(); n];
         let mut dense: Option<Vec<T>> = None;
-        for g in rhs.iter_mut() {
-            let structured = match factored {
-                None => {
-                    let ok = self.lin.step(g, &mut y);
-                    factored = Some(ok);
-                    ok
-                }
-                Some(true) => self.lin.chord_step(g, &mut y),
-                Some(false) => false,
-            } && self.lin.solves(&y, g);
-            if structured {
-                // One step of refinement: y += −J⁻¹ (J y + g).
-                self.lin.apply(&y, &mut check);
-                check.iter_mut().zip(g.iter()).for_each(|(c, gi)| *c += *gi);
-                if self.lin.chord_step(&check, &mut correction) {
-                    y.iter_mut().zip(&correction).for_each(|(yi, ci)| *yi += *ci);
-                }
-                g.copy_from_slice(&y);
+        for (k, g) in rhs.iter_mut().enumerate() {
+            if structured[k] {
+                g.copy_from_slice(&steps[k]);
                 continue;
             }
             if dense.is_none() {

@@ -146,6 +146,12 @@ impl<T: Real> RotorGeometry<T> {
     /// outside [0, tip), a chord that is not positive at some station or
     /// table entry, fewer than 2 stations, malformed tables.
     pub fn new(spec: RotorSpec<T>) -> Result<Self, InputError> {
+        Self::new_with_grid(spec).map(|(geometry, _)| geometry)
+    }
+
+    /// [`RotorGeometry::new`], with the station grid its checks build
+    /// ([`RotorGeometry::grid`]), for a caller that needs both.
+    pub fn new_with_grid(spec: RotorSpec<T>) -> Result<(Self, StationGrid<T>), InputError> {
         check_blades(spec.blades)?;
         let tip = positive("tip_radius", spec.tip_radius)?;
         let root = finite("root_cutout", spec.root_cutout)?;
@@ -195,8 +201,9 @@ impl<T: Real> RotorGeometry<T> {
         }
         let geometry = Self { spec };
         // The chord law must be positive at every station actually used.
-        check_station_solidity(&geometry.grid())?;
-        Ok(geometry)
+        let grid = geometry.grid();
+        check_station_solidity(&grid)?;
+        Ok((geometry, grid))
     }
 
     /// The description this geometry was built from.
