@@ -35,7 +35,7 @@ pub enum SolveError {
     /// An input was rejected before solving.
     #[error("invalid input: {0}")]
     Input(#[from] InputError),
-    /// The rotor-to-rotor coupling iteration (SPEC §8) did not settle.
+    /// The rotor-to-rotor coupling iteration (contract §8) did not settle.
     #[error(
         "coupling iteration did not converge after {sweeps} sweeps \
          (last change: |ΔC_T| = {delta_ct:.3e}, |ΔC_P| = {delta_cp:.3e}; tolerances {ct_tolerance:.1e}, {cp_tolerance:.1e})"

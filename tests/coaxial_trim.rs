@@ -1,4 +1,4 @@
-//! Whole-model checks of the coaxial trim on the Ramasamy rotor (SPEC §6-10).
+//! Whole-model checks of the coaxial trim on the Ramasamy rotor (contract §6-10).
 
 use coax_bemt::inflow::{PaperCoupling, UpperPrefactor};
 use coax_bemt::solve::{CoaxialMethod, CoaxialTrim};
@@ -108,7 +108,7 @@ fn f32_and_f64_trim_agree() {
 
 #[test]
 fn without_the_empirical_constants_the_coupling_does_not_settle() {
-    // SPEC §6 ambiguity 2: with A = B = 0 the two momentum equations are one.
+    // contract §6 ambiguity 2: with A = B = 0 the two momentum equations are one.
     let mut pair = cases::ramasamy::<f64>(50).unwrap();
     pair.coupling = PaperCoupling {
         lower_on_upper: 0.0,
@@ -153,7 +153,7 @@ fn without_the_empirical_constants_the_coupling_does_not_settle() {
 
 #[test]
 fn the_literal_kl2_print_is_an_option_and_reverses_the_thrust_ratio() {
-    // SPEC §6 ambiguity 1, both forms on the same rotor.
+    // contract §6 ambiguity 1, both forms on the same rotor.
     let mut pair = cases::ramasamy::<f64>(50).unwrap();
     let s = SolverSettings::default();
     let kt2 = pair.trim(0.014, 1.0, 0.0, &s).unwrap();

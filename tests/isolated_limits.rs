@@ -1,4 +1,4 @@
-//! Isolated-rotor limits with closed-form answers (SPEC §5).
+//! Isolated-rotor limits with closed-form answers (contract §5).
 
 use coax_bemt::SolverSettings;
 use coax_bemt::models::{Chord, LinearPolar, NoTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist};

@@ -215,7 +215,7 @@ proptest! {
 
     #[test]
     fn the_paper_model_far_apart_departs_from_the_isolated_rotor(d in design()) {
-        // SPEC §6 keeps P_u = K_t² and the A λ_il term at every separation,
+        // contract §6 keeps P_u = K_t² and the A λ_il term at every separation,
         // so the paper's upper rotor does not tend to the isolated rotor
         // (docs/MODEL.md, finding 3). Measured over the envelope: at the same
         // collective it carries between −8 % and 101 % of the isolated

@@ -16,7 +16,7 @@ use serde_json::Value;
 
 /// Prandtl's tip loss on libm: F = (2/π) acos(exp(−f)), f = (N_b/2)(r_tip −
 /// r)/|λ|, F = 1 beyond f = 50 (and at λ = 0), the floor 1e-6 at the tip
-/// (the library's model, SPEC §4), with its closed-form slope.
+/// (the library's model, contract §4), with its closed-form slope.
 #[derive(Clone)]
 struct LibmPrandtl;
 

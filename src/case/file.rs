@@ -297,7 +297,7 @@ pub enum TrimModeName {
 #[serde(rename_all = "lowercase")]
 pub enum TrimSolverName {
     /// The paper's method: safeguarded Broyden around the coupling
-    /// iteration (SPEC §8-9), with the monolithic Newton solve as the
+    /// iteration (contract §8-9), with the monolithic Newton solve as the
     /// fallback where it fails. Without `solver`, a case uses the
     /// monolithic Newton solve with this one as its fallback.
     Broyden,
@@ -324,7 +324,7 @@ pub struct TrimTable {
     pub solver: Option<TrimSolverName>,
 }
 
-/// `[solver]`: tolerances (defaults: the paper's and SPEC's).
+/// `[solver]`: tolerances (defaults: the paper's and the model contract's, docs/MODEL.md).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolverTable {

@@ -1,4 +1,4 @@
-//! The isolated rotor (SPEC §5) in both formulations: the station pass at
+//! The isolated rotor (contract §5) in both formulations: the station pass at
 //! a collective ([`isolated_pass`]), the trim to a thrust as a residual in
 //! the collective alone for any trim solver (`IsolatedTrim`), and every
 //! station inflow with the collective as one bordered Newton system
@@ -67,7 +67,7 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> Residual<T> for IsolatedTrim<'_, T, P,
     }
 }
 
-/// The isolated rotor trimmed to a thrust as one Newton system (SPEC §5):
+/// The isolated rotor trimmed to a thrust as one Newton system (contract §5):
 /// unknowns x = [λ_1 … λ_N, θ_0], equations R_i = λ_i − D − P √(max(0,
 /// E + T_i/F_i)) with the isolated coefficients, and C_T − C_T,req. Its
 /// Jacobian is diagonal in the inflows, bordered by the collective's

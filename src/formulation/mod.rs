@@ -1,5 +1,5 @@
 //! The formulations: the discrete equations of a rotor or a pair, arranged
-//! for a solver. The paper's nested coupling iteration (SPEC §8) inside a
+//! for a solver. The paper's nested coupling iteration (contract §8) inside a
 //! trim solver ([`nested`]), the monolithic system of every station inflow
 //! and the collectives for Newton's method ([`monolithic`]), and the
 //! isolated rotor's two counterparts ([`isolated`]). All are built from the

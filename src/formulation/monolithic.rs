@@ -11,7 +11,7 @@
 //! ```
 //!
 //! which is zero exactly at the coupling iteration's fixed point (a station
-//! without an admissible root has λ = D and E + T/F < 0 there, SPEC §6),
+//! without an admissible root has λ = D and E + T/F < 0 there, contract §6),
 //! then the trim equations: the target (torque balance or thrust ratio) and
 //! C_Tu + C_Tl − C_T,req. K_u is the wake model's at the current C_Tu.
 //!

@@ -1,4 +1,4 @@
-//! The paper's nested formulation: the coupling iteration (SPEC §8) that
+//! The paper's nested formulation: the coupling iteration (contract §8) that
 //! solves the upper rotor (eq. 18), updates K_u from its thrust
 //! (eqs. 20-21), then solves the lower rotor (eq. 19), sweep after sweep,
 //! each rotor seeing the other's latest stations through the pair map;
@@ -14,7 +14,7 @@ use crate::models::CoaxialRotor;
 use crate::traits::{CoaxialCoupling, Polar, Real, Residual, ResidualFailure, TipLoss, WakeContraction};
 use serde::{Deserialize, Serialize};
 
-/// Convergence of the coupling iteration (SPEC §8).
+/// Convergence of the coupling iteration (contract §8).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CouplingTolerance<T> {
     /// |ΔC_T| between sweeps, both rotors (paper: 7e-10).
@@ -61,7 +61,7 @@ pub struct CouplingSample<T> {
     pub ct_lower: T,
 }
 
-/// How the coupling iteration (SPEC §8) ended.
+/// How the coupling iteration (contract §8) ended.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CouplingReport<T> {
     /// Sweeps done.
@@ -147,7 +147,7 @@ where
         );
     }
 
-    /// The coupling iteration (SPEC §8) at collectives (θ_u, θ_l), from the
+    /// The coupling iteration (contract §8) at collectives (θ_u, θ_l), from the
     /// state given (cold or warm). Each sweep solves the upper rotor, updates
     /// K_u from its thrust, then solves the lower rotor. Converged when
     /// |ΔC_T| and |ΔC_P| of both rotors fall below the tolerances; the cap on
@@ -228,7 +228,7 @@ where
     }
 }
 
-/// The paper's trim problem (SPEC §9): the trim residual (step 1) at the
+/// The paper's trim problem (contract §9): the trim residual (step 1) at the
 /// collectives x = [θ_u, θ_l], each evaluation a coupling iteration from
 /// the last one's state.
 pub(crate) struct NestedTrim<'a, T: Real, P, L, W, C> {

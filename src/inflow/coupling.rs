@@ -1,5 +1,5 @@
 //! Coupling models other than the paper's: the isolated rotor's station
-//! coefficients (SPEC §5), independent rotors, Leishman's one-way model and
+//! coefficients (contract §5), independent rotors, Leishman's one-way model and
 //! the coplanar limit.
 
 use crate::traits::{Real, StationCoefficients};
@@ -26,7 +26,7 @@ macro_rules! exact_partials_by_tangents {
 }
 
 /// Isolated rotor, standard momentum theory with far-wake area ratio ½
-/// (SPEC §5): λ = ½ λ_c + ½ √(λ_c² + T/F), i.e. dC_T = 4 F λ (λ − λ_c) r dr.
+/// (contract §5): λ = ½ λ_c + ½ √(λ_c² + T/F), i.e. dC_T = 4 F λ (λ − λ_c) r dr.
 pub fn isolated_coefficients<T: Real>(climb: T) -> StationCoefficients<T> {
     let half = T::constant(0.5);
     StationCoefficients {
@@ -37,7 +37,7 @@ pub fn isolated_coefficients<T: Real>(climb: T) -> StationCoefficients<T> {
 }
 
 /// Independent rotors: each station sees only its own rotor, as if the other
-/// were absent (the no-interaction baseline). Both rotors follow SPEC §5.
+/// were absent (the no-interaction baseline). Both rotors follow contract §5.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct IndependentCoupling;
 
@@ -54,7 +54,7 @@ impl<T: Real> crate::traits::CoaxialCoupling<T> for IndependentCoupling {
 
 /// Leishman's one-way coaxial BEMT (Leishman & Ananthan 2006; Leishman,
 /// *Principles of Helicopter Aerodynamics*, 2nd ed., §3.8): the upper rotor
-/// is an isolated rotor (SPEC §5); the lower rotor's stations inside the
+/// is an isolated rotor (contract §5); the lower rotor's stations inside the
 /// upper rotor's contracted slipstream (r_l ≤ K_u r_u,tip) see the
 /// slipstream's velocity as an added climb inflow,
 /// λ_c,eff = λ_c + λ_iu(r_l/K_u) / K_u² (continuity through the contracted
@@ -121,7 +121,7 @@ impl<T: Real> crate::traits::CoaxialCoupling<T> for CoplanarCoupling {
 /// dC_T = 4 F λ_i (λ_c + λ_ext + λ_i) r dr,   λ = λ_c + λ_ext + λ_i,
 /// ```
 ///
-/// i.e. the isolated equation (SPEC §5) with the climb inflow λ_c + λ_ext:
+/// i.e. the isolated equation (contract §5) with the climb inflow λ_c + λ_ext:
 ///
 /// - upper rotor: λ_ext = w(ζ) λ_i,l, the lower rotor's own induced inflow
 ///   scaled by [`cylinder_upstream_weight`], the axial velocity a

@@ -1,4 +1,4 @@
-//! One blade element (SPEC §3): its loading and profile power per unit
+//! One blade element (contract §3): its loading and profile power per unit
 //! lift and drag coefficient, and the integrated thrust and power of a
 //! rotor's elements. Every station pass and every linearisation forms them
 //! here, so that both solution methods integrate the same sums.

@@ -1,6 +1,6 @@
 //! One rotor's blade-element quantities at given inflows and collective,
 //! with their derivatives: the loading q = dC_T/dr = ½ σ c_l r², the
-//! tip-loss factor, and the integrated C_T and C_P (SPEC §3) with their
+//! tip-loss factor, and the integrated C_T and C_P (contract §3) with their
 //! slopes in each station's λ and in θ_0. The monolithic formulations
 //! (coaxial and isolated) are built on them.
 
@@ -27,7 +27,7 @@ pub(crate) struct RotorLocals<T> {
     pub(crate) dcp_dinflow: Vec<T>,
     /// Whether the station's momentum equation has an admissible root at
     /// the current point: at a solution λ = D + P√S with S ≥ 0 where it
-    /// has one, and λ = D with S < 0 where it has not (SPEC §6).
+    /// has one, and λ = D with S < 0 where it has not (contract §6).
     pub(crate) has_root: Vec<bool>,
     pub(crate) ct: T,
     pub(crate) dct_dtheta: T,

@@ -1,6 +1,6 @@
 //! The physics of one station and one rotor, and of how two rotors see
 //! each other: the station momentum equation in the common form
-//! λ = D + P √(E + T/F) (isolated, SPEC §5; coaxial, eqs. 17-19 / SPEC §6)
+//! λ = D + P √(E + T/F) (isolated, contract §5; coaxial, eqs. 17-19 / contract §6)
 //! with its roots and residual, one rotor's station pass and blade-element
 //! sums, the coupling models that give (P, D, E), and the pair map that
 //! samples the other rotor at the contracted radius.

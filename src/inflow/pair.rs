@@ -1,5 +1,5 @@
 //! The pair map, written once for both solution methods: how a station of
-//! one rotor samples the other rotor at the contracted radius (SPEC §6).
+//! one rotor samples the other rotor at the contracted radius (contract §6).
 //!
 //! An upper station at r_u sees the lower rotor at r_l = K_u r_u; a lower
 //! station at r_l inside the upper wake (r_l ≤ K_u r_tip,u) sees the upper
@@ -28,7 +28,7 @@ pub struct CoaxialState<T> {
 }
 
 impl<T: Real> CoaxialState<T> {
-    /// Both rotors unloaded (SPEC §8's start).
+    /// Both rotors unloaded (contract §8's start).
     pub fn unloaded(upper_stations: usize, lower_stations: usize, climb: T) -> Self {
         Self {
             upper: RotorInflow::unloaded(upper_stations, climb),
@@ -95,7 +95,7 @@ pub(crate) struct PairMap<T> {
 
 /// The other rotor's loading density at radius r: linear between station
 /// midpoints, held at the end station's value between a span edge and the
-/// nearest midpoint, zero outside the blade span (SPEC §6).
+/// nearest midpoint, zero outside the blade span (contract §6).
 fn sampled_loading<T: Real>(other: &RotorView<'_, T>, w: &Weights<T>, r: T) -> (bool, T) {
     let g = other.grid;
     let in_span = !(r < g.root_radius || r > g.tip_radius);

@@ -1,4 +1,4 @@
-//! The paper's coaxial coupling, eqs. 17-19, in the reference form of SPEC §6.
+//! The paper's coaxial coupling, eqs. 17-19, in the reference form of contract §6.
 
 use crate::checks::finite;
 use crate::error::InputError;
@@ -8,7 +8,7 @@ use crate::traits::{
 };
 use serde::{Deserialize, Serialize};
 
-/// The prefactor of the upper rotor's square root (SPEC §6, ambiguity 1).
+/// The prefactor of the upper rotor's square root (contract §6, ambiguity 1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum UpperPrefactor {
@@ -79,7 +79,7 @@ pub fn lower_induced_inside_wake<T: Real>(lower_inflow: T, climb: T, upper_induc
 }
 
 impl<T: Real> CoaxialCoupling<T> for PaperCoupling<T> {
-    /// Eq. 18 (SPEC §6). Every upper station maps inside the upper wake, so
+    /// Eq. 18 (contract §6). Every upper station maps inside the upper wake, so
     /// λ_il takes the inside branch of eq. 17.
     fn upper_station(&self, s: &UpperStationInput<T>) -> StationCoefficients<T> {
         let ku2 = s.contraction * s.contraction;
@@ -99,7 +99,7 @@ impl<T: Real> CoaxialCoupling<T> for PaperCoupling<T> {
         }
     }
 
-    /// Eq. 19 (SPEC §6), both branches.
+    /// Eq. 19 (contract §6), both branches.
     fn lower_station(&self, s: &LowerStationInput<T>) -> StationCoefficients<T> {
         let kl = lower_contraction(s.contraction, s.far_wake_contraction);
         let kl2 = kl * kl;

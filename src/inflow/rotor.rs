@@ -1,5 +1,5 @@
 //! One rotor's stations solved for given coefficients, and the integrated
-//! thrust and power (SPEC §3).
+//! thrust and power (contract §3).
 
 use super::element::{BladeSums, element_scales};
 use super::station::{StationIteration, StationTolerance, angle_of_attack};
@@ -45,7 +45,7 @@ pub struct RotorInflow<T> {
 
 impl<T: Real> RotorInflow<T> {
     /// Zero loading and zero induced inflow (λ = λ_c) at `n` stations: the
-    /// start of the coupling iteration for a rotor not yet solved (SPEC §8).
+    /// start of the coupling iteration for a rotor not yet solved (contract §8).
     pub fn unloaded(n: usize, climb: T) -> Self {
         Self {
             inflow: vec![climb; n],
@@ -91,7 +91,7 @@ impl<T: Real> RotorInflow<T> {
 
 /// Solves every station of one rotor at collective θ_0, with the momentum
 /// coefficients that `coefficients(i, λ_i,previous)` gives, and integrates
-/// dC_T = ½ σ c_l r² dr and dC_P = λ dC_T + ½ σ c_d r³ dr (SPEC §3) by the
+/// dC_T = ½ σ c_l r² dr and dC_P = λ dC_T + ½ σ c_d r³ dr (contract §3) by the
 /// blade-element sums every formulation shares.
 /// Stations are warm-started from
 /// the inflow already in `state`.

@@ -1,5 +1,5 @@
 //! One blade station: the momentum equation λ = D + P √(E + T(λ)/F) with the
-//! blade-element loading T(λ) and the tip-loss factor F(λ) (SPEC §3-6).
+//! blade-element loading T(λ) and the tip-loss factor F(λ) (contract §3-6).
 
 use crate::inflow::element::element_scales;
 use crate::models::StationSetup;
@@ -33,23 +33,23 @@ pub struct StationSolution<T> {
     /// Tip-loss factor F at that inflow.
     pub tip_loss: T,
     /// False when the momentum equation had no admissible root and the
-    /// station took λ = D (SPEC §6).
+    /// station took λ = D (contract §6).
     pub has_root: bool,
     /// False when the λ-F fixed point hit its iteration cap.
     pub converged: bool,
 }
 
-/// Inflow angle φ = λ / r (SPEC §3).
+/// Inflow angle φ = λ / r (contract §3).
 pub fn inflow_angle<T: Real>(inflow: T, r: T) -> T {
     inflow / r
 }
 
-/// Angle of attack α = θ − φ (SPEC §3).
+/// Angle of attack α = θ − φ (contract §3).
 pub fn angle_of_attack<T: Real>(pitch: T, inflow: T, r: T) -> T {
     pitch - inflow_angle(inflow, r)
 }
 
-/// Blade-element loading T = dC_T/(r dr) = ½ σ c_l(α) r (SPEC §3, §6).
+/// Blade-element loading T = dC_T/(r dr) = ½ σ c_l(α) r (contract §3, §6).
 pub fn blade_element_loading<T: Real, P: Polar<T>>(polar: &P, s: &StationSetup<T>, inflow: T) -> T {
     let lift = element_scales(s.solidity, s.r, T::zero()).lift;
     lift * polar.cl(angle_of_attack(s.pitch, inflow, s.r))
@@ -68,7 +68,7 @@ pub fn momentum_residual<T: Real, P: Polar<T>>(
     x * x - p2 * (c.radicand + blade_element_loading(polar, s, c.offset + x) / tip_loss)
 }
 
-/// Closed-form root for a linear lift curve (SPEC §6): with
+/// Closed-form root for a linear lift curve (contract §6): with
 /// T(λ) = k (θ_e r − λ), k = ½ σ a, θ_e = θ − α_0, the equation
 /// x² + (P² k/F) x − P² (E + k (θ_e r − D)/F) = 0, multiplied through by F
 /// so that no division by F is formed: F x² + b x − C = 0, b = P² k,
@@ -139,7 +139,7 @@ pub fn solve_bracketed<T: Real, P: Polar<T>>(
 }
 
 /// The momentum root at tip-loss factor `f`: closed form for a linear lift
-/// curve (SPEC §5), bracketed otherwise.
+/// curve (contract §5), bracketed otherwise.
 fn station_root<T: Real, P: Polar<T>>(
     polar: &P,
     s: &StationSetup<T>,
@@ -158,9 +158,9 @@ pub(crate) fn station_tip_loss<T: Real, L: TipLoss<T>>(tip: &L, s: &StationSetup
 }
 
 /// A station's momentum residual (the station equation of eqs. 17-19 and
-/// SPEC §5 as a residual) R = λ − D − P √(max(0, S)), S = E + T/F, and the
+/// contract §5 as a residual) R = λ − D − P √(max(0, S)), S = E + T/F, and the
 /// pieces of its derivative. Zero exactly where [`solve_station`] stops: a
-/// station without an admissible root has λ = D and S < 0 (SPEC §6).
+/// station without an admissible root has λ = D and S < 0 (contract §6).
 #[derive(Clone, Copy)]
 pub(crate) struct StationResidual<T> {
     pub(crate) value: T,
@@ -206,7 +206,7 @@ impl<T: Real> StationResidual<T> {
     }
 }
 
-/// One station's λ-F fixed-point iteration (SPEC §4), a step at a time, so
+/// One station's λ-F fixed-point iteration (contract §4), a step at a time, so
 /// that a rotor's stations can run in lockstep ([`solve_station`] runs one
 /// to the end): the secant iteration on g(λ) = G(λ) − λ, G(λ) the root at
 /// F(λ); a step that the secant cannot take (flat or non-finite) is a plain
@@ -338,7 +338,7 @@ impl<T: Real> StationIteration<T> {
 }
 
 /// Solves one station for fixed coefficients: the momentum equation for a
-/// given F, iterated with F(λ) to a fixed point (SPEC §4). `start` is the
+/// given F, iterated with F(λ) to a fixed point (contract §4). `start` is the
 /// inflow used to evaluate the first F (a warm start; λ_c or 0 when cold).
 pub fn solve_station<T: Real, P: Polar<T>, L: TipLoss<T>>(
     polar: &P,

@@ -1,4 +1,4 @@
-//! Rotor geometry (SPEC §2), validated on construction, and the station
+//! Rotor geometry (contract §2), validated on construction, and the station
 //! grid it discretises to ([`StationGrid`]).
 
 use crate::checks::{finite, positive};
@@ -269,12 +269,12 @@ impl<T: Real> RotorGeometry<T> {
         }
     }
 
-    /// Local solidity σ(r) = N_b c(r) / π (SPEC §2).
+    /// Local solidity σ(r) = N_b c(r) / π (contract §2).
     pub fn local_solidity(&self, r: T) -> T {
         T::from_count(self.spec.blades) * self.chord_at(r) / T::PI()
     }
 
-    /// Thrust-weighted solidity 3 ∫₀^{r_tip} σ(r) r² dr (SPEC §2), by
+    /// Thrust-weighted solidity 3 ∫₀^{r_tip} σ(r) r² dr (contract §2), by
     /// composite Simpson (exact for constant and linear chord).
     pub fn thrust_weighted_solidity(&self) -> T {
         let n = 1000;
@@ -303,7 +303,7 @@ impl<T: Real> RotorGeometry<T> {
     }
 
     /// The station grid: N equal annuli from root to tip, stations at their
-    /// midpoints (SPEC §2).
+    /// midpoints (contract §2).
     pub fn grid(&self) -> StationGrid<T> {
         let n = self.spec.stations;
         let (r0, r1) = (self.spec.root_cutout, self.spec.tip_radius);

@@ -1,6 +1,6 @@
 //! The coaxial pair as the plug-ins make it: two rotors, a wake-contraction
 //! model, a coupling model and the far-wake contraction K_t, with what the
-//! wake model sees and gives (K_u, SPEC §7). How the pair is solved is the
+//! wake model sees and gives (K_u, contract §7). How the pair is solved is the
 //! formulations' and drivers' business ([`crate::solve`]).
 
 use crate::checks::positive;
@@ -72,7 +72,7 @@ impl<T: Real, P, L, W, C> CoaxialRotor<T, P, L, W, C> {
     }
 
     /// What the wake model sees at separation Z/d with the upper rotor at
-    /// thrust `ct_upper` and collective `collective_upper` (SPEC §7).
+    /// thrust `ct_upper` and collective `collective_upper` (contract §7).
     pub fn wake_input(&self, z_over_d: T, ct_upper: T, collective_upper: T) -> WakeInput<T> {
         let g = self.upper.grid();
         WakeInput {
@@ -95,7 +95,7 @@ impl<T: Real, P, L, W, C> CoaxialRotor<T, P, L, W, C> {
 impl<T: Real, P, L, W: WakeContraction<T>, C: CoaxialCoupling<T>> CoaxialRotor<T, P, L, W, C> {
     /// K_u at separation Z/d with the upper rotor at thrust `ct_upper` and
     /// collective `collective_upper`: the wake model's (eqs. 20-21 for
-    /// Landgrebe's, SPEC §7) unless the coupling model fixes it. `Err`
+    /// Landgrebe's, contract §7) unless the coupling model fixes it. `Err`
     /// names the value when it is not finite and positive.
     pub fn contraction(&self, z_over_d: T, ct_upper: T, collective_upper: T) -> Result<T, String> {
         if let Some(k) = self.coupling.fixed_contraction() {

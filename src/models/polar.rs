@@ -1,4 +1,4 @@
-//! The reference polar: linear lift, quadratic drag (SPEC §3).
+//! The reference polar: linear lift, quadratic drag (contract §3).
 
 use crate::checks::{finite, positive};
 use crate::error::InputError;

@@ -110,7 +110,7 @@ impl<T: Real, P, L> RotorModel<T, P, L> {
     pub fn grid(&self) -> &StationGrid<T> {
         &self.grid
     }
-    /// Thrust-weighted solidity (SPEC §2).
+    /// Thrust-weighted solidity (contract §2).
     pub fn solidity(&self) -> T {
         self.solidity
     }

@@ -1,4 +1,4 @@
-//! Tip-loss models (SPEC §4).
+//! Tip-loss models (contract §4).
 
 use crate::traits::kernels::LANES;
 use crate::traits::{Real, Tangent, TipLoss, TipLossInput};
@@ -18,18 +18,18 @@ impl<T: Real> TipLoss<T> for NoTipLoss {
 }
 
 /// Prandtl's tip loss: F = (2/π) arccos(exp(−f)),
-/// f = (N_b/2)(r_tip − r)/(r |φ|), φ = λ/r (SPEC §4).
+/// f = (N_b/2)(r_tip − r)/(r |φ|), φ = λ/r (contract §4).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct PrandtlTipLoss;
 
 /// Beyond this exponent, exp(−f) < 2e-22 and F = 1 to every precision; the
-/// cut also keeps F defined at φ = 0 (the formula's limit, SPEC §4).
+/// cut also keeps F defined at φ = 0 (the formula's limit, contract §4).
 const PRANDTL_EXPONENT_CUT: f64 = 50.0;
 
 /// Smallest F returned, so that T/F stays finite at a station on the tip.
 const PRANDTL_FLOOR: f64 = 1e-6;
 
-/// Prandtl's exponent times |λ|: (N_b/2)(r_tip − r), SPEC §4.
+/// Prandtl's exponent times |λ|: (N_b/2)(r_tip − r), contract §4.
 fn prandtl_exponent_numerator<T: Real>(blades: T, tip_radius: T, r: T) -> T {
     T::constant(0.5) * blades * (tip_radius - r)
 }
@@ -37,7 +37,7 @@ fn prandtl_exponent_numerator<T: Real>(blades: T, tip_radius: T, r: T) -> T {
 /// Prandtl's exponent f = num/|λ| (num the exponent times |λ|), or
 /// `Err(F)` where the formula's limits fix the factor: the floor where
 /// num ≤ 0 (a station on the tip), 1 beyond the exponent cut (including
-/// λ = 0, SPEC §4).
+/// λ = 0, contract §4).
 fn prandtl_exponent<T: Real>(num: T, inflow: T) -> Result<T, T> {
     let phi_r = inflow.abs(); // r |φ| = |λ|
     if !(num > T::zero()) {

@@ -1,4 +1,4 @@
-//! The isolated rotor's drivers (SPEC §5): solved at a collective, and
+//! The isolated rotor's drivers (contract §5): solved at a collective, and
 //! trimmed to a thrust by the bordered Newton system or, when the settings
 //! ask for the paper's method or Newton fails, by the trim solver.
 
@@ -41,7 +41,7 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
     }
 
     /// The isolated rotor at collective `collective` (radians, pitch at
-    /// 0.75 R) and climb ratio λ_c (SPEC §5).
+    /// 0.75 R) and climb ratio λ_c (contract §5).
     pub fn solve_isolated<S>(
         &self,
         collective: T,

@@ -1,5 +1,5 @@
 //! One coaxial point: solved at prescribed collectives, or trimmed to
-//! torque balance (or a thrust ratio) and total thrust (trim step 1, SPEC §9) by
+//! torque balance (or a thrust ratio) and total thrust (trim step 1, contract §9) by
 //! the monolithic Newton solve or the paper's nested solve, as the
 //! fallback policy chooses ([`by_method`]).
 
@@ -42,7 +42,7 @@ where
     C: CoaxialCoupling<T>,
 {
     /// Trims the pair to torque balance and total thrust C_T,req at Z/d and
-    /// climb ratio λ_c (SPEC §9), starting from the isolated rotors trimmed
+    /// climb ratio λ_c (contract §9), starting from the isolated rotors trimmed
     /// to C_T,req/2.
     pub fn trim<S: TrimSolver<T>>(
         &self,
@@ -278,7 +278,7 @@ where
     }
 
     /// The nested trim of one point: the coupling iteration inside the
-    /// trim solver (SPEC §8-9).
+    /// trim solver (contract §8-9).
     fn trim_nested<S: TrimSolver<T>>(
         &self,
         (target, ct_required, z_over_d, climb): PointSpec<T>,

@@ -1,4 +1,4 @@
-//! The isolated reference rotors of every coaxial point (SPEC §10) and the
+//! The isolated reference rotors of every coaxial point (contract §10) and the
 //! loss and interference factors against them (eqs. 26-27).
 
 use super::results::{CoaxialSolution, LossFactors, ReferenceRotors, positive_ratio};
@@ -66,7 +66,7 @@ where
     W: WakeContraction<T>,
     C: CoaxialCoupling<T>,
 {
-    /// The isolated reference rotors of SPEC §10 at C_T,req and climb λ_c.
+    /// The isolated reference rotors of contract §10 at C_T,req and climb λ_c.
     pub fn reference_rotors<S: TrimSolver<T>>(
         &self,
         ct_required: T,
@@ -127,7 +127,7 @@ where
         Ok(())
     }
 
-    /// Loss and interference factors (SPEC §10, eqs. 26-27); eq. 25's
+    /// Loss and interference factors (contract §10, eqs. 26-27); eq. 25's
     /// single-rotor factor κ cancels in eq. 26 and is not formed.
     pub fn loss_factors(
         ct_required: T,

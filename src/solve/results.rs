@@ -1,4 +1,4 @@
-//! Results (SPEC §10): every output the paper shows, serde-serializable.
+//! Results (contract §10): every output the paper shows, serde-serializable.
 
 use crate::formulation::nested::{CouplingReport, CouplingSample};
 use crate::inflow::RotorInflow;
@@ -220,7 +220,7 @@ impl<T: Real> CoaxialSolution<T> {
     }
 }
 
-/// The isolated reference rotors of SPEC §10 (upper geometry, same climb).
+/// The isolated reference rotors of contract §10 (upper geometry, same climb).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ReferenceRotors<T> {
     /// Induced C_P of the 2N_b-blade rotor trimmed to C_T,req (κ_sep).
@@ -244,7 +244,7 @@ pub struct ReferenceRotors<T> {
     pub inflow_double_blades: Vec<T>,
 }
 
-/// Coaxial loss and interference factors (SPEC §10, eqs. 26-27).
+/// Coaxial loss and interference factors (contract §10, eqs. 26-27).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LossFactors<T> {
     /// κ_sep = P_i,coax / P_i(2N_b blades, C_T,req); `None` when the

@@ -9,8 +9,8 @@ use crate::trim::{Broyden, Newton};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum CoaxialMethod {
-    /// The paper's method: the coupling iteration (SPEC §8) inside the
-    /// trim solver `S` (SPEC §9), nothing else. Isolated trims by `S` over
+    /// The paper's method: the coupling iteration (contract §8) inside the
+    /// trim solver `S` (contract §9), nothing else. Isolated trims by `S` over
     /// full station solves. The only method that records the coupling
     /// iteration's convergence history (Fig. 8).
     Nested,
@@ -23,7 +23,7 @@ pub enum CoaxialMethod {
     Newton,
     /// The default: the monolithic Newton solve, and where it fails the
     /// paper's nested solve. Both solve the same discrete equations (the
-    /// coupling iteration's fixed point, SPEC §6-8); Newton reaches it in
+    /// coupling iteration's fixed point, contract §6-8); Newton reaches it in
     /// 2-5 iterations with the exact Jacobian instead of about a hundred
     /// coupling sweeps, and to a tighter residual (docs/MODEL.md).
     #[default]

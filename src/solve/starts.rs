@@ -12,7 +12,7 @@ use crate::traits::{CoaxialCoupling, Polar, Real, Residual, TipLoss, TrimSolver,
 /// Where a coaxial trim starts.
 #[derive(Debug, Clone)]
 pub(super) enum TrimStart<'s, T> {
-    /// From the isolated rotors trimmed to C_T,req/2 (SPEC §9).
+    /// From the isolated rotors trimmed to C_T,req/2 (contract §9).
     Cold,
     /// From a previous point: collectives and coupling state.
     Warm([T; 2], &'s CoaxialState<T>),
@@ -41,7 +41,7 @@ where
     C: CoaxialCoupling<T>,
 {
     /// A cold start for the monolithic solve: each rotor's isolated
-    /// inflow at its collective (SPEC §5), then the collectives. `known` is
+    /// inflow at its collective (contract §5), then the collectives. `known` is
     /// the upper rotor's isolated inflow at `collectives[0]` when the caller
     /// has it (the reference rotor at C_T,req/2).
     pub(super) fn isolated_start<S, R>(

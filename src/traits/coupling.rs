@@ -11,7 +11,7 @@
 //! where `T_own = dC_T/(r dr)` is the station's own blade-element loading,
 //! F its tip-loss factor, and (P, D, E) are the [`StationCoefficients`] that
 //! a coupling model computes from the other rotor's latest data. The driver
-//! (the coupling iteration of SPEC §8) does the radial mapping through the
+//! (the coupling iteration of contract §8) does the radial mapping through the
 //! contracted wake and the interpolation; the model does the algebra.
 
 use super::Real;

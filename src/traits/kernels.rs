@@ -1,4 +1,4 @@
-//! The f64 kernel of Prandtl's factor (SPEC §4): u = e^{−f} for f in
+//! The f64 kernel of Prandtl's factor (contract §4): u = e^{−f} for f in
 //! [0, 50] as straight-line code without branches or library calls over
 //! the `wide` crate's four-lane vectors, so that a batch of lanes runs as
 //! vector instructions (on baseline x86-64, two f64 lanes per SSE2

@@ -4,7 +4,7 @@ use super::Real;
 use super::tangent::central_difference;
 
 /// A linear lift curve c_l = a (α − α_0), which lets the station equation be
-/// solved in closed form (SPEC §6).
+/// solved in closed form (contract §6).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LinearLift<T> {
     /// Lift-curve slope a, per radian.

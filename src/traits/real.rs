@@ -84,7 +84,7 @@ pub trait Real:
         self * self.sqrt()
     }
     /// Prandtl's decay u = e^{−f} and arccos(u), for an exponent f in
-    /// [0, 50] (SPEC §4). The default is `exp` and `acos`; `f64` evaluates
+    /// [0, 50] (contract §4). The default is `exp` and `acos`; `f64` evaluates
     /// the decay by the crate's vector kernel ([`crate::traits::kernels`]),
     /// within its tested ulp bound of libm.
     fn decay_arccos(self) -> (Self, Self) {

@@ -1,5 +1,5 @@
 //! Trim solvers. [`Broyden`] is the paper's method (eq. 22 and steps 1-10)
-//! with the safeguards SPEC §9 asks for.
+//! with the safeguards contract §9 asks for.
 
 mod dense;
 mod newton;
@@ -11,7 +11,7 @@ pub use newton::Newton;
 use crate::traits::{Real, Residual, StopReason, TrimOutcome, TrimSolver};
 
 /// Broyden's method with a finite-difference initial Jacobian and the
-/// inverse update A⁻¹ ← A⁻¹ + (s − A⁻¹y) sᵀA⁻¹ / (sᵀA⁻¹y) (SPEC §9),
+/// inverse update A⁻¹ ← A⁻¹ + (s − A⁻¹y) sᵀA⁻¹ / (sᵀA⁻¹y) (contract §9),
 /// safeguarded by a step limit, backtracking on ‖F‖₂, and a fresh
 /// finite-difference Jacobian whenever a step fails or progress stalls.
 #[derive(Debug, Clone, Copy, PartialEq)]

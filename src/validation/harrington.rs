@@ -106,7 +106,7 @@ pub const HARRINGTON_LIFT_SLOPE: f64 = 5.73;
 
 /// Fits a polar to a rotor's single-rotor data: each measured C_T is
 /// trimmed in isolation and the residual is predicted minus measured C_Q
-/// (SPEC §5). With `fit_slope` the lift slope is fitted too (parameters a,
+/// (contract §5). With `fit_slope` the lift slope is fitted too (parameters a,
 /// d_0, d_1, d_2); otherwise a = 5.73 is held and only c_d = d_0 + d_1 α +
 /// d_2 α² is fitted. C_Q(C_T) alone barely separates a from d_1 and d_2:
 /// the four-parameter fit is reported to show that (its standard errors).

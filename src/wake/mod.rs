@@ -55,7 +55,7 @@ impl<T: Real> WakeContraction<T> for IdealContraction {
     }
 }
 
-/// Landgrebe's prescribed tip-vortex geometry (eqs. 20-21, SPEC §7). The
+/// Landgrebe's prescribed tip-vortex geometry (eqs. 20-21, contract §7). The
 /// asymptotic radius (the paper's second `A`, 0.78) is `asymptotic_radius`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -90,7 +90,7 @@ pub fn landgrebe_rate<T: Real>(ct: T) -> T {
 }
 
 /// The wake age ψ at which the tip vortex has descended `z_over_r` (eq. 20
-/// inverted, SPEC §7); `None` when it never gets there (a rate is zero).
+/// inverted, contract §7); `None` when it never gets there (a rate is zero).
 pub fn landgrebe_wake_age<T: Real>(z_over_r: T, k1: T, k2: T, blades: T) -> Option<T> {
     let (k1, k2) = (k1.abs(), k2.abs());
     if !(z_over_r > T::zero()) {
@@ -119,7 +119,7 @@ pub fn landgrebe_radius<T: Real>(asymptotic: T, rate: T, wake_age: Option<T>) ->
 }
 
 impl<T: Real> WakeContraction<T> for Landgrebe<T> {
-    /// K_u = r_tip(ψ) with ψ from the separation (SPEC §7). A negative thrust
+    /// K_u = r_tip(ψ) with ψ from the separation (contract §7). A negative thrust
     /// iterate is treated as zero thrust (the formulas need C_T ≥ 0).
     fn upper_to_lower_contraction(&self, w: &WakeInput<T>) -> T {
         let ct = w.upper_thrust.max(T::zero());
