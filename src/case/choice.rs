@@ -10,7 +10,7 @@ use crate::traits::{
     CoaxialCoupling, LowerStationInput, LowerStationPartials, StationCoefficients, UpperStationInput,
     UpperStationPartials, WakeSlopes,
 };
-use crate::traits::{LinearLift, Polar, TipLoss, TipLossInput, WakeContraction, WakeInput};
+use crate::traits::{LinearLift, Polar, Real, TipLoss, TipLossInput, WakeContraction, WakeInput};
 use crate::wake::IdealContraction;
 use crate::wake::{ConstantContraction, Landgrebe};
 
@@ -118,26 +118,27 @@ impl TipLoss<f64> for TipLossChoice {
     }
 }
 
-/// The wake model a case selects.
+/// The wake model a case selects (in f64; in other `Real` types for the
+/// sensitivities' dual numbers).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum WakeChoice {
+pub enum WakeChoice<T = f64> {
     /// Landgrebe.
-    Landgrebe(Landgrebe<f64>),
+    Landgrebe(Landgrebe<T>),
     /// Ideal momentum.
     Ideal,
     /// Constant.
-    Constant(ConstantContraction<f64>),
+    Constant(ConstantContraction<T>),
 }
 
-impl WakeContraction<f64> for WakeChoice {
-    fn upper_to_lower_contraction(&self, input: &WakeInput<f64>) -> f64 {
+impl<T: Real> WakeContraction<T> for WakeChoice<T> {
+    fn upper_to_lower_contraction(&self, input: &WakeInput<T>) -> T {
         match self {
             Self::Landgrebe(w) => w.upper_to_lower_contraction(input),
             Self::Ideal => IdealContraction.upper_to_lower_contraction(input),
             Self::Constant(w) => w.upper_to_lower_contraction(input),
         }
     }
-    fn contraction_slopes(&self, input: &WakeInput<f64>) -> WakeSlopes<f64> {
+    fn contraction_slopes(&self, input: &WakeInput<T>) -> WakeSlopes<T> {
         match self {
             Self::Landgrebe(w) => w.contraction_slopes(input),
             Self::Ideal => IdealContraction.contraction_slopes(input),
@@ -146,11 +147,12 @@ impl WakeContraction<f64> for WakeChoice {
     }
 }
 
-/// The coupling model a case selects.
+/// The coupling model a case selects (in f64; in other `Real` types for
+/// the sensitivities' dual numbers).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum CouplingChoice {
+pub enum CouplingChoice<T = f64> {
     /// The paper's.
-    Paper(PaperCoupling<f64>),
+    Paper(PaperCoupling<T>),
     /// Leishman's one-way.
     Leishman,
     /// Independent rotors.
@@ -161,8 +163,8 @@ pub enum CouplingChoice {
     Vortex,
 }
 
-impl CoaxialCoupling<f64> for CouplingChoice {
-    fn upper_station(&self, s: &UpperStationInput<f64>) -> StationCoefficients<f64> {
+impl<T: Real> CoaxialCoupling<T> for CouplingChoice<T> {
+    fn upper_station(&self, s: &UpperStationInput<T>) -> StationCoefficients<T> {
         match self {
             Self::Paper(c) => c.upper_station(s),
             Self::Leishman => LeishmanCoupling.upper_station(s),
@@ -171,7 +173,7 @@ impl CoaxialCoupling<f64> for CouplingChoice {
             Self::Vortex => VortexCoupling.upper_station(s),
         }
     }
-    fn lower_station(&self, s: &LowerStationInput<f64>) -> StationCoefficients<f64> {
+    fn lower_station(&self, s: &LowerStationInput<T>) -> StationCoefficients<T> {
         match self {
             Self::Paper(c) => c.lower_station(s),
             Self::Leishman => LeishmanCoupling.lower_station(s),
@@ -180,13 +182,13 @@ impl CoaxialCoupling<f64> for CouplingChoice {
             Self::Vortex => VortexCoupling.lower_station(s),
         }
     }
-    fn fixed_contraction(&self) -> Option<f64> {
+    fn fixed_contraction(&self) -> Option<T> {
         match self {
-            Self::Coplanar => CoaxialCoupling::<f64>::fixed_contraction(&CoplanarCoupling),
+            Self::Coplanar => CoaxialCoupling::<T>::fixed_contraction(&CoplanarCoupling),
             _ => None,
         }
     }
-    fn upper_station_partials(&self, s: &UpperStationInput<f64>) -> UpperStationPartials<f64> {
+    fn upper_station_partials(&self, s: &UpperStationInput<T>) -> UpperStationPartials<T> {
         match self {
             Self::Paper(c) => c.upper_station_partials(s),
             Self::Leishman => LeishmanCoupling.upper_station_partials(s),
@@ -195,7 +197,7 @@ impl CoaxialCoupling<f64> for CouplingChoice {
             Self::Vortex => VortexCoupling.upper_station_partials(s),
         }
     }
-    fn lower_station_partials(&self, s: &LowerStationInput<f64>) -> LowerStationPartials<f64> {
+    fn lower_station_partials(&self, s: &LowerStationInput<T>) -> LowerStationPartials<T> {
         match self {
             Self::Paper(c) => c.lower_station_partials(s),
             Self::Leishman => LeishmanCoupling.lower_station_partials(s),

@@ -3,31 +3,26 @@
 //! gives ∂R/∂p in its dual parts.
 //!
 //! Models with numeric constants that are parameters (the linear polar,
-//! the paper's coupling, the wake models) are rebuilt in dual numbers.
-//! Any other polar or coupling model (a tabulated polar, a coupling model
-//! added later) is *lifted*: evaluated in f64 at the real parts, its dual
-//! part the chain rule through its own exact partial derivatives (the
-//! cubic Hermite slopes of a tabulated polar; the station partials
-//! every coupling model gives the Newton solve), so that every model the
-//! monolithic Newton solve can run is differentiated without a change
-//! here. The slopes a lifted model returns carry no dual part: they enter
-//! only the Jacobian, which the sensitivities form in f64.
+//! the paper's coupling, the wake models) are rebuilt in dual numbers; the
+//! wake and coupling models are the case's own choices, generic over
+//! `Real`, in lanes. Any other polar (a tabulated one) is *lifted*:
+//! evaluated in f64 at the real parts, its dual part the chain rule through
+//! its own exact partial derivatives (the cubic Hermite slopes), so that
+//! every polar the monolithic Newton solve can run is differentiated
+//! without a change here. The slopes a lifted polar returns carry no dual
+//! part: they enter only the Jacobian, which the sensitivities form in f64.
 
-use super::lanes::{D, WIDTH};
+use super::lanes::D;
 use super::parameters::{Geometry, Parameter, Which, taper_of};
 use crate::case::{CaseCoaxial, CouplingChoice, PolarChoice, TipLossChoice, WakeChoice};
 use crate::error::InputError;
-use crate::inflow::{CoplanarCoupling, IndependentCoupling, LeishmanCoupling, PaperCoupling, VortexCoupling};
+use crate::inflow::PaperCoupling;
 use crate::models::{
     Chord, CoaxialRotor, LinearPolar, NoTipLoss, PrandtlTipLoss, PrandtlTipRootLoss, RotorGeometry,
     RotorModel, RotorSpec, Twist,
 };
-use crate::traits::{
-    CoaxialCoupling, LinearLift, LowerStationInput, LowerStationPartials, Polar, StationCoefficients,
-    TipLoss, TipLossInput, UpperStationInput, UpperStationPartials, WakeContraction, WakeInput, WakeSlopes,
-    central_difference,
-};
-use crate::wake::{ConstantContraction, IdealContraction, Landgrebe};
+use crate::traits::{LinearLift, Polar, TipLoss, TipLossInput};
+use crate::wake::{ConstantContraction, Landgrebe};
 
 /// `v` seeded in lane `lane` (derivative 1 there), a constant for `None`.
 pub(super) fn seed(v: f64, lane: Option<usize>) -> D {
@@ -117,258 +112,14 @@ impl TipLoss<D> for DualTipLoss {
     }
 }
 
-/// The wake model in dual numbers, its constant possibly seeded.
-#[derive(Debug, Clone, Copy)]
-pub(super) enum DualWake {
-    Landgrebe(Landgrebe<D>),
-    Ideal,
-    Constant(ConstantContraction<D>),
-}
+/// The wake model in dual numbers, its constant possibly seeded: the
+/// case's own choice, in lanes.
+pub(super) type DualWake = WakeChoice<D>;
 
-impl WakeContraction<D> for DualWake {
-    fn upper_to_lower_contraction(&self, input: &WakeInput<D>) -> D {
-        match self {
-            Self::Landgrebe(w) => w.upper_to_lower_contraction(input),
-            Self::Ideal => IdealContraction.upper_to_lower_contraction(input),
-            Self::Constant(w) => w.upper_to_lower_contraction(input),
-        }
-    }
-    fn contraction_slopes(&self, input: &WakeInput<D>) -> WakeSlopes<D> {
-        match self {
-            Self::Landgrebe(w) => w.contraction_slopes(input),
-            Self::Ideal => IdealContraction.contraction_slopes(input),
-            Self::Constant(w) => w.contraction_slopes(input),
-        }
-    }
-}
-
-/// The coupling model in dual numbers: the built-in ones rebuilt (the
-/// paper's constants possibly seeded), any other lifted through its station
-/// partials.
-#[derive(Debug, Clone, Copy)]
-#[allow(clippy::large_enum_variant)] // one a pass
-pub(super) enum DualCoupling {
-    Paper(PaperCoupling<D>),
-    Leishman,
-    Independent,
-    Coplanar,
-    Vortex,
-    Lifted(CouplingChoice),
-}
-
-fn re_upper(s: &UpperStationInput<D>) -> UpperStationInput<f64> {
-    UpperStationInput {
-        climb: s.climb.re,
-        contraction: s.contraction.re,
-        far_wake_contraction: s.far_wake_contraction.re,
-        own_induced_previous: s.own_induced_previous.re,
-        lower_loading: s.lower_loading.re,
-        lower_inflow: s.lower_inflow.re,
-        lower_tip_loss: s.lower_tip_loss.re,
-        separation_over_radius: s.separation_over_radius.re,
-    }
-}
-
-fn re_lower(s: &LowerStationInput<D>) -> LowerStationInput<f64> {
-    LowerStationInput {
-        climb: s.climb.re,
-        contraction: s.contraction.re,
-        far_wake_contraction: s.far_wake_contraction.re,
-        inside_upper_wake: s.inside_upper_wake,
-        upper_loading: s.upper_loading.re,
-        upper_induced: s.upper_induced.re,
-        upper_tip_loss: s.upper_tip_loss.re,
-        separation_over_radius: s.separation_over_radius.re,
-    }
-}
-
-/// Σ partial · dual part, as the dual parts of the coefficients.
-fn lifted(
-    value: StationCoefficients<f64>,
-    terms: &[(StationCoefficients<f64>, [f64; WIDTH])],
-) -> StationCoefficients<D> {
-    let sum = |re: f64, pick: fn(&StationCoefficients<f64>) -> f64| {
-        let mut v = D::from_re(re);
-        for (d, e) in terms {
-            let p = pick(d);
-            for (a, b) in v.eps.iter_mut().zip(e) {
-                *a += p * b;
-            }
-        }
-        v
-    };
-    StationCoefficients {
-        prefactor: sum(value.prefactor, |c| c.prefactor),
-        offset: sum(value.offset, |c| c.offset),
-        radicand: sum(value.radicand, |c| c.radicand),
-    }
-}
-
-/// ∂(P, D, E) with respect to an input the station partials leave out
-/// (the climb ratio, K_t), by central differences, only when that input
-/// carries a dual part.
-fn difference(
-    eps: [f64; WIDTH],
-    at: f64,
-    f: impl Fn(f64) -> StationCoefficients<f64>,
-) -> Option<(StationCoefficients<f64>, [f64; WIDTH])> {
-    eps.iter().any(|e| *e != 0.0).then(|| {
-        let d = StationCoefficients {
-            prefactor: central_difference(|v| f(v).prefactor, at),
-            offset: central_difference(|v| f(v).offset, at),
-            radicand: central_difference(|v| f(v).radicand, at),
-        };
-        (d, eps)
-    })
-}
-
-fn constant_coefficients(c: StationCoefficients<f64>) -> StationCoefficients<D> {
-    StationCoefficients {
-        prefactor: D::from_re(c.prefactor),
-        offset: D::from_re(c.offset),
-        radicand: D::from_re(c.radicand),
-    }
-}
-
-fn lift_upper_partials(d: UpperStationPartials<f64>) -> UpperStationPartials<D> {
-    UpperStationPartials {
-        own_induced: constant_coefficients(d.own_induced),
-        lower_loading: constant_coefficients(d.lower_loading),
-        lower_inflow: constant_coefficients(d.lower_inflow),
-        lower_tip_loss: constant_coefficients(d.lower_tip_loss),
-        contraction: constant_coefficients(d.contraction),
-    }
-}
-
-fn lift_lower_partials(d: LowerStationPartials<f64>) -> LowerStationPartials<D> {
-    LowerStationPartials {
-        upper_loading: constant_coefficients(d.upper_loading),
-        upper_induced: constant_coefficients(d.upper_induced),
-        upper_tip_loss: constant_coefficients(d.upper_tip_loss),
-        contraction: constant_coefficients(d.contraction),
-    }
-}
-
-fn upper_lifted(c: &CouplingChoice, s: &UpperStationInput<D>) -> StationCoefficients<D> {
-    let x = re_upper(s);
-    let d = c.upper_station_partials(&x);
-    let mut terms = vec![
-        (d.own_induced, s.own_induced_previous.eps),
-        (d.lower_loading, s.lower_loading.eps),
-        (d.lower_inflow, s.lower_inflow.eps),
-        (d.lower_tip_loss, s.lower_tip_loss.eps),
-        (d.contraction, s.contraction.eps),
-    ];
-    terms.extend(difference(s.climb.eps, x.climb, |v| {
-        c.upper_station(&UpperStationInput { climb: v, ..x })
-    }));
-    terms.extend(difference(
-        s.far_wake_contraction.eps,
-        x.far_wake_contraction,
-        |v| {
-            c.upper_station(&UpperStationInput {
-                far_wake_contraction: v,
-                ..x
-            })
-        },
-    ));
-    terms.extend(difference(
-        s.separation_over_radius.eps,
-        x.separation_over_radius,
-        |v| {
-            c.upper_station(&UpperStationInput {
-                separation_over_radius: v,
-                ..x
-            })
-        },
-    ));
-    lifted(c.upper_station(&x), &terms)
-}
-
-fn lower_lifted(c: &CouplingChoice, s: &LowerStationInput<D>) -> StationCoefficients<D> {
-    let x = re_lower(s);
-    let d = c.lower_station_partials(&x);
-    let mut terms = vec![
-        (d.upper_loading, s.upper_loading.eps),
-        (d.upper_induced, s.upper_induced.eps),
-        (d.upper_tip_loss, s.upper_tip_loss.eps),
-        (d.contraction, s.contraction.eps),
-    ];
-    terms.extend(difference(s.climb.eps, x.climb, |v| {
-        c.lower_station(&LowerStationInput { climb: v, ..x })
-    }));
-    terms.extend(difference(
-        s.far_wake_contraction.eps,
-        x.far_wake_contraction,
-        |v| {
-            c.lower_station(&LowerStationInput {
-                far_wake_contraction: v,
-                ..x
-            })
-        },
-    ));
-    terms.extend(difference(
-        s.separation_over_radius.eps,
-        x.separation_over_radius,
-        |v| {
-            c.lower_station(&LowerStationInput {
-                separation_over_radius: v,
-                ..x
-            })
-        },
-    ));
-    lifted(c.lower_station(&x), &terms)
-}
-
-impl CoaxialCoupling<D> for DualCoupling {
-    fn upper_station(&self, s: &UpperStationInput<D>) -> StationCoefficients<D> {
-        match self {
-            Self::Paper(c) => c.upper_station(s),
-            Self::Leishman => LeishmanCoupling.upper_station(s),
-            Self::Independent => IndependentCoupling.upper_station(s),
-            Self::Coplanar => CoplanarCoupling.upper_station(s),
-            Self::Vortex => VortexCoupling.upper_station(s),
-            Self::Lifted(c) => upper_lifted(c, s),
-        }
-    }
-    fn lower_station(&self, s: &LowerStationInput<D>) -> StationCoefficients<D> {
-        match self {
-            Self::Paper(c) => c.lower_station(s),
-            Self::Leishman => LeishmanCoupling.lower_station(s),
-            Self::Independent => IndependentCoupling.lower_station(s),
-            Self::Coplanar => CoplanarCoupling.lower_station(s),
-            Self::Vortex => VortexCoupling.lower_station(s),
-            Self::Lifted(c) => lower_lifted(c, s),
-        }
-    }
-    fn fixed_contraction(&self) -> Option<D> {
-        match self {
-            Self::Coplanar => CoaxialCoupling::<D>::fixed_contraction(&CoplanarCoupling),
-            Self::Lifted(c) => c.fixed_contraction().map(D::from_re),
-            _ => None,
-        }
-    }
-    fn upper_station_partials(&self, s: &UpperStationInput<D>) -> UpperStationPartials<D> {
-        match self {
-            Self::Paper(c) => c.upper_station_partials(s),
-            Self::Leishman => LeishmanCoupling.upper_station_partials(s),
-            Self::Independent => IndependentCoupling.upper_station_partials(s),
-            Self::Coplanar => CoplanarCoupling.upper_station_partials(s),
-            Self::Vortex => VortexCoupling.upper_station_partials(s),
-            Self::Lifted(c) => lift_upper_partials(c.upper_station_partials(&re_upper(s))),
-        }
-    }
-    fn lower_station_partials(&self, s: &LowerStationInput<D>) -> LowerStationPartials<D> {
-        match self {
-            Self::Paper(c) => c.lower_station_partials(s),
-            Self::Leishman => LeishmanCoupling.lower_station_partials(s),
-            Self::Independent => IndependentCoupling.lower_station_partials(s),
-            Self::Coplanar => CoplanarCoupling.lower_station_partials(s),
-            Self::Vortex => VortexCoupling.lower_station_partials(s),
-            Self::Lifted(c) => lift_lower_partials(c.lower_station_partials(&re_lower(s))),
-        }
-    }
-}
+/// The coupling model in dual numbers, the paper's constants possibly
+/// seeded: the case's own choice, in lanes (every coupling a case can
+/// select is generic over `Real`, so none needs lifting).
+pub(super) type DualCoupling = CouplingChoice<D>;
 
 /// One rotor in dual numbers.
 pub(super) type DualRotor = RotorModel<D, DualPolar, DualTipLoss>;
@@ -525,7 +276,5 @@ fn dual_coupling(pair: &CaseCoaxial, lane: LaneOf) -> DualCoupling {
         CouplingChoice::Independent => DualCoupling::Independent,
         CouplingChoice::Coplanar => DualCoupling::Coplanar,
         CouplingChoice::Vortex => DualCoupling::Vortex,
-        #[allow(unreachable_patterns)] // a coupling model added later is lifted
-        other => DualCoupling::Lifted(other),
     }
 }
