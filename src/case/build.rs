@@ -19,20 +19,6 @@ use crate::trim::Broyden;
 use crate::wake::{ConstantContraction, Landgrebe};
 use std::path::{Path, PathBuf};
 
-fn merged(base: &RotorTable, over: Option<&RotorTable>) -> RotorTable {
-    let Some(o) = over else { return base.clone() };
-    RotorTable {
-        blades: o.blades.or(base.blades),
-        root_cutout: o.root_cutout.or(base.root_cutout),
-        tip_radius: o.tip_radius.or(base.tip_radius),
-        chord: o.chord.clone().or_else(|| base.chord.clone()),
-        twist_deg: o.twist_deg.clone().or_else(|| base.twist_deg.clone()),
-        stations: o.stations.or(base.stations),
-        tip_loss: o.tip_loss.or(base.tip_loss),
-        airfoil: o.airfoil.clone().or_else(|| base.airfoil.clone()),
-    }
-}
-
 fn required<T>(v: Option<T>, which: &str, key: &str) -> Result<T, InputError> {
     v.ok_or_else(|| {
         InputError::new(
@@ -444,13 +430,13 @@ impl CaseFile {
         let dimensions = self.dimensions()?;
         check_tip_radii(self)?;
         let upper = build_rotor(
-            &merged(&self.rotor, self.upper.as_ref()),
+            &self.rotor.merged_with(self.upper.as_ref()),
             "upper",
             dir,
             dimensions.as_ref(),
         )?;
         let lower = build_rotor(
-            &merged(&self.rotor, self.lower.as_ref()),
+            &self.rotor.merged_with(self.lower.as_ref()),
             "lower",
             dir,
             dimensions.as_ref(),

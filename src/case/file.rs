@@ -183,6 +183,24 @@ pub struct RotorTable {
     pub airfoil: Option<AirfoilInput>,
 }
 
+impl RotorTable {
+    /// One rotor's keys: `own`'s (`[upper]` or `[lower]`) where it sets
+    /// them, else these (`[rotor]`'s).
+    pub fn merged_with(&self, own: Option<&RotorTable>) -> RotorTable {
+        let Some(o) = own else { return self.clone() };
+        RotorTable {
+            blades: o.blades.or(self.blades),
+            root_cutout: o.root_cutout.or(self.root_cutout),
+            tip_radius: o.tip_radius.or(self.tip_radius),
+            chord: o.chord.clone().or_else(|| self.chord.clone()),
+            twist_deg: o.twist_deg.clone().or_else(|| self.twist_deg.clone()),
+            stations: o.stations.or(self.stations),
+            tip_loss: o.tip_loss.or(self.tip_loss),
+            airfoil: o.airfoil.clone().or_else(|| self.airfoil.clone()),
+        }
+    }
+}
+
 /// `wake = "landgrebe"` or `wake = { constant = 0.85 }`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged, expecting = "\"landgrebe\", \"ideal\" or { constant = K_u }")]

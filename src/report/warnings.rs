@@ -21,17 +21,21 @@ pub const COLLECTIVE_RANGE_DEG: (f64, f64) = (-5.0, 25.0);
 /// own disk; its bound for two ideal rotors is √2, not 1).
 pub const FM_EQ23_NOTE: f64 = 1.0;
 
-/// Whether `which` ("upper" or "lower") of the case file has a linear
-/// polar (no stall).
-fn linear_polar(file: &CaseFile, which: &str) -> bool {
+/// The airfoil `which` ("upper" or "lower") of the case file uses: its own
+/// table's, else `[rotor]`'s.
+fn airfoil_of<'a>(file: &'a CaseFile, which: &str) -> Option<&'a AirfoilInput> {
     let own = match which {
         "upper" => file.upper.as_ref(),
         _ => file.lower.as_ref(),
     };
-    let airfoil = own
-        .and_then(|t| t.airfoil.as_ref())
-        .or(file.rotor.airfoil.as_ref());
-    matches!(airfoil, Some(AirfoilInput::Linear { .. }))
+    own.and_then(|t| t.airfoil.as_ref())
+        .or(file.rotor.airfoil.as_ref())
+}
+
+/// Whether `which` ("upper" or "lower") of the case file has a linear
+/// polar (no stall).
+fn linear_polar(file: &CaseFile, which: &str) -> bool {
+    matches!(airfoil_of(file, which), Some(AirfoilInput::Linear { .. }))
 }
 
 /// A station past [`LINEAR_POLAR_STALL_DEG`] on a linear polar.
@@ -103,14 +107,7 @@ pub fn point(case: &Case, p: &CoaxialTrim<f64>) -> Vec<String> {
 pub fn negative_drag(file: &CaseFile, alpha_deg: (f64, f64)) -> Option<String> {
     let mut out = Vec::new();
     for which in ["upper", "lower"] {
-        let own = match which {
-            "upper" => file.upper.as_ref(),
-            _ => file.lower.as_ref(),
-        };
-        let airfoil = own
-            .and_then(|t| t.airfoil.as_ref())
-            .or(file.rotor.airfoil.as_ref());
-        let Some(AirfoilInput::Linear { cd, .. }) = airfoil else {
+        let Some(AirfoilInput::Linear { cd, .. }) = airfoil_of(file, which) else {
             continue;
         };
         let (lo, hi) = (alpha_deg.0.to_radians(), alpha_deg.1.to_radians());

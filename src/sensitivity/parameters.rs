@@ -271,22 +271,11 @@ pub struct DesignPoint {
 }
 
 fn rotor_table(file: &CaseFile, w: Which) -> RotorTable {
-    let over = match w {
+    let own = match w {
         Which::Upper => file.upper.as_ref(),
         Which::Lower => file.lower.as_ref(),
     };
-    let base = &file.rotor;
-    let Some(o) = over else { return base.clone() };
-    RotorTable {
-        blades: o.blades.or(base.blades),
-        root_cutout: o.root_cutout.or(base.root_cutout),
-        tip_radius: o.tip_radius.or(base.tip_radius),
-        chord: o.chord.clone().or_else(|| base.chord.clone()),
-        twist_deg: o.twist_deg.clone().or_else(|| base.twist_deg.clone()),
-        stations: o.stations.or(base.stations),
-        tip_loss: o.tip_loss.or(base.tip_loss),
-        airfoil: o.airfoil.clone().or_else(|| base.airfoil.clone()),
-    }
+    file.rotor.merged_with(own)
 }
 
 fn own_table(file: &mut CaseFile, w: Which) -> &mut RotorTable {
