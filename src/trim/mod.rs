@@ -100,9 +100,43 @@ fn outcome<T: Real>(
     }
 }
 
+/// J at (x, f) by one-sided differences, column by column, into the
+/// row-major `jacobian` (n × n): column j steps x_j by h = `step`·max(1, |x_j|)
+/// forward, and backward where the forward point fails; false when both fail.
+fn difference_jacobian<T: Real, R: Residual<T>>(
+    c: &mut Counter<'_, T, R>,
+    x: &[T],
+    f: &[T],
+    step: T,
+    jacobian: &mut [T],
+) -> bool {
+    let n = x.len();
+    let mut xp = x.to_vec();
+    let mut fp = vec![T::zero(); n];
+    for j in 0..n {
+        let h = step * T::one().max(x[j].abs());
+        let mut ok = false;
+        for sign in [T::one(), -T::one()] {
+            xp[j] = x[j] + sign * h;
+            if c.eval(&xp, &mut fp) {
+                for i in 0..n {
+                    jacobian[i * n + j] = (fp[i] - f[i]) / (sign * h);
+                }
+                ok = true;
+                break;
+            }
+        }
+        xp[j] = x[j];
+        if !ok {
+            return false;
+        }
+    }
+    true
+}
+
 impl<T: Real> Broyden<T> {
     /// The inverse of a forward-difference Jacobian at (x, f), column by
-    /// column (eq. 22); a column whose forward point fails is tried backward.
+    /// column (eq. 22; [`difference_jacobian`]).
     fn finite_difference_inverse<R: Residual<T>>(
         &self,
         c: &mut Counter<'_, T, R>,
@@ -110,28 +144,7 @@ impl<T: Real> Broyden<T> {
         f: &[T],
         inverse: &mut [T],
     ) -> bool {
-        let n = x.len();
-        let mut xp = x.to_vec();
-        let mut fp = vec![T::zero(); n];
-        for j in 0..n {
-            let h = self.fd_step * T::one().max(x[j].abs());
-            let mut ok = false;
-            for sign in [T::one(), -T::one()] {
-                xp[j] = x[j] + sign * h;
-                if c.eval(&xp, &mut fp) {
-                    for i in 0..n {
-                        inverse[i * n + j] = (fp[i] - f[i]) / (sign * h);
-                    }
-                    ok = true;
-                    break;
-                }
-            }
-            xp[j] = x[j];
-            if !ok {
-                return false;
-            }
-        }
-        invert_in_place(n, inverse)
+        difference_jacobian(c, x, f, self.fd_step, inverse) && invert_in_place(x.len(), inverse)
     }
 
     /// Broyden's inverse update (step 8); false when sᵀA⁻¹y vanishes.

@@ -4,7 +4,7 @@
 //! for large systems with an exact Jacobian, such as the monolithic
 //! formulation ([`crate::formulation::monolithic::MonolithicResidual`]).
 
-use super::{Counter, all_finite, norm2, outcome};
+use super::{Counter, all_finite, difference_jacobian, norm2, outcome};
 use crate::traits::{Real, Residual, StopReason, TrimOutcome, TrimSolver};
 use faer::Mat;
 use faer::prelude::*;
@@ -19,8 +19,8 @@ pub struct Newton<T> {
     pub max_iterations: usize,
     /// Step halvings tried before giving up (default 30).
     pub max_backtracks: usize,
-    /// Relative forward-difference step, used only for problems without a
-    /// Jacobian (default √ε).
+    /// Relative difference step (forward, or backward where the forward
+    /// point fails), used only for problems without a Jacobian (default √ε).
     pub fd_step: T,
     /// The largest system attempted (default 1602 unknowns: 800 stations
     /// per rotor, a 20 MB Jacobian); larger ones stop at the start instead
@@ -74,7 +74,7 @@ impl<T: Real> Point<T> {
 
 impl<T: Real> Newton<T> {
     /// F at the point and either the Newton step (the problem's own) or J
-    /// into `jacobian`: the problem's Jacobian, or forward differences.
+    /// into `jacobian`: the problem's Jacobian, or one-sided differences.
     fn linearize<R: Residual<T>>(
         &self,
         c: &mut Counter<'_, T, R>,
@@ -107,32 +107,7 @@ impl<T: Real> Newton<T> {
         if c.problem.evaluate(x, f).is_err() || !all_finite(f) {
             return false;
         }
-        self.forward_differences(c, x, f, jacobian)
-    }
-
-    /// J at (x, f) by forward differences, column by column.
-    fn forward_differences<R: Residual<T>>(
-        &self,
-        c: &mut Counter<'_, T, R>,
-        x: &[T],
-        f: &[T],
-        jacobian: &mut [T],
-    ) -> bool {
-        let n = x.len();
-        let mut xp = x.to_vec();
-        let mut fp = vec![T::zero(); n];
-        for j in 0..n {
-            let h = self.fd_step * T::one().max(x[j].abs());
-            xp[j] = x[j] + h;
-            if !c.eval(&xp, &mut fp) {
-                return false;
-            }
-            for i in 0..n {
-                jacobian[i * n + j] = (fp[i] - f[i]) / h;
-            }
-            xp[j] = x[j];
-        }
-        true
+        difference_jacobian(c, x, f, self.fd_step, jacobian)
     }
 
     /// The Newton step −J⁻¹F by a partially pivoted LU (in f64, whatever T);
