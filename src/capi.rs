@@ -25,7 +25,7 @@ mod results;
 #[cfg(test)]
 mod tests;
 
-use crate::case::CaseFile;
+use crate::case::{CaseError, CaseFile};
 use crate::report;
 use boundary::{
     LAST_ERROR, build, cases, failure, guard, json_string, lookup, register, strings, text, write_out,
@@ -189,16 +189,33 @@ pub unsafe extern "C" fn coax_case_from_toml(
     base_dir: *const c_char,
     out_case: *mut u64,
 ) -> c_int {
+    // SAFETY: forwarded caller contract.
+    unsafe { case_from_text(toml, "toml", CaseFile::from_toml, base_dir, out_case) }
+}
+
+/// The body of [`coax_case_from_toml`] and [`coax_case_from_json`]: the
+/// text at `source` (named `field` in errors) read by `parse`, built with
+/// its files relative to `base_dir`, and registered in `*out_case`.
+///
+/// # Safety
+/// As [`coax_case_from_toml`].
+unsafe fn case_from_text(
+    source: *const c_char,
+    field: &str,
+    parse: fn(&str) -> Result<CaseFile, CaseError>,
+    base_dir: *const c_char,
+    out_case: *mut u64,
+) -> c_int {
     guard(|| {
-        // SAFETY: forwarded caller contract on `toml`.
-        let t = unsafe { text(toml, "toml") }?;
+        // SAFETY: forwarded caller contract on `source`.
+        let t = unsafe { text(source, field) }?;
         let dir = if base_dir.is_null() {
             None
         } else {
             // SAFETY: forwarded caller contract on `base_dir`.
             Some(unsafe { text(base_dir, "base_dir") }?)
         };
-        let case = build(CaseFile::from_toml(t)?, dir)?;
+        let case = build(parse(t)?, dir)?;
         // SAFETY: forwarded caller contract on `out_case`.
         unsafe { write_out(out_case, register(case), "out_case") }
     })
@@ -214,19 +231,8 @@ pub unsafe extern "C" fn coax_case_from_json(
     base_dir: *const c_char,
     out_case: *mut u64,
 ) -> c_int {
-    guard(|| {
-        // SAFETY: forwarded caller contract on `json`.
-        let t = unsafe { text(json, "json") }?;
-        let dir = if base_dir.is_null() {
-            None
-        } else {
-            // SAFETY: forwarded caller contract on `base_dir`.
-            Some(unsafe { text(base_dir, "base_dir") }?)
-        };
-        let case = build(CaseFile::from_json(t)?, dir)?;
-        // SAFETY: forwarded caller contract on `out_case`.
-        unsafe { write_out(out_case, register(case), "out_case") }
-    })
+    // SAFETY: forwarded caller contract.
+    unsafe { case_from_text(json, "json", CaseFile::from_json, base_dir, out_case) }
 }
 
 /// Builds a built-in case by name ("ramasamy", "harrington-1",
