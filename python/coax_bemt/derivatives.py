@@ -26,8 +26,6 @@ from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
-from . import _native
-
 __all__ = ["BatchResult", "design_parameters", "trim_batch", "trim_with_sensitivities"]
 
 
@@ -46,7 +44,7 @@ def trim_with_sensitivities(case, ct: Optional[float] = None, z_over_d: Optional
     that applies to the case."""
     c, call = _resolve(case)
     names = None if sensitivities is None else [str(s) for s in sensitivities]
-    out = call(_native.trim_sensitivities, c._text, c._format, c._base_dir, ct, z_over_d, names)
+    out = call(c._native.trim_sensitivities, ct, z_over_d, names)
     from . import _with_arrays
 
     return _with_arrays(json.loads(out))
@@ -56,8 +54,7 @@ def design_parameters(case, design: Optional[Mapping[str, float]] = None) -> dic
     """The parameters that apply to `case` (with `design`'s set), name ->
     value (the chord scales are 1: they scale the case's chords)."""
     c, call = _resolve(case)
-    pairs = call(_native.design_parameters, c._text, c._format, c._base_dir,
-                 [(str(k), float(v)) for k, v in (design or {}).items()])
+    pairs = call(c._native.design_parameters, [(str(k), float(v)) for k, v in (design or {}).items()])
     return dict(pairs)
 
 

@@ -122,51 +122,14 @@ pub fn run_batch(
     ))
 }
 
-/// [`run_batch`] on a case given as text (parsed and built for this call;
-/// `NativeCase.trim_batch` runs on the case parsed once).
-#[pyfunction]
-#[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (text, format, base_dir, ct, z_over_d, climb_ratio, design, parameters, threads=1, newton_tolerance=None))]
-pub fn trim_batch(
-    py: Python<'_>,
-    text: &str,
-    format: &str,
-    base_dir: Option<&str>,
-    ct: Vec<f64>,
-    z_over_d: Vec<f64>,
-    climb_ratio: Vec<f64>,
-    design: Vec<(String, f64)>,
-    parameters: Vec<String>,
-    threads: usize,
-    newton_tolerance: Option<f64>,
-) -> PyResult<BatchResult> {
-    let case = crate::build(text, format, base_dir)?;
-    run_batch(
-        py,
-        &case,
-        base_dir,
-        ct,
-        z_over_d,
-        climb_ratio,
-        design,
-        parameters,
-        threads,
-        newton_tolerance,
-    )
-}
-
 /// The parameters that apply to the case (their names), and each one's
 /// value in the design.
-#[pyfunction]
-#[pyo3(signature = (text, format, base_dir, design))]
 pub fn design_parameters(
-    text: &str,
-    format: &str,
+    case: &Case,
     base_dir: Option<&str>,
-    design: Vec<(String, f64)>,
+    design: &[(String, f64)],
 ) -> PyResult<Vec<(String, f64)>> {
-    let case = crate::build(text, format, base_dir)?;
-    let d = design_point(&case, base_dir, &design)?;
+    let d = design_point(case, base_dir, design)?;
     let built = d.case().map_err(|e| PyValueError::new_err(e.to_string()))?;
     Parameter::applicable(&built)
         .into_iter()
@@ -178,30 +141,25 @@ pub fn design_parameters(
 }
 
 /// `trim --json --sensitivities` of one point, as JSON.
-#[pyfunction]
-#[pyo3(signature = (text, format, base_dir, ct, z_over_d, parameters))]
 pub fn trim_sensitivities(
     py: Python<'_>,
-    text: &str,
-    format: &str,
-    base_dir: Option<&str>,
+    case: &Case,
     ct: Option<f64>,
     z_over_d: Option<f64>,
     parameters: Option<Vec<String>>,
 ) -> PyResult<String> {
-    let case = crate::build(text, format, base_dir)?;
     let params: Vec<Parameter> = match parameters {
         Some(names) => names
             .iter()
             .map(|p| Parameter::from_name(p).map_err(|e| PyValueError::new_err(e.to_string())))
             .collect::<PyResult<_>>()?,
-        None => Parameter::applicable(&case),
+        None => Parameter::applicable(case),
     };
     let (ct, z) = (ct.unwrap_or(case.ct[0]), z_over_d.unwrap_or(case.z_over_d[0]));
     let j = py
         .detach(|| -> Result<_, coax_bemt::SolveError> {
-            let mut j = coax_bemt::report::trim_json(&case, Some(ct), Some(z))?;
-            let s = of_trim(&case, &case.point(ct, z)?, &params)?;
+            let mut j = coax_bemt::report::trim_json(case, Some(ct), Some(z))?;
+            let s = of_trim(case, &case.point(ct, z)?, &params)?;
             j.sensitivities = Some(s.by_name());
             j.non_differentiable = Some(s.non_differentiable);
             Ok(j)

@@ -1,7 +1,8 @@
-//! The native half of the `coax_bemt` Python package: each function takes
-//! a case (TOML text, JSON text or a built-in name) and returns the JSON the
-//! CLI prints (or writes the report folder `run` writes), so Python and the
-//! CLI share one code path. Errors become
+//! The native half of the `coax_bemt` Python package: `NativeCase`, a case
+//! (TOML text, JSON text or a built-in name) parsed and built once, whose
+//! methods return what the CLI prints (or write the report folder `run`
+//! writes), so Python and the CLI share one code path; and the built-in
+//! cases' names and texts. Errors become
 //! `ValueError` (invalid input, the message names the field) or
 //! `RuntimeError` (a solver did not converge); the Python layer turns them
 //! into `coax_bemt.InputError` and `coax_bemt.ConvergenceError`.
@@ -79,20 +80,6 @@ fn case_file(text: &str, format: &str) -> PyResult<CaseFile> {
     }
 }
 
-fn build(text: &str, format: &str, base_dir: Option<&str>) -> PyResult<Case> {
-    case_file(text, format)?
-        .build_in(base_dir.map(std::path::Path::new))
-        .map_err(input_error)
-}
-
-/// Validates a case; returns its case file as JSON (defaults not filled in).
-#[pyfunction]
-#[pyo3(signature = (text, format, base_dir=None))]
-fn check_case(text: &str, format: &str, base_dir: Option<&str>) -> PyResult<String> {
-    build(text, format, base_dir)?;
-    to_json(&case_file(text, format)?)
-}
-
 /// The built-in case `name` as TOML text.
 #[pyfunction]
 fn builtin_toml(name: &str) -> PyResult<String> {
@@ -106,82 +93,6 @@ fn builtin_names() -> Vec<String> {
         .iter()
         .map(|(n, _, _)| n.to_string())
         .collect()
-}
-
-/// A trimmed point as `trim --json` prints it.
-#[pyfunction]
-#[pyo3(signature = (text, format, base_dir=None, ct=None, z_over_d=None))]
-fn trim(
-    py: Python<'_>,
-    text: &str,
-    format: &str,
-    base_dir: Option<&str>,
-    ct: Option<f64>,
-    z_over_d: Option<f64>,
-) -> PyResult<String> {
-    let case = build(text, format, base_dir)?;
-    let j = py
-        .detach(|| coax_bemt::report::trim_json(&case, ct, z_over_d))
-        .map_err(solve_error)?;
-    to_json(&j)
-}
-
-/// The case's sweeps as `sweep --json` prints them.
-#[pyfunction]
-#[pyo3(signature = (text, format, base_dir=None, sections=false))]
-fn sweep(
-    py: Python<'_>,
-    text: &str,
-    format: &str,
-    base_dir: Option<&str>,
-    sections: bool,
-) -> PyResult<String> {
-    let case = build(text, format, base_dir)?;
-    let j = py
-        .detach(|| coax_bemt::report::sweep_json(&case, sections))
-        .map_err(solve_error)?;
-    to_json(&j)
-}
-
-/// The upper rotor alone, as `single --json` prints it.
-#[pyfunction]
-#[pyo3(signature = (text, format, base_dir=None, pitch_deg=None, ct=None))]
-fn single(
-    py: Python<'_>,
-    text: &str,
-    format: &str,
-    base_dir: Option<&str>,
-    pitch_deg: Option<f64>,
-    ct: Option<f64>,
-) -> PyResult<String> {
-    let case = build(text, format, base_dir)?;
-    let j = py
-        .detach(|| coax_bemt::report::single_json(&case, pitch_deg, ct))
-        .map_err(solve_error)?;
-    to_json(&j)
-}
-
-/// Runs the case's sweeps and writes the report folder `coax-bemt run`
-/// writes to `out` (the same files, byte for byte); returns the JSON of
-/// `{"files": [...], "failures": [...]}`. A file that cannot be written is
-/// an `OSError`.
-#[pyfunction]
-#[pyo3(signature = (text, format, out, base_dir=None))]
-fn write_report(
-    py: Python<'_>,
-    text: &str,
-    format: &str,
-    out: &str,
-    base_dir: Option<&str>,
-) -> PyResult<String> {
-    let case = build(text, format, base_dir)?;
-    let folder = py
-        .detach(|| coax_bemt::report::write_report(&case, std::path::Path::new(out)))
-        .map_err(|e| match e {
-            ReportError::Solve(e) => solve_error(e),
-            ReportError::Write { .. } => PyOSError::new_err(e.to_string()),
-        })?;
-    to_json(&folder)
 }
 
 /// A case parsed and built once, so that each call runs only the solve
@@ -302,7 +213,28 @@ impl NativeCase {
         )
     }
 
-    /// Writes the report folder (see [`write_report`]).
+    /// `trim --json --sensitivities` of one point, as JSON (see
+    /// `batch::trim_sensitivities`).
+    #[pyo3(signature = (ct=None, z_over_d=None, parameters=None))]
+    fn trim_sensitivities(
+        &self,
+        py: Python<'_>,
+        ct: Option<f64>,
+        z_over_d: Option<f64>,
+        parameters: Option<Vec<String>>,
+    ) -> PyResult<String> {
+        batch::trim_sensitivities(py, &self.case, ct, z_over_d, parameters)
+    }
+
+    /// The parameters that apply to this case with `design`'s set, and
+    /// each one's value (see `batch::design_parameters`).
+    fn design_parameters(&self, design: Vec<(String, f64)>) -> PyResult<Vec<(String, f64)>> {
+        batch::design_parameters(&self.case, self.base_dir.as_deref(), &design)
+    }
+
+    /// Writes the report folder `coax-bemt run` writes to `out` (the same
+    /// files, byte for byte); returns the JSON of `{"files": [...],
+    /// "failures": [...]}`. A file that cannot be written is an `OSError`.
     fn write_report(&self, py: Python<'_>, out: &str) -> PyResult<String> {
         let folder = py
             .detach(|| coax_bemt::report::write_report(&self.case, std::path::Path::new(out)))
@@ -322,17 +254,9 @@ fn version() -> &'static str {
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(check_case, m)?)?;
     m.add_function(wrap_pyfunction!(builtin_toml, m)?)?;
     m.add_function(wrap_pyfunction!(builtin_names, m)?)?;
-    m.add_function(wrap_pyfunction!(trim, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep, m)?)?;
-    m.add_function(wrap_pyfunction!(single, m)?)?;
-    m.add_function(wrap_pyfunction!(write_report, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     m.add_class::<NativeCase>()?;
-    m.add_function(wrap_pyfunction!(batch::trim_batch, m)?)?;
-    m.add_function(wrap_pyfunction!(batch::trim_sensitivities, m)?)?;
-    m.add_function(wrap_pyfunction!(batch::design_parameters, m)?)?;
     Ok(())
 }
