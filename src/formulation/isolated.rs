@@ -191,6 +191,11 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
         Ok(())
     }
 
+    /// The rotor's C_T, C_P,i and C_P,0 at the point last evaluated.
+    pub(crate) fn sums(&self) -> [T; 3] {
+        [self.locals.ct, self.locals.cp_induced, self.locals.cp_profile]
+    }
+
     /// The rotor's stations at `x` as the isolated solve leaves them.
     pub fn state(&mut self, x: &[T]) -> Result<RotorInflow<T>, ResidualFailure> {
         // The solver's last evaluation is usually at `x` already.

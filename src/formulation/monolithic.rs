@@ -511,8 +511,12 @@ where
     /// inverted (once) and used instead. An error when J is singular.
     pub fn tangent_solves(&mut self, x: &[T], rhs: &mut [Vec<T>]) -> Result<(), ResidualFailure> {
         let n = x.len();
-        let mut f = vec![T::zero(); n];
-        self.residual(x, &mut f)?;
+        // The last evaluation (a Newton solve's convergence test) is
+        // usually at `x` already, with what the linearization needs.
+        if self.values_only || self.assembled_at != x {
+            let mut f = vec![T::zero(); n];
+            self.residual(x, &mut f)?;
+        }
         self.linearize(x);
         self.factored_at_norm = None;
         // The first right-hand side factors J (the structured step); the
@@ -593,6 +597,13 @@ where
         Ok(())
     }
 
+    /// Each rotor's C_T, C_P,i and C_P,0 (upper, lower) at the point last
+    /// evaluated.
+    pub(crate) fn rotor_sums(&self) -> [[T; 3]; 2] {
+        let sums = |l: &RotorLocals<T>| [l.ct, l.cp_induced, l.cp_profile];
+        [sums(&self.upper), sums(&self.lower)]
+    }
+
     /// Where the residual at the point last evaluated is not differentiable
     /// or nearly so, in words: a station whose momentum radicand S = E + T/F
     /// is within `tolerance` λ² of zero (its root appears or vanishes
@@ -641,12 +652,16 @@ where
     /// that rotor, where the linear interpolation between its stations has
     /// a kink: the sampling station in words and the weight t (near 0 or
     /// 1). In dual numbers, t's dual part says whether a parameter moves
-    /// the sample across the station.
+    /// the sample across the station. A sample held at an end of the other
+    /// rotor's span (beyond its stations: its weight the constant 0) is
+    /// left out.
     pub fn samples_near_stations(&self, tolerance: T) -> Vec<(String, T)> {
-        let near = |t: T| t.abs() <= tolerance || (T::one() - t).abs() <= tolerance;
+        let near = |j0: usize, j1: usize, t: T| {
+            j0 != j1 && (t.abs() <= tolerance || (T::one() - t).abs() <= tolerance)
+        };
         let upper = self.upper_at.iter().enumerate().filter_map(|(i, at)| {
             let w = &at.sample.weights;
-            near(w.t).then(|| {
+            near(w.j0, w.j1, w.t).then(|| {
                 (
                     format!(
                         "upper station {i} samples the lower rotor at its station {}",
@@ -658,7 +673,7 @@ where
         });
         let lower = self.lower_at.iter().enumerate().filter_map(|(j, at)| {
             let w = &at.sample.weights;
-            (at.sample.input.inside_upper_wake && near(w.t)).then(|| {
+            (at.sample.input.inside_upper_wake && near(w.j0, w.j1, w.t)).then(|| {
                 (
                     format!(
                         "lower station {j} samples the upper rotor at its station {}",

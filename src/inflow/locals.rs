@@ -232,3 +232,57 @@ impl<T: Real> RotorLocals<T> {
         self.dq_dinflow[k] * grid.dr
     }
 }
+
+/// The slopes of one rotor's integrated coefficients C_T, C_P,i and C_P,0
+/// in each station's λ and in θ_0 (the sums of [`BladeSums`]), at given
+/// inflows and collective: what the sensitivities need to carry the
+/// tangents dx/dp into the outputs without a second dual-number pass.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct SumSlopes<T> {
+    /// ∂C_T/∂λ_k.
+    pub(crate) ct: Vec<T>,
+    /// ∂C_P,i/∂λ_k.
+    pub(crate) cp_induced: Vec<T>,
+    /// ∂C_P,0/∂λ_k.
+    pub(crate) cp_profile: Vec<T>,
+    /// ∂C_T/∂θ_0, ∂C_P,i/∂θ_0, ∂C_P,0/∂θ_0.
+    pub(crate) theta: [T; 3],
+}
+
+/// [`SumSlopes`] of `rotor` at `inflow` and `theta`, by the partials of
+/// [`rotor_locals`] (the same formulas, the induced and profile parts of
+/// C_P kept apart).
+pub(crate) fn sum_slopes<T, P, L>(rotor: &RotorModel<T, P, L>, inflow: &[T], theta: T) -> SumSlopes<T>
+where
+    T: Real,
+    P: Polar<T>,
+    L: TipLoss<T>,
+{
+    let g = rotor.grid();
+    let polars = rotor.section_polars();
+    let n = g.len();
+    let mut out = SumSlopes {
+        ct: Vec::with_capacity(n),
+        cp_induced: Vec::with_capacity(n),
+        cp_profile: Vec::with_capacity(n),
+        theta: [T::zero(); 3],
+    };
+    for k in 0..n {
+        let (r, lam) = (g.r[k], inflow[k]);
+        let polar = &polars.polars[polars.by_station[k]];
+        let alpha = angle_of_attack(g.pitch(k, theta), lam, r);
+        let (cl, cl1, cd1) = (polar.cl(alpha), polar.cl_slope(alpha), polar.cd_slope(alpha));
+        let scales = element_scales(g.solidity[k], r, g.dr);
+        let q = scales.loading * cl;
+        // ∂α/∂λ = −1/r, ∂α/∂θ = pitch_scale.
+        let dq_dl = -scales.lift * cl1;
+        let dq_dt = scales.loading * cl1 * g.pitch_scale[k];
+        out.ct.push(dq_dl * g.dr);
+        out.cp_induced.push((q + lam * dq_dl) * g.dr);
+        out.cp_profile.push(-scales.loading * g.dr * cd1);
+        out.theta[0] += dq_dt * g.dr;
+        out.theta[1] += lam * dq_dt * g.dr;
+        out.theta[2] += scales.profile * cd1 * g.pitch_scale[k];
+    }
+    out
+}

@@ -41,6 +41,7 @@ use crate::formulation::TrimTarget;
 use crate::formulation::isolated::IsolatedSystem;
 use crate::formulation::monolithic::MonolithicResidual;
 use crate::formulation::nested::CouplingReport;
+use crate::inflow::{CoaxialState, RotorInflow, SumSlopes, sum_slopes};
 use crate::solve::{CoaxialSolution, CoaxialTrim, LossFactors, ReferenceRotors};
 use crate::traits::{Real, Residual, ResidualFailure, TrimSolver};
 use crate::trim::Newton;
@@ -251,6 +252,49 @@ fn residual_tangents<R: Residual<D>>(
 struct Reference {
     x: Vec<f64>,
     tangents: Vec<Vec<f64>>,
+    /// The slopes of its sums at `x` (f64).
+    slopes: SumSlopes<f64>,
+}
+
+/// Each sum `sums[s]` (C_T, C_P,i, C_P,0 of one rotor, in dual numbers at
+/// x* with the parameters seeded: ∂/∂p) carried along the tangents: lane k
+/// gains Σ_i ∂sum/∂λ_i dλ_i/dp_k + ∂sum/∂θ dθ/dp_k, λ_i the entries from
+/// `first` on and θ the entry `theta` of each tangent.
+fn carried(
+    sums: [D; 3],
+    slopes: &SumSlopes<f64>,
+    tangents: &[Vec<f64>],
+    first: usize,
+    theta: usize,
+) -> [D; 3] {
+    let by_inflow = [&slopes.ct, &slopes.cp_induced, &slopes.cp_profile];
+    let mut out = sums;
+    for (s, v) in out.iter_mut().enumerate() {
+        for (e, t) in v.eps.iter_mut().zip(tangents) {
+            let along = by_inflow[s]
+                .iter()
+                .zip(&t[first..])
+                .fold(0.0, |a, (d, dx)| a + d * dx);
+            *e += along + slopes.theta[s] * t[theta];
+        }
+    }
+    out
+}
+
+/// A rotor's stations as the outputs need them: its sums only.
+fn sums_inflow([ct, cp_induced, cp_profile]: [D; 3]) -> RotorInflow<D> {
+    RotorInflow {
+        inflow: Vec::new(),
+        tip_loss: Vec::new(),
+        loading: Vec::new(),
+        alpha: Vec::new(),
+        has_root: Vec::new(),
+        ct,
+        cp_induced,
+        cp_profile,
+        stations_without_root: 0,
+        stations_unconverged: 0,
+    }
 }
 
 /// The operating point in dual numbers, each of C_T,req, Z/d, λ_c seeded
@@ -303,6 +347,11 @@ pub fn of_trim(
     ]);
     let mut problem = MonolithicResidual::trimmed(pair, target, ct, z, climb);
     let x = polished(&mut problem, &x0, newton)?;
+    let (nu, m) = (pair.upper.grid().len(), x.len());
+    let slopes = [
+        sum_slopes(&pair.upper, &x[..nu], x[m - 2]),
+        sum_slopes(&pair.lower, &x[nu..m - 2], x[m - 1]),
+    ];
 
     // The reference rotors (N_b blades at C_T,req/2, 2N_b at C_T,req).
     let doubled = pair.upper.with_blades(2 * pair.upper.geometry().blades())?;
@@ -314,22 +363,31 @@ pub fn of_trim(
     let mut half_system = IsolatedSystem::new(&pair.upper, 0.5 * ct, climb);
     let mut double_system = IsolatedSystem::new(&doubled, ct, climb);
     let r = &trim.reference;
-    let half = Reference {
-        x: polished(
-            &mut half_system,
-            &reference_start(&r.inflow_half_thrust, r.collective_half_thrust_deg),
-            newton,
-        )?,
-        tangents: Vec::new(),
+    let reference = |system: &mut IsolatedSystem<'_, f64, PolarChoice, TipLossChoice>,
+                     rotor,
+                     inflow: &[f64],
+                     collective_deg: f64| {
+        let x = polished(system, &reference_start(inflow, collective_deg), newton)?;
+        let n = x.len() - 1;
+        let slopes = sum_slopes(rotor, &x[..n], x[n]);
+        Ok::<Reference, SolveError>(Reference {
+            x,
+            tangents: Vec::new(),
+            slopes,
+        })
     };
-    let double = Reference {
-        x: polished(
-            &mut double_system,
-            &reference_start(&r.inflow_double_blades, r.collective_double_blades_deg),
-            newton,
-        )?,
-        tangents: Vec::new(),
-    };
+    let half = reference(
+        &mut half_system,
+        &pair.upper,
+        &r.inflow_half_thrust,
+        r.collective_half_thrust_deg,
+    )?;
+    let double = reference(
+        &mut double_system,
+        &doubled,
+        &r.inflow_double_blades,
+        r.collective_double_blades_deg,
+    )?;
 
     // The parameters in passes of at most WIDTH, each parameter one lane.
     let target_d = dual_target(target);
@@ -340,7 +398,7 @@ pub fn of_trim(
         let columns = lanes_pass(
             pair,
             trim,
-            (&mut problem, &x),
+            (&mut problem, &x, &slopes),
             &mut references,
             target_d,
             chunk,
@@ -375,9 +433,10 @@ type References<'a> = (
 fn lanes_pass(
     pair: &CaseCoaxial,
     trim: &CoaxialTrim<f64>,
-    (problem, x): (
+    (problem, x, slopes): (
         &mut MonolithicResidual<'_, f64, PolarChoice, TipLossChoice, WakeChoice, CouplingChoice>,
         &[f64],
+        &[SumSlopes<f64>; 2],
     ),
     (half, double, half_system, double_system): &mut References<'_>,
     target_d: TrimTarget<D>,
@@ -399,10 +458,11 @@ fn lanes_pass(
     let moving: Vec<bool> = chunk.iter().map(|p| p.moves_reference()).collect();
     let any_moving = moving.iter().any(|m| *m);
     let doubled_d = if any_moving {
-        Some(doubled_upper(pair, lane)?)
+        Some(doubled_upper(&pd.upper)?)
     } else {
         None
     };
+    let mut reference_sums = None;
     if let Some(doubled_d) = &doubled_d {
         let keep = |mut t: Vec<Vec<f64>>| {
             for (v, m) in t.iter_mut().zip(&moving) {
@@ -412,16 +472,11 @@ fn lanes_pass(
             }
             t
         };
-        half.tangents = keep(residual_tangents(
-            &mut IsolatedSystem::new(&pd.upper, ct_d * 0.5, climb_d).values_only(),
-            &half.x,
-            n,
-        )?);
-        double.tangents = keep(residual_tangents(
-            &mut IsolatedSystem::new(doubled_d, ct_d, climb_d).values_only(),
-            &double.x,
-            n,
-        )?);
+        let mut half_d = IsolatedSystem::new(&pd.upper, ct_d * 0.5, climb_d).values_only();
+        half.tangents = keep(residual_tangents(&mut half_d, &half.x, n)?);
+        let mut double_d = IsolatedSystem::new(doubled_d, ct_d, climb_d).values_only();
+        double.tangents = keep(residual_tangents(&mut double_d, &double.x, n)?);
+        reference_sums = Some((half_d.sums(), double_d.sums()));
     }
     // dx/dp = −J⁻¹ ∂R/∂p, with J factored once.
     problem.tangent_solves(x, &mut tangents).map_err(failure)?;
@@ -447,22 +502,49 @@ fn lanes_pass(
         solve(double_system, double)?;
     }
 
-    // dY/dp: the outputs in dual numbers at x + Σ ε_k dx/dp_k.
-    let xk = dual_vector(x, &tangents);
-    // Evaluated here: `state` alone would skip the evaluation, the real
-    // parts being those of the last one (the ∂R/∂p one, at x, no lanes).
-    let mut f = vec![D::from_re(0.0); x.len()];
-    r.evaluate(&xk, &mut f).map_err(failure)?;
-    let state = r.state(&xk).map_err(failure)?;
-    let collectives = r.collectives(&xk);
-    let near = r.samples_near_stations(D::from_re(KINK_TOLERANCE));
-    for (k, p) in chunk.iter().enumerate() {
-        for (what, t) in &near {
-            if t.eps[k] != 0.0 {
-                non_differentiable.push(format!("along {}: {what} (the interpolation's kink)", p.name()));
+    // dY/dp = ∂Y/∂p + ∂Y/∂x dx/dp: the rotors' sums (dual at x*: ∂/∂p)
+    // carried along the tangents by their f64 slopes, then the outputs in
+    // dual numbers from the sums, K_u and the collectives. No second pass
+    // over the stations.
+    let m = x.len();
+    let nu = m - 2 - pair.lower.grid().len();
+    let [sums_u, sums_l] = r.rotor_sums();
+    let upper = carried(sums_u, &slopes[0], &tangents, 0, m - 2);
+    let lower = carried(sums_l, &slopes[1], &tangents, nu, m - 1);
+    let moved_entry = |i: usize| {
+        let mut d = D::from_re(x[i]);
+        for (e, t) in d.eps.iter_mut().zip(&tangents) {
+            *e = t[i];
+        }
+        d
+    };
+    let collectives = [moved_entry(m - 2), moved_entry(m - 1)];
+    let contraction = pd
+        .contraction(z_d, upper[0], collectives[0])
+        .map_err(|reason| failure(ResidualFailure { reason }))?;
+    // The kinks of the pair map's interpolation: the samples' weights at
+    // x* are those of the ∂R/∂p pass; only where one lies near a station
+    // are the outputs' lanes needed there, from a dual evaluation at
+    // x* + Σ ε_k dx/dp_k.
+    let tolerance = D::from_re(KINK_TOLERANCE);
+    if !r.samples_near_stations(tolerance).is_empty() {
+        let xk = dual_vector(x, &tangents);
+        let mut f = vec![D::from_re(0.0); x.len()];
+        r.evaluate(&xk, &mut f).map_err(failure)?;
+        let near = r.samples_near_stations(tolerance);
+        for (k, p) in chunk.iter().enumerate() {
+            for (what, t) in &near {
+                if t.eps[k] != 0.0 {
+                    non_differentiable.push(format!("along {}: {what} (the interpolation's kink)", p.name()));
+                }
             }
         }
     }
+    let state = CoaxialState {
+        upper: sums_inflow(upper),
+        lower: sums_inflow(lower),
+        contraction,
+    };
     let report = CouplingReport {
         sweeps: 0,
         delta_ct: D::from_re(0.0),
@@ -472,19 +554,12 @@ fn lanes_pass(
     // The loss factors with the reference rotors held (the parameters that
     // do not move them) and moved with the parameters (those that do).
     let held = DualPair::loss_factors(ct_d, &solution, &dual_reference(trim, None)?);
-    let moved = if let Some(doubled_d) = &doubled_d {
-        let xh = dual_vector(&half.x, &half.tangents);
-        let cp_half = IsolatedSystem::new(&pd.upper, ct_d * 0.5, climb_d)
-            .values_only()
-            .state(&xh)
-            .map_err(failure)?
-            .cp_induced;
-        let xd = dual_vector(&double.x, &double.tangents);
-        let cp_double = IsolatedSystem::new(doubled_d, ct_d, climb_d)
-            .values_only()
-            .state(&xd)
-            .map_err(failure)?
-            .cp_induced;
+    let moved = if let Some((half_sums, double_sums)) = reference_sums {
+        let induced = |sums, r: &Reference| {
+            let n = r.x.len() - 1;
+            carried(sums, &r.slopes, &r.tangents, 0, n)[1]
+        };
+        let (cp_half, cp_double) = (induced(half_sums, half), induced(double_sums, double));
         Some(DualPair::loss_factors(
             ct_d,
             &solution,

@@ -211,11 +211,11 @@ fn dual_rotor(
 }
 
 /// The upper rotor with twice its blades (the 2N_b reference of κ_sep, eq.
-/// 27) in dual numbers, each parameter in its lane (as [`dual_pair`]'s
-/// upper rotor with twice the blades, its grid built once).
-pub(super) fn doubled_upper(pair: &CaseCoaxial, lane: LaneOf) -> Result<DualRotor, InputError> {
-    let doubled = pair.upper.with_blades(2 * pair.upper.geometry().blades())?;
-    dual_rotor(&doubled, Which::Upper, lane)
+/// 27) in dual numbers: `upper` (the dual pair's upper rotor, each
+/// parameter in its lane) with twice the blades, its grid and polars kept
+/// (only σ and the blade count change).
+pub(super) fn doubled_upper(upper: &DualRotor) -> Result<DualRotor, InputError> {
+    upper.with_blades(2 * upper.geometry().blades())
 }
 
 /// The thrust-weighted solidity 3 ∫₀^{r_tip} σ r² dr of `geometry` in dual

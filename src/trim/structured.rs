@@ -230,8 +230,10 @@ impl<T: Real> StructuredJacobian<T> {
         }));
         self.solve_blocks_in(&mut sc);
         let shared = sc.y.clone();
+        // Each lane's sums are its own (`lane_sums`): the shared columns'
+        // (lanes 1-3) once, and each group's right-hand sides' four at once.
+        let shared_sums = self.lane_sums(&shared);
         let mut ok = vec![false; rhs.len()];
-        let mut lanes = Vec::with_capacity(m);
         for (group, (fs, outs)) in rhs.chunks(4).zip(out.chunks_mut(4)).enumerate() {
             sc.y.clear();
             sc.y.extend((0..m).map(|i| {
@@ -242,16 +244,18 @@ impl<T: Real> StructuredJacobian<T> {
                 row
             }));
             self.solve_blocks_in(&mut sc);
+            let group_sums = self.lane_sums(&sc.y);
             for (k, (f, o)) in fs.iter().zip(outs.iter_mut()).enumerate() {
-                lanes.clear();
-                lanes.extend(shared.iter().zip(&sc.y).map(|(c, y)| [y[k], c[1], c[2], c[3]]));
-                let sums = self.lane_sums(&lanes);
+                let mut sums = shared_sums;
+                for (row, group_row) in sums.iter_mut().zip(&group_sums) {
+                    row[0] = group_row[k];
+                }
                 let (order, mut sys) = self.small_system(&sums, f);
                 let Some(small) = solve_small(order, &mut sys) else {
                     self.scratch = sc;
                     return vec![false; rhs.len()];
                 };
-                self.assemble_step(&lanes, &small, o);
+                self.assemble_lane_step(&sc.y, k, &shared, &small, o);
                 ok[4 * group + k] = o.iter().all(|v| v.is_finite());
             }
         }
@@ -453,6 +457,23 @@ impl<T: Real> StructuredJacobian<T> {
             *dx = -yi[0] - yi[1] * small[0];
             if self.bordered {
                 *dx -= yi[2] * small[1] + yi[3] * small[2];
+            }
+        }
+        if self.bordered {
+            out[m] = small[1];
+            out[m + 1] = small[2];
+        }
+    }
+
+    /// [`Self::assemble_step`] with lane 0 (S⁻¹f) from lane `lane` of `y`
+    /// and the other lanes from `shared` (the same numbers as the lanes
+    /// [y_i[lane], shared_i[1], shared_i[2], shared_i[3]]).
+    fn assemble_lane_step(&self, y: &[[T; 4]], lane: usize, shared: &[[T; 4]], small: &[T], out: &mut [T]) {
+        let m = self.block_dim();
+        for ((dx, yi), ci) in out.iter_mut().zip(y.iter()).zip(shared) {
+            *dx = -yi[lane] - ci[1] * small[0];
+            if self.bordered {
+                *dx -= ci[2] * small[1] + ci[3] * small[2];
             }
         }
         if self.bordered {
