@@ -122,6 +122,16 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
         } else {
             rotor_locals(self.rotor, &x[..n], theta, &mut self.locals);
         }
+        self.stations(x, f, linearize);
+        self.assembled_at.extend_from_slice(x);
+        Ok(())
+    }
+
+    /// The stations' residuals and the thrust row from the locals at `x`
+    /// (their last assembly); with `linearize`, also the diagonal and the
+    /// collective column.
+    fn stations(&mut self, x: &[T], f: &mut [T], linearize: bool) {
+        let n = self.rotor.grid().len();
         let (g, loc) = (self.rotor.grid(), &mut self.locals);
         let c = isolated_coefficients(self.climb);
         if linearize {
@@ -142,8 +152,6 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
             }
         }
         f[n] = loc.ct - self.ct_required;
-        self.assembled_at.extend_from_slice(x);
-        Ok(())
     }
 
     /// The Newton step of the bordered diagonal system
@@ -180,7 +188,13 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
     /// −J⁻¹ g by the bordered step. An error when a pivot vanishes.
     pub fn tangent_solves(&mut self, x: &[T], rhs: &mut [Vec<T>]) -> Result<(), ResidualFailure> {
         let mut f = vec![T::zero(); x.len()];
-        self.assemble(x, &mut f, true)?;
+        // The last assembly (a Newton solve's convergence test) is usually
+        // at `x`, its locals with their slopes: only the stations again.
+        if !self.values_only && self.assembled_at == x {
+            self.stations(x, &mut f, true);
+        } else {
+            self.assemble(x, &mut f, true)?;
+        }
         let mut y = vec![T::zero(); x.len()];
         for g in rhs.iter_mut() {
             self.bordered_step(g, &mut y).ok_or_else(|| ResidualFailure {

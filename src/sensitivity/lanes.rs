@@ -7,7 +7,8 @@
 //! multiply-adds.
 //!
 //! Each lane's arithmetic is the one of a one-direction dual number
-//! (num-dual's `Dual64`), lane for lane.
+//! (num-dual's `Dual64`), lane for lane (the quotient's in fewer
+//! multiplications, the same up to rounding).
 
 // The lane loops index two or three arrays of one width N.
 #![allow(clippy::needless_range_loop)]
@@ -113,16 +114,15 @@ impl<const N: usize> Div for Lanes<N> {
     type Output = Self;
     #[inline]
     fn div(self, o: Self) -> Self {
-        // As num-dual: (a′ b − a b′)/b².
+        // (a′ − b′ q)/b with q = a/b: num-dual's (a′ b − a b′)/b² with two
+        // multiplications a lane fewer (the same up to rounding).
         let inv = 1.0 / o.re;
+        let re = self.re * inv;
         let mut eps = [0.0; N];
         for k in 0..N {
-            eps[k] = (self.eps[k] * o.re - o.eps[k] * self.re) * inv * inv;
+            eps[k] = (self.eps[k] - o.eps[k] * re) * inv;
         }
-        Self {
-            re: self.re * inv,
-            eps,
-        }
+        Self { re, eps }
     }
 }
 

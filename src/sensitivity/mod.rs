@@ -256,10 +256,31 @@ struct Reference {
     slopes: SumSlopes<f64>,
 }
 
-/// Each sum `sums[s]` (C_T, C_P,i, C_P,0 of one rotor, in dual numbers at
-/// x* with the parameters seeded: ∂/∂p) carried along the tangents: lane k
-/// gains Σ_i ∂sum/∂λ_i dλ_i/dp_k + ∂sum/∂θ dθ/dp_k, λ_i the entries from
-/// `first` on and θ the entry `theta` of each tangent.
+/// A sum `sum` (C_T, C_P,i or C_P,0 of one rotor, in dual numbers at x*
+/// with the parameters seeded: ∂/∂p) carried along the tangents: lane k
+/// gains Σ_i ∂sum/∂λ_i dλ_i/dp_k + ∂sum/∂θ dθ/dp_k, from its slopes
+/// `by_inflow` (λ_i the entries from `first` on) and `by_theta` (θ the
+/// entry `theta` of each tangent).
+fn carried_one(
+    sum: D,
+    by_inflow: &[f64],
+    by_theta: f64,
+    tangents: &[Vec<f64>],
+    first: usize,
+    theta: usize,
+) -> D {
+    let mut out = sum;
+    for (e, t) in out.eps.iter_mut().zip(tangents) {
+        let along = by_inflow
+            .iter()
+            .zip(&t[first..])
+            .fold(0.0, |a, (d, dx)| a + d * dx);
+        *e += along + by_theta * t[theta];
+    }
+    out
+}
+
+/// [`carried_one`] for each of a rotor's three sums (C_T, C_P,i, C_P,0).
 fn carried(
     sums: [D; 3],
     slopes: &SumSlopes<f64>,
@@ -268,17 +289,7 @@ fn carried(
     theta: usize,
 ) -> [D; 3] {
     let by_inflow = [&slopes.ct, &slopes.cp_induced, &slopes.cp_profile];
-    let mut out = sums;
-    for (s, v) in out.iter_mut().enumerate() {
-        for (e, t) in v.eps.iter_mut().zip(tangents) {
-            let along = by_inflow[s]
-                .iter()
-                .zip(&t[first..])
-                .fold(0.0, |a, (d, dx)| a + d * dx);
-            *e += along + slopes.theta[s] * t[theta];
-        }
-    }
-    out
+    std::array::from_fn(|s| carried_one(sums[s], by_inflow[s], slopes.theta[s], tangents, first, theta))
 }
 
 /// A rotor's stations as the outputs need them: its sums only.
@@ -555,9 +566,16 @@ fn lanes_pass(
     // do not move them) and moved with the parameters (those that do).
     let held = DualPair::loss_factors(ct_d, &solution, &dual_reference(trim, None)?);
     let moved = if let Some((half_sums, double_sums)) = reference_sums {
-        let induced = |sums, r: &Reference| {
+        let induced = |sums: [D; 3], r: &Reference| {
             let n = r.x.len() - 1;
-            carried(sums, &r.slopes, &r.tangents, 0, n)[1]
+            carried_one(
+                sums[1],
+                &r.slopes.cp_induced,
+                r.slopes.theta[1],
+                &r.tangents,
+                0,
+                n,
+            )
         };
         let (cp_half, cp_double) = (induced(half_sums, half), induced(double_sums, double));
         Some(DualPair::loss_factors(

@@ -251,7 +251,7 @@ impl<T: Real> StructuredJacobian<T> {
                     row[0] = group_row[k];
                 }
                 let (order, mut sys) = self.small_system(&sums, f);
-                let Some(small) = solve_small(order, &mut sys) else {
+                let Some(small) = solve_small(order, &mut sys[..order * (order + 1)]) else {
                     self.scratch = sc;
                     return vec![false; rhs.len()];
                 };
@@ -348,7 +348,7 @@ impl<T: Real> StructuredJacobian<T> {
         self.solve_blocks_in(sc);
         let sums = self.lane_sums(&sc.y);
         let (order, mut sys) = self.small_system(&sums, f);
-        let small = solve_small(order, &mut sys)?;
+        let small = solve_small(order, &mut sys[..order * (order + 1)])?;
         self.assemble_step(&sc.y, &small, out);
         out.iter().all(|v| v.is_finite()).then_some(())
     }
@@ -416,7 +416,8 @@ impl<T: Real> StructuredJacobian<T> {
     }
 
     /// The small system of [`StructuredJacobian::step`], as its order (3
-    /// with the border, else 1) and its augmented matrix, row-major. Its
+    /// with the border, else 1) and its augmented matrix, row-major, in
+    /// the first order × (order + 1) entries (no allocation). Its
     /// unknowns are s = v·Δx + v_b Δx_b0 (the rank-one term's scale), then
     /// the bordering unknowns Δx_b0, Δx_b1. With a = S⁻¹f (lane 0), b =
     /// S⁻¹u (lane 1) and S⁻¹C_t (lanes 2, 3), the block unknowns are Δx =
@@ -424,11 +425,11 @@ impl<T: Real> StructuredJacobian<T> {
     ///   (1 + v·b) s + Σ_t (v·S⁻¹C_t − v_bt) Δx_bt = −v·a
     ///   (B_r·b) s + Σ_t (B_r·S⁻¹C_t − Z_rt) Δx_bt = f_r − B_r·a
     /// for the bordering rows r (f_r their entries of f, v_b1 = 0).
-    fn small_system(&self, sums: &[[T; 4]; 3], f: &[T]) -> (usize, Vec<T>) {
+    fn small_system(&self, sums: &[[T; 4]; 3], f: &[T]) -> (usize, [T; 12]) {
         let m = self.block_dim();
         let dot = |row: usize, lane: usize| sums[row][lane];
         let order = if self.bordered { 3 } else { 1 };
-        let mut sys = vec![T::zero(); order * (order + 1)];
+        let mut sys = [T::zero(); 12];
         sys[0] = T::one() + dot(0, 1);
         sys[order] = -dot(0, 0);
         if self.bordered {
@@ -513,8 +514,9 @@ fn scale_row<T: Real>(row: &mut [T; 4], factor: T) {
 }
 
 /// Gaussian elimination with partial pivoting on an `order` × (`order` +
-/// 1) augmented system (`order` ≤ 3), row-major; `None` when singular.
-fn solve_small<T: Real>(order: usize, aug: &mut [T]) -> Option<Vec<T>> {
+/// 1) augmented system (`order` ≤ 3), row-major: the solution in the
+/// first `order` entries; `None` when singular.
+fn solve_small<T: Real>(order: usize, aug: &mut [T]) -> Option<[T; 3]> {
     let width = order + 1;
     for p in 0..order {
         let best = (p..order).max_by(|&i, &j| {
@@ -537,7 +539,7 @@ fn solve_small<T: Real>(order: usize, aug: &mut [T]) -> Option<Vec<T>> {
             }
         }
     }
-    let mut solution = vec![T::zero(); order];
+    let mut solution = [T::zero(); 3];
     for i in (0..order).rev() {
         let mut v = aug[i * width + order];
         for c in i + 1..order {
