@@ -206,6 +206,7 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
     }
 
     /// The rotor's C_T, C_P,i and C_P,0 at the point last evaluated.
+    #[cfg(feature = "derivatives")]
     pub(crate) fn sums(&self) -> [T; 3] {
         [self.locals.ct, self.locals.cp_induced, self.locals.cp_profile]
     }

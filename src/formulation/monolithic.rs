@@ -599,6 +599,7 @@ where
 
     /// Each rotor's C_T, C_P,i and C_P,0 (upper, lower) at the point last
     /// evaluated.
+    #[cfg(feature = "derivatives")]
     pub(crate) fn rotor_sums(&self) -> [[T; 3]; 2] {
         let sums = |l: &RotorLocals<T>| [l.ct, l.cp_induced, l.cp_profile];
         [sums(&self.upper), sums(&self.lower)]
@@ -856,5 +857,40 @@ mod tests {
         assert!(r.lin.step(&g, &mut full));
         assert_eq!(chord, full);
         assert!(r.lin.solves(&chord, &g));
+    }
+
+    #[test]
+    fn many_right_hand_sides_are_each_one_bit_for_bit() {
+        // The tangent solves' batched chord steps (four right-hand sides
+        // a group, the last group partial) against one right-hand side at
+        // a time with the same factors.
+        let pair = crate::cases::ramasamy::<f64>(20).unwrap();
+        let mut r = MonolithicResidual::trimmed(&pair, TrimTarget::TorqueBalance, 0.014, 0.25, 0.0);
+        let refs = pair
+            .reference_rotors(0.014, 0.0, &SolverSettings::default())
+            .unwrap();
+        let mut x: Vec<f64> = refs.inflow_half_thrust.clone();
+        x.extend(refs.inflow_half_thrust.iter().map(|v| v * 1.1));
+        let theta = refs.collective_half_thrust_deg.to_radians();
+        x.extend([theta, 0.9 * theta]);
+        let n = x.len();
+        let (mut f, mut step) = (vec![0.0; n], vec![0.0; n]);
+        assert!(r.evaluate_with_step(&x, &mut f, &mut step, 0.0).unwrap());
+        let rhs: Vec<Vec<f64>> = (0..6)
+            .map(|k| {
+                f.iter()
+                    .enumerate()
+                    .map(|(i, v)| v * (1.0 + 0.1 * ((i + 3 * k) % 7) as f64) + 1e-3 * k as f64)
+                    .collect()
+            })
+            .collect();
+        let mut many = vec![vec![0.0; n]; rhs.len()];
+        assert!(r.lin.chord_steps(&rhs, &mut many).iter().all(|ok| *ok));
+        for (g, y) in rhs.iter().zip(&many) {
+            let mut one = vec![0.0; n];
+            assert!(r.lin.chord_step(g, &mut one));
+            assert_eq!(&one, y);
+            assert!(r.lin.solves(y, g));
+        }
     }
 }

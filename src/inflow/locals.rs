@@ -237,6 +237,7 @@ impl<T: Real> RotorLocals<T> {
 /// in each station's λ and in θ_0 (the sums of [`BladeSums`]), at given
 /// inflows and collective: what the sensitivities need to carry the
 /// tangents dx/dp into the outputs without a second dual-number pass.
+#[cfg(feature = "derivatives")]
 #[derive(Debug, Clone, Default)]
 pub(crate) struct SumSlopes<T> {
     /// ∂C_T/∂λ_k.
@@ -252,6 +253,7 @@ pub(crate) struct SumSlopes<T> {
 /// [`SumSlopes`] of `rotor` at `inflow` and `theta`, by the partials of
 /// [`rotor_locals`] (the same formulas, the induced and profile parts of
 /// C_P kept apart).
+#[cfg(feature = "derivatives")]
 pub(crate) fn sum_slopes<T, P, L>(rotor: &RotorModel<T, P, L>, inflow: &[T], theta: T) -> SumSlopes<T>
 where
     T: Real,
@@ -267,6 +269,7 @@ where
         cp_profile: Vec::with_capacity(n),
         theta: [T::zero(); 3],
     };
+    #[allow(clippy::needless_range_loop)] // k indexes the grid's arrays and the inflows
     for k in 0..n {
         let (r, lam) = (g.r[k], inflow[k]);
         let polar = &polars.polars[polars.by_station[k]];

@@ -17,7 +17,9 @@ pub use coupling::{
     CoplanarCoupling, IndependentCoupling, LeishmanCoupling, isolated_coefficients, slipstream_climb_inflow,
 };
 pub use coupling::{VortexCoupling, cylinder_upstream_weight, own_induced_inflow, upstream_climb_inflow};
-pub(crate) use locals::{RotorLocals, SumSlopes, rotor_locals, rotor_values, sum_slopes};
+pub(crate) use locals::{RotorLocals, rotor_locals, rotor_values};
+#[cfg(feature = "derivatives")]
+pub(crate) use locals::{SumSlopes, sum_slopes};
 pub use pair::CoaxialState;
 pub(crate) use pair::{PairMap, RotorView, Sample};
 pub use paper::{PaperCoupling, UpperPrefactor};

@@ -428,6 +428,9 @@ pub fn of_trim(
     })
 }
 
+/// The case's monolithic system in f64.
+type CaseMonolithic<'a> = MonolithicResidual<'a, f64, PolarChoice, TipLossChoice, WakeChoice, CouplingChoice>;
+
 /// The isolated reference rotors: their roots and f64 systems.
 type References<'a> = (
     Reference,
@@ -444,11 +447,7 @@ type References<'a> = (
 fn lanes_pass(
     pair: &CaseCoaxial,
     trim: &CoaxialTrim<f64>,
-    (problem, x, slopes): (
-        &mut MonolithicResidual<'_, f64, PolarChoice, TipLossChoice, WakeChoice, CouplingChoice>,
-        &[f64],
-        &[SumSlopes<f64>; 2],
-    ),
+    (problem, x, slopes): (&mut CaseMonolithic<'_>, &[f64], &[SumSlopes<f64>; 2]),
     (half, double, half_system, double_system): &mut References<'_>,
     target_d: TrimTarget<D>,
     chunk: &[Parameter],

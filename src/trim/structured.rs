@@ -513,9 +513,9 @@ fn scale_row<T: Real>(row: &mut [T; 4], factor: T) {
     }
 }
 
-/// Gaussian elimination with partial pivoting on an `order` × (`order` +
-/// 1) augmented system (`order` ≤ 3), row-major: the solution in the
-/// first `order` entries; `None` when singular.
+/// Gaussian elimination with partial pivoting on an augmented system of
+/// `order` ≤ 3 rows and `order` + 1 columns, row-major: the solution in
+/// the first `order` entries; `None` when singular.
 fn solve_small<T: Real>(order: usize, aug: &mut [T]) -> Option<[T; 3]> {
     let width = order + 1;
     for p in 0..order {
