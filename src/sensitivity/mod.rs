@@ -11,9 +11,12 @@
 //!
 //! for every output Y. ∂R/∂x is the Jacobian the Newton solve factors (its
 //! structured factors, formed once for all parameters); ∂R/∂p is the
-//! residual evaluated at x* in dual numbers with p seeded (one evaluation a
-//! parameter); and dY/dp is the dual part of the outputs evaluated in dual
-//! numbers at x* + ε dx*/dp with p seeded (one more). The loss factors
+//! residual evaluated at x* in dual numbers with p seeded (one evaluation,
+//! every parameter in its own lane). Every output is a function of each
+//! rotor's C_T, C_P,i and C_P,0, K_u and the collectives: dY/dp is that
+//! function in dual numbers of the sums, each sum's ∂/∂p from the same
+//! evaluation and its ∂/∂x · dx*/dp from its f64 slopes
+//! (`inflow::sum_slopes`). The loss factors
 //! (eqs. 26-27) need the isolated reference rotors: they are differentiated
 //! the same way on their own bordered system.
 //!
@@ -441,8 +444,10 @@ type References<'a> = (
 
 /// One pass of at most [`WIDTH`] parameters `chunk`, each in its own lane:
 /// ∂R/∂p by one dual evaluation of the residual at x*, dx*/dp by the
-/// factored Jacobian, and dY/dp by one dual evaluation of the outputs at
-/// x* + Σ ε_k dx*/dp_k. Returns, for each output, the derivative a lane.
+/// factored Jacobian, and dY/dp from the rotors' sums carried along the
+/// tangents (a dual evaluation at x* + Σ ε_k dx*/dp_k only for the kink
+/// check, where a sample lies near a station). Returns, for each output,
+/// the derivative a lane.
 #[allow(clippy::too_many_arguments)]
 fn lanes_pass(
     pair: &CaseCoaxial,
