@@ -48,8 +48,8 @@ use crate::inflow::{CoaxialState, RotorInflow, SumSlopes, sum_slopes};
 use crate::solve::{CoaxialSolution, CoaxialTrim, LossFactors, ReferenceRotors};
 use crate::traits::{Real, Residual, ResidualFailure, TrimSolver};
 use crate::trim::Newton;
-use lanes::{D, WIDTH};
-use models::{DualPair, LaneOf, doubled_upper, dual_pair, seed};
+use lanes::{D, Lanes, WIDTH};
+use models::{DualPair, LaneOf, doubled_upper, dual_pair, reference_upper, seed};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -240,13 +240,14 @@ fn dual_vector(x: &[f64], dx: &[Vec<f64>]) -> Vec<D> {
 }
 
 /// ∂R/∂p of `problem` at `x` for each of the first `lanes` lanes.
-fn residual_tangents<R: Residual<D>>(
+fn residual_tangents<const N: usize, R: Residual<Lanes<N>>>(
     problem: &mut R,
     x: &[f64],
     lanes: usize,
 ) -> Result<Vec<Vec<f64>>, SolveError> {
-    let mut f = vec![D::from_re(0.0); x.len()];
-    problem.evaluate(&dual_vector(x, &[]), &mut f).map_err(failure)?;
+    let mut f = vec![Lanes::from_re(0.0); x.len()];
+    let x: Vec<Lanes<N>> = x.iter().map(|v| Lanes::from_re(*v)).collect();
+    problem.evaluate(&x, &mut f).map_err(failure)?;
     Ok((0..lanes).map(|k| f.iter().map(|v| v.eps[k]).collect()).collect())
 }
 
@@ -434,6 +435,13 @@ pub fn of_trim(
 /// The case's monolithic system in f64.
 type CaseMonolithic<'a> = MonolithicResidual<'a, f64, PolarChoice, TipLossChoice, WakeChoice, CouplingChoice>;
 
+/// The lanes of the reference rotors' own dual passes: the parameters that
+/// can move them ([`Parameter::moves_reference`]: C_T,req, λ_c, the upper
+/// rotor's four geometry parameters and the four polar coefficients), so
+/// that those passes do not carry the lanes of the others, which are zero
+/// there.
+const REFERENCE_WIDTH: usize = 10;
+
 /// The isolated reference rotors: their roots and f64 systems.
 type References<'a> = (
     Reference,
@@ -469,29 +477,64 @@ fn lanes_pass(
     // ∂R/∂p: one dual residual for every lane.
     let mut r = MonolithicResidual::trimmed(&pd, target_d, ct_d, z_d, climb_d).values_only();
     let mut tangents = residual_tangents(&mut r, x, n)?;
-    // The reference rotors, where a parameter of the pass moves them.
+    // The reference rotors, where a parameter of the pass moves them, in
+    // lanes of their own: one a distinct parameter that moves them.
     let moving: Vec<bool> = chunk.iter().map(|p| p.moves_reference()).collect();
     let any_moving = moving.iter().any(|m| *m);
-    let doubled_d = if any_moving {
-        Some(doubled_upper(&pd.upper)?)
-    } else {
-        None
+    let mut movers: Vec<Parameter> = Vec::new();
+    for p in chunk.iter().filter(|p| p.moves_reference()) {
+        if !movers.contains(p) {
+            movers.push(*p);
+        }
+    }
+    if movers.len() > REFERENCE_WIDTH {
+        return Err(InputError::new(
+            "sensitivities",
+            format!(
+                "{} parameters move the reference rotors, more than their {REFERENCE_WIDTH} lanes",
+                movers.len()
+            ),
+        )
+        .into());
+    }
+    let mover_of = |q: Parameter| movers.iter().position(|p| *p == q);
+    let mover: LaneOf = &mover_of;
+    // Lane k of the pass from the reference lanes (zero where p_k does not
+    // move them).
+    let widen_tangents = |narrow: Vec<Vec<f64>>, len: usize| {
+        chunk
+            .iter()
+            .zip(&moving)
+            .map(|(p, m)| match mover_of(*p) {
+                Some(j) if *m => narrow[j].clone(),
+                _ => vec![0.0; len],
+            })
+            .collect::<Vec<Vec<f64>>>()
+    };
+    let widen = |v: Lanes<REFERENCE_WIDTH>| {
+        let mut d = D::from_re(v.re);
+        for (e, p) in d.eps.iter_mut().zip(chunk) {
+            if let Some(j) = mover_of(*p) {
+                *e = v.eps[j];
+            }
+        }
+        d
     };
     let mut reference_sums = None;
-    if let Some(doubled_d) = &doubled_d {
-        let keep = |mut t: Vec<Vec<f64>>| {
-            for (v, m) in t.iter_mut().zip(&moving) {
-                if !*m {
-                    v.iter_mut().for_each(|e| *e = 0.0);
-                }
-            }
-            t
-        };
-        let mut half_d = IsolatedSystem::new(&pd.upper, ct_d * 0.5, climb_d).values_only();
-        half.tangents = keep(residual_tangents(&mut half_d, &half.x, n)?);
-        let mut double_d = IsolatedSystem::new(doubled_d, ct_d, climb_d).values_only();
-        double.tangents = keep(residual_tangents(&mut double_d, &double.x, n)?);
-        reference_sums = Some((half_d.sums(), double_d.sums()));
+    if any_moving {
+        let upper_r = reference_upper::<REFERENCE_WIDTH>(pair, mover)?;
+        let doubled_r = doubled_upper(&upper_r)?;
+        let (ct_r, climb_r) = (
+            seed::<REFERENCE_WIDTH>(ct, mover(Parameter::CtRequired)),
+            seed::<REFERENCE_WIDTH>(climb, mover(Parameter::ClimbRatio)),
+        );
+        let mut half_d = IsolatedSystem::new(&upper_r, ct_r * 0.5, climb_r).values_only();
+        let narrow = residual_tangents(&mut half_d, &half.x, movers.len())?;
+        half.tangents = widen_tangents(narrow, half.x.len());
+        let mut double_d = IsolatedSystem::new(&doubled_r, ct_r, climb_r).values_only();
+        let narrow = residual_tangents(&mut double_d, &double.x, movers.len())?;
+        double.tangents = widen_tangents(narrow, double.x.len());
+        reference_sums = Some((half_d.sums().map(widen), double_d.sums().map(widen)));
     }
     // dx/dp = −J⁻¹ ∂R/∂p, with J factored once.
     problem.tangent_solves(x, &mut tangents).map_err(failure)?;

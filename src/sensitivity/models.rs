@@ -12,7 +12,7 @@
 //! without a change here. The slopes a lifted polar returns carry no dual
 //! part: they enter only the Jacobian, which the sensitivities form in f64.
 
-use super::lanes::D;
+use super::lanes::{D, Lanes, WIDTH};
 use super::parameters::{Geometry, Parameter, Which, taper_of};
 use crate::case::{CaseCoaxial, CouplingChoice, PolarChoice, TipLossChoice, WakeChoice};
 use crate::error::InputError;
@@ -25,58 +25,58 @@ use crate::traits::{LinearLift, Polar, TipLoss, TipLossInput};
 use crate::wake::{ConstantContraction, Landgrebe};
 
 /// `v` seeded in lane `lane` (derivative 1 there), a constant for `None`.
-pub(super) fn seed(v: f64, lane: Option<usize>) -> D {
-    D::seeded(v, lane)
+pub(super) fn seed<const N: usize>(v: f64, lane: Option<usize>) -> Lanes<N> {
+    Lanes::seeded(v, lane)
 }
 
 /// f(x) with derivative f′(x) at a dual argument (the chain rule).
-fn chain(value: f64, slope: f64, x: D) -> D {
+fn chain<const N: usize>(value: f64, slope: f64, x: Lanes<N>) -> Lanes<N> {
     x.chain(value, slope)
 }
 
 /// The lane of each parameter of a pass (`None`: not seeded).
 pub(super) type LaneOf<'a> = &'a dyn Fn(Parameter) -> Option<usize>;
 
-/// A polar in dual numbers (one a section, built once a pass: the size of
-/// the lanes is no concern).
+/// A polar in dual numbers of `N` lanes (one a section, built once a pass:
+/// the size of the lanes is no concern).
 #[derive(Debug, Clone)]
 #[allow(clippy::large_enum_variant)]
-pub(super) enum DualPolar {
+pub(super) enum DualPolar<const N: usize = WIDTH> {
     /// A linear polar, its coefficients possibly seeded.
-    Linear(LinearPolar<D>),
+    Linear(LinearPolar<Lanes<N>>),
     /// Any other polar, lifted through its slopes.
     Lifted(PolarChoice),
 }
 
-impl Polar<D> for DualPolar {
-    fn cl(&self, alpha: D) -> D {
+impl<const N: usize> Polar<Lanes<N>> for DualPolar<N> {
+    fn cl(&self, alpha: Lanes<N>) -> Lanes<N> {
         match self {
             Self::Linear(p) => p.cl(alpha),
             Self::Lifted(p) => chain(p.cl(alpha.re), p.cl_slope(alpha.re), alpha),
         }
     }
-    fn cd(&self, alpha: D) -> D {
+    fn cd(&self, alpha: Lanes<N>) -> Lanes<N> {
         match self {
             Self::Linear(p) => p.cd(alpha),
             Self::Lifted(p) => chain(p.cd(alpha.re), p.cd_slope(alpha.re), alpha),
         }
     }
-    fn linear_lift(&self) -> Option<LinearLift<D>> {
+    fn linear_lift(&self) -> Option<LinearLift<Lanes<N>>> {
         match self {
             Self::Linear(p) => p.linear_lift(),
             Self::Lifted(_) => None,
         }
     }
-    fn cl_slope(&self, alpha: D) -> D {
+    fn cl_slope(&self, alpha: Lanes<N>) -> Lanes<N> {
         match self {
             Self::Linear(p) => p.cl_slope(alpha),
-            Self::Lifted(p) => D::from_re(p.cl_slope(alpha.re)),
+            Self::Lifted(p) => Lanes::from_re(p.cl_slope(alpha.re)),
         }
     }
-    fn cd_slope(&self, alpha: D) -> D {
+    fn cd_slope(&self, alpha: Lanes<N>) -> Lanes<N> {
         match self {
             Self::Linear(p) => p.cd_slope(alpha),
-            Self::Lifted(p) => D::from_re(p.cd_slope(alpha.re)),
+            Self::Lifted(p) => Lanes::from_re(p.cd_slope(alpha.re)),
         }
     }
 }
@@ -85,29 +85,29 @@ impl Polar<D> for DualPolar {
 #[derive(Debug, Clone, Copy)]
 pub(super) struct DualTipLoss(pub(super) TipLossChoice);
 
-impl TipLoss<D> for DualTipLoss {
-    fn factor(&self, input: &TipLossInput<D>) -> D {
+impl<const N: usize> TipLoss<Lanes<N>> for DualTipLoss {
+    fn factor(&self, input: &TipLossInput<Lanes<N>>) -> Lanes<N> {
         match self.0 {
             TipLossChoice::Prandtl => PrandtlTipLoss.factor(input),
             TipLossChoice::PrandtlTipRoot => PrandtlTipRootLoss.factor(input),
-            TipLossChoice::None => TipLoss::<D>::factor(&NoTipLoss, input),
+            TipLossChoice::None => TipLoss::<Lanes<N>>::factor(&NoTipLoss, input),
         }
     }
     fn is_constant(&self) -> bool {
         matches!(self.0, TipLossChoice::None)
     }
-    fn inflow_slope(&self, input: &TipLossInput<D>) -> D {
+    fn inflow_slope(&self, input: &TipLossInput<Lanes<N>>) -> Lanes<N> {
         match self.0 {
             TipLossChoice::Prandtl => PrandtlTipLoss.inflow_slope(input),
             TipLossChoice::PrandtlTipRoot => PrandtlTipRootLoss.inflow_slope(input),
-            TipLossChoice::None => D::from_re(0.0),
+            TipLossChoice::None => Lanes::from_re(0.0),
         }
     }
-    fn factor_and_slope(&self, input: &TipLossInput<D>) -> (D, D) {
+    fn factor_and_slope(&self, input: &TipLossInput<Lanes<N>>) -> (Lanes<N>, Lanes<N>) {
         match self.0 {
             TipLossChoice::Prandtl => PrandtlTipLoss.factor_and_slope(input),
             TipLossChoice::PrandtlTipRoot => PrandtlTipRootLoss.factor_and_slope(input),
-            TipLossChoice::None => (D::from_re(1.0), D::from_re(0.0)),
+            TipLossChoice::None => (Lanes::from_re(1.0), Lanes::from_re(0.0)),
         }
     }
 }
@@ -121,17 +121,21 @@ pub(super) type DualWake = WakeChoice<D>;
 /// select is generic over `Real`, so none needs lifting).
 pub(super) type DualCoupling = CouplingChoice<D>;
 
-/// One rotor in dual numbers.
-pub(super) type DualRotor = RotorModel<D, DualPolar, DualTipLoss>;
+/// One rotor in dual numbers of `N` lanes.
+pub(super) type DualRotorOf<const N: usize> = RotorModel<Lanes<N>, DualPolar<N>, DualTipLoss>;
 
 /// The pair in dual numbers.
 pub(super) type DualPair = CoaxialRotor<D, DualPolar, DualTipLoss, DualWake, DualCoupling>;
 
 /// A chord distribution scaled by `scale` and, with `taper`, made linear
 /// with tip/root ratio `taper` at the same mean chord (root + tip)/2.
-fn dual_chord(c: &Chord<f64>, scale: D, taper: Option<D>) -> Result<Chord<D>, InputError> {
-    let d = D::from_re;
-    let linear = |mean: D, t: D| {
+fn dual_chord<const N: usize>(
+    c: &Chord<f64>,
+    scale: Lanes<N>,
+    taper: Option<Lanes<N>>,
+) -> Result<Chord<Lanes<N>>, InputError> {
+    let d = Lanes::<N>::from_re;
+    let linear = |mean: Lanes<N>, t: Lanes<N>| {
         let root = mean * 2.0 / (t + 1.0);
         Chord::Linear {
             root: root * scale,
@@ -161,11 +165,11 @@ fn dual_chord(c: &Chord<f64>, scale: D, taper: Option<D>) -> Result<Chord<D>, In
 
 /// One rotor in dual numbers, each of this rotor's parameters (and the
 /// shared polar coefficients) seeded in its lane.
-fn dual_rotor(
+fn dual_rotor<const N: usize>(
     rotor: &RotorModel<f64, PolarChoice, TipLossChoice>,
     which: Which,
     lane: LaneOf,
-) -> Result<RotorModel<D, DualPolar, DualTipLoss>, InputError> {
+) -> Result<RotorModel<Lanes<N>, DualPolar<N>, DualTipLoss>, InputError> {
     let own = |g: Geometry| lane(Parameter::Rotor(which, g));
     let s: &RotorSpec<f64> = rotor.geometry().spec();
     let taper_lane = own(Geometry::Taper);
@@ -181,8 +185,8 @@ fn dual_rotor(
         Twist::Linear(t) => Twist::Linear(seed(*t, own(Geometry::TwistDeg))),
         Twist::Ideal => Twist::Ideal,
         Twist::Table { r, deg } => Twist::Table {
-            r: r.iter().copied().map(D::from_re).collect(),
-            deg: deg.iter().copied().map(D::from_re).collect(),
+            r: r.iter().copied().map(Lanes::from_re).collect(),
+            deg: deg.iter().copied().map(Lanes::from_re).collect(),
         },
     };
     let spec = RotorSpec {
@@ -210,11 +214,20 @@ fn dual_rotor(
     rotor.mapped_with(geometry, grid, solidity, polar, DualTipLoss(rotor.tip_loss))
 }
 
+/// The upper rotor in dual numbers of `N` lanes, each parameter that
+/// moves it in its lane (`lane`): the reference rotors' rotor.
+pub(super) fn reference_upper<const N: usize>(
+    pair: &CaseCoaxial,
+    lane: LaneOf,
+) -> Result<DualRotorOf<N>, InputError> {
+    dual_rotor(&pair.upper, Which::Upper, lane)
+}
+
 /// The upper rotor with twice its blades (the 2N_b reference of κ_sep, eq.
-/// 27) in dual numbers: `upper` (the dual pair's upper rotor, each
-/// parameter in its lane) with twice the blades, its grid and polars kept
-/// (only σ and the blade count change).
-pub(super) fn doubled_upper(upper: &DualRotor) -> Result<DualRotor, InputError> {
+/// 27) in dual numbers: `upper` (a dual upper rotor, each parameter in its
+/// lane) with twice the blades, its grid and polars kept (only σ and the
+/// blade count change).
+pub(super) fn doubled_upper<const N: usize>(upper: &DualRotorOf<N>) -> Result<DualRotorOf<N>, InputError> {
     upper.with_blades(2 * upper.geometry().blades())
 }
 
@@ -223,18 +236,18 @@ pub(super) fn doubled_upper(upper: &DualRotor) -> Result<DualRotor, InputError> 
 /// Simpson's rule on two intervals where the chord is constant or linear
 /// (σ r² a cubic, which Simpson integrates exactly, as the rotor's
 /// 1000-point rule does), by that 1000-point rule for a chord table.
-fn thrust_weighted_solidity(
+fn thrust_weighted_solidity<const N: usize>(
     rotor: &RotorModel<f64, PolarChoice, TipLossChoice>,
-    geometry: &RotorGeometry<D>,
-) -> D {
+    geometry: &RotorGeometry<Lanes<N>>,
+) -> Lanes<N> {
     let mut s = match geometry.spec().chord {
         Chord::Table { .. } => geometry.thrust_weighted_solidity(),
         Chord::Constant(_) | Chord::Linear { .. } => {
             let tip = geometry.spec().tip_radius;
-            let f = |r: D| geometry.local_solidity(r) * r * r;
+            let f = |r: Lanes<N>| geometry.local_solidity(r) * r * r;
             // 3 · (h/3)(f(0) + 4 f(h) + f(2h)), h = r_tip/2.
             let h = tip * 0.5;
-            (f(D::from_re(0.0)) + f(h) * 4.0 + f(tip)) * h
+            (f(Lanes::from_re(0.0)) + f(h) * 4.0 + f(tip)) * h
         }
     };
     s.re = rotor.solidity();
