@@ -511,8 +511,12 @@ where
     /// inverted (once) and used instead. An error when J is singular.
     pub fn tangent_solves(&mut self, x: &[T], rhs: &mut [Vec<T>]) -> Result<(), ResidualFailure> {
         let n = x.len();
-        let mut f = vec![T::zero(); n];
-        self.residual(x, &mut f)?;
+        // The last evaluation (a Newton solve's convergence test) is
+        // usually at `x` already, with what the linearization needs.
+        if self.values_only || self.assembled_at != x {
+            let mut f = vec![T::zero(); n];
+            self.residual(x, &mut f)?;
+        }
         self.linearize(x);
         self.factored_at_norm = None;
         // The first right-hand side factors J (the structured step); the
@@ -593,6 +597,14 @@ where
         Ok(())
     }
 
+    /// Each rotor's C_T, C_P,i and C_P,0 (upper, lower) at the point last
+    /// evaluated.
+    #[cfg(feature = "derivatives")]
+    pub(crate) fn rotor_sums(&self) -> [[T; 3]; 2] {
+        let sums = |l: &RotorLocals<T>| [l.ct, l.cp_induced, l.cp_profile];
+        [sums(&self.upper), sums(&self.lower)]
+    }
+
     /// Where the residual at the point last evaluated is not differentiable
     /// or nearly so, in words: a station whose momentum radicand S = E + T/F
     /// is within `tolerance` λ² of zero (its root appears or vanishes
@@ -641,12 +653,16 @@ where
     /// that rotor, where the linear interpolation between its stations has
     /// a kink: the sampling station in words and the weight t (near 0 or
     /// 1). In dual numbers, t's dual part says whether a parameter moves
-    /// the sample across the station.
+    /// the sample across the station. A sample held at an end of the other
+    /// rotor's span (beyond its stations: its weight the constant 0) is
+    /// left out.
     pub fn samples_near_stations(&self, tolerance: T) -> Vec<(String, T)> {
-        let near = |t: T| t.abs() <= tolerance || (T::one() - t).abs() <= tolerance;
+        let near = |j0: usize, j1: usize, t: T| {
+            j0 != j1 && (t.abs() <= tolerance || (T::one() - t).abs() <= tolerance)
+        };
         let upper = self.upper_at.iter().enumerate().filter_map(|(i, at)| {
             let w = &at.sample.weights;
-            near(w.t).then(|| {
+            near(w.j0, w.j1, w.t).then(|| {
                 (
                     format!(
                         "upper station {i} samples the lower rotor at its station {}",
@@ -658,7 +674,7 @@ where
         });
         let lower = self.lower_at.iter().enumerate().filter_map(|(j, at)| {
             let w = &at.sample.weights;
-            (at.sample.input.inside_upper_wake && near(w.t)).then(|| {
+            (at.sample.input.inside_upper_wake && near(w.j0, w.j1, w.t)).then(|| {
                 (
                     format!(
                         "lower station {j} samples the upper rotor at its station {}",
@@ -841,5 +857,40 @@ mod tests {
         assert!(r.lin.step(&g, &mut full));
         assert_eq!(chord, full);
         assert!(r.lin.solves(&chord, &g));
+    }
+
+    #[test]
+    fn many_right_hand_sides_are_each_one_bit_for_bit() {
+        // The tangent solves' batched chord steps (four right-hand sides
+        // a group, the last group partial) against one right-hand side at
+        // a time with the same factors.
+        let pair = crate::cases::ramasamy::<f64>(20).unwrap();
+        let mut r = MonolithicResidual::trimmed(&pair, TrimTarget::TorqueBalance, 0.014, 0.25, 0.0);
+        let refs = pair
+            .reference_rotors(0.014, 0.0, &SolverSettings::default())
+            .unwrap();
+        let mut x: Vec<f64> = refs.inflow_half_thrust.clone();
+        x.extend(refs.inflow_half_thrust.iter().map(|v| v * 1.1));
+        let theta = refs.collective_half_thrust_deg.to_radians();
+        x.extend([theta, 0.9 * theta]);
+        let n = x.len();
+        let (mut f, mut step) = (vec![0.0; n], vec![0.0; n]);
+        assert!(r.evaluate_with_step(&x, &mut f, &mut step, 0.0).unwrap());
+        let rhs: Vec<Vec<f64>> = (0..6)
+            .map(|k| {
+                f.iter()
+                    .enumerate()
+                    .map(|(i, v)| v * (1.0 + 0.1 * ((i + 3 * k) % 7) as f64) + 1e-3 * k as f64)
+                    .collect()
+            })
+            .collect();
+        let mut many = vec![vec![0.0; n]; rhs.len()];
+        assert!(r.lin.chord_steps(&rhs, &mut many).iter().all(|ok| *ok));
+        for (g, y) in rhs.iter().zip(&many) {
+            let mut one = vec![0.0; n];
+            assert!(r.lin.chord_step(g, &mut one));
+            assert_eq!(&one, y);
+            assert!(r.lin.solves(y, g));
+        }
     }
 }

@@ -18,6 +18,8 @@ pub use coupling::{
 };
 pub use coupling::{VortexCoupling, cylinder_upstream_weight, own_induced_inflow, upstream_climb_inflow};
 pub(crate) use locals::{RotorLocals, rotor_locals, rotor_values};
+#[cfg(feature = "derivatives")]
+pub(crate) use locals::{SumSlopes, sum_slopes};
 pub use pair::CoaxialState;
 pub(crate) use pair::{PairMap, RotorView, Sample};
 pub use paper::{PaperCoupling, UpperPrefactor};

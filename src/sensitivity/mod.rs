@@ -11,9 +11,12 @@
 //!
 //! for every output Y. ∂R/∂x is the Jacobian the Newton solve factors (its
 //! structured factors, formed once for all parameters); ∂R/∂p is the
-//! residual evaluated at x* in dual numbers with p seeded (one evaluation a
-//! parameter); and dY/dp is the dual part of the outputs evaluated in dual
-//! numbers at x* + ε dx*/dp with p seeded (one more). The loss factors
+//! residual evaluated at x* in dual numbers with p seeded (one evaluation,
+//! every parameter in its own lane). Every output is a function of each
+//! rotor's C_T, C_P,i and C_P,0, K_u and the collectives: dY/dp is that
+//! function in dual numbers of the sums, each sum's ∂/∂p from the same
+//! evaluation and its ∂/∂x · dx*/dp from its f64 slopes
+//! (`inflow::sum_slopes`). The loss factors
 //! (eqs. 26-27) need the isolated reference rotors: they are differentiated
 //! the same way on their own bordered system.
 //!
@@ -41,11 +44,12 @@ use crate::formulation::TrimTarget;
 use crate::formulation::isolated::IsolatedSystem;
 use crate::formulation::monolithic::MonolithicResidual;
 use crate::formulation::nested::CouplingReport;
+use crate::inflow::{CoaxialState, RotorInflow, SumSlopes, sum_slopes};
 use crate::solve::{CoaxialSolution, CoaxialTrim, LossFactors, ReferenceRotors};
 use crate::traits::{Real, Residual, ResidualFailure, TrimSolver};
 use crate::trim::Newton;
-use lanes::{D, WIDTH};
-use models::{DualPair, LaneOf, doubled_upper, dual_pair, seed};
+use lanes::{D, Lanes, WIDTH};
+use models::{DualPair, LaneOf, doubled_upper, dual_pair, reference_upper, seed};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -236,13 +240,14 @@ fn dual_vector(x: &[f64], dx: &[Vec<f64>]) -> Vec<D> {
 }
 
 /// ∂R/∂p of `problem` at `x` for each of the first `lanes` lanes.
-fn residual_tangents<R: Residual<D>>(
+fn residual_tangents<const N: usize, R: Residual<Lanes<N>>>(
     problem: &mut R,
     x: &[f64],
     lanes: usize,
 ) -> Result<Vec<Vec<f64>>, SolveError> {
-    let mut f = vec![D::from_re(0.0); x.len()];
-    problem.evaluate(&dual_vector(x, &[]), &mut f).map_err(failure)?;
+    let mut f = vec![Lanes::from_re(0.0); x.len()];
+    let x: Vec<Lanes<N>> = x.iter().map(|v| Lanes::from_re(*v)).collect();
+    problem.evaluate(&x, &mut f).map_err(failure)?;
     Ok((0..lanes).map(|k| f.iter().map(|v| v.eps[k]).collect()).collect())
 }
 
@@ -251,6 +256,60 @@ fn residual_tangents<R: Residual<D>>(
 struct Reference {
     x: Vec<f64>,
     tangents: Vec<Vec<f64>>,
+    /// The slopes of its sums at `x` (f64).
+    slopes: SumSlopes<f64>,
+}
+
+/// A sum `sum` (C_T, C_P,i or C_P,0 of one rotor, in dual numbers at x*
+/// with the parameters seeded: ∂/∂p) carried along the tangents: lane k
+/// gains Σ_i ∂sum/∂λ_i dλ_i/dp_k + ∂sum/∂θ dθ/dp_k, from its slopes
+/// `by_inflow` (λ_i the entries from `first` on) and `by_theta` (θ the
+/// entry `theta` of each tangent).
+fn carried_one(
+    sum: D,
+    by_inflow: &[f64],
+    by_theta: f64,
+    tangents: &[Vec<f64>],
+    first: usize,
+    theta: usize,
+) -> D {
+    let mut out = sum;
+    for (e, t) in out.eps.iter_mut().zip(tangents) {
+        let along = by_inflow
+            .iter()
+            .zip(&t[first..])
+            .fold(0.0, |a, (d, dx)| a + d * dx);
+        *e += along + by_theta * t[theta];
+    }
+    out
+}
+
+/// [`carried_one`] for each of a rotor's three sums (C_T, C_P,i, C_P,0).
+fn carried(
+    sums: [D; 3],
+    slopes: &SumSlopes<f64>,
+    tangents: &[Vec<f64>],
+    first: usize,
+    theta: usize,
+) -> [D; 3] {
+    let by_inflow = [&slopes.ct, &slopes.cp_induced, &slopes.cp_profile];
+    std::array::from_fn(|s| carried_one(sums[s], by_inflow[s], slopes.theta[s], tangents, first, theta))
+}
+
+/// A rotor's stations as the outputs need them: its sums only.
+fn sums_inflow([ct, cp_induced, cp_profile]: [D; 3]) -> RotorInflow<D> {
+    RotorInflow {
+        inflow: Vec::new(),
+        tip_loss: Vec::new(),
+        loading: Vec::new(),
+        alpha: Vec::new(),
+        has_root: Vec::new(),
+        ct,
+        cp_induced,
+        cp_profile,
+        stations_without_root: 0,
+        stations_unconverged: 0,
+    }
 }
 
 /// The operating point in dual numbers, each of C_T,req, Z/d, λ_c seeded
@@ -303,6 +362,11 @@ pub fn of_trim(
     ]);
     let mut problem = MonolithicResidual::trimmed(pair, target, ct, z, climb);
     let x = polished(&mut problem, &x0, newton)?;
+    let (nu, m) = (pair.upper.grid().len(), x.len());
+    let slopes = [
+        sum_slopes(&pair.upper, &x[..nu], x[m - 2]),
+        sum_slopes(&pair.lower, &x[nu..m - 2], x[m - 1]),
+    ];
 
     // The reference rotors (N_b blades at C_T,req/2, 2N_b at C_T,req).
     let doubled = pair.upper.with_blades(2 * pair.upper.geometry().blades())?;
@@ -314,22 +378,31 @@ pub fn of_trim(
     let mut half_system = IsolatedSystem::new(&pair.upper, 0.5 * ct, climb);
     let mut double_system = IsolatedSystem::new(&doubled, ct, climb);
     let r = &trim.reference;
-    let half = Reference {
-        x: polished(
-            &mut half_system,
-            &reference_start(&r.inflow_half_thrust, r.collective_half_thrust_deg),
-            newton,
-        )?,
-        tangents: Vec::new(),
+    let reference = |system: &mut IsolatedSystem<'_, f64, PolarChoice, TipLossChoice>,
+                     rotor,
+                     inflow: &[f64],
+                     collective_deg: f64| {
+        let x = polished(system, &reference_start(inflow, collective_deg), newton)?;
+        let n = x.len() - 1;
+        let slopes = sum_slopes(rotor, &x[..n], x[n]);
+        Ok::<Reference, SolveError>(Reference {
+            x,
+            tangents: Vec::new(),
+            slopes,
+        })
     };
-    let double = Reference {
-        x: polished(
-            &mut double_system,
-            &reference_start(&r.inflow_double_blades, r.collective_double_blades_deg),
-            newton,
-        )?,
-        tangents: Vec::new(),
-    };
+    let half = reference(
+        &mut half_system,
+        &pair.upper,
+        &r.inflow_half_thrust,
+        r.collective_half_thrust_deg,
+    )?;
+    let double = reference(
+        &mut double_system,
+        &doubled,
+        &r.inflow_double_blades,
+        r.collective_double_blades_deg,
+    )?;
 
     // The parameters in passes of at most WIDTH, each parameter one lane.
     let target_d = dual_target(target);
@@ -340,7 +413,7 @@ pub fn of_trim(
         let columns = lanes_pass(
             pair,
             trim,
-            (&mut problem, &x),
+            (&mut problem, &x, &slopes),
             &mut references,
             target_d,
             chunk,
@@ -359,6 +432,16 @@ pub fn of_trim(
     })
 }
 
+/// The case's monolithic system in f64.
+type CaseMonolithic<'a> = MonolithicResidual<'a, f64, PolarChoice, TipLossChoice, WakeChoice, CouplingChoice>;
+
+/// The lanes of the reference rotors' own dual passes: the parameters that
+/// can move them ([`Parameter::moves_reference`]: C_T,req, λ_c, the upper
+/// rotor's four geometry parameters and the four polar coefficients), so
+/// that those passes do not carry the lanes of the others, which are zero
+/// there.
+const REFERENCE_WIDTH: usize = 10;
+
 /// The isolated reference rotors: their roots and f64 systems.
 type References<'a> = (
     Reference,
@@ -369,16 +452,15 @@ type References<'a> = (
 
 /// One pass of at most [`WIDTH`] parameters `chunk`, each in its own lane:
 /// ∂R/∂p by one dual evaluation of the residual at x*, dx*/dp by the
-/// factored Jacobian, and dY/dp by one dual evaluation of the outputs at
-/// x* + Σ ε_k dx*/dp_k. Returns, for each output, the derivative a lane.
+/// factored Jacobian, and dY/dp from the rotors' sums carried along the
+/// tangents (a dual evaluation at x* + Σ ε_k dx*/dp_k only for the kink
+/// check, where a sample lies near a station). Returns, for each output,
+/// the derivative a lane.
 #[allow(clippy::too_many_arguments)]
 fn lanes_pass(
     pair: &CaseCoaxial,
     trim: &CoaxialTrim<f64>,
-    (problem, x): (
-        &mut MonolithicResidual<'_, f64, PolarChoice, TipLossChoice, WakeChoice, CouplingChoice>,
-        &[f64],
-    ),
+    (problem, x, slopes): (&mut CaseMonolithic<'_>, &[f64], &[SumSlopes<f64>; 2]),
     (half, double, half_system, double_system): &mut References<'_>,
     target_d: TrimTarget<D>,
     chunk: &[Parameter],
@@ -395,33 +477,64 @@ fn lanes_pass(
     // ∂R/∂p: one dual residual for every lane.
     let mut r = MonolithicResidual::trimmed(&pd, target_d, ct_d, z_d, climb_d).values_only();
     let mut tangents = residual_tangents(&mut r, x, n)?;
-    // The reference rotors, where a parameter of the pass moves them.
+    // The reference rotors, where a parameter of the pass moves them, in
+    // lanes of their own: one a distinct parameter that moves them.
     let moving: Vec<bool> = chunk.iter().map(|p| p.moves_reference()).collect();
     let any_moving = moving.iter().any(|m| *m);
-    let doubled_d = if any_moving {
-        Some(doubled_upper(pair, lane)?)
-    } else {
-        None
+    let mut movers: Vec<Parameter> = Vec::new();
+    for p in chunk.iter().filter(|p| p.moves_reference()) {
+        if !movers.contains(p) {
+            movers.push(*p);
+        }
+    }
+    if movers.len() > REFERENCE_WIDTH {
+        return Err(InputError::new(
+            "sensitivities",
+            format!(
+                "{} parameters move the reference rotors, more than their {REFERENCE_WIDTH} lanes",
+                movers.len()
+            ),
+        )
+        .into());
+    }
+    let mover_of = |q: Parameter| movers.iter().position(|p| *p == q);
+    let mover: LaneOf = &mover_of;
+    // Lane k of the pass from the reference lanes (zero where p_k does not
+    // move them).
+    let widen_tangents = |narrow: Vec<Vec<f64>>, len: usize| {
+        chunk
+            .iter()
+            .zip(&moving)
+            .map(|(p, m)| match mover_of(*p) {
+                Some(j) if *m => narrow[j].clone(),
+                _ => vec![0.0; len],
+            })
+            .collect::<Vec<Vec<f64>>>()
     };
-    if let Some(doubled_d) = &doubled_d {
-        let keep = |mut t: Vec<Vec<f64>>| {
-            for (v, m) in t.iter_mut().zip(&moving) {
-                if !*m {
-                    v.iter_mut().for_each(|e| *e = 0.0);
-                }
+    let widen = |v: Lanes<REFERENCE_WIDTH>| {
+        let mut d = D::from_re(v.re);
+        for (e, p) in d.eps.iter_mut().zip(chunk) {
+            if let Some(j) = mover_of(*p) {
+                *e = v.eps[j];
             }
-            t
-        };
-        half.tangents = keep(residual_tangents(
-            &mut IsolatedSystem::new(&pd.upper, ct_d * 0.5, climb_d).values_only(),
-            &half.x,
-            n,
-        )?);
-        double.tangents = keep(residual_tangents(
-            &mut IsolatedSystem::new(doubled_d, ct_d, climb_d).values_only(),
-            &double.x,
-            n,
-        )?);
+        }
+        d
+    };
+    let mut reference_sums = None;
+    if any_moving {
+        let upper_r = reference_upper::<REFERENCE_WIDTH>(pair, mover)?;
+        let doubled_r = doubled_upper(&upper_r)?;
+        let (ct_r, climb_r) = (
+            seed::<REFERENCE_WIDTH>(ct, mover(Parameter::CtRequired)),
+            seed::<REFERENCE_WIDTH>(climb, mover(Parameter::ClimbRatio)),
+        );
+        let mut half_d = IsolatedSystem::new(&upper_r, ct_r * 0.5, climb_r).values_only();
+        let narrow = residual_tangents(&mut half_d, &half.x, movers.len())?;
+        half.tangents = widen_tangents(narrow, half.x.len());
+        let mut double_d = IsolatedSystem::new(&doubled_r, ct_r, climb_r).values_only();
+        let narrow = residual_tangents(&mut double_d, &double.x, movers.len())?;
+        double.tangents = widen_tangents(narrow, double.x.len());
+        reference_sums = Some((half_d.sums().map(widen), double_d.sums().map(widen)));
     }
     // dx/dp = −J⁻¹ ∂R/∂p, with J factored once.
     problem.tangent_solves(x, &mut tangents).map_err(failure)?;
@@ -447,22 +560,49 @@ fn lanes_pass(
         solve(double_system, double)?;
     }
 
-    // dY/dp: the outputs in dual numbers at x + Σ ε_k dx/dp_k.
-    let xk = dual_vector(x, &tangents);
-    // Evaluated here: `state` alone would skip the evaluation, the real
-    // parts being those of the last one (the ∂R/∂p one, at x, no lanes).
-    let mut f = vec![D::from_re(0.0); x.len()];
-    r.evaluate(&xk, &mut f).map_err(failure)?;
-    let state = r.state(&xk).map_err(failure)?;
-    let collectives = r.collectives(&xk);
-    let near = r.samples_near_stations(D::from_re(KINK_TOLERANCE));
-    for (k, p) in chunk.iter().enumerate() {
-        for (what, t) in &near {
-            if t.eps[k] != 0.0 {
-                non_differentiable.push(format!("along {}: {what} (the interpolation's kink)", p.name()));
+    // dY/dp = ∂Y/∂p + ∂Y/∂x dx/dp: the rotors' sums (dual at x*: ∂/∂p)
+    // carried along the tangents by their f64 slopes, then the outputs in
+    // dual numbers from the sums, K_u and the collectives. No second pass
+    // over the stations.
+    let m = x.len();
+    let nu = m - 2 - pair.lower.grid().len();
+    let [sums_u, sums_l] = r.rotor_sums();
+    let upper = carried(sums_u, &slopes[0], &tangents, 0, m - 2);
+    let lower = carried(sums_l, &slopes[1], &tangents, nu, m - 1);
+    let moved_entry = |i: usize| {
+        let mut d = D::from_re(x[i]);
+        for (e, t) in d.eps.iter_mut().zip(&tangents) {
+            *e = t[i];
+        }
+        d
+    };
+    let collectives = [moved_entry(m - 2), moved_entry(m - 1)];
+    let contraction = pd
+        .contraction(z_d, upper[0], collectives[0])
+        .map_err(|reason| failure(ResidualFailure { reason }))?;
+    // The kinks of the pair map's interpolation: the samples' weights at
+    // x* are those of the ∂R/∂p pass; only where one lies near a station
+    // are the outputs' lanes needed there, from a dual evaluation at
+    // x* + Σ ε_k dx/dp_k.
+    let tolerance = D::from_re(KINK_TOLERANCE);
+    if !r.samples_near_stations(tolerance).is_empty() {
+        let xk = dual_vector(x, &tangents);
+        let mut f = vec![D::from_re(0.0); x.len()];
+        r.evaluate(&xk, &mut f).map_err(failure)?;
+        let near = r.samples_near_stations(tolerance);
+        for (k, p) in chunk.iter().enumerate() {
+            for (what, t) in &near {
+                if t.eps[k] != 0.0 {
+                    non_differentiable.push(format!("along {}: {what} (the interpolation's kink)", p.name()));
+                }
             }
         }
     }
+    let state = CoaxialState {
+        upper: sums_inflow(upper),
+        lower: sums_inflow(lower),
+        contraction,
+    };
     let report = CouplingReport {
         sweeps: 0,
         delta_ct: D::from_re(0.0),
@@ -472,19 +612,19 @@ fn lanes_pass(
     // The loss factors with the reference rotors held (the parameters that
     // do not move them) and moved with the parameters (those that do).
     let held = DualPair::loss_factors(ct_d, &solution, &dual_reference(trim, None)?);
-    let moved = if let Some(doubled_d) = &doubled_d {
-        let xh = dual_vector(&half.x, &half.tangents);
-        let cp_half = IsolatedSystem::new(&pd.upper, ct_d * 0.5, climb_d)
-            .values_only()
-            .state(&xh)
-            .map_err(failure)?
-            .cp_induced;
-        let xd = dual_vector(&double.x, &double.tangents);
-        let cp_double = IsolatedSystem::new(doubled_d, ct_d, climb_d)
-            .values_only()
-            .state(&xd)
-            .map_err(failure)?
-            .cp_induced;
+    let moved = if let Some((half_sums, double_sums)) = reference_sums {
+        let induced = |sums: [D; 3], r: &Reference| {
+            let n = r.x.len() - 1;
+            carried_one(
+                sums[1],
+                &r.slopes.cp_induced,
+                r.slopes.theta[1],
+                &r.tangents,
+                0,
+                n,
+            )
+        };
+        let (cp_half, cp_double) = (induced(half_sums, half), induced(double_sums, double));
         Some(DualPair::loss_factors(
             ct_d,
             &solution,

@@ -230,8 +230,10 @@ impl<T: Real> StructuredJacobian<T> {
         }));
         self.solve_blocks_in(&mut sc);
         let shared = sc.y.clone();
+        // Each lane's sums are its own (`lane_sums`): the shared columns'
+        // (lanes 1-3) once, and each group's right-hand sides' four at once.
+        let shared_sums = self.lane_sums(&shared);
         let mut ok = vec![false; rhs.len()];
-        let mut lanes = Vec::with_capacity(m);
         for (group, (fs, outs)) in rhs.chunks(4).zip(out.chunks_mut(4)).enumerate() {
             sc.y.clear();
             sc.y.extend((0..m).map(|i| {
@@ -242,16 +244,18 @@ impl<T: Real> StructuredJacobian<T> {
                 row
             }));
             self.solve_blocks_in(&mut sc);
+            let group_sums = self.lane_sums(&sc.y);
             for (k, (f, o)) in fs.iter().zip(outs.iter_mut()).enumerate() {
-                lanes.clear();
-                lanes.extend(shared.iter().zip(&sc.y).map(|(c, y)| [y[k], c[1], c[2], c[3]]));
-                let sums = self.lane_sums(&lanes);
+                let mut sums = shared_sums;
+                for (row, group_row) in sums.iter_mut().zip(&group_sums) {
+                    row[0] = group_row[k];
+                }
                 let (order, mut sys) = self.small_system(&sums, f);
-                let Some(small) = solve_small(order, &mut sys) else {
+                let Some(small) = solve_small(order, &mut sys[..order * (order + 1)]) else {
                     self.scratch = sc;
                     return vec![false; rhs.len()];
                 };
-                self.assemble_step(&lanes, &small, o);
+                self.assemble_lane_step(&sc.y, k, &shared, &small, o);
                 ok[4 * group + k] = o.iter().all(|v| v.is_finite());
             }
         }
@@ -344,7 +348,7 @@ impl<T: Real> StructuredJacobian<T> {
         self.solve_blocks_in(sc);
         let sums = self.lane_sums(&sc.y);
         let (order, mut sys) = self.small_system(&sums, f);
-        let small = solve_small(order, &mut sys)?;
+        let small = solve_small(order, &mut sys[..order * (order + 1)])?;
         self.assemble_step(&sc.y, &small, out);
         out.iter().all(|v| v.is_finite()).then_some(())
     }
@@ -412,7 +416,8 @@ impl<T: Real> StructuredJacobian<T> {
     }
 
     /// The small system of [`StructuredJacobian::step`], as its order (3
-    /// with the border, else 1) and its augmented matrix, row-major. Its
+    /// with the border, else 1) and its augmented matrix, row-major, in
+    /// the first order × (order + 1) entries (no allocation). Its
     /// unknowns are s = v·Δx + v_b Δx_b0 (the rank-one term's scale), then
     /// the bordering unknowns Δx_b0, Δx_b1. With a = S⁻¹f (lane 0), b =
     /// S⁻¹u (lane 1) and S⁻¹C_t (lanes 2, 3), the block unknowns are Δx =
@@ -420,11 +425,11 @@ impl<T: Real> StructuredJacobian<T> {
     ///   (1 + v·b) s + Σ_t (v·S⁻¹C_t − v_bt) Δx_bt = −v·a
     ///   (B_r·b) s + Σ_t (B_r·S⁻¹C_t − Z_rt) Δx_bt = f_r − B_r·a
     /// for the bordering rows r (f_r their entries of f, v_b1 = 0).
-    fn small_system(&self, sums: &[[T; 4]; 3], f: &[T]) -> (usize, Vec<T>) {
+    fn small_system(&self, sums: &[[T; 4]; 3], f: &[T]) -> (usize, [T; 12]) {
         let m = self.block_dim();
         let dot = |row: usize, lane: usize| sums[row][lane];
         let order = if self.bordered { 3 } else { 1 };
-        let mut sys = vec![T::zero(); order * (order + 1)];
+        let mut sys = [T::zero(); 12];
         sys[0] = T::one() + dot(0, 1);
         sys[order] = -dot(0, 0);
         if self.bordered {
@@ -453,6 +458,23 @@ impl<T: Real> StructuredJacobian<T> {
             *dx = -yi[0] - yi[1] * small[0];
             if self.bordered {
                 *dx -= yi[2] * small[1] + yi[3] * small[2];
+            }
+        }
+        if self.bordered {
+            out[m] = small[1];
+            out[m + 1] = small[2];
+        }
+    }
+
+    /// [`Self::assemble_step`] with lane 0 (S⁻¹f) from lane `lane` of `y`
+    /// and the other lanes from `shared` (the same numbers as the lanes
+    /// [y_i[lane], shared_i[1], shared_i[2], shared_i[3]]).
+    fn assemble_lane_step(&self, y: &[[T; 4]], lane: usize, shared: &[[T; 4]], small: &[T], out: &mut [T]) {
+        let m = self.block_dim();
+        for ((dx, yi), ci) in out.iter_mut().zip(y.iter()).zip(shared) {
+            *dx = -yi[lane] - ci[1] * small[0];
+            if self.bordered {
+                *dx -= ci[2] * small[1] + ci[3] * small[2];
             }
         }
         if self.bordered {
@@ -491,9 +513,10 @@ fn scale_row<T: Real>(row: &mut [T; 4], factor: T) {
     }
 }
 
-/// Gaussian elimination with partial pivoting on an `order` × (`order` +
-/// 1) augmented system (`order` ≤ 3), row-major; `None` when singular.
-fn solve_small<T: Real>(order: usize, aug: &mut [T]) -> Option<Vec<T>> {
+/// Gaussian elimination with partial pivoting on an augmented system of
+/// `order` ≤ 3 rows and `order` + 1 columns, row-major: the solution in
+/// the first `order` entries; `None` when singular.
+fn solve_small<T: Real>(order: usize, aug: &mut [T]) -> Option<[T; 3]> {
     let width = order + 1;
     for p in 0..order {
         let best = (p..order).max_by(|&i, &j| {
@@ -516,7 +539,7 @@ fn solve_small<T: Real>(order: usize, aug: &mut [T]) -> Option<Vec<T>> {
             }
         }
     }
-    let mut solution = vec![T::zero(); order];
+    let mut solution = [T::zero(); 3];
     for i in (0..order).rev() {
         let mut v = aug[i * width + order];
         for c in i + 1..order {
