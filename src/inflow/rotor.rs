@@ -3,9 +3,9 @@
 
 use super::element::{BladeSums, element_scales};
 use super::station::{StationIteration, StationTolerance, angle_of_attack};
-use crate::models::{SectionPolars, StationGrid, StationSetup};
+use crate::models::{SectionPolars, StationGrid};
 use crate::traits::kernels::LANES;
-use crate::traits::{Polar, Real, StationCoefficients, TipLoss, TipLossInput};
+use crate::traits::{Polar, Real, StationCoefficients, TipLoss};
 
 /// A rotor's integrated thrust and power coefficients, as the trim
 /// equations see them.
@@ -109,157 +109,84 @@ pub fn solve_rotor_stations<T, P, L, C>(
     L: TipLoss<T>,
     C: FnMut(usize, T) -> StationCoefficients<T>,
 {
+    let mut sums = BladeSums::zero();
+    let (mut no_root, mut unconverged) = (0, 0);
+    // Stations in groups of LANES, their fixed-point iterations in
+    // lockstep: each station's iteration is one long dependent chain (tip
+    // loss, root, secant), so interleaving independent stations lets the
+    // processor overlap them. Every station takes exactly the steps it
+    // would alone.
     let n = grid.len();
-    let mut unconverged = 0;
-    if n > 0 {
-        // The stations' fixed-point iterations in lockstep, LANES at a
-        // time: each station's iteration is one long dependent chain (tip
-        // loss, root, secant), so interleaving independent stations lets
-        // the processor overlap them. A lane whose station finishes takes
-        // the next station at once (stations start in station order), so
-        // that the rounds stay full until the last stations. Every station
-        // takes exactly the steps it would alone.
-        let mut pool = LanePool::new(grid, polars, collective);
-        let mut next = 0;
-        for lane in 0..LANES {
-            pool.fill(lane, &mut next, tip, tol, state, &mut coefficients, &mut unconverged);
+    for first in (0..n).step_by(LANES) {
+        let lanes = LANES.min(n - first);
+        // Each lane's station data, polar and iteration, started in
+        // station order; a group's lanes beyond `lanes` hold copies of
+        // lane 0 and are never visited.
+        let start = |i: usize, coefficients: &mut C| {
+            let s = grid.station_setup(i, collective);
+            let coeffs = coefficients(i, state.inflow[i]);
+            let it = StationIteration::start(polars.at(i), tip, &s, &coeffs, state.inflow[i], tol);
+            (s, coeffs, it)
+        };
+        let (s0, c0, it0) = start(first, &mut coefficients);
+        let (mut setups, mut coeffs, mut its) = ([s0; LANES], [c0; LANES], [it0; LANES]);
+        let mut lane_polars = [polars.at(first); LANES];
+        for lane in 1..lanes {
+            (setups[lane], coeffs[lane], its[lane]) = start(first + lane, &mut coefficients);
+            lane_polars[lane] = polars.at(first + lane);
         }
-        // Each round evaluates the tip loss of every occupied lane first,
+        // Each round evaluates the tip loss of every unfinished lane first,
         // then their roots: the evaluations are independent of one another.
         // The round's tip losses go to the model as one batch
-        // (`TipLoss::factor_lanes`), empty lanes inactive (their inputs
-        // are a station's; the model ignores them).
+        // (`TipLoss::factor_lanes`), lanes without a pending step inactive.
+        // A lane's input is its station's, only the inflow changing from
+        // round to round (an inactive lane keeps its last; the model
+        // ignores it).
+        let mut inputs = setups.map(|s| s.tip_loss_input(T::zero()));
         let mut factors = [T::zero(); LANES];
-        while pool.occupied.contains(&true) {
-            for lane in 0..LANES {
-                if pool.occupied[lane] {
-                    pool.inputs[lane].inflow = pool.its[lane].pending(tol).unwrap_or(pool.inputs[lane].inflow);
+        loop {
+            let mut active = [false; LANES];
+            for lane in 0..lanes {
+                if let Some(x) = its[lane].pending(tol) {
+                    inputs[lane].inflow = x;
+                    active[lane] = true;
                 }
             }
-            tip.factor_lanes(&pool.inputs, &pool.occupied, &mut factors);
-            for lane in 0..LANES {
-                if pool.occupied[lane] {
-                    let it = &mut pool.its[lane];
-                    it.advance(pool.polars[lane], &pool.setups[lane], &pool.coeffs[lane], tol, factors[lane]);
-                    if it.is_done() {
-                        pool.finish(lane, state, &mut unconverged);
-                        pool.fill(lane, &mut next, tip, tol, state, &mut coefficients, &mut unconverged);
-                    }
-                }
+            if !active.contains(&true) {
+                break;
+            }
+            tip.factor_lanes(&inputs, &active, &mut factors);
+            for lane in 0..lanes {
+                its[lane].advance(
+                    lane_polars[lane],
+                    &setups[lane],
+                    &coeffs[lane],
+                    tol,
+                    factors[lane],
+                );
             }
         }
-    }
-    // The blade-element sums in station order, at the stations' solutions.
-    let mut sums = BladeSums::zero();
-    let mut no_root = 0;
-    let (r, solidity) = (&grid.r[..n], &grid.solidity[..n]);
-    let (inflow, roots) = (&state.inflow[..n], &state.has_root[..n]);
-    let (loading, alphas) = (&mut state.loading[..n], &mut state.alpha[..n]);
-    for i in 0..n {
-        let polar = polars.at(i);
-        let alpha = angle_of_attack(grid.pitch(i, collective), inflow[i], r[i]);
-        let scales = element_scales(solidity[i], r[i], grid.dr);
-        let q = scales.loading * polar.cl(alpha);
-        sums.add(inflow[i], q, scales.profile * polar.cd(alpha), grid.dr);
-        loading[i] = q;
-        alphas[i] = alpha;
-        no_root += usize::from(!roots[i]);
+        for lane in 0..lanes {
+            let (i, s) = (first + lane, &setups[lane]);
+            let (polar, sol) = (lane_polars[lane], its[lane].solution());
+            let alpha = angle_of_attack(s.pitch, sol.inflow, s.r);
+            let scales = element_scales(s.solidity, s.r, grid.dr);
+            let q = scales.loading * polar.cl(alpha);
+            sums.add(sol.inflow, q, scales.profile * polar.cd(alpha), grid.dr);
+            state.inflow[i] = sol.inflow;
+            state.tip_loss[i] = sol.tip_loss;
+            state.loading[i] = q;
+            state.alpha[i] = alpha;
+            state.has_root[i] = sol.has_root;
+            no_root += usize::from(!sol.has_root);
+            unconverged += usize::from(!sol.converged);
+        }
     }
     state.ct = sums.ct;
     state.cp_induced = sums.cp_induced;
     state.cp_profile = sums.cp_profile;
     state.stations_without_root = no_root;
     state.stations_unconverged = unconverged;
-}
-
-/// Station `i`'s polar, borrowed for as long as the polars.
-fn polar_of<P>(polars: SectionPolars<'_, P>, i: usize) -> &P {
-    &polars.polars[polars.by_station[i]]
-}
-
-/// The lanes of [`solve_rotor_stations`]: each occupied lane's station,
-/// its fixed data, coefficients, polar, iteration and tip-loss input.
-struct LanePool<'a, T, P> {
-    grid: &'a StationGrid<T>,
-    section_polars: SectionPolars<'a, P>,
-    collective: T,
-    station: [usize; LANES],
-    occupied: [bool; LANES],
-    setups: [StationSetup<T>; LANES],
-    coeffs: [StationCoefficients<T>; LANES],
-    polars: [&'a P; LANES],
-    its: [StationIteration<T>; LANES],
-    inputs: [TipLossInput<T>; LANES],
-}
-
-impl<'a, T: Real, P: Polar<T>> LanePool<'a, T, P> {
-    /// Every lane empty (holding station 0's data, never visited).
-    fn new(grid: &'a StationGrid<T>, section_polars: SectionPolars<'a, P>, collective: T) -> Self {
-        let s = grid.station_setup(0, collective);
-        let zero = T::zero();
-        Self {
-            grid,
-            section_polars,
-            collective,
-            station: [0; LANES],
-            occupied: [false; LANES],
-            setups: [s; LANES],
-            coeffs: [StationCoefficients {
-                prefactor: zero,
-                offset: zero,
-                radicand: zero,
-            }; LANES],
-            polars: [polar_of(section_polars, 0); LANES],
-            its: [StationIteration::finished(zero); LANES],
-            inputs: [s.tip_loss_input(zero); LANES],
-        }
-    }
-
-    /// Starts the next stations in `lane` until one needs steps (a
-    /// station finished at its start is recorded at once) or none is left
-    /// (the lane is then empty).
-    #[allow(clippy::too_many_arguments)]
-    fn fill<L: TipLoss<T>, C: FnMut(usize, T) -> StationCoefficients<T>>(
-        &mut self,
-        lane: usize,
-        next: &mut usize,
-        tip: &L,
-        tol: &StationTolerance<T>,
-        state: &mut RotorInflow<T>,
-        coefficients: &mut C,
-        unconverged: &mut usize,
-    ) {
-        while *next < self.grid.len() {
-            let i = *next;
-            *next += 1;
-            let s = self.grid.station_setup(i, self.collective);
-            let c = coefficients(i, state.inflow[i]);
-            let polar = polar_of(self.section_polars, i);
-            let it = StationIteration::start(polar, tip, &s, &c, state.inflow[i], tol);
-            self.station[lane] = i;
-            self.setups[lane] = s;
-            self.coeffs[lane] = c;
-            self.polars[lane] = polar;
-            self.its[lane] = it;
-            self.inputs[lane] = s.tip_loss_input(state.inflow[i]);
-            if !it.is_done() {
-                self.occupied[lane] = true;
-                return;
-            }
-            self.finish(lane, state, unconverged);
-        }
-        self.occupied[lane] = false;
-    }
-
-    /// Records `lane`'s finished station in `state`.
-    fn finish(&mut self, lane: usize, state: &mut RotorInflow<T>, unconverged: &mut usize) {
-        let (i, sol) = (self.station[lane], self.its[lane].solution());
-        state.inflow[i] = sol.inflow;
-        state.tip_loss[i] = sol.tip_loss;
-        state.has_root[i] = sol.has_root;
-        *unconverged += usize::from(!sol.converged);
-        self.occupied[lane] = false;
-    }
 }
 
 #[cfg(test)]

@@ -252,21 +252,6 @@ impl<T: Real> StationIteration<T> {
         }
     }
 
-    /// A finished iteration at `inflow` (F = 1, converged): a placeholder
-    /// for a lane without a station.
-    pub(crate) fn finished(inflow: T) -> Self {
-        Self {
-            x_prev: inflow,
-            g_prev: T::zero(),
-            x: inflow,
-            inflow,
-            tip_loss: T::one(),
-            has_root: true,
-            steps: 0,
-            done: Some(true),
-        }
-    }
-
     /// True once converged or capped.
     pub fn is_done(&self) -> bool {
         self.done.is_some()
