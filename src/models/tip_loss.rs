@@ -73,7 +73,7 @@ impl<T: Real> TipLoss<T> for PrandtlTipLoss {
         self.factor_and_slope(input).1
     }
     /// The lanes' exponents first, then their decays and arc cosines as one
-    /// batch ([`Real::decay_arccos_lanes`]; a lane whose factor the limits
+    /// batch ([`Real::arccos_of_decay_lanes`]; a lane whose factor the limits
     /// fix takes its fixed value and no exponential), so that each lane's
     /// factor is bit for bit [`TipLoss::factor`]'s.
     fn factor_lanes(&self, inputs: &[TipLossInput<T>; LANES], active: &[bool; LANES], out: &mut [T; LANES]) {
@@ -89,7 +89,8 @@ impl<T: Real> TipLoss<T> for PrandtlTipLoss {
                 }
             }
         }
-        let (_, arccos) = T::decay_arccos_lanes(&exponents, &needed);
+        let mut arccos = [T::zero(); LANES];
+        T::arccos_of_decay_lanes(&exponents, &needed, &mut arccos);
         for k in 0..LANES {
             if needed[k] {
                 out[k] = prandtl_factor_from_arccos(arccos[k]).max(T::constant(PRANDTL_FLOOR));

@@ -112,6 +112,32 @@ pub fn decay_and_arccos_lanes(f: &[f64; LANES], needed: &[bool; LANES]) -> ([f64
     (u, a)
 }
 
+/// The arc cosines of [`decay_and_arccos_lanes`] alone, written into the
+/// needed lanes of `out` (the others are left as they are): the same
+/// vector decays and libm arc cosines, bit for bit, without forming or
+/// returning the decays.
+#[inline]
+pub fn arccos_of_decay_lanes(f: &[f64; LANES], needed: &[bool; LANES], out: &mut [f64; LANES]) {
+    for h in 0..LANES / 4 {
+        let group = 4 * h..4 * h + 4;
+        if !needed[group.clone()].contains(&true) {
+            continue;
+        }
+        let u = decay4(f64x4::from_array([
+            f[4 * h],
+            f[4 * h + 1],
+            f[4 * h + 2],
+            f[4 * h + 3],
+        ]))
+        .to_array();
+        for (k, u) in group.zip(u) {
+            if needed[k] {
+                out[k] = u.acos();
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -191,6 +217,14 @@ mod tests {
         for k in 0..LANES {
             assert_eq!(u[k].to_bits(), decay(f[k]).to_bits());
             assert_eq!(a[k].to_bits(), decay(f[k]).acos().to_bits());
+        }
+        // The arc cosines alone, some lanes not needed (left as they were).
+        let needed: [bool; LANES] = std::array::from_fn(|k| k % 3 != 1 && k / 4 != 2);
+        let mut out = [-1.0; LANES];
+        arccos_of_decay_lanes(&f, &needed, &mut out);
+        for k in 0..LANES {
+            let expect = if needed[k] { a[k] } else { -1.0 };
+            assert_eq!(out[k].to_bits(), expect.to_bits(), "lane {k}");
         }
     }
 }

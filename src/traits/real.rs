@@ -106,6 +106,16 @@ pub trait Real:
         }
         (u, a)
     }
+    /// The arc cosines of [`Real::decay_arccos_lanes`] alone, written into
+    /// the `needed` lanes of `out` (the others are left as they are), each
+    /// equal to that function's: for a caller that does not use the decays.
+    fn arccos_of_decay_lanes(f: &[Self; LANES], needed: &[bool; LANES], out: &mut [Self; LANES]) {
+        for k in 0..LANES {
+            if needed[k] {
+                out[k] = f[k].decay_arccos().1;
+            }
+        }
+    }
 }
 
 macro_rules! impl_real_for_float {
@@ -163,6 +173,10 @@ impl_real_for_float!(
     #[inline]
     fn decay_arccos_lanes(f: &[Self; LANES], needed: &[bool; LANES]) -> ([Self; LANES], [Self; LANES]) {
         kernels::decay_and_arccos_lanes(f, needed)
+    },
+    #[inline]
+    fn arccos_of_decay_lanes(f: &[Self; LANES], needed: &[bool; LANES], out: &mut [Self; LANES]) {
+        kernels::arccos_of_decay_lanes(f, needed, out)
     }
 );
 
