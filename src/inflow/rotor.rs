@@ -157,27 +157,37 @@ pub fn solve_rotor_stations<T, P, L, C>(
             }
             tip.factor_lanes(&inputs, &active, &mut factors);
             for lane in 0..lanes {
-                its[lane].advance(
-                    lane_polars[lane],
-                    &setups[lane],
-                    &coeffs[lane],
-                    tol,
-                    factors[lane],
-                );
+                if active[lane] {
+                    its[lane].advance(
+                        lane_polars[lane],
+                        &setups[lane],
+                        &coeffs[lane],
+                        tol,
+                        factors[lane],
+                    );
+                }
             }
         }
+        // The group's outputs, each state slice cut to the group once.
+        let group = first..first + lanes;
+        let (inflow, tip_loss) = (
+            &mut state.inflow[group.clone()],
+            &mut state.tip_loss[group.clone()],
+        );
+        let (loading, alphas) = (&mut state.loading[group.clone()], &mut state.alpha[group.clone()]);
+        let roots = &mut state.has_root[group];
         for lane in 0..lanes {
-            let (i, s) = (first + lane, &setups[lane]);
+            let s = &setups[lane];
             let (polar, sol) = (lane_polars[lane], its[lane].solution());
             let alpha = angle_of_attack(s.pitch, sol.inflow, s.r);
             let scales = element_scales(s.solidity, s.r, grid.dr);
             let q = scales.loading * polar.cl(alpha);
             sums.add(sol.inflow, q, scales.profile * polar.cd(alpha), grid.dr);
-            state.inflow[i] = sol.inflow;
-            state.tip_loss[i] = sol.tip_loss;
-            state.loading[i] = q;
-            state.alpha[i] = alpha;
-            state.has_root[i] = sol.has_root;
+            inflow[lane] = sol.inflow;
+            tip_loss[lane] = sol.tip_loss;
+            loading[lane] = q;
+            alphas[lane] = alpha;
+            roots[lane] = sol.has_root;
             no_root += usize::from(!sol.has_root);
             unconverged += usize::from(!sol.converged);
         }
