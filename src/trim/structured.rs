@@ -255,7 +255,7 @@ impl<T: Real> StructuredJacobian<T> {
                     self.scratch = sc;
                     return vec![false; rhs.len()];
                 };
-                self.assemble_lane_step(&sc.y, k, &shared, &small, o);
+                self.assemble_step(&sc.y, k, &shared, &small, o);
                 ok[4 * group + k] = o.iter().all(|v| v.is_finite());
             }
         }
@@ -349,7 +349,7 @@ impl<T: Real> StructuredJacobian<T> {
         let sums = self.lane_sums(&sc.y);
         let (order, mut sys) = self.small_system(&sums, f);
         let small = solve_small(order, &mut sys[..order * (order + 1)])?;
-        self.assemble_step(&sc.y, &small, out);
+        self.assemble_step(&sc.y, 0, &sc.y, &small, out);
         out.iter().all(|v| v.is_finite()).then_some(())
     }
 
@@ -449,27 +449,12 @@ impl<T: Real> StructuredJacobian<T> {
         (order, sys)
     }
 
-    /// The step from the lanes y and the small system's solution: Δx =
+    /// The step from the lanes and the small system's solution: Δx =
     /// −a − b s − Σ_t S⁻¹C_t Δx_bt over the blocks, then (bordered) the
-    /// bordering unknowns.
-    fn assemble_step(&self, y: &[[T; 4]], small: &[T], out: &mut [T]) {
-        let m = self.block_dim();
-        for (dx, yi) in out.iter_mut().zip(y.iter()) {
-            *dx = -yi[0] - yi[1] * small[0];
-            if self.bordered {
-                *dx -= yi[2] * small[1] + yi[3] * small[2];
-            }
-        }
-        if self.bordered {
-            out[m] = small[1];
-            out[m + 1] = small[2];
-        }
-    }
-
-    /// [`Self::assemble_step`] with lane 0 (S⁻¹f) from lane `lane` of `y`
-    /// and the other lanes from `shared` (the same numbers as the lanes
-    /// [y_i[lane], shared_i[1], shared_i[2], shared_i[3]]).
-    fn assemble_lane_step(&self, y: &[[T; 4]], lane: usize, shared: &[[T; 4]], small: &[T], out: &mut [T]) {
+    /// bordering unknowns; a = S⁻¹f is lane `lane` of `y`, b and S⁻¹C_t
+    /// are lanes 1-3 of `shared` (for one right-hand side, `y` itself with
+    /// lane 0).
+    fn assemble_step(&self, y: &[[T; 4]], lane: usize, shared: &[[T; 4]], small: &[T], out: &mut [T]) {
         let m = self.block_dim();
         for ((dx, yi), ci) in out.iter_mut().zip(y.iter()).zip(shared) {
             *dx = -yi[lane] - ci[1] * small[0];
