@@ -2,10 +2,11 @@
 //! thrust and power (contract §3).
 
 use super::element::{BladeSums, element_scales};
-use super::station::{StationIteration, StationTolerance, angle_of_attack};
+use super::station::{StationRoot, StationTolerance, angle_of_attack, secant_step};
 use crate::models::{SectionPolars, StationGrid};
 use crate::traits::kernels::LANES;
-use crate::traits::{Polar, Real, StationCoefficients, TipLoss};
+use crate::traits::{Polar, Real, StationCoefficients, TipLoss, TipLossInput};
+use std::ops::Range;
 
 /// A rotor's integrated thrust and power coefficients, as the trim
 /// equations see them.
@@ -118,78 +119,38 @@ pub fn solve_rotor_stations<T, P, L, C>(
     // would alone.
     let n = grid.len();
     for first in (0..n).step_by(LANES) {
-        let lanes = LANES.min(n - first);
-        // Each lane's station data, polar and iteration, started in
-        // station order; a group's lanes beyond `lanes` hold copies of
-        // lane 0 and are never visited.
-        let start = |i: usize, coefficients: &mut C| {
-            let s = grid.station_setup(i, collective);
-            let coeffs = coefficients(i, state.inflow[i]);
-            let it = StationIteration::start(polars.at(i), tip, &s, &coeffs, state.inflow[i], tol);
-            (s, coeffs, it)
-        };
-        let (s0, c0, it0) = start(first, &mut coefficients);
-        let (mut setups, mut coeffs, mut its) = ([s0; LANES], [c0; LANES], [it0; LANES]);
-        let mut lane_polars = [polars.at(first); LANES];
-        for lane in 1..lanes {
-            (setups[lane], coeffs[lane], its[lane]) = start(first + lane, &mut coefficients);
-            lane_polars[lane] = polars.at(first + lane);
-        }
-        // Each round evaluates the tip loss of every unfinished lane first,
-        // then their roots: the evaluations are independent of one another.
-        // The round's tip losses go to the model as one batch
-        // (`TipLoss::factor_lanes`), lanes without a pending step inactive.
-        // A lane's input is its station's, only the inflow changing from
-        // round to round (an inactive lane keeps its last; the model
-        // ignores it).
-        let mut inputs = setups.map(|s| s.tip_loss_input(T::zero()));
-        let mut factors = [T::zero(); LANES];
-        loop {
-            let mut active = [false; LANES];
-            for lane in 0..lanes {
-                if let Some(x) = its[lane].pending(tol) {
-                    inputs[lane].inflow = x;
-                    active[lane] = true;
-                }
-            }
-            if !active.contains(&true) {
-                break;
-            }
-            tip.factor_lanes(&inputs, &active, &mut factors);
-            for lane in 0..lanes {
-                if active[lane] {
-                    its[lane].advance(
-                        lane_polars[lane],
-                        &setups[lane],
-                        &coeffs[lane],
-                        tol,
-                        factors[lane],
-                    );
-                }
-            }
-        }
+        let group = first..first + LANES.min(n - first);
+        let mut lanes = LockstepGroup::start(
+            grid,
+            polars,
+            tip,
+            collective,
+            tol,
+            state,
+            group.clone(),
+            &mut coefficients,
+        );
+        lanes.iterate(tip, tol);
         // The group's outputs, each state slice cut to the group once.
-        let group = first..first + lanes;
         let (inflow, tip_loss) = (
             &mut state.inflow[group.clone()],
             &mut state.tip_loss[group.clone()],
         );
         let (loading, alphas) = (&mut state.loading[group.clone()], &mut state.alpha[group.clone()]);
-        let roots = &mut state.has_root[group];
-        for lane in 0..lanes {
-            let s = &setups[lane];
-            let (polar, sol) = (lane_polars[lane], its[lane].solution());
-            let alpha = angle_of_attack(s.pitch, sol.inflow, s.r);
-            let scales = element_scales(s.solidity, s.r, grid.dr);
+        let roots = &mut state.has_root[group.clone()];
+        for (lane, i) in group.enumerate() {
+            let (r, polar) = (grid.r[i], polars.at(i));
+            let alpha = angle_of_attack(grid.pitch(i, collective), lanes.inflow[lane], r);
+            let scales = element_scales(grid.solidity[i], r, grid.dr);
             let q = scales.loading * polar.cl(alpha);
-            sums.add(sol.inflow, q, scales.profile * polar.cd(alpha), grid.dr);
-            inflow[lane] = sol.inflow;
-            tip_loss[lane] = sol.tip_loss;
+            sums.add(lanes.inflow[lane], q, scales.profile * polar.cd(alpha), grid.dr);
+            inflow[lane] = lanes.inflow[lane];
+            tip_loss[lane] = lanes.tip_loss[lane];
             loading[lane] = q;
             alphas[lane] = alpha;
-            roots[lane] = sol.has_root;
-            no_root += usize::from(!sol.has_root);
-            unconverged += usize::from(!sol.converged);
+            roots[lane] = lanes.has_root[lane];
+            no_root += usize::from(!lanes.has_root[lane]);
+            unconverged += usize::from(!lanes.converged[lane]);
         }
     }
     state.ct = sums.ct;
@@ -197,6 +158,130 @@ pub fn solve_rotor_stations<T, P, L, C>(
     state.cp_profile = sums.cp_profile;
     state.stations_without_root = no_root;
     state.stations_unconverged = unconverged;
+}
+
+/// Up to [`LANES`] stations' λ-F fixed-point iterations (contract §4) in
+/// lockstep, as arrays over the lanes: the secant iteration on
+/// g(λ) = G(λ) − λ, G(λ) the momentum root at F(λ) ([`secant_step`]), one
+/// round evaluating the tip loss of every running lane as one batch
+/// ([`TipLoss::factor_lanes`]) and then their roots. Each lane takes the
+/// steps its station would take alone ([`super::solve_station`]), with the
+/// same arithmetic.
+struct LockstepGroup<'a, T, P> {
+    /// Each lane's momentum root as a function of F.
+    roots: [StationRoot<'a, T, P>; LANES],
+    /// Each lane's tip-loss input (its inflow the pending one).
+    inputs: [TipLossInput<T>; LANES],
+    x_prev: [T; LANES],
+    g_prev: [T; LANES],
+    /// The iterate at which the next step takes F.
+    x: [T; LANES],
+    /// G at the last iterate: the lane's inflow so far.
+    inflow: [T; LANES],
+    tip_loss: [T; LANES],
+    has_root: [bool; LANES],
+    /// Not yet converged or capped.
+    running: [bool; LANES],
+    converged: [bool; LANES],
+    /// Steps taken by every running lane (lanes start together).
+    steps: usize,
+}
+
+impl<'a, T: Real, P: Polar<T>> LockstepGroup<'a, T, P> {
+    /// The first pass of stations `group` (at most [`LANES`]): F at each
+    /// station's warm start (the inflow in `state`) and the root there;
+    /// finished at once for a constant F or with no iterations asked.
+    /// Lanes beyond the group hold lane 0's station and never run.
+    #[allow(clippy::too_many_arguments)]
+    fn start<L: TipLoss<T>, C: FnMut(usize, T) -> StationCoefficients<T>>(
+        grid: &StationGrid<T>,
+        polars: SectionPolars<'a, P>,
+        tip: &L,
+        collective: T,
+        tol: &StationTolerance<T>,
+        state: &RotorInflow<T>,
+        group: Range<usize>,
+        coefficients: &mut C,
+    ) -> Self {
+        let count = group.len();
+        let station = |i: usize, coefficients: &mut C| {
+            let s = grid.station_setup(i, collective);
+            let c = coefficients(i, state.inflow[i]);
+            (
+                StationRoot::new(polars.at(i), &s, &c),
+                s.tip_loss_input(state.inflow[i]),
+            )
+        };
+        let (root0, input0) = station(group.start, coefficients);
+        let (mut roots, mut inputs) = ([root0; LANES], [input0; LANES]);
+        for (lane, i) in group.clone().enumerate().skip(1) {
+            (roots[lane], inputs[lane]) = station(i, coefficients);
+        }
+        let active: [bool; LANES] = std::array::from_fn(|k| k < count);
+        let mut tip_loss = [T::one(); LANES];
+        tip.factor_lanes(&inputs, &active, &mut tip_loss);
+        let x_prev = inputs.map(|i| i.inflow);
+        let (mut inflow, mut has_root) = ([T::zero(); LANES], [true; LANES]);
+        for k in 0..count {
+            (inflow[k], has_root[k]) = roots[k].at(tip_loss[k]);
+        }
+        let finished = tip.is_constant() || tol.max_iterations == 0;
+        Self {
+            roots,
+            inputs,
+            g_prev: std::array::from_fn(|k| inflow[k] - x_prev[k]),
+            x_prev,
+            x: inflow,
+            inflow,
+            tip_loss,
+            has_root,
+            running: std::array::from_fn(|k| active[k] && !finished),
+            converged: std::array::from_fn(|k| !active[k] || finished),
+            steps: 0,
+        }
+    }
+
+    /// Rounds until every lane has converged or reached the cap (a capped
+    /// lane takes F at the inflow it returns, unconverged).
+    #[allow(clippy::needless_range_loop)] // one lane index over several arrays
+    fn iterate<L: TipLoss<T>>(&mut self, tip: &L, tol: &StationTolerance<T>) {
+        let mut factors = [T::zero(); LANES];
+        while self.running.contains(&true) {
+            let capped = self.steps == tol.max_iterations;
+            for k in 0..LANES {
+                self.inputs[k].inflow = if capped { self.inflow[k] } else { self.x[k] };
+            }
+            tip.factor_lanes(&self.inputs, &self.running, &mut factors);
+            if capped {
+                for k in 0..LANES {
+                    if self.running[k] {
+                        self.tip_loss[k] = factors[k];
+                    }
+                }
+                self.running = [false; LANES];
+                return;
+            }
+            self.steps += 1;
+            for k in 0..LANES {
+                if !self.running[k] {
+                    continue;
+                }
+                let x = self.x[k];
+                let (gx, root) = self.roots[k].at(factors[k]);
+                self.tip_loss[k] = factors[k];
+                self.has_root[k] = root;
+                self.inflow[k] = gx;
+                match secant_step(x, self.x_prev[k], self.g_prev[k], gx, tol.inflow) {
+                    None => (self.running[k], self.converged[k]) = (false, true),
+                    Some((next, g)) => {
+                        self.x_prev[k] = x;
+                        self.g_prev[k] = g;
+                        self.x[k] = next;
+                    }
+                }
+            }
+        }
+    }
 }
 
 #[cfg(test)]

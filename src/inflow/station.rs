@@ -81,18 +81,54 @@ pub fn solve_linear_lift<T: Real>(
     zero_lift_angle: T,
     tip_loss: T,
 ) -> (T, bool) {
-    let p2 = c.prefactor * c.prefactor;
-    let k = T::constant(0.5) * s.solidity * slope;
-    let b = p2 * k;
-    let cc = p2 * (tip_loss * c.radicand + k * ((s.pitch - zero_lift_angle) * s.r - c.offset));
-    if cc < T::zero() {
-        return (c.offset, false);
+    LinearRoot::new(s, c, slope, zero_lift_angle).at(tip_loss)
+}
+
+/// [`solve_linear_lift`]'s terms that do not depend on F, formed once a
+/// station (contract §6): D, E, P², b = P² k, b² and k (θ_e r − D), so that
+/// a station iteration forms only the F-dependent rest at each step, with
+/// the same operations in the same order (the same bits).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LinearRoot<T> {
+    offset: T,
+    radicand: T,
+    p2: T,
+    b: T,
+    b2: T,
+    loading: T,
+}
+
+impl<T: Real> LinearRoot<T> {
+    /// The station's constant terms: k = ½ σ a, b = P² k, k (θ_e r − D).
+    pub(crate) fn new(s: &StationSetup<T>, c: &StationCoefficients<T>, slope: T, zero_lift_angle: T) -> Self {
+        let p2 = c.prefactor * c.prefactor;
+        let k = T::constant(0.5) * s.solidity * slope;
+        let b = p2 * k;
+        Self {
+            offset: c.offset,
+            radicand: c.radicand,
+            p2,
+            b,
+            b2: b * b,
+            loading: k * ((s.pitch - zero_lift_angle) * s.r - c.offset),
+        }
     }
-    // x = (−b + √(b² + 4 F C))/(2F), written without cancellation.
-    let two_c = cc + cc;
-    let den = b + (b * b + T::constant(2.0) * tip_loss * two_c).sqrt();
-    let x = if den > T::zero() { two_c / den } else { T::zero() };
-    (c.offset + x, true)
+
+    /// The root of F x² + b x − C = 0, C = P² (F E + k (θ_e r − D)), at
+    /// tip-loss factor `tip_loss` (contract §6): (λ, has_root), λ = D
+    /// without an admissible root (C < 0).
+    #[inline]
+    pub(crate) fn at(&self, tip_loss: T) -> (T, bool) {
+        let cc = self.p2 * (tip_loss * self.radicand + self.loading);
+        if cc < T::zero() {
+            return (self.offset, false);
+        }
+        // x = (−b + √(b² + 4 F C))/(2F), written without cancellation.
+        let two_c = cc + cc;
+        let den = self.b + (self.b2 + T::constant(2.0) * tip_loss * two_c).sqrt();
+        let x = if den > T::zero() { two_c / den } else { T::zero() };
+        (self.offset + x, true)
+    }
 }
 
 /// The same station equation for any polar, by safeguarded bisection on
@@ -138,18 +174,83 @@ pub fn solve_bracketed<T: Real, P: Polar<T>>(
     (c.offset + T::constant(0.5) * (lo + hi), true)
 }
 
-/// The momentum root at tip-loss factor `f`: closed form for a linear lift
-/// curve (contract §5), bracketed otherwise.
+/// A station's momentum root as a function of F alone (contract §5-6):
+/// the closed form with its constant terms formed once for a linear lift
+/// curve, bracketed otherwise.
+#[derive(Debug)]
+pub(crate) enum StationRoot<'a, T, P> {
+    /// Closed form ([`solve_linear_lift`]).
+    Linear(LinearRoot<T>),
+    /// Safeguarded bisection ([`solve_bracketed`]).
+    Bracketed {
+        polar: &'a P,
+        setup: StationSetup<T>,
+        coefficients: StationCoefficients<T>,
+    },
+}
+
+impl<T: Copy, P> Clone for StationRoot<'_, T, P> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<T: Copy, P> Copy for StationRoot<'_, T, P> {}
+
+impl<'a, T: Real, P: Polar<T>> StationRoot<'a, T, P> {
+    /// The root of station `s` with coefficients `c` and polar `polar`.
+    pub(crate) fn new(polar: &'a P, s: &StationSetup<T>, c: &StationCoefficients<T>) -> Self {
+        match polar.linear_lift() {
+            Some(l) => Self::Linear(LinearRoot::new(s, c, l.slope, l.zero_lift_angle)),
+            None => Self::Bracketed {
+                polar,
+                setup: *s,
+                coefficients: *c,
+            },
+        }
+    }
+
+    /// (λ, has_root) at tip-loss factor `f`.
+    #[inline]
+    pub(crate) fn at(&self, f: T) -> (T, bool) {
+        match self {
+            Self::Linear(root) => root.at(f),
+            Self::Bracketed {
+                polar,
+                setup,
+                coefficients,
+            } => solve_bracketed(*polar, setup, coefficients, f),
+        }
+    }
+}
+
+/// The momentum root at tip-loss factor `f` ([`StationRoot`]).
 fn station_root<T: Real, P: Polar<T>>(
     polar: &P,
     s: &StationSetup<T>,
     c: &StationCoefficients<T>,
     f: T,
 ) -> (T, bool) {
-    match polar.linear_lift() {
-        Some(l) => solve_linear_lift(s, c, l.slope, l.zero_lift_angle, f),
-        None => solve_bracketed(polar, s, c, f),
+    StationRoot::new(polar, s, c).at(f)
+}
+
+/// The secant step of the λ-F iteration on g(λ) = G(λ) − λ (contract §4),
+/// G(x) = `gx` the root at F(x): `None` once converged (|g| ≤ tol (1 +
+/// |G|)), else the next iterate and g(x); a step the secant cannot take
+/// (flat or non-finite) is a plain fixed-point step, x ← G(x).
+#[inline]
+pub(crate) fn secant_step<T: Real>(x: T, x_prev: T, g_prev: T, gx: T, tol: T) -> Option<(T, T)> {
+    let g = gx - x;
+    if g.abs() <= tol * (T::one() + gx.abs()) {
+        return None;
     }
+    let slope = g - g_prev;
+    let secant = x - g * (x - x_prev) / slope;
+    let next = if slope != T::zero() && secant.is_finite() {
+        secant
+    } else {
+        gx
+    };
+    Some((next, g))
 }
 
 /// The station's tip-loss factor F at `inflow`.
@@ -206,11 +307,13 @@ impl<T: Real> StationResidual<T> {
     }
 }
 
-/// One station's λ-F fixed-point iteration (contract §4), a step at a time, so
-/// that a rotor's stations can run in lockstep ([`solve_station`] runs one
-/// to the end): the secant iteration on g(λ) = G(λ) − λ, G(λ) the root at
-/// F(λ); a step that the secant cannot take (flat or non-finite) is a plain
-/// fixed-point step, so the iteration never leaves the fixed-point map.
+/// One station's λ-F fixed-point iteration (contract §4), a step at a time
+/// ([`solve_station`] runs it to the end): the secant iteration on
+/// g(λ) = G(λ) − λ, G(λ) the root at F(λ) ([`secant_step`]); a step that
+/// the secant cannot take (flat or non-finite) is a plain fixed-point
+/// step, so the iteration never leaves the fixed-point map. A rotor's
+/// station pass runs the same steps for a group of stations in lockstep
+/// (`inflow::rotor`), tested equal to this one.
 #[derive(Debug, Clone, Copy)]
 pub struct StationIteration<T> {
     x_prev: T,
@@ -274,9 +377,7 @@ impl<T: Real> StationIteration<T> {
     }
 
     /// The inflow at which the next step needs the tip-loss factor, or
-    /// `None` once done. Splitting a step here lets a rotor evaluate the
-    /// tip loss of all its lanes before any of their roots, so that the
-    /// independent evaluations overlap.
+    /// `None` once done.
     pub fn pending(&self, tol: &StationTolerance<T>) -> Option<T> {
         match (self.done, self.steps == tol.max_iterations) {
             (Some(_), _) => None,
@@ -310,20 +411,14 @@ impl<T: Real> StationIteration<T> {
         self.tip_loss = f;
         self.has_root = root;
         self.inflow = gx;
-        let g = gx - x;
-        if g.abs() <= tol.inflow * (T::one() + gx.abs()) {
-            self.done = Some(true);
-            return;
+        match secant_step(x, self.x_prev, self.g_prev, gx, tol.inflow) {
+            None => self.done = Some(true),
+            Some((next, g)) => {
+                self.x_prev = x;
+                self.g_prev = g;
+                self.x = next;
+            }
         }
-        let slope = g - self.g_prev;
-        let secant = x - g * (x - self.x_prev) / slope;
-        self.x_prev = x;
-        self.g_prev = g;
-        self.x = if slope != T::zero() && secant.is_finite() {
-            secant
-        } else {
-            gx
-        };
     }
 
     /// The solution so far.

@@ -52,9 +52,9 @@ impl<P> Clone for SectionPolars<'_, P> {
 }
 impl<P> Copy for SectionPolars<'_, P> {}
 
-impl<P> SectionPolars<'_, P> {
+impl<'a, P> SectionPolars<'a, P> {
     /// The polar of station `i`.
-    pub fn at(&self, i: usize) -> &P {
+    pub fn at(&self, i: usize) -> &'a P {
         &self.polars[self.by_station[i]]
     }
 }
