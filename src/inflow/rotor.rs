@@ -2,7 +2,7 @@
 //! thrust and power (contract §3).
 
 use super::element::{BladeSums, element_scales};
-use super::station::{StationRoot, StationTolerance, angle_of_attack, secant_step};
+use super::station::{LinearRoot, StationRoot, StationTolerance, angle_of_attack, secant_step};
 use crate::models::{SectionPolars, StationGrid};
 use crate::traits::kernels::LANES;
 use crate::traits::{Polar, Real, StationCoefficients, TipLoss, TipLossInput};
@@ -118,9 +118,10 @@ pub fn solve_rotor_stations<T, P, L, C>(
     // processor overlap them. Every station takes exactly the steps it
     // would alone.
     let n = grid.len();
+    let mut lanes = LockstepGroup::idle();
     for first in (0..n).step_by(LANES) {
         let group = first..first + LANES.min(n - first);
-        let mut lanes = LockstepGroup::start(
+        lanes.start(
             grid,
             polars,
             tip,
@@ -188,12 +189,39 @@ struct LockstepGroup<'a, T, P> {
 }
 
 impl<'a, T: Real, P: Polar<T>> LockstepGroup<'a, T, P> {
-    /// The first pass of stations `group` (at most [`LANES`]): F at each
-    /// station's warm start (the inflow in `state`) and the root there;
-    /// finished at once for a constant F or with no iterations asked.
-    /// Lanes beyond the group hold lane 0's station and never run.
-    #[allow(clippy::too_many_arguments)]
+    /// A group with no stations yet (every lane idle, its data zero).
+    fn idle() -> Self {
+        let zero = T::zero();
+        let input = TipLossInput {
+            r: zero,
+            inflow: zero,
+            blades: zero,
+            root_radius: zero,
+            tip_radius: zero,
+        };
+        Self {
+            roots: [StationRoot::Linear(LinearRoot::idle()); LANES],
+            inputs: [input; LANES],
+            x_prev: [zero; LANES],
+            g_prev: [zero; LANES],
+            x: [zero; LANES],
+            inflow: [zero; LANES],
+            tip_loss: [T::one(); LANES],
+            has_root: [true; LANES],
+            running: [false; LANES],
+            converged: [true; LANES],
+            steps: 0,
+        }
+    }
+
+    /// The first pass of stations `group` (at most [`LANES`]) in this
+    /// group's lanes: F at each station's warm start (the inflow in
+    /// `state`) and the root there; finished at once for a constant F or
+    /// with no iterations asked. Lanes beyond the group keep what they
+    /// held and never run.
+    #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
     fn start<L: TipLoss<T>, C: FnMut(usize, T) -> StationCoefficients<T>>(
+        &mut self,
         grid: &StationGrid<T>,
         polars: SectionPolars<'a, P>,
         tip: &L,
@@ -202,43 +230,29 @@ impl<'a, T: Real, P: Polar<T>> LockstepGroup<'a, T, P> {
         state: &RotorInflow<T>,
         group: Range<usize>,
         coefficients: &mut C,
-    ) -> Self {
+    ) {
         let count = group.len();
-        let station = |i: usize, coefficients: &mut C| {
+        for (lane, i) in group.enumerate() {
             let s = grid.station_setup(i, collective);
             let c = coefficients(i, state.inflow[i]);
-            (
-                StationRoot::new(polars.at(i), &s, &c),
-                s.tip_loss_input(state.inflow[i]),
-            )
-        };
-        let (root0, input0) = station(group.start, coefficients);
-        let (mut roots, mut inputs) = ([root0; LANES], [input0; LANES]);
-        for (lane, i) in group.clone().enumerate().skip(1) {
-            (roots[lane], inputs[lane]) = station(i, coefficients);
+            self.roots[lane] = StationRoot::new(polars.at(i), &s, &c);
+            self.inputs[lane] = s.tip_loss_input(state.inflow[i]);
         }
         let active: [bool; LANES] = std::array::from_fn(|k| k < count);
-        let mut tip_loss = [T::one(); LANES];
-        tip.factor_lanes(&inputs, &active, &mut tip_loss);
-        let x_prev = inputs.map(|i| i.inflow);
-        let (mut inflow, mut has_root) = ([T::zero(); LANES], [true; LANES]);
-        for k in 0..count {
-            (inflow[k], has_root[k]) = roots[k].at(tip_loss[k]);
-        }
+        tip.factor_lanes(&self.inputs, &active, &mut self.tip_loss);
         let finished = tip.is_constant() || tol.max_iterations == 0;
-        Self {
-            roots,
-            inputs,
-            g_prev: std::array::from_fn(|k| inflow[k] - x_prev[k]),
-            x_prev,
-            x: inflow,
-            inflow,
-            tip_loss,
-            has_root,
-            running: std::array::from_fn(|k| active[k] && !finished),
-            converged: std::array::from_fn(|k| !active[k] || finished),
-            steps: 0,
+        for k in 0..count {
+            let start = self.inputs[k].inflow;
+            let (inflow, has_root) = self.roots[k].at(self.tip_loss[k]);
+            self.x_prev[k] = start;
+            self.g_prev[k] = inflow - start;
+            (self.x[k], self.inflow[k], self.has_root[k]) = (inflow, inflow, has_root);
+            (self.running[k], self.converged[k]) = (!finished, finished);
         }
+        for k in count..LANES {
+            (self.running[k], self.converged[k]) = (false, true);
+        }
+        self.steps = 0;
     }
 
     /// Rounds until every lane has converged or reached the cap (a capped

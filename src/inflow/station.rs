@@ -114,6 +114,19 @@ impl<T: Real> LinearRoot<T> {
         }
     }
 
+    /// A placeholder with every term zero (a lane that never runs).
+    pub(crate) fn idle() -> Self {
+        let zero = T::zero();
+        Self {
+            offset: zero,
+            radicand: zero,
+            p2: zero,
+            b: zero,
+            b2: zero,
+            loading: zero,
+        }
+    }
+
     /// The root of F x² + b x − C = 0, C = P² (F E + k (θ_e r − D)), at
     /// tip-loss factor `tip_loss` (contract §6): (λ, has_root), λ = D
     /// without an admissible root (C < 0).
