@@ -49,7 +49,9 @@ pub fn coaxial_figure_of_merit_eq24<T: Real>(ct_u: T, ct_l: T, cp_u: T, cp_l: T)
 
 /// Whether every number in a slice is finite.
 fn all_finite<T: Real>(v: &[T]) -> bool {
-    v.iter().all(|x| x.is_finite())
+    // Every element tested, the answers and-ed without a branch, so that
+    // the test runs as vector compares.
+    v.iter().fold(true, |all, x| all & x.is_finite())
 }
 
 /// One rotor's integrated performance.
