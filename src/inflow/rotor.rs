@@ -302,10 +302,25 @@ impl<'a, T: Real, P: Polar<T>> LockstepGroup<'a, T, P> {
 mod tests {
     use super::*;
     use crate::inflow::{isolated_coefficients, solve_station};
-    use crate::models::{Chord, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist};
+    use crate::models::{
+        Chord, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, TabulatedPolar, Twist,
+    };
 
     #[test]
     fn lockstep_stations_equal_stations_solved_alone() {
+        // A linear polar (closed-form roots) and a tabulated one (bracketed
+        // roots, `linear_lift` is None).
+        lockstep_equals_alone(LinearPolar {
+            lift_slope: 5.73,
+            drag: [0.01, 0.0, 0.0],
+        });
+        let alpha: Vec<f64> = (-10..=20).map(f64::from).collect();
+        let cl: Vec<f64> = alpha.iter().map(|a| 0.1 * a - 0.001 * a * a).collect();
+        let cd: Vec<f64> = alpha.iter().map(|a| 0.01 + 1e-4 * a * a).collect();
+        lockstep_equals_alone(TabulatedPolar::new(&alpha, &cl, &cd).unwrap());
+    }
+
+    fn lockstep_equals_alone<P: Polar<f64>>(polar: P) {
         // LANES + 5 stations: one full group and a partial one; warm
         // starts that differ station by station.
         let rotor = RotorModel::new(
@@ -318,10 +333,7 @@ mod tests {
                 stations: LANES + 5,
             })
             .unwrap(),
-            LinearPolar {
-                lift_slope: 5.73,
-                drag: [0.01, 0.0, 0.0],
-            },
+            polar,
             PrandtlTipLoss,
         );
         let (grid, polars) = (rotor.grid(), rotor.section_polars());
