@@ -1,11 +1,11 @@
 //! The f64 kernel of Prandtl's factor (contract §4): u = e^{−f} for f in
-//! [0, 50] as straight-line code without branches or library calls over
-//! the `wide` crate's four-lane vectors, so that a batch of lanes runs as
-//! vector instructions (on baseline x86-64, two f64 lanes per SSE2
-//! register; no `target-cpu` and no FMA is assumed, and there is no unsafe
-//! code here); arccos(u) is libm's `acos`, lane by lane. The one-value
-//! function runs the same vector code on one lane, so a value is the same
-//! bits alone or in a batch.
+//! [0, 50] and arccos(u), as straight-line code without branches, library
+//! calls or divisions over the `wide` crate's four-lane vectors, so that a
+//! batch of lanes runs as vector instructions (on baseline x86-64, two f64
+//! lanes per SSE2 register; no `target-cpu` and no FMA is assumed, and
+//! there is no unsafe code here). The one-value functions run the same
+//! vector code on one lane, so a value is the same bits alone or in a
+//! batch.
 //!
 //! e^{−f}: Cody-Waite reduction −f = k ln 2 + r, |r| ≤ ln 2 / 2 (ln 2 split
 //! in a high part, k times which is exact, and a low part), e^r by its Taylor
@@ -13,22 +13,39 @@
 //! Estrin's scheme, a short dependency chain), and 2^k
 //! built in the exponent bits (k ≥ −73, so no subnormal result).
 //!
-//! Error bound, tested in this module against the platform's libm over the
-//! whole input range (a million exponents over (0, 50] and down to
-//! 1e-300): e^{−f} within [`DECAY_ULP_BOUND`] ulp of libm's `exp(−f)`, so
-//! arccos(e^{−f}) within that ulp of u carried through arccos's slope,
-//! ulp(u)/√(1 − u²), plus one ulp of the result, of libm's
-//! `acos(exp(−f))` (exactly libm's where the two decays round alike).
-//! Near f = 0 (a station at the tip) one ulp of u is many ulp of arccos,
-//! in libm's result as in this one: in F it is below
+//! arccos(u), u in [0, 1]: π/2 − asin(u) for u ≤ 1/2 (π/2 in a high and a
+//! low part) and 2 asin(√((1 − u)/2)) above (1 − u exact, by Sterbenz, and
+//! the halving exact), with asin(t) = t + t z P(z), z = t² in [0, 1/4], P of
+//! degree 11 by Estrin's scheme. Both branches run in every lane and a mask
+//! selects one: one `sqrtpd` per two lanes and no division. P's
+//! coefficients are a Remez (minimax) fit in 100-digit arithmetic, weighted
+//! by the relative error it makes in asin, rounded to f64:
+//! `tools/arccos_coefficients.py 11` (mpmath) prints them, with the fit's
+//! error, 1.6e-17 (0.15 of 2^−53) after the rounding; the square root's
+//! rounding and the last additions make the rest.
+//!
+//! Error bounds, tested in this module against the platform's libm over
+//! the whole input range: e^{−f} within [`DECAY_ULP_BOUND`] ulp of libm's
+//! `exp(−f)` (a million exponents over (0, 50] and down to 1e-300);
+//! arccos(u) within [`ARCCOS_ULP_BOUND`] ulp of libm's `acos(u)` (a dense
+//! sweep of [0, 1], 1/2 and 1 and their neighbours, 1 − 10^−j and the
+//! decays of those exponents; 1 ulp in about 9 % of them, and at most 1 ulp
+//! in 40 million random arguments, not a test); so arccos(e^{−f}) is within
+//! the decay's ulp of u carried through arccos's slope, ulp(u)/√(1 − u²),
+//! plus `ARCCOS_ULP_BOUND` + 1 ulp of the result, of libm's
+//! `acos(exp(−f))`. Near f = 0 (a station at the tip) one ulp of u is many
+//! ulp of arccos, in libm's result as in this one: in F it is below
 //! 6e-17/f relative (6e-15 at f = 0.01, the tip station of a 400-station
 //! grid at λ = 0.1).
 //!
-//! fdlibm's arccos in the same vector form (within 1 ulp of libm) was
-//! tried and not kept: its two divisions and square root per lane in SSE2
-//! made exp and arccos together slower than glibc's (2.0 against 1.6 µs for
-//! 112 pairs), while this exp with glibc's acos takes 1.3 µs
-//! (docs/PERFORMANCE.md).
+//! Measured (docs/PERFORMANCE.md, session 12 notes): against glibc's `acos`
+//! lane by lane after the vector decay, `single_hover_40` 38 275 -> 36 943
+//! instructions and `coax_trim_ramasamy_50` 861 278 -> 850 016; 112 decays
+//! and arc cosines in batches of 16 take 0.93 against 1.47 µs (minima of 41
+//! runs). fdlibm's arccos in the same vector form (a rational approximation,
+//! within 1 ulp of libm) was tried before and not kept: its two divisions
+//! and square root per lane in SSE2 made exp and arccos together slower than
+//! glibc's (2.0 against 1.6 µs for 112 pairs).
 
 use wide::{f64x4, u64x4};
 
@@ -38,6 +55,10 @@ pub const LANES: usize = 16;
 /// Largest distance of the kernel's e^{−f} from libm's `exp(−f)`, in ulp of
 /// the result, over f in (0, 50] (tested).
 pub const DECAY_ULP_BOUND: u64 = 1;
+
+/// Largest distance of the kernel's arccos(u) from libm's `acos(u)`, in ulp
+/// of the result, over u in [0, 1] (tested).
+pub const ARCCOS_ULP_BOUND: u64 = 1;
 
 const LOG2_E: f64 = std::f64::consts::LOG2_E;
 /// ln 2 in two parts: the high part has 32 significant bits (21 trailing
@@ -63,6 +84,43 @@ const INV_FACTORIAL: [f64; 12] = [
     1.0 / 6_227_020_800.0,
 ];
 
+/// The coefficients of P(z), asin(t) = t + t z P(z) with z = t², for z in
+/// [0, 1/4]: a Remez (minimax) fit of degree 11 in 100-digit arithmetic,
+/// weighted by the relative error it makes in asin(t), rounded to f64;
+/// generated by `tools/arccos_coefficients.py 11` (its weighted error
+/// 1.6e-17, 0.15 of 2^−53, after the rounding).
+const ASIN_POLY: [f64; 12] = [
+    0.16666666666665408,
+    0.07500000000337013,
+    0.044642856828329365,
+    0.03038195913690209,
+    0.0223717580524777,
+    0.017359704725323704,
+    0.013885235914389704,
+    0.01216920822968219,
+    0.00652799178750746,
+    0.019528216126438864,
+    -0.016224171112571205,
+    0.03191221141665701,
+];
+
+/// π/2 in two parts: the high part is π/2 rounded to f64, the low part
+/// the rest rounded (fdlibm's pio2_hi and pio2_lo).
+const PIO2_HI: f64 = std::f64::consts::FRAC_PI_2;
+const PIO2_LO: f64 = 6.123_233_995_736_766e-17;
+
+/// Σ c_i x^i, i = 0..=11, four lanes, by Estrin's scheme: pairs
+/// c_2j + c_2j+1 x, combined by x², x⁴ and x⁸, about a third of Horner's
+/// chain of eleven dependent steps (the lockstep waits on it).
+#[inline]
+fn estrin11(c: &[f64; 12], x: f64x4) -> f64x4 {
+    let c = |i: usize| f64x4::splat(c[i]);
+    let (x2, pair) = (x * x, |i: usize| c(i) + c(i + 1) * x);
+    let (x4, q) = (x2 * x2, [pair(0), pair(2), pair(4), pair(6), pair(8), pair(10)]);
+    let (s0, s1, s2) = (q[0] + q[1] * x2, q[2] + q[3] * x2, q[4] + q[5] * x2);
+    (s0 + s1 * x4) + s2 * (x4 * x4)
+}
+
 /// e^{−f}, four lanes.
 #[inline]
 fn decay4(f: f64x4) -> f64x4 {
@@ -72,17 +130,27 @@ fn decay4(f: f64x4) -> f64x4 {
     let k = t - rounder;
     let k_bits = t.to_bits() - rounder.to_bits();
     let r = (x - k * f64x4::splat(LN2_HI)) - k * f64x4::splat(LN2_LO);
-    // The tail p(r) = Σ r^i/(i+2)!, i = 0..=11, by Estrin's scheme: pairs
-    // c_2j + c_2j+1 r, combined by r², r⁴ and r⁸, about a third of
-    // Horner's chain of twelve dependent steps (the lockstep waits on it).
-    let c = |i: usize| f64x4::splat(INV_FACTORIAL[i]);
-    let (r2, pair) = (r * r, |i: usize| c(i) + c(i + 1) * r);
-    let (r4, q) = (r2 * r2, [pair(0), pair(2), pair(4), pair(6), pair(8), pair(10)]);
-    let (s0, s1, s2) = (q[0] + q[1] * r2, q[2] + q[3] * r2, q[4] + q[5] * r2);
-    let p = (s0 + s1 * r4) + s2 * (r4 * r4);
-    let er = f64x4::splat(1.0) + (r + r2 * p);
+    // The tail p(r) = Σ r^i/(i+2)!, i = 0..=11.
+    let p = estrin11(&INV_FACTORIAL, r);
+    let er = f64x4::splat(1.0) + (r + (r * r) * p);
     let scale = f64x4::from_bits((k_bits + u64x4::splat(1023)) << 52u64);
     er * scale
+}
+
+/// arccos(u), four lanes, for u in [0, 1]: π/2 − asin(u) for u ≤ 1/2, and
+/// 2 asin(√((1 − u)/2)) above (1 − u exact there, by Sterbenz), with
+/// asin(t) = t + t z P(z), z = t² in [0, 1/4] ([`ASIN_POLY`]); both
+/// branches in every lane, one selected by a mask.
+#[inline]
+fn arccos4(u: f64x4) -> f64x4 {
+    let half = f64x4::splat(0.5);
+    let upper = u.simd_gt(half);
+    let z = upper.select((f64x4::splat(1.0) - u) * half, u * u);
+    let t = upper.select(z.sqrt(), u);
+    let q = z * estrin11(&ASIN_POLY, z);
+    let asin_t = t + t * q;
+    let lower = f64x4::splat(PIO2_HI) - (u - (f64x4::splat(PIO2_LO) - u * q));
+    upper.select(asin_t + asin_t, lower)
 }
 
 /// e^{−f} for f in [0, 50] (outside it the result is not specified).
@@ -91,9 +159,30 @@ pub fn decay(f: f64) -> f64 {
     decay4(f64x4::splat(f)).to_array()[0]
 }
 
-/// [`decay`] over a batch of lanes, four at a time (a group of four
-/// without a `needed` lane is skipped), and libm's arccos of the needed
-/// lanes; the other lanes' results are 0.
+/// arccos(u) for u in [0, 1] (outside it the result is not specified),
+/// within [`ARCCOS_ULP_BOUND`] ulp of libm's `acos`.
+#[inline]
+pub fn arccos(u: f64) -> f64 {
+    arccos4(f64x4::splat(u)).to_array()[0]
+}
+
+/// ([`decay`], [`arccos`] of it) for f in [0, 50]: the four-lane code on
+/// one lane, so bit for bit [`decay_and_arccos_lanes`]'s lane.
+#[inline]
+pub fn decay_and_arccos(f: f64) -> (f64, f64) {
+    let u = decay4(f64x4::splat(f));
+    (u.to_array()[0], arccos4(u).to_array()[0])
+}
+
+/// The four lanes `4h..4h + 4` of a batch.
+#[inline]
+fn group(f: &[f64; LANES], h: usize) -> f64x4 {
+    f64x4::from_array([f[4 * h], f[4 * h + 1], f[4 * h + 2], f[4 * h + 3]])
+}
+
+/// [`decay_and_arccos`] over a batch of lanes, four at a time (a group of
+/// four without a `needed` lane is skipped, its results are 0; the other
+/// lanes not needed have unspecified results).
 #[inline]
 pub fn decay_and_arccos_lanes(f: &[f64; LANES], needed: &[bool; LANES]) -> ([f64; LANES], [f64; LANES]) {
     let (mut u, mut a) = ([0.0; LANES], [0.0; LANES]);
@@ -101,38 +190,27 @@ pub fn decay_and_arccos_lanes(f: &[f64; LANES], needed: &[bool; LANES]) -> ([f64
         if !needed[4 * h..4 * h + 4].contains(&true) {
             continue;
         }
-        let fh = f64x4::from_array([f[4 * h], f[4 * h + 1], f[4 * h + 2], f[4 * h + 3]]);
-        u[4 * h..4 * h + 4].copy_from_slice(&decay4(fh).to_array());
-    }
-    for k in 0..LANES {
-        if needed[k] {
-            a[k] = u[k].acos();
-        }
+        let uh = decay4(group(f, h));
+        u[4 * h..4 * h + 4].copy_from_slice(&uh.to_array());
+        a[4 * h..4 * h + 4].copy_from_slice(&arccos4(uh).to_array());
     }
     (u, a)
 }
 
 /// The arc cosines of [`decay_and_arccos_lanes`] alone, written into the
 /// needed lanes of `out` (the others are left as they are): the same
-/// vector decays and libm arc cosines, bit for bit, without forming or
-/// returning the decays.
+/// vector code, bit for bit, without returning the decays.
 #[inline]
 pub fn arccos_of_decay_lanes(f: &[f64; LANES], needed: &[bool; LANES], out: &mut [f64; LANES]) {
     for h in 0..LANES / 4 {
-        let group = 4 * h..4 * h + 4;
-        if !needed[group.clone()].contains(&true) {
+        let lanes = 4 * h..4 * h + 4;
+        if !needed[lanes.clone()].contains(&true) {
             continue;
         }
-        let u = decay4(f64x4::from_array([
-            f[4 * h],
-            f[4 * h + 1],
-            f[4 * h + 2],
-            f[4 * h + 3],
-        ]))
-        .to_array();
-        for (k, u) in group.zip(u) {
+        let a = arccos4(decay4(group(f, h))).to_array();
+        for (k, a) in lanes.zip(a) {
             if needed[k] {
-                out[k] = u.acos();
+                out[k] = a;
             }
         }
     }
@@ -178,21 +256,46 @@ mod tests {
         assert!(worst <= DECAY_ULP_BOUND, "worst {worst} ulp");
     }
 
+    /// Arguments of arccos over [0, 1]: a dense even sweep, 0, 1/2 and its
+    /// neighbours, 1 and its lower neighbours, 1 − 10^−j, and the decays of
+    /// [`exponents`].
+    fn arguments() -> Vec<f64> {
+        let n = 1 << 20;
+        let mut v: Vec<f64> = (0..=n).map(|i| i as f64 / n as f64).collect();
+        let (half, one) = (0.5f64.to_bits(), 1f64.to_bits());
+        v.extend((half - 64..=half + 64).map(f64::from_bits));
+        v.extend((one - 4096..=one).map(f64::from_bits));
+        v.extend((1..=16).map(|j| 1.0 - 10f64.powi(-j)));
+        v.extend(exponents().into_iter().map(|f| (-f).exp()));
+        v
+    }
+
+    #[test]
+    fn arccos_within_its_bound_of_libm() {
+        let (worst, at) = arguments()
+            .into_iter()
+            .map(|u| (ulp(arccos(u), u.acos()), u))
+            .fold((0, 0.0), |a, b| if b.0 > a.0 { b } else { a });
+        assert!(worst <= ARCCOS_ULP_BOUND, "worst {worst} ulp at u = {at:e}");
+        assert_eq!(arccos(1.0), 0.0);
+    }
+
     #[test]
     fn arccos_of_decay_within_its_bound_of_libm() {
         // The composite is as close to libm's acos(exp(−f)) as the decay's
         // DECAY_ULP_BOUND ulp of u carried through arccos's slope
-        // 1/√(1 − u²), and one ulp of the result, allow (near f = 0 a
-        // one-ulp difference in u moves arccos by many of its own ulp, in
-        // libm's result as in ours).
+        // 1/√(1 − u²), and ARCCOS_ULP_BOUND + 1 ulp of the result, allow
+        // (near f = 0 a one-ulp difference in u moves arccos by many of its
+        // own ulp, in libm's result as in ours).
         let mut used: f64 = 0.0;
         for f in exponents() {
             let u = (-f).exp();
-            let (ours, libm) = (decay(f).acos(), u.acos());
+            let (ours, libm) = (decay_and_arccos(f).1, u.acos());
             let carried = DECAY_ULP_BOUND as f64 * spacing(u) / (1.0 - u * u).sqrt();
-            // Plus one ulp of the result: libm's acos rounds its values at
-            // two neighbouring inputs each its own way.
-            let allowed = carried + spacing(libm);
+            // The kernel's arccos within its bound of libm's at the kernel's
+            // u, and one ulp more: libm's acos rounds its values at two
+            // neighbouring inputs each its own way.
+            let allowed = carried + (ARCCOS_ULP_BOUND + 1) as f64 * spacing(libm.max(ours));
             let error = (ours - libm).abs();
             assert!(error <= allowed, "f = {f}: {ours} vs {libm}");
             used = used.max(error / allowed);
@@ -207,6 +310,11 @@ mod tests {
         assert!((decay(1.0) - 0.367_879_441_171_442_3).abs() <= 0.5 * f64::EPSILON);
         // e^{−50}, the largest exponent the tip loss passes (no subnormal).
         assert!((decay(50.0) / (-50f64).exp() - 1.0).abs() <= f64::EPSILON);
+        assert_eq!(arccos(0.0), PIO2_HI);
+        assert_eq!(arccos(1.0), 0.0);
+        let third = std::f64::consts::FRAC_PI_3;
+        assert!((arccos(0.5) - third).abs() <= f64::EPSILON * third);
+        assert_eq!(decay_and_arccos(0.0), (1.0, 0.0));
     }
 
     #[test]
@@ -215,8 +323,11 @@ mod tests {
         let f: [f64; LANES] = std::array::from_fn(|k| listed[k % 8] * (1.0 - 1e-3 * (k / 8) as f64));
         let (u, a) = decay_and_arccos_lanes(&f, &[true; LANES]);
         for k in 0..LANES {
+            let (uk, ak) = decay_and_arccos(f[k]);
             assert_eq!(u[k].to_bits(), decay(f[k]).to_bits());
-            assert_eq!(a[k].to_bits(), decay(f[k]).acos().to_bits());
+            assert_eq!(u[k].to_bits(), uk.to_bits());
+            assert_eq!(a[k].to_bits(), ak.to_bits());
+            assert_eq!(a[k].to_bits(), arccos(uk).to_bits());
         }
         // The arc cosines alone, some lanes not needed (left as they were).
         let needed: [bool; LANES] = std::array::from_fn(|k| k % 3 != 1 && k / 4 != 2);

@@ -85,8 +85,8 @@ pub trait Real:
     }
     /// Prandtl's decay u = e^{−f} and arccos(u), for an exponent f in
     /// [0, 50] (contract §4). The default is `exp` and `acos`; `f64` evaluates
-    /// the decay by the crate's vector kernel ([`crate::traits::kernels`]),
-    /// within its tested ulp bound of libm.
+    /// both by the crate's vector kernel ([`crate::traits::kernels`]),
+    /// within its tested ulp bounds of libm.
     fn decay_arccos(self) -> (Self, Self) {
         let u = (-self).exp();
         (u, u.acos())
@@ -167,8 +167,7 @@ impl_real_for_float!(
     f64,
     #[inline]
     fn decay_arccos(self) -> (Self, Self) {
-        let u = kernels::decay(self);
-        (u, u.acos())
+        kernels::decay_and_arccos(self)
     },
     #[inline]
     fn decay_arccos_lanes(f: &[Self; LANES], needed: &[bool; LANES]) -> ([Self; LANES], [Self; LANES]) {
