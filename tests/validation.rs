@@ -128,9 +128,12 @@ fn builtin_harrington_cases_carry_the_single_rotor_fits() {
             panic!("{name}: linear polar")
         };
         assert_eq!(lift_slope, fit[0]);
+        // The fit stops at a relative cost gain below 1e-10, so its last
+        // digits follow the solver's rounding: the tip-loss kernel's arc
+        // cosine (1 ulp of libm's) moves rotor 1's d_2 by 1.5e-9.
         for k in 0..3 {
             assert!(
-                (cd[k] - fit[k + 1]).abs() < 1e-9 * (1.0 + cd[k].abs()),
+                (cd[k] - fit[k + 1]).abs() < 5e-9 * (1.0 + cd[k].abs()),
                 "{name} cd[{k}] {} vs fit {}",
                 cd[k],
                 fit[k + 1]
