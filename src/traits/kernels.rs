@@ -41,8 +41,9 @@
 //! Measured (docs/PERFORMANCE.md, session 12 notes): against glibc's `acos`
 //! lane by lane after the vector decay, `single_hover_40` 38 275 -> 36 943
 //! instructions and `coax_trim_ramasamy_50` 861 278 -> 850 016; 112 decays
-//! and arc cosines in batches of 16 take 0.93 against 1.47 µs (minima of 41
-//! runs). fdlibm's arccos in the same vector form (a rational approximation,
+//! and arc cosines in batches of 16, timed interleaved with main's kernel
+//! in seven runs of 41 rounds (a loaded machine), take 0.60-0.69 of main's
+//! median time (minima 0.79-0.93 against 0.88-1.47 µs). fdlibm's arccos in the same vector form (a rational approximation,
 //! within 1 ulp of libm) was tried before and not kept: its two divisions
 //! and square root per lane in SSE2 made exp and arccos together slower than
 //! glibc's (2.0 against 1.6 µs for 112 pairs).
