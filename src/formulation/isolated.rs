@@ -135,9 +135,8 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
         let (g, loc) = (self.rotor.grid(), &mut self.locals);
         let c = isolated_coefficients(self.climb);
         if linearize {
-            self.diag.clear();
+            // Sized only: the loop writes every entry.
             self.diag.resize(n, T::zero());
-            self.column.clear();
             self.column.resize(n, T::zero());
         }
         for i in 0..n {

@@ -365,12 +365,15 @@ where
         };
         let (lam_u, lam_l) = (&x[..nu], &x[nu..nu + nl]);
         let mut lin = std::mem::take(&mut self.lin);
-        lin.reset(nu, nl, self.trim.is_some());
-        // ∂K_u/∂x: through C_Tu (every upper λ and θ_u) and the twist.
+        // Every entry is written below (`StructuredJacobian::size_for`).
+        lin.size_for(nu, nl, self.trim.is_some());
+        // ∂K_u/∂x: through C_Tu (every upper λ and θ_u) and the twist;
+        // K_u does not depend on the lower rotor.
         let (up, gu) = (&self.upper, self.rotor.upper.grid());
         for i in 0..nu {
             lin.rank_one_right[i] = k.dthrust * up.dct_dinflow(i, gu);
         }
+        lin.rank_one_right[nu..].fill(T::zero());
         lin.rank_one_right_border = k.dthrust * up.dct_dtheta + k.dtheta;
         self.linearize_upper(&k, lam_l, &mut lin);
         self.linearize_lower(&k, lam_u, &mut lin);
@@ -393,7 +396,7 @@ where
             // Own inflow: directly, through T/F, and as the own induced input.
             let (dl, dt) = up.own_slopes(i, r, s);
             lin.diag[i] = T::one() + s.along(&d.own_induced) + dl;
-            lin.border_columns[i][0] = dt;
+            lin.border_columns[i] = [dt, T::zero()];
             // The lower rotor's data at r_l.
             let (a_load, a_inflow, a_tip) = (
                 s.along(&d.lower_loading),
@@ -436,7 +439,7 @@ where
             let d = self.rotor.coupling.lower_station_partials(&at.sample.input);
             let (dl, dt) = lo.own_slopes(j, r, s);
             lin.diag[row] = T::one() + dl;
-            lin.border_columns[row][1] = dt;
+            lin.border_columns[row] = [T::zero(), dt];
             let mut g_k = s.along(&d.contraction);
             if at.sample.input.inside_upper_wake {
                 let (a_load, a_ind, a_tip) = (
@@ -462,6 +465,9 @@ where
                 let dload_dr = (dq_at - at.sample.loading_density * inv_ru) * inv_ru;
                 let dru_dk = -r_u * inv_k; // ∂(r/K_u)/∂K_u
                 g_k += dru_dk * (a_load * dload_dr + a_ind * w.slope(lam_u) + a_tip * w.slope(&up.tip));
+            } else {
+                // Outside the upper wake the row has no entries in E.
+                lin.off_block[row] = [(0, T::zero()), (0, T::zero())];
             }
             lin.rank_one_left[row] = g_k;
         }

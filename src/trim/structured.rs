@@ -100,27 +100,32 @@ impl<T: Real> Default for StructuredJacobian<T> {
 }
 
 impl<T: Real> StructuredJacobian<T> {
-    /// Zeroes every entry for blocks of `first_size` and `second_size`
-    /// unknowns, with or without the border.
-    pub(crate) fn reset(&mut self, first_size: usize, second_size: usize, bordered: bool) {
+    /// Sizes the entries for blocks of `first_size` and `second_size`
+    /// unknowns, with or without the border, without zeroing them: the
+    /// caller writes every entry it uses (the diagonal, E's two slots, the
+    /// bordering columns, u, v over both blocks and, bordered, the rows, v_b
+    /// and the corner). Without the border, the rows and the corner are
+    /// zeroed (the lane sums read the rows).
+    pub(crate) fn size_for(&mut self, first_size: usize, second_size: usize, bordered: bool) {
         let (m, z) = (first_size + second_size, T::zero());
         self.first_size = first_size;
         self.second_size = second_size;
         self.bordered = bordered;
         for vector in [&mut self.diag, &mut self.rank_one_left, &mut self.rank_one_right] {
-            vector.clear();
             vector.resize(m, z);
         }
-        self.off_block.clear();
         self.off_block.resize(m, [(0, z), (0, z)]);
-        self.border_columns.clear();
         self.border_columns.resize(m, [z, z]);
         for row in &mut self.border_rows {
-            row.clear();
             row.resize(m, z);
+            if !bordered {
+                row.fill(z);
+            }
         }
-        self.rank_one_right_border = z;
-        self.corner = [[z, z], [z, z]];
+        if !bordered {
+            self.rank_one_right_border = z;
+            self.corner = [[z, z], [z, z]];
+        }
     }
 
     /// Unknowns in both blocks: the rows and columns before the border.
@@ -287,6 +292,7 @@ impl<T: Real> StructuredJacobian<T> {
         }
         let inv_d = &mut sc.inv_d;
         inv_d.clear();
+        inv_d.reserve(first);
         for d in &self.diag[..first] {
             if !(d.abs() > T::zero()) {
                 return None;
@@ -313,6 +319,7 @@ impl<T: Real> StructuredJacobian<T> {
         let scale = band.iter().fold(T::zero(), |a, v| a.max(v.abs()));
         let inv_pivot = &mut sc.inv_pivot;
         inv_pivot.clear();
+        inv_pivot.reserve(second);
         for p in 0..second {
             let pivot = band[p * width + half];
             if !(pivot.abs() > T::constant(1e-10) * scale) {
