@@ -139,17 +139,22 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
             self.diag.resize(n, T::zero());
             self.column.resize(n, T::zero());
         }
+        let mut roots = std::mem::take(&mut loc.has_root);
+        // The slopes are read only when linearizing (a values-only
+        // assembly leaves them unsized).
+        let own = linearize.then(|| loc.own_slope_data(n));
         for i in 0..n {
             let (r, tip) = (g.r[i], loc.tip[i]);
             let s = station_residual(x[i], &c, loc.q[i], r, tip);
             f[i] = s.value;
-            loc.has_root[i] = !(s.radicand < T::zero());
-            if linearize {
-                let (dl, dt) = loc.own_slopes(i, r, &s);
+            roots[i] = !(s.radicand < T::zero());
+            if let Some(own) = &own {
+                let (dl, dt) = own.at(i, r, &s);
                 self.diag[i] = T::one() + dl;
                 self.column[i] = dt;
             }
         }
+        loc.has_root = roots;
         f[n] = loc.ct - self.ct_required;
     }
 

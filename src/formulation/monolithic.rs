@@ -388,15 +388,22 @@ where
     fn linearize_upper(&self, k: &Contraction<T>, lam_l: &[T], lin: &mut StructuredJacobian<T>) {
         let (up, lo) = (&self.upper, &self.lower);
         let nu = up.q.len();
-        let gu = self.rotor.upper.grid();
-        for (i, at) in self.upper_at.iter().enumerate() {
-            let (r, s, w) = (gu.r[i], &at.residual, &at.sample.weights);
+        // Every per-station slice cut to nu, so that the loop's index
+        // checks fold into these.
+        let (stations, radii) = (&self.upper_at[..nu], &self.rotor.upper.grid().r[..nu]);
+        let own = up.own_slope_data(nu);
+        let (diag, columns) = (&mut lin.diag[..nu], &mut lin.border_columns[..nu]);
+        let (off_block, left) = (&mut lin.off_block[..nu], &mut lin.rank_one_left[..nu]);
+        for i in 0..nu {
+            let (at, r) = (&stations[i], radii[i]);
+            let (s, w) = (&at.residual, &at.sample.weights);
             let r_l = k.value * r;
             let d = self.rotor.coupling.upper_station_partials(&at.sample.input);
             // Own inflow: directly, through T/F, and as the own induced input.
-            let (dl, dt) = up.own_slopes(i, r, s);
-            lin.diag[i] = T::one() + s.along(&d.own_induced) + dl;
-            lin.border_columns[i] = [dt, T::zero()];
+            let (dl, dt) = own.at(i, r, s);
+            diag[i] = T::one() + s.along(&d.own_induced) + dl;
+            // θ_l's column accumulates from zero over the two stations.
+            let mut column = [dt, T::zero()];
             // The lower rotor's data at r_l.
             let (a_load, a_inflow, a_tip) = (
                 s.along(&d.lower_loading),
@@ -405,14 +412,17 @@ where
             );
             let inv_rl = T::one() / r_l;
             let a_load_rl = a_load * inv_rl; // the loading enters as q/r_l
-            for (slot, (j, wj)) in w.pairs().into_iter().enumerate() {
+            let mut entries = [(0, T::zero()); 2];
+            for (entry, (j, wj)) in entries.iter_mut().zip(w.pairs()) {
                 let mut v = a_inflow * wj + a_tip * wj * lo.dtip_dinflow[j];
                 if at.sample.in_span {
                     v += a_load_rl * wj * lo.dq_dinflow[j];
-                    lin.border_columns[i][1] += a_load_rl * wj * lo.dq_dtheta[j];
+                    column[1] += a_load_rl * wj * lo.dq_dtheta[j];
                 }
-                lin.off_block[i][slot] = (nu + j, v);
+                *entry = (nu + j, v);
             }
+            columns[i] = column;
+            off_block[i] = entries;
             // K_u: directly and through r_l = K_u r.
             let dq_at = if at.sample.in_span {
                 w.slope(&lo.q)
@@ -420,7 +430,7 @@ where
                 T::zero()
             };
             let dload_dr = (dq_at - at.sample.loading_density * inv_rl) * inv_rl;
-            lin.rank_one_left[i] = s.along(&d.contraction)
+            left[i] = s.along(&d.contraction)
                 + r * (a_load * dload_dr + a_inflow * w.slope(lam_l) + a_tip * w.slope(&lo.tip));
         }
     }
@@ -429,17 +439,25 @@ where
     /// stations inside its wake, θ_u through the upper loading, and K_u.
     fn linearize_lower(&self, k: &Contraction<T>, lam_u: &[T], lin: &mut StructuredJacobian<T>) {
         let (up, lo) = (&self.upper, &self.lower);
-        let nu = up.q.len();
-        let gl = self.rotor.lower.grid();
+        let (nu, nl) = (up.q.len(), lo.q.len());
         let inv_k = T::one() / k.value;
-        for (j, at) in self.lower_at.iter().enumerate() {
-            let (r, s, w) = (gl.r[j], &at.residual, &at.sample.weights);
+        // Every per-station slice cut to nl (the lower rows start at nu).
+        let (stations, radii) = (&self.lower_at[..nl], &self.rotor.lower.grid().r[..nl]);
+        let own = lo.own_slope_data(nl);
+        let rows = nu..nu + nl;
+        let (diag, columns) = (&mut lin.diag[rows.clone()], &mut lin.border_columns[rows.clone()]);
+        let (off_block, left) = (&mut lin.off_block[rows.clone()], &mut lin.rank_one_left[rows]);
+        for j in 0..nl {
+            let (at, r) = (&stations[j], radii[j]);
+            let (s, w) = (&at.residual, &at.sample.weights);
             let r_u = r * inv_k;
-            let row = nu + j;
             let d = self.rotor.coupling.lower_station_partials(&at.sample.input);
-            let (dl, dt) = lo.own_slopes(j, r, s);
-            lin.diag[row] = T::one() + dl;
-            lin.border_columns[row] = [T::zero(), dt];
+            let (dl, dt) = own.at(j, r, s);
+            diag[j] = T::one() + dl;
+            // θ_u's column accumulates from zero over the two stations.
+            let mut column = [T::zero(), dt];
+            // Outside the upper wake the row has no entries in E.
+            let mut entries = [(0, T::zero()); 2];
             let mut g_k = s.along(&d.contraction);
             if at.sample.input.inside_upper_wake {
                 let (a_load, a_ind, a_tip) = (
@@ -449,13 +467,13 @@ where
                 );
                 let inv_ru = k.value / r; // 1/r_u
                 let a_load_ru = a_load * inv_ru; // the loading enters as q/r_u
-                for (slot, (m, wm)) in w.pairs().into_iter().enumerate() {
+                for (entry, (m, wm)) in entries.iter_mut().zip(w.pairs()) {
                     let mut v = a_ind * wm + a_tip * wm * up.dtip_dinflow[m];
                     if at.sample.in_span {
                         v += a_load_ru * wm * up.dq_dinflow[m];
-                        lin.border_columns[row][0] += a_load_ru * wm * up.dq_dtheta[m];
+                        column[0] += a_load_ru * wm * up.dq_dtheta[m];
                     }
-                    lin.off_block[row][slot] = (m, v);
+                    *entry = (m, v);
                 }
                 let dq_at = if at.sample.in_span {
                     w.slope(&up.q)
@@ -465,11 +483,10 @@ where
                 let dload_dr = (dq_at - at.sample.loading_density * inv_ru) * inv_ru;
                 let dru_dk = -r_u * inv_k; // ∂(r/K_u)/∂K_u
                 g_k += dru_dk * (a_load * dload_dr + a_ind * w.slope(lam_u) + a_tip * w.slope(&up.tip));
-            } else {
-                // Outside the upper wake the row has no entries in E.
-                lin.off_block[row] = [(0, T::zero()), (0, T::zero())];
             }
-            lin.rank_one_left[row] = g_k;
+            columns[j] = column;
+            off_block[j] = entries;
+            left[j] = g_k;
         }
     }
 

@@ -192,15 +192,18 @@ impl<T: Real> RotorLocals<T> {
         }
     }
 
-    /// ∂R_k/∂λ_k and ∂R_k/∂θ through the station's own loading T = q/r
-    /// and tip loss F, with the momentum coefficients held: R depends on
-    /// them through S = E + T/F.
-    pub(crate) fn own_slopes(&self, k: usize, r: T, s: &StationResidual<T>) -> (T, T) {
-        // ∂(q/(r F))/∂λ = (F ∂q/∂λ − q ∂F/∂λ)/(r F²), with one division.
-        let f = self.tip[k];
-        let inv = T::one() / (r * f * f);
-        let ds_dl = (f * self.dq_dinflow[k] - self.q[k] * self.dtip_dinflow[k]) * inv;
-        (s.dr_ds * ds_dl, s.dr_ds * self.dq_dtheta[k] * f * inv)
+    /// The station data of ∂R_k/∂λ_k and ∂R_k/∂θ through the station's own
+    /// loading and tip loss ([`OwnSlopeData::at`]), each slice cut to the
+    /// first `n` stations (a loop over them then needs no index checks of
+    /// its own).
+    pub(crate) fn own_slope_data(&self, n: usize) -> OwnSlopeData<'_, T> {
+        OwnSlopeData {
+            q: &self.q[..n],
+            dq_dinflow: &self.dq_dinflow[..n],
+            dq_dtheta: &self.dq_dtheta[..n],
+            tip: &self.tip[..n],
+            dtip_dinflow: &self.dtip_dinflow[..n],
+        }
     }
 
     /// The stations at `inflow` as a converged solve leaves them.
@@ -230,6 +233,31 @@ impl<T: Real> RotorLocals<T> {
     /// ∂C_T/∂λ_k = ∂q_k/∂λ dr.
     pub(crate) fn dct_dinflow(&self, k: usize, grid: &StationGrid<T>) -> T {
         self.dq_dinflow[k] * grid.dr
+    }
+}
+
+/// One rotor's station loading and tip loss with their slopes
+/// ([`RotorLocals::own_slope_data`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct OwnSlopeData<'a, T> {
+    q: &'a [T],
+    dq_dinflow: &'a [T],
+    dq_dtheta: &'a [T],
+    tip: &'a [T],
+    dtip_dinflow: &'a [T],
+}
+
+impl<T: Real> OwnSlopeData<'_, T> {
+    /// ∂R_k/∂λ_k and ∂R_k/∂θ through station `k`'s own loading T = q/r and
+    /// tip loss F, with the momentum coefficients held: R depends on them
+    /// through S = E + T/F, and ∂(q/(r F))/∂λ = (F ∂q/∂λ − q ∂F/∂λ)/(r F²),
+    /// with one division.
+    #[inline(always)]
+    pub(crate) fn at(&self, k: usize, r: T, s: &StationResidual<T>) -> (T, T) {
+        let f = self.tip[k];
+        let inv = T::one() / (r * f * f);
+        let ds_dl = (f * self.dq_dinflow[k] - self.q[k] * self.dtip_dinflow[k]) * inv;
+        (s.dr_ds * ds_dl, s.dr_ds * self.dq_dtheta[k] * f * inv)
     }
 }
 
