@@ -108,15 +108,17 @@ pub(crate) fn rotor_locals<T, P, L>(
     };
     for first in (0..n).step_by(LANES) {
         let count = LANES.min(n - first);
-        let mut inputs = [input(first); LANES];
-        for (lane, v) in inputs.iter_mut().enumerate().take(count) {
-            *v = input(first + lane);
-        }
+        // Each input written once; the lanes past `count` (not computed)
+        // repeat the group's first station.
+        let inputs: [TipLossInput<T>; LANES] =
+            std::array::from_fn(|lane| input(if lane < count { first + lane } else { first }));
         let mut lanes = [(T::zero(), T::zero()); LANES];
         rotor.tip_loss.factor_and_slope_lanes(&inputs, count, &mut lanes);
-        for (lane, &(f, d)) in lanes.iter().enumerate().take(count) {
-            tip_out[first + lane] = f;
-            dtip_out[first + lane] = d;
+        let group = first..first + count;
+        let (tips, slopes) = (&mut tip_out[group.clone()], &mut dtip_out[group]);
+        for ((tip, slope), &(f, d)) in tips.iter_mut().zip(slopes.iter_mut()).zip(&lanes) {
+            *tip = f;
+            *slope = d;
         }
     }
     out.ct = sums.ct;
