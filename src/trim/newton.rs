@@ -155,26 +155,26 @@ impl<T: Real> Newton<T> {
     }
 
     /// Moves to the accepted `trial`, taking its F and step when it was
-    /// `linearized` and linearizing afresh otherwise; false when that
-    /// fails (the iterate then keeps the trial's residual).
+    /// `linearized` (by swapping the two points' buffers: the old
+    /// iterate's become the next trial's, whose entries are all written
+    /// before they are read) and linearizing afresh otherwise; false when
+    /// that fails (the iterate then keeps the trial's residual).
     fn accept<R: Residual<T>>(
         &self,
         c: &mut Counter<'_, T, R>,
         jacobian: &mut Vec<T>,
         iterate: &mut Point<T>,
-        trial: &Point<T>,
+        trial: &mut Point<T>,
         linearized: bool,
     ) -> bool {
+        if linearized {
+            // With the problem's own step, the trial's F and step; else its F,
+            // the dense Jacobian (now in `jacobian`) giving the step.
+            std::mem::swap(iterate, trial);
+            return true;
+        }
         iterate.x.copy_from_slice(&trial.x);
-        if linearized && trial.own_step {
-            iterate.f.copy_from_slice(&trial.f);
-            iterate.step.copy_from_slice(&trial.step);
-            iterate.own_step = true;
-        } else if linearized {
-            // The trial fell back to the dense Jacobian (now in `jacobian`).
-            iterate.f.copy_from_slice(&trial.f);
-            iterate.own_step = false;
-        } else if !self.linearize(c, jacobian, iterate) {
+        if !self.linearize(c, jacobian, iterate) {
             // The point evaluated a moment ago; keep its residual.
             iterate.f.copy_from_slice(&trial.f);
             return false;
@@ -235,7 +235,7 @@ impl<T: Real> TrimSolver<T> for Newton<T> {
             let Some(linearized) = self.backtrack(&mut c, &mut jacobian, &iterate, norm, &mut trial) else {
                 return iterate.outcome(iteration, c.evaluations, history, StopReason::NoProgress);
             };
-            if !self.accept(&mut c, &mut jacobian, &mut iterate, &trial, linearized) {
+            if !self.accept(&mut c, &mut jacobian, &mut iterate, &mut trial, linearized) {
                 return iterate.outcome(iteration + 1, c.evaluations, history, StopReason::NoProgress);
             }
             norm = norm2(&iterate.f);

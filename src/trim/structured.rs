@@ -479,7 +479,7 @@ impl<T: Real> StructuredJacobian<T> {
     /// 1e-9 ‖f‖ (+ a floor at ε/1000).
     pub(crate) fn solves(&mut self, step: &[T], f: &[T]) -> bool {
         let mut residual = std::mem::take(&mut self.scratch.check);
-        residual.clear();
+        // Sized only: `apply` writes every entry.
         residual.resize(f.len(), T::zero());
         self.apply(step, &mut residual);
         residual.iter_mut().zip(f.iter()).for_each(|(ri, fi)| *ri += *fi);
