@@ -110,6 +110,19 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
         self
     }
 
+    /// The same system working in the station buffers `locals` (kept from
+    /// an earlier system; nothing of their content is used: every
+    /// assembly writes every entry it reads).
+    pub(crate) fn with_locals(mut self, locals: RotorLocals<T>) -> Self {
+        self.locals = locals;
+        self
+    }
+
+    /// The station buffers, for the next system ([`Self::with_locals`]).
+    pub(crate) fn into_locals(self) -> RotorLocals<T> {
+        self.locals
+    }
+
     /// Evaluates R at `x`; with `linearize`, also the diagonal and the
     /// collective column (the thrust row is in `self.locals`).
     fn assemble(&mut self, x: &[T], f: &mut [T], linearize: bool) -> Result<(), ResidualFailure> {

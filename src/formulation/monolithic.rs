@@ -98,6 +98,18 @@ impl<T: Real> Default for MonolithicWorkspace<T> {
     }
 }
 
+impl<T: Real> MonolithicWorkspace<T> {
+    /// A work space whose upper rotor's station buffers are `upper` (kept
+    /// from an earlier solve, such as the reference rotors' isolated
+    /// trims; nothing of their content is used), the rest empty.
+    pub(crate) fn with_upper_locals(upper: RotorLocals<T>) -> Self {
+        Self {
+            upper,
+            ..Self::default()
+        }
+    }
+}
+
 /// A station as the residual pass saw it: the pair map's sample of the
 /// other rotor and the station's momentum residual.
 #[derive(Clone, Copy)]

@@ -175,6 +175,13 @@ pub(crate) fn rotor_values<T, P, L>(
     out.cp_profile = sums.cp_profile;
 }
 
+impl<T: Real> Default for RotorLocals<T> {
+    /// No stations ([`RotorLocals::empty`]).
+    fn default() -> Self {
+        Self::empty()
+    }
+}
+
 impl<T: Real> RotorLocals<T> {
     pub(crate) fn empty() -> Self {
         Self {

@@ -10,9 +10,10 @@ use super::starts::collective_guess;
 use crate::checks::{check_climb, check_collective, check_thrust};
 use crate::error::SolveError;
 use crate::formulation::isolated::{IsolatedSystem, IsolatedTrim, isolated_pass};
-use crate::inflow::RotorInflow;
+use crate::inflow::{RotorInflow, RotorLocals};
 use crate::models::RotorModel;
 use crate::traits::{Polar, Real, Residual, TipLoss, TrimSolver};
+use std::cell::Cell;
 
 impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
     fn isolated_result(
@@ -68,6 +69,19 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         climb: T,
         settings: &SolverSettings<T, S>,
     ) -> Result<IsolatedSolution<T>, SolveError> {
+        self.trim_isolated_in(ct, climb, settings, &Cell::default())
+    }
+
+    /// [`RotorModel::trim_isolated`] with the bordered Newton system's
+    /// station buffers taken from `locals` and left there (for the next
+    /// solve of a rotor of as many stations; any content works).
+    pub(crate) fn trim_isolated_in<S: TrimSolver<T>>(
+        &self,
+        ct: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+        locals: &Cell<RotorLocals<T>>,
+    ) -> Result<IsolatedSolution<T>, SolveError> {
         check_thrust(ct)?;
         check_climb(climb)?;
         let method = match settings.method {
@@ -75,7 +89,7 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
             _ => CoaxialMethod::NewtonThenNested,
         };
         let by_solver = || self.trim_isolated_by_solver(ct, climb, settings);
-        let newton = || self.trim_isolated_newton(ct, climb, settings);
+        let newton = || self.trim_isolated_newton(ct, climb, settings, locals);
         match by_method(method, by_solver, newton) {
             Ok((solution, _)) => Ok(solution),
             Err(SolveError::FallbackFailed { nested, .. }) => Err(*nested),
@@ -94,6 +108,7 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         ct: T,
         climb: T,
         settings: &SolverSettings<T, S>,
+        locals: &Cell<RotorLocals<T>>,
     ) -> Result<IsolatedSolution<T>, SolveError> {
         let theta0 = collective_guess(
             self.polar_at(self.grid().len() * 3 / 4),
@@ -106,15 +121,19 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
         let mut x0 = Vec::with_capacity(state.inflow.len() + 1);
         x0.extend_from_slice(&state.inflow);
         x0.push(theta0);
-        let mut problem = IsolatedSystem::new(self, ct, climb);
+        let mut problem = IsolatedSystem::new(self, ct, climb).with_locals(locals.take());
         let out = settings.newton.solve(&mut problem, &x0);
         let tolerance = settings.newton.tolerance.max(problem.noise_floor());
-        let out = converged("isolated rotor Newton", out, tolerance)?;
+        let state = converged("isolated rotor Newton", out, tolerance).and_then(|out| {
+            let state = problem.state(&out.x).map_err(|e| SolveError::NonFinite {
+                what: e.reason,
+                sweeps: 0,
+            })?;
+            Ok((out, state))
+        });
+        locals.set(problem.into_locals());
+        let (out, state) = state?;
         let theta = out.x[self.grid().len()];
-        let state = problem.state(&out.x).map_err(|e| SolveError::NonFinite {
-            what: e.reason,
-            sweeps: 0,
-        })?;
         let residual = (state.ct - ct).abs();
         self.isolated_result(theta, climb, state, out.iterations, residual)
     }

@@ -67,8 +67,12 @@ where
         target.check()?;
         check_thrust(ct_required)?;
         check_point(z_over_d, climb)?;
-        let references = self.trim_references(ct_required, climb, settings)?;
-        self.trim_to_with_references(target, &references, z_over_d, settings)
+        // The reference rotors' station buffers become the Newton work
+        // space's upper rotor's (sized once for the whole trim).
+        let locals = Cell::default();
+        let references = self.trim_references_in(ct_required, climb, settings, &locals)?;
+        let workspace = Cell::new(MonolithicWorkspace::with_upper_locals(locals.take()));
+        self.trim_to_in(target, &references, z_over_d, settings, &workspace)
     }
 
     /// [`CoaxialRotor::trim`] at the thrust and climb ratio of reference
@@ -94,6 +98,18 @@ where
         z_over_d: T,
         settings: &SolverSettings<T, S>,
     ) -> Result<CoaxialTrim<T>, SolveError> {
+        self.trim_to_in(target, references, z_over_d, settings, &Cell::default())
+    }
+
+    /// [`Self::trim_to_with_references`] in the Newton work space `workspace`.
+    fn trim_to_in<S: TrimSolver<T>>(
+        &self,
+        target: TrimTarget<T>,
+        references: &TrimReferences<T>,
+        z_over_d: T,
+        settings: &SolverSettings<T, S>,
+        workspace: &Cell<MonolithicWorkspace<T>>,
+    ) -> Result<CoaxialTrim<T>, SolveError> {
         target.check()?;
         self.check_references(references)?;
         let (ct_required, climb) = (references.ct_required(), references.climb());
@@ -106,7 +122,7 @@ where
             None,
             references.rotors(),
             settings,
-            &Cell::default(),
+            workspace,
         )
         .map(|(t, _)| t)
     }

@@ -5,8 +5,10 @@ use super::results::{CoaxialSolution, LossFactors, ReferenceRotors, positive_rat
 use super::settings::SolverSettings;
 use crate::checks::{check_climb, check_thrust};
 use crate::error::{InputError, SolveError};
+use crate::inflow::RotorLocals;
 use crate::models::CoaxialRotor;
 use crate::traits::{CoaxialCoupling, Polar, Real, TipLoss, TrimSolver, WakeContraction};
+use std::cell::Cell;
 
 /// The induced-power ratio of eq. 27, K_u/l = P_i,u/l / P_i,single (the
 /// paper's second meaning of K_u).
@@ -73,14 +75,29 @@ where
         climb: T,
         settings: &SolverSettings<T, S>,
     ) -> Result<ReferenceRotors<T>, SolveError> {
+        self.reference_rotors_in(ct_required, climb, settings, &Cell::default())
+    }
+
+    /// [`Self::reference_rotors`] with both isolated trims' station buffers
+    /// taken from `locals` and left there (the two rotors have the upper
+    /// rotor's stations).
+    pub(super) fn reference_rotors_in<S: TrimSolver<T>>(
+        &self,
+        ct_required: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+        locals: &Cell<RotorLocals<T>>,
+    ) -> Result<ReferenceRotors<T>, SolveError> {
         check_thrust(ct_required)?;
         check_climb(climb)?;
         let half = T::constant(0.5);
-        let single = self.upper.trim_isolated(half * ct_required, climb, settings)?;
+        let single = self
+            .upper
+            .trim_isolated_in(half * ct_required, climb, settings, locals)?;
         let doubled = self
             .upper
             .with_blades(2 * self.upper.geometry().blades())?
-            .trim_isolated(ct_required, climb, settings)?;
+            .trim_isolated_in(ct_required, climb, settings, locals)?;
         Ok(ReferenceRotors {
             cp_induced_double_blades: doubled.performance.cp_induced,
             cp_induced_half_thrust: single.performance.cp_induced,
@@ -102,12 +119,24 @@ where
         climb: T,
         settings: &SolverSettings<T, S>,
     ) -> Result<TrimReferences<T>, SolveError> {
+        self.trim_references_in(ct_required, climb, settings, &Cell::default())
+    }
+
+    /// [`Self::trim_references`] in the station buffers `locals`
+    /// ([`Self::reference_rotors_in`]).
+    pub(super) fn trim_references_in<S: TrimSolver<T>>(
+        &self,
+        ct_required: T,
+        climb: T,
+        settings: &SolverSettings<T, S>,
+        locals: &Cell<RotorLocals<T>>,
+    ) -> Result<TrimReferences<T>, SolveError> {
         Ok(TrimReferences {
             ct_required,
             climb,
             stations: self.upper.grid().len(),
             blades: self.upper.geometry().blades(),
-            rotors: self.reference_rotors(ct_required, climb, settings)?,
+            rotors: self.reference_rotors_in(ct_required, climb, settings, locals)?,
         })
     }
 
