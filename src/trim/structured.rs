@@ -303,15 +303,21 @@ impl<T: Real> StructuredJacobian<T> {
         let band = &mut sc.band; // band[j][half + col − j]
         band.clear();
         band.resize(second * width, T::zero());
-        for j in 0..second {
-            band[j * width + half] += self.diag[first + j];
-            for (c, w) in self.off_block[first + j] {
+        let diag = &self.diag[first..first + second];
+        let lower_rows = &self.off_block[first..first + second];
+        for (j, (row, (d, entries))) in band
+            .chunks_exact_mut(width)
+            .zip(diag.iter().zip(lower_rows))
+            .enumerate()
+        {
+            row[half] += *d;
+            for &(c, w) in entries {
                 if w == T::zero() {
                     continue;
                 }
                 for (column, v) in self.off_block[c] {
                     let col = column - first;
-                    band[j * width + (half + col) - j] -= w * v * inv_d[c];
+                    row[(half + col) - j] -= w * v * inv_d[c];
                 }
             }
         }
@@ -327,12 +333,20 @@ impl<T: Real> StructuredJacobian<T> {
             }
             let ip = T::one() / pivot;
             inv_pivot.push(ip);
-            for i in p + 1..(p + half + 1).min(second) {
-                let l = band[i * width + half + p - i] * ip;
-                band[i * width + half + p - i] = l;
-                for c in p + 1..(p + half + 1).min(second) {
-                    let u = band[p * width + half + c - p];
-                    band[i * width + half + c - i] -= l * u;
+            // Rows i = p + 1 .. end below the pivot; row p's entries in
+            // columns p + 1 .. end (band[p][half + c − p]), eliminated from
+            // each row i's entries there (band[i][half + c − i]), in the
+            // order of the loops over i and c.
+            let end = (p + half + 1).min(second);
+            let (above, below) = band.split_at_mut((p + 1) * width);
+            let pivot_row = &above[p * width + half + 1..p * width + half + (end - p)];
+            for (k, row) in below.chunks_exact_mut(width).take(end - p - 1).enumerate() {
+                // Row i = p + 1 + k has its column-p entry at half + p − i.
+                let at = half - 1 - k;
+                let l = row[at] * ip;
+                row[at] = l;
+                for (target, &u) in row[at + 1..at + 1 + pivot_row.len()].iter_mut().zip(pivot_row) {
+                    *target -= l * u;
                 }
             }
         }
