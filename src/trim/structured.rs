@@ -303,21 +303,17 @@ impl<T: Real> StructuredJacobian<T> {
         let band = &mut sc.band; // band[j][half + col − j]
         band.clear();
         band.resize(second * width, T::zero());
-        let diag = &self.diag[first..first + second];
-        let lower_rows = &self.off_block[first..first + second];
-        for (j, (row, (d, entries))) in band
-            .chunks_exact_mut(width)
-            .zip(diag.iter().zip(lower_rows))
-            .enumerate()
-        {
-            row[half] += *d;
-            for &(c, w) in entries {
+        for j in 0..second {
+            band[j * width + half] += self.diag[first + j];
+            for (c, w) in self.off_block[first + j] {
                 if w == T::zero() {
                     continue;
                 }
+                // An entry of value zero (an unused slot) may lie outside
+                // row j's band; it adds ±0 wherever it lands in `band`.
                 for (column, v) in self.off_block[c] {
                     let col = column - first;
-                    row[(half + col) - j] -= w * v * inv_d[c];
+                    band[j * width + (half + col) - j] -= w * v * inv_d[c];
                 }
             }
         }
