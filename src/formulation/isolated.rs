@@ -110,6 +110,19 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
         self
     }
 
+    /// The same system working in the station buffers `locals` (kept from
+    /// an earlier system; nothing of their content is used: every
+    /// assembly writes every entry it reads).
+    pub(crate) fn with_locals(mut self, locals: RotorLocals<T>) -> Self {
+        self.locals = locals;
+        self
+    }
+
+    /// The station buffers, for the next system ([`Self::with_locals`]).
+    pub(crate) fn into_locals(self) -> RotorLocals<T> {
+        self.locals
+    }
+
     /// Evaluates R at `x`; with `linearize`, also the diagonal and the
     /// collective column (the thrust row is in `self.locals`).
     fn assemble(&mut self, x: &[T], f: &mut [T], linearize: bool) -> Result<(), ResidualFailure> {
@@ -135,22 +148,26 @@ impl<'a, T: Real, P: Polar<T>, L: TipLoss<T>> IsolatedSystem<'a, T, P, L> {
         let (g, loc) = (self.rotor.grid(), &mut self.locals);
         let c = isolated_coefficients(self.climb);
         if linearize {
-            self.diag.clear();
+            // Sized only: the loop writes every entry.
             self.diag.resize(n, T::zero());
-            self.column.clear();
             self.column.resize(n, T::zero());
         }
+        let mut roots = std::mem::take(&mut loc.has_root);
+        // The slopes are read only when linearizing (a values-only
+        // assembly leaves them unsized).
+        let own = linearize.then(|| loc.own_slope_data(n));
         for i in 0..n {
             let (r, tip) = (g.r[i], loc.tip[i]);
             let s = station_residual(x[i], &c, loc.q[i], r, tip);
             f[i] = s.value;
-            loc.has_root[i] = !(s.radicand < T::zero());
-            if linearize {
-                let (dl, dt) = loc.own_slopes(i, r, &s);
+            roots[i] = !(s.radicand < T::zero());
+            if let Some(own) = &own {
+                let (dl, dt) = own.at(i, r, &s);
                 self.diag[i] = T::one() + dl;
                 self.column[i] = dt;
             }
         }
+        loc.has_root = roots;
         f[n] = loc.ct - self.ct_required;
     }
 

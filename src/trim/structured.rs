@@ -100,27 +100,32 @@ impl<T: Real> Default for StructuredJacobian<T> {
 }
 
 impl<T: Real> StructuredJacobian<T> {
-    /// Zeroes every entry for blocks of `first_size` and `second_size`
-    /// unknowns, with or without the border.
-    pub(crate) fn reset(&mut self, first_size: usize, second_size: usize, bordered: bool) {
+    /// Sizes the entries for blocks of `first_size` and `second_size`
+    /// unknowns, with or without the border, without zeroing them: the
+    /// caller writes every entry it uses (the diagonal, E's two slots, the
+    /// bordering columns, u, v over both blocks and, bordered, the rows, v_b
+    /// and the corner). Without the border, the rows and the corner are
+    /// zeroed (the lane sums read the rows).
+    pub(crate) fn size_for(&mut self, first_size: usize, second_size: usize, bordered: bool) {
         let (m, z) = (first_size + second_size, T::zero());
         self.first_size = first_size;
         self.second_size = second_size;
         self.bordered = bordered;
         for vector in [&mut self.diag, &mut self.rank_one_left, &mut self.rank_one_right] {
-            vector.clear();
             vector.resize(m, z);
         }
-        self.off_block.clear();
         self.off_block.resize(m, [(0, z), (0, z)]);
-        self.border_columns.clear();
         self.border_columns.resize(m, [z, z]);
         for row in &mut self.border_rows {
-            row.clear();
             row.resize(m, z);
+            if !bordered {
+                row.fill(z);
+            }
         }
-        self.rank_one_right_border = z;
-        self.corner = [[z, z], [z, z]];
+        if !bordered {
+            self.rank_one_right_border = z;
+            self.corner = [[z, z], [z, z]];
+        }
     }
 
     /// Unknowns in both blocks: the rows and columns before the border.
@@ -287,6 +292,7 @@ impl<T: Real> StructuredJacobian<T> {
         }
         let inv_d = &mut sc.inv_d;
         inv_d.clear();
+        inv_d.reserve(first);
         for d in &self.diag[..first] {
             if !(d.abs() > T::zero()) {
                 return None;
@@ -303,6 +309,8 @@ impl<T: Real> StructuredJacobian<T> {
                 if w == T::zero() {
                     continue;
                 }
+                // An entry of value zero (an unused slot) may lie outside
+                // row j's band; it adds ±0 wherever it lands in `band`.
                 for (column, v) in self.off_block[c] {
                     let col = column - first;
                     band[j * width + (half + col) - j] -= w * v * inv_d[c];
@@ -313,6 +321,7 @@ impl<T: Real> StructuredJacobian<T> {
         let scale = band.iter().fold(T::zero(), |a, v| a.max(v.abs()));
         let inv_pivot = &mut sc.inv_pivot;
         inv_pivot.clear();
+        inv_pivot.reserve(second);
         for p in 0..second {
             let pivot = band[p * width + half];
             if !(pivot.abs() > T::constant(1e-10) * scale) {
@@ -320,12 +329,20 @@ impl<T: Real> StructuredJacobian<T> {
             }
             let ip = T::one() / pivot;
             inv_pivot.push(ip);
-            for i in p + 1..(p + half + 1).min(second) {
-                let l = band[i * width + half + p - i] * ip;
-                band[i * width + half + p - i] = l;
-                for c in p + 1..(p + half + 1).min(second) {
-                    let u = band[p * width + half + c - p];
-                    band[i * width + half + c - i] -= l * u;
+            // Rows i = p + 1 .. end below the pivot; row p's entries in
+            // columns p + 1 .. end (band[p][half + c − p]), eliminated from
+            // each row i's entries there (band[i][half + c − i]), in the
+            // order of the loops over i and c.
+            let end = (p + half + 1).min(second);
+            let (above, below) = band.split_at_mut((p + 1) * width);
+            let pivot_row = &above[p * width + half + 1..p * width + half + (end - p)];
+            for (k, row) in below.chunks_exact_mut(width).take(end - p - 1).enumerate() {
+                // Row i = p + 1 + k has its column-p entry at half + p − i.
+                let at = half - 1 - k;
+                let l = row[at] * ip;
+                row[at] = l;
+                for (target, &u) in row[at + 1..at + 1 + pivot_row.len()].iter_mut().zip(pivot_row) {
+                    *target -= l * u;
                 }
             }
         }
@@ -472,7 +489,7 @@ impl<T: Real> StructuredJacobian<T> {
     /// 1e-9 ‖f‖ (+ a floor at ε/1000).
     pub(crate) fn solves(&mut self, step: &[T], f: &[T]) -> bool {
         let mut residual = std::mem::take(&mut self.scratch.check);
-        residual.clear();
+        // Sized only: `apply` writes every entry.
         residual.resize(f.len(), T::zero());
         self.apply(step, &mut residual);
         residual.iter_mut().zip(f.iter()).for_each(|(ri, fi)| *ri += *fi);
