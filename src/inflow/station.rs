@@ -236,16 +236,6 @@ impl<'a, T: Real, P: Polar<T>> StationRoot<'a, T, P> {
     }
 }
 
-/// The momentum root at tip-loss factor `f` ([`StationRoot`]).
-fn station_root<T: Real, P: Polar<T>>(
-    polar: &P,
-    s: &StationSetup<T>,
-    c: &StationCoefficients<T>,
-    f: T,
-) -> (T, bool) {
-    StationRoot::new(polar, s, c).at(f)
-}
-
 /// The secant step of the λ-F iteration on g(λ) = G(λ) − λ (contract §4),
 /// G(x) = `gx` the root at F(x): `None` once converged (|g| ≤ tol (1 +
 /// |G|)), else the next iterate and g(x); a step the secant cannot take
@@ -264,11 +254,6 @@ pub(crate) fn secant_step<T: Real>(x: T, x_prev: T, g_prev: T, gx: T, tol: T) ->
         gx
     };
     Some((next, g))
-}
-
-/// The station's tip-loss factor F at `inflow`.
-pub(crate) fn station_tip_loss<T: Real, L: TipLoss<T>>(tip: &L, s: &StationSetup<T>, inflow: T) -> T {
-    tip.factor(&s.tip_loss_input(inflow))
 }
 
 /// A station's momentum residual (the station equation of eqs. 17-19 and
@@ -320,134 +305,17 @@ impl<T: Real> StationResidual<T> {
     }
 }
 
-/// One station's λ-F fixed-point iteration (contract §4), a step at a time
-/// ([`solve_station`] runs it to the end): the secant iteration on
-/// g(λ) = G(λ) − λ, G(λ) the root at F(λ) ([`secant_step`]); a step that
-/// the secant cannot take (flat or non-finite) is a plain fixed-point
-/// step, so the iteration never leaves the fixed-point map. A rotor's
-/// station pass runs the same steps for a group of stations in lockstep
-/// (`inflow::rotor`), tested equal to this one.
-#[derive(Debug, Clone, Copy)]
-pub struct StationIteration<T> {
-    x_prev: T,
-    g_prev: T,
-    x: T,
-    inflow: T,
-    tip_loss: T,
-    has_root: bool,
-    steps: usize,
-    /// `Some(converged)` once finished.
-    done: Option<bool>,
-}
-
-impl<T: Real> StationIteration<T> {
-    /// The first pass: F at `start` (a warm start; λ_c or 0 when cold) and
-    /// the root there. Finished at once for a constant F or with no
-    /// iterations asked (then F lags one pass behind λ, for outer
-    /// iterations that converge λ and F together).
-    pub fn start<P: Polar<T>, L: TipLoss<T>>(
-        polar: &P,
-        tip: &L,
-        s: &StationSetup<T>,
-        c: &StationCoefficients<T>,
-        start: T,
-        tol: &StationTolerance<T>,
-    ) -> Self {
-        let f = station_tip_loss(tip, s, start);
-        let (inflow, has_root) = station_root(polar, s, c, f);
-        let done = (tip.is_constant() || tol.max_iterations == 0).then_some(true);
-        Self {
-            x_prev: start,
-            g_prev: inflow - start,
-            x: inflow,
-            inflow,
-            tip_loss: f,
-            has_root,
-            steps: 0,
-            done,
-        }
-    }
-
-    /// True once converged or capped.
-    pub fn is_done(&self) -> bool {
-        self.done.is_some()
-    }
-
-    /// One secant step (nothing once done): [`StationIteration::pending`],
-    /// the tip loss there, and [`StationIteration::advance`].
-    pub fn step<P: Polar<T>, L: TipLoss<T>>(
-        &mut self,
-        polar: &P,
-        tip: &L,
-        s: &StationSetup<T>,
-        c: &StationCoefficients<T>,
-        tol: &StationTolerance<T>,
-    ) {
-        if let Some(x) = self.pending(tol) {
-            let f = station_tip_loss(tip, s, x);
-            self.advance(polar, s, c, tol, f);
-        }
-    }
-
-    /// The inflow at which the next step needs the tip-loss factor, or
-    /// `None` once done.
-    pub fn pending(&self, tol: &StationTolerance<T>) -> Option<T> {
-        match (self.done, self.steps == tol.max_iterations) {
-            (Some(_), _) => None,
-            (None, true) => Some(self.inflow),
-            (None, false) => Some(self.x),
-        }
-    }
-
-    /// The rest of a step, given the tip-loss factor `f` at
-    /// [`StationIteration::pending`]: the root at `f` and the secant update
-    /// (nothing once done).
-    pub fn advance<P: Polar<T>>(
-        &mut self,
-        polar: &P,
-        s: &StationSetup<T>,
-        c: &StationCoefficients<T>,
-        tol: &StationTolerance<T>,
-        f: T,
-    ) {
-        if self.done.is_some() {
-            return;
-        }
-        if self.steps == tol.max_iterations {
-            self.tip_loss = f;
-            self.done = Some(false);
-            return;
-        }
-        self.steps += 1;
-        let x = self.x;
-        let (gx, root) = station_root(polar, s, c, f);
-        self.tip_loss = f;
-        self.has_root = root;
-        self.inflow = gx;
-        match secant_step(x, self.x_prev, self.g_prev, gx, tol.inflow) {
-            None => self.done = Some(true),
-            Some((next, g)) => {
-                self.x_prev = x;
-                self.g_prev = g;
-                self.x = next;
-            }
-        }
-    }
-
-    /// The solution so far.
-    pub fn solution(&self) -> StationSolution<T> {
-        StationSolution {
-            inflow: self.inflow,
-            tip_loss: self.tip_loss,
-            has_root: self.has_root,
-            converged: self.done == Some(true),
-        }
-    }
-}
-
 /// Solves one station for fixed coefficients: the momentum equation for a
-/// given F, iterated with F(λ) to a fixed point (contract §4). `start` is the
-/// inflow used to evaluate the first F (a warm start; λ_c or 0 when cold).
+/// given F, iterated with F(λ) to a fixed point (contract §4) by the secant
+/// iteration on g(λ) = G(λ) − λ, G(λ) the root at F(λ) ([`secant_step`]; a
+/// step the secant cannot take is a plain fixed-point step, so the
+/// iteration never leaves the fixed-point map). `start` is the inflow used
+/// to evaluate the first F (a warm start; λ_c or 0 when cold). For a
+/// constant F or with no iterations asked the first pass is the solution
+/// (then F lags one pass behind λ, for outer iterations that converge λ and
+/// F together); at the iteration cap F is taken at the inflow returned,
+/// unconverged. A rotor's station pass runs the same steps for a group of
+/// stations in lockstep (`inflow::rotor`), tested equal to this one.
 pub fn solve_station<T: Real, P: Polar<T>, L: TipLoss<T>>(
     polar: &P,
     tip: &L,
@@ -456,11 +324,32 @@ pub fn solve_station<T: Real, P: Polar<T>, L: TipLoss<T>>(
     start: T,
     tol: &StationTolerance<T>,
 ) -> StationSolution<T> {
-    let mut it = StationIteration::start(polar, tip, s, c, start, tol);
-    while !it.is_done() {
-        it.step(polar, tip, s, c, tol);
+    let root = StationRoot::new(polar, s, c);
+    let tip_loss_at = |inflow: T| tip.factor(&s.tip_loss_input(inflow));
+    let mut tip_loss = tip_loss_at(start);
+    let (mut inflow, mut has_root) = root.at(tip_loss);
+    let mut converged = tip.is_constant() || tol.max_iterations == 0;
+    let (mut x_prev, mut g_prev, mut x) = (start, inflow - start, inflow);
+    let mut steps = 0;
+    while !converged {
+        if steps == tol.max_iterations {
+            tip_loss = tip_loss_at(inflow);
+            break;
+        }
+        steps += 1;
+        tip_loss = tip_loss_at(x);
+        (inflow, has_root) = root.at(tip_loss);
+        match secant_step(x, x_prev, g_prev, inflow, tol.inflow) {
+            None => converged = true,
+            Some((next, g)) => (x_prev, g_prev, x) = (x, g, next),
+        }
     }
-    it.solution()
+    StationSolution {
+        inflow,
+        tip_loss,
+        has_root,
+        converged,
+    }
 }
 
 #[cfg(test)]
