@@ -307,7 +307,7 @@ impl<T: Real> StationResidual<T> {
 
 /// Solves one station for fixed coefficients: the momentum equation for a
 /// given F, iterated with F(λ) to a fixed point (contract §4) by the secant
-/// iteration on g(λ) = G(λ) − λ, G(λ) the root at F(λ) ([`secant_step`]; a
+/// iteration on g(λ) = G(λ) − λ, G(λ) the root at F(λ) (`secant_step`; a
 /// step the secant cannot take is a plain fixed-point step, so the
 /// iteration never leaves the fixed-point map). `start` is the inflow used
 /// to evaluate the first F (a warm start; λ_c or 0 when cold). For a

@@ -57,9 +57,9 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
     }
 
     /// The isolated rotor trimmed to thrust `ct` at climb ratio λ_c, by the
-    /// fallback policy of every solve (the `method` of the settings) with the isolated
-    /// rotor's two formulations: Newton on the bordered system, and the
-    /// trim solver of the settings over full station passes. The isolated
+    /// fallback policy of every solve (the `method` of the settings) with
+    /// the isolated rotor's two formulations: Newton on the bordered
+    /// system, and the trim solver of the settings over full station passes. The isolated
     /// rotor has no coupling iteration to fail, so every method but the
     /// paper's ([`CoaxialMethod::Nested`]: the trim solver alone) tries
     /// Newton first; when both fail, the trim solver's error is reported.

@@ -43,10 +43,11 @@
 //! instructions and `coax_trim_ramasamy_50` 861 278 -> 850 016; 112 decays
 //! and arc cosines in batches of 16, timed interleaved with main's kernel
 //! in seven runs of 41 rounds (a loaded machine), take 0.60-0.69 of main's
-//! median time (minima 0.79-0.93 against 0.88-1.47 µs). fdlibm's arccos in the same vector form (a rational approximation,
-//! within 1 ulp of libm) was tried before and not kept: its two divisions
-//! and square root per lane in SSE2 made exp and arccos together slower than
-//! glibc's (2.0 against 1.6 µs for 112 pairs).
+//! median time (minima 0.79-0.93 against 0.88-1.47 µs). fdlibm's arccos in
+//! the same vector form (a rational approximation, within 1 ulp of libm)
+//! was tried before and not kept: its two divisions and square root per
+//! lane in SSE2 made exp and arccos together slower than glibc's (2.0
+//! against 1.6 µs for 112 pairs).
 
 use wide::{f64x4, u64x4};
 
