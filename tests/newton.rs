@@ -387,3 +387,67 @@ fn the_isolated_newton_trim_agrees_with_the_broyden_trim() {
         worst[0], worst[1], worst[2], worst[3]
     );
 }
+
+/// The default Newton tolerance's own error (docs/MODEL.md, "How far the
+/// default solve is from the root"): each built-in case's first point
+/// solved at the default ‖R‖₂ < 1e-11 against the same point driven to the
+/// residual's noise floor (`solver.newton_tolerance = 1e-15`, raised to
+/// that floor). Measured (session 13): C_T, C_P and collectives within
+/// 1.3e-12 relative, the distributions (λ, dC_T/dr, α) within 3.7e-11 of
+/// their largest entry; the bounds are ten times those.
+#[test]
+fn the_default_tolerance_leaves_outputs_near_the_converged_root() {
+    for name in ["ramasamy", "harrington-1", "harrington-2"] {
+        let file = coax_bemt::case::builtin(name).unwrap();
+        let default = file.build().unwrap();
+        let mut tight_file = file.clone();
+        let mut solver = tight_file.solver.take().unwrap_or_default();
+        solver.newton_tolerance = Some(1e-15);
+        tight_file.solver = Some(solver);
+        let tight = tight_file.build().unwrap();
+        let (ct, z) = (default.thrusts()[0], default.z_over_d[0]);
+        let (a, b) = (default.point(ct, z).unwrap(), tight.point(ct, z).unwrap());
+        assert!(
+            b.trim.residual_norm < a.trim.residual_norm && b.trim.iterations >= a.trim.iterations,
+            "{name}: the tight solve went no further ({:?} vs {:?})",
+            b.trim.residual_history,
+            a.trim.residual_history
+        );
+        let relative = |x: f64, y: f64| (x - y).abs() / x.abs().max(y.abs()).max(1e-300);
+        for (what, x, y) in [
+            ("upper.ct", a.solution.upper.ct, b.solution.upper.ct),
+            ("lower.ct", a.solution.lower.ct, b.solution.lower.ct),
+            ("upper.cp", a.solution.upper.cp, b.solution.upper.cp),
+            ("lower.cp", a.solution.lower.cp, b.solution.lower.cp),
+            (
+                "upper.collective",
+                a.solution.upper.collective_deg,
+                b.solution.upper.collective_deg,
+            ),
+            (
+                "lower.collective",
+                a.solution.lower.collective_deg,
+                b.solution.lower.collective_deg,
+            ),
+        ] {
+            assert!(relative(x, y) < 1.3e-11, "{name} {what}: {x} vs {y}");
+        }
+        for (rotor, sa, sb) in [
+            ("upper", &a.solution.upper_sections, &b.solution.upper_sections),
+            ("lower", &a.solution.lower_sections, &b.solution.lower_sections),
+        ] {
+            for (what, x, y) in [
+                ("inflow", &sa.inflow, &sb.inflow),
+                ("dct_dr", &sa.dct_dr, &sb.dct_dr),
+                ("alpha_deg", &sa.alpha_deg, &sb.alpha_deg),
+            ] {
+                let largest = x.iter().fold(0f64, |m, v| m.max(v.abs()));
+                let worst = x.iter().zip(y).fold(0f64, |m, (u, v)| m.max((u - v).abs()));
+                assert!(
+                    worst <= 3.7e-10 * largest,
+                    "{name} {rotor} {what}: {worst:e} of {largest:e}"
+                );
+            }
+        }
+    }
+}

@@ -15,7 +15,7 @@ use crate::models::{Chord, CoaxialRotor, LinearPolar, RotorGeometry, RotorModel,
 use crate::models::{ReynoldsTables, TabulatedPolar, reynolds_drag_factor};
 use crate::solve::CoaxialMethod;
 use crate::solve::SolverSettings;
-use crate::trim::Broyden;
+use crate::trim::{Broyden, Newton};
 use crate::wake::{ConstantContraction, Landgrebe};
 use std::path::{Path, PathBuf};
 
@@ -290,6 +290,15 @@ fn solver_settings(solver: Option<&SolverTable>, trim: &TrimTable) -> Result<Sol
             max_iterations: s.trim_max_iterations.unwrap_or(b.max_iterations).clamp(1, 10_000),
             ..b
         };
+        let n = Newton::<f64>::default();
+        settings.newton = Newton {
+            tolerance: newton_tolerance(s.newton_tolerance.unwrap_or(n.tolerance))?,
+            max_iterations: s
+                .newton_max_iterations
+                .unwrap_or(n.max_iterations)
+                .clamp(1, 10_000),
+            ..n
+        };
     }
     settings.method = match trim.solver {
         None => CoaxialMethod::NewtonThenNested,
@@ -297,6 +306,21 @@ fn solver_settings(solver: Option<&SolverTable>, trim: &TrimTable) -> Result<Sol
         Some(TrimSolverName::Newton) => CoaxialMethod::Newton,
     };
     Ok(settings)
+}
+
+/// The checked `solver.newton_tolerance`: positive, and at most 1e-6 (a
+/// looser one stops Newton before its quadratic convergence, where the
+/// outputs are not yet a solution of the equations to any useful digit).
+fn newton_tolerance(v: f64) -> Result<f64, CaseError> {
+    let v = positive("solver.newton_tolerance", v)?;
+    if v > 1e-6 {
+        return Err(InputError::new(
+            "solver.newton_tolerance",
+            format!("must be at most 1e-6, got {v}"),
+        )
+        .into());
+    }
+    Ok(v)
 }
 
 /// The trim mode of `[trim]`.

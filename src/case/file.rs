@@ -361,6 +361,13 @@ pub struct SolverTable {
     /// Cap on trim iterations (50).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub trim_max_iterations: Option<usize>,
+    /// Newton ‖R‖₂ tolerance (1e-11): the default solve's, for the coaxial
+    /// points and the isolated rotors; raised to the residual's noise floor.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub newton_tolerance: Option<f64>,
+    /// Cap on Newton iterations (40).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub newton_max_iterations: Option<usize>,
 }
 
 /// A whole case file.

@@ -79,3 +79,28 @@ fn errors_name_line_key_and_range() {
     let m = file.build().unwrap_err().to_string();
     assert!(m.contains("operating.ct[1]") && m.contains("≥ 0.000001"), "{m}");
 }
+
+#[test]
+fn newton_tolerance_and_cap_reach_the_settings_and_bad_ones_are_named() {
+    let with = |extra: &str| {
+        let text = builtin("ramasamy").unwrap().to_toml() + "\n[solver]\n" + extra;
+        CaseFile::from_toml(&text).unwrap().build()
+    };
+    let case = with("newton_tolerance = 1e-13\nnewton_max_iterations = 7\n").unwrap();
+    assert_eq!(case.settings.newton.tolerance, 1e-13);
+    assert_eq!(case.settings.newton.max_iterations, 7);
+    let defaults = with("").unwrap().settings.newton;
+    assert_eq!(defaults, crate::trim::Newton::default());
+    for (bad, says) in [
+        ("newton_tolerance = 0.0", "must be > 0"),
+        ("newton_tolerance = -1e-12", "must be > 0"),
+        ("newton_tolerance = 1e-3", "at most 1e-6"),
+        ("newton_tolerance = nan", "finite"),
+    ] {
+        let m = with(bad).unwrap_err().to_string();
+        assert!(
+            m.contains("solver.newton_tolerance") && m.contains(says),
+            "{bad}: {m}"
+        );
+    }
+}
