@@ -1,16 +1,15 @@
 //! The criterion benches (docs/PERFORMANCE.md). Run with `cargo bench --bench bemt`.
 
 mod common;
-use common::{hover_rotor, separations};
+use common::{HoverFloor, hover_rotor, separations};
 
-use coax_bemt::inflow::{isolated_coefficients, solve_linear_lift};
+use coax_bemt::inflow::solve_linear_lift;
 use coax_bemt::models::PrandtlTipLoss;
 use coax_bemt::solve::CoaxialMethod;
+use coax_bemt::traits::TipLoss;
 use coax_bemt::traits::kernels::LANES;
-use coax_bemt::traits::{TipLoss, TipLossInput};
 use coax_bemt::{SolverSettings, cases};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use std::cell::RefCell;
 use std::hint::black_box;
 
 fn single_hover_40(c: &mut Criterion) {
@@ -28,54 +27,20 @@ fn single_hover_40(c: &mut Criterion) {
     });
 }
 
-/// A tip-loss model that records every input it is asked for.
-struct Recording(RefCell<Vec<TipLossInput<f64>>>);
-
-impl TipLoss<f64> for Recording {
-    fn factor(&self, input: &TipLossInput<f64>) -> f64 {
-        self.0.borrow_mut().push(*input);
-        PrandtlTipLoss.factor(input)
-    }
-}
-
-/// The floor under `single_hover_40`: the tip-loss evaluations that solve
-/// makes (recorded from it), replayed as independent batches of `LANES`
+/// The floor under `single_hover_40` ([`common::HoverFloor`]): the tip-loss
+/// evaluations that solve makes, replayed as independent batches of `LANES`
 /// (and one by one) so that nothing waits on anything; libm's exp and acos
-/// of the same inputs alone;
-/// and the closed-form station roots at the same tip-loss factors. What
-/// the solve costs beyond these is the iteration and the outputs.
+/// of the same inputs alone; and the closed-form station roots at the same
+/// tip-loss factors. What the solve costs beyond these is the iteration and
+/// the outputs.
 fn single_hover_40_floor(c: &mut Criterion) {
-    let recording = Recording(RefCell::new(Vec::new()));
-    let rotor = hover_rotor(&recording);
-    let s = SolverSettings::default();
-    let theta = 8f64.to_radians();
-    rotor.solve_isolated(theta, 0.0, &s).unwrap();
-    let inputs = recording.0.take();
-    let grid = rotor.grid();
-    let roots: Vec<_> = inputs
-        .iter()
-        .filter(|i| i.inflow != 0.0)
-        .map(|i| {
-            let station = grid.r.iter().position(|r| *r == i.r).unwrap();
-            (grid.station_setup(station, theta), PrandtlTipLoss.factor(i))
-        })
-        .collect();
-    let coefficients = isolated_coefficients(0.0);
-    let exponents: Vec<f64> = inputs
-        .iter()
-        .filter(|i| i.inflow != 0.0)
-        .map(|i| 0.5 * i.blades * (i.tip_radius - i.r) / i.inflow.abs())
-        .collect();
-    // The same inputs in batches of LANES, as a lockstep round hands them
-    // to the model (`TipLoss::factor_lanes`), every lane active.
-    let batches: Vec<([TipLossInput<f64>; LANES], [bool; LANES])> = inputs
-        .chunks(LANES)
-        .map(|c| {
-            let mut lanes = [c[0]; LANES];
-            lanes[..c.len()].copy_from_slice(c);
-            (lanes, std::array::from_fn(|k| k < c.len()))
-        })
-        .collect();
+    let HoverFloor {
+        inputs,
+        batches,
+        exponents,
+        roots,
+        coefficients,
+    } = HoverFloor::recorded();
     let mut g = c.benchmark_group("single_hover_40_floor");
     g.bench_function(format!("tip_loss_{}_evaluations", inputs.len()), |b| {
         b.iter(|| {

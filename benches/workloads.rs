@@ -4,10 +4,13 @@
 //! process's start-up and the case set-up.
 
 mod common;
-use common::{hover_rotor, separations};
+use common::{HoverFloor, hover_rotor, separations};
 
+use coax_bemt::inflow::solve_linear_lift;
 use coax_bemt::models::PrandtlTipLoss;
 use coax_bemt::solve::CoaxialMethod;
+use coax_bemt::traits::TipLoss;
+use coax_bemt::traits::kernels::LANES;
 use coax_bemt::{SolverSettings, cases};
 use std::hint::black_box;
 
@@ -36,6 +39,27 @@ fn main() {
                     .unwrap()
                     .performance
                     .ct;
+            }
+        }
+        "single_hover_40_floor/tip_loss" => {
+            // The floor bench `tip_loss_N_evaluations`: the solve's tip-loss
+            // inputs as independent batches.
+            let floor = HoverFloor::recorded();
+            for _ in 0..count {
+                for (lanes, active) in black_box(&floor.batches) {
+                    let mut out = [0.0; LANES];
+                    PrandtlTipLoss.factor_lanes(lanes, active, &mut out);
+                    sink += out.iter().sum::<f64>();
+                }
+            }
+        }
+        "single_hover_40_floor/roots" => {
+            // The floor bench `roots_N`: the closed-form station roots.
+            let floor = HoverFloor::recorded();
+            for _ in 0..count {
+                for (setup, f) in black_box(&floor.roots) {
+                    sink += solve_linear_lift(setup, &floor.coefficients, 5.73, 0.0, *f).0;
+                }
             }
         }
         "coax_trim_ramasamy_50" | "coax_trim_ramasamy_50_newton" | "coax_trim_ramasamy_400" => {
