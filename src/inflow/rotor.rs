@@ -49,11 +49,32 @@ impl<T: Real> RotorInflow<T> {
     /// start of the coupling iteration for a rotor not yet solved (contract §8).
     pub fn unloaded(n: usize, climb: T) -> Self {
         Self {
-            inflow: vec![climb; n],
+            inflow: filled(n, climb),
             tip_loss: vec![T::one(); n],
             loading: vec![T::zero(); n],
             alpha: vec![T::zero(); n],
             has_root: vec![true; n],
+            ct: T::zero(),
+            cp_induced: T::zero(),
+            cp_profile: T::zero(),
+            stations_without_root: 0,
+            stations_unconverged: 0,
+        }
+    }
+
+    /// A state of `n` stations at inflow λ = λ_c for one full station pass
+    /// ([`solve_rotor_stations`] writes every other entry before anything
+    /// reads it): [`Self::unloaded`]'s inflow, the other buffers only sized
+    /// (copies of the inflow, cheaper to allocate than zeroed ones; their
+    /// contents are never read).
+    pub(crate) fn for_full_pass(n: usize, climb: T) -> Self {
+        let inflow = filled(n, climb);
+        Self {
+            tip_loss: inflow.clone(),
+            loading: inflow.clone(),
+            alpha: inflow.clone(),
+            has_root: vec![true; n],
+            inflow,
             ct: T::zero(),
             cp_induced: T::zero(),
             cp_profile: T::zero(),
@@ -90,12 +111,21 @@ impl<T: Real> RotorInflow<T> {
     }
 }
 
+/// `n` copies of `value` in a new buffer, written one by one: the same
+/// contents as `vec![value; n]`, which for a value zero at run time (λ_c =
+/// 0) asks for zeroed memory instead (glibc's `calloc`, past its
+/// per-thread cache: dearer at a rotor's sizes).
+fn filled<V: Copy>(n: usize, value: V) -> Vec<V> {
+    std::iter::repeat_n(value, n).collect()
+}
+
 /// Solves every station of one rotor at collective θ_0, with the momentum
 /// coefficients that `coefficients(i, λ_i,previous)` gives, and integrates
 /// dC_T = ½ σ c_l r² dr and dC_P = λ dC_T + ½ σ c_d r³ dr (contract §3) by the
 /// blade-element sums every formulation shares.
 /// Stations are warm-started from
 /// the inflow already in `state`.
+#[allow(clippy::needless_range_loop)] // one lane index over the group's arrays
 pub fn solve_rotor_stations<T, P, L, C>(
     grid: &StationGrid<T>,
     polars: SectionPolars<'_, P>,
@@ -139,10 +169,10 @@ pub fn solve_rotor_stations<T, P, L, C>(
         );
         let (loading, alphas) = (&mut state.loading[group.clone()], &mut state.alpha[group.clone()]);
         let roots = &mut state.has_root[group.clone()];
-        for (lane, i) in group.enumerate() {
-            let (r, polar) = (grid.r[i], polars.at(i));
-            let alpha = angle_of_attack(grid.pitch(i, collective), lanes.inflow[lane], r);
-            let scales = element_scales(grid.solidity[i], r, grid.dr);
+        for lane in 0..group.len() {
+            let (r, polar) = (lanes.inputs[lane].r, lanes.polars[lane].expect("a started lane"));
+            let alpha = angle_of_attack(lanes.pitch[lane], lanes.inflow[lane], r);
+            let scales = element_scales(lanes.solidity[lane], r, grid.dr);
             let q = scales.loading * polar.cl(alpha);
             sums.add(lanes.inflow[lane], q, scales.profile * polar.cd(alpha), grid.dr);
             inflow[lane] = lanes.inflow[lane];
@@ -171,8 +201,14 @@ pub fn solve_rotor_stations<T, P, L, C>(
 struct LockstepGroup<'a, T, P> {
     /// Each lane's momentum root as a function of F.
     roots: [StationRoot<'a, T, P>; LANES],
-    /// Each lane's tip-loss input (its inflow the pending one).
+    /// Each lane's tip-loss input (its inflow the pending one; its r the
+    /// station's, for the outputs too).
     inputs: [TipLossInput<T>; LANES],
+    /// Each lane's polar, blade pitch θ(r) and local solidity σ(r), kept
+    /// from the start for the group's outputs (no polar: never started).
+    polars: [Option<&'a P>; LANES],
+    pitch: [T; LANES],
+    solidity: [T; LANES],
     x_prev: [T; LANES],
     g_prev: [T; LANES],
     /// The iterate at which the next step takes F.
@@ -202,6 +238,9 @@ impl<'a, T: Real, P: Polar<T>> LockstepGroup<'a, T, P> {
         Self {
             roots: [StationRoot::Linear(LinearRoot::idle()); LANES],
             inputs: [input; LANES],
+            polars: [None; LANES],
+            pitch: [zero; LANES],
+            solidity: [zero; LANES],
             x_prev: [zero; LANES],
             g_prev: [zero; LANES],
             x: [zero; LANES],
@@ -235,8 +274,11 @@ impl<'a, T: Real, P: Polar<T>> LockstepGroup<'a, T, P> {
         for (lane, i) in group.enumerate() {
             let s = grid.station_setup(i, collective);
             let c = coefficients(i, state.inflow[i]);
-            self.roots[lane] = StationRoot::new(polars.at(i), &s, &c);
+            let polar = polars.at(i);
+            self.roots[lane] = StationRoot::new(polar, &s, &c);
+            self.polars[lane] = Some(polar);
             self.inputs[lane] = s.tip_loss_input(state.inflow[i]);
+            (self.pitch[lane], self.solidity[lane]) = (s.pitch, s.solidity);
         }
         let active: [bool; LANES] = std::array::from_fn(|k| k < count);
         tip.factor_lanes(&self.inputs, &active, &mut self.tip_loss);

@@ -51,7 +51,7 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
     ) -> Result<IsolatedSolution<T>, SolveError> {
         check_collective("collective", collective)?;
         check_climb(climb)?;
-        let mut state = RotorInflow::unloaded(self.grid().len(), climb);
+        let mut state = RotorInflow::for_full_pass(self.grid().len(), climb);
         isolated_pass(self, collective, climb, &settings.station, &mut state);
         self.isolated_result(collective, climb, state, 0, T::zero())
     }
@@ -116,7 +116,7 @@ impl<T: Real, P: Polar<T>, L: TipLoss<T>> RotorModel<T, P, L> {
             ct,
             climb,
         );
-        let mut state = RotorInflow::unloaded(self.grid().len(), climb);
+        let mut state = RotorInflow::for_full_pass(self.grid().len(), climb);
         isolated_pass(self, theta0, climb, &settings.station, &mut state);
         let mut x0 = Vec::with_capacity(state.inflow.len() + 1);
         x0.extend_from_slice(&state.inflow);
