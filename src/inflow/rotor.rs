@@ -170,7 +170,10 @@ pub fn solve_rotor_stations<T, P, L, C>(
         let (loading, alphas) = (&mut state.loading[group.clone()], &mut state.alpha[group.clone()]);
         let roots = &mut state.has_root[group.clone()];
         for lane in 0..group.len() {
-            let (r, polar) = (lanes.inputs[lane].r, lanes.polars[lane].expect("a started lane"));
+            // Every lane of the group was started, so its polar is kept;
+            // the lookup is only the fallback that keeps this panic-free.
+            let polar = lanes.polars[lane].unwrap_or_else(|| polars.at(group.start + lane));
+            let r = lanes.inputs[lane].r;
             let alpha = angle_of_attack(lanes.pitch[lane], lanes.inflow[lane], r);
             let scales = element_scales(lanes.solidity[lane], r, grid.dr);
             let q = scales.loading * polar.cl(alpha);
