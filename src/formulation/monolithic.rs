@@ -732,8 +732,14 @@ where
             self.assemble(x, &mut f, false)?;
         }
         let (nu, nl) = self.sizes();
-        let [theta_u, _] = self.collectives(x);
-        let contraction = self.contraction(self.upper.ct, theta_u)?.value;
+        // K_u as the evaluation at `x` formed it (the same C_Tu and θ_u).
+        let contraction = match self.contraction_at {
+            Some(k) => k.value,
+            None => {
+                let [theta_u, _] = self.collectives(x);
+                self.contraction(self.upper.ct, theta_u)?.value
+            }
+        };
         Ok(CoaxialState {
             upper: self.upper.to_inflow(&x[..nu]),
             lower: self.lower.to_inflow(&x[nu..nu + nl]),

@@ -123,6 +123,7 @@ where
             references.rotors(),
             settings,
             workspace,
+            false,
         )
         .map(|(t, _)| t)
     }
@@ -207,7 +208,9 @@ where
 
     /// One trimmed point by the method the settings ask for
     /// ([`by_method`]): a warm start (from the previous point of a sweep) is
-    /// tried first, then a cold one.
+    /// tried first, then a cold one. With `keep_state`, the point's coupling
+    /// state too (for the next point's start); without, the state's buffers
+    /// become the solution's sections (moved, not copied).
     #[allow(clippy::too_many_arguments)]
     pub(super) fn trim_point<S: TrimSolver<T>>(
         &self,
@@ -219,17 +222,24 @@ where
         reference: &ReferenceRotors<T>,
         settings: &SolverSettings<T, S>,
         workspace: &Cell<MonolithicWorkspace<T>>,
-    ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
+        keep_state: bool,
+    ) -> Result<(CoaxialTrim<T>, Option<CoaxialState<T>>), SolveError> {
         type Attempt<'s, T> =
-            &'s dyn for<'w> Fn(TrimStart<'w, T>) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError>;
+            &'s dyn for<'w> Fn(
+                TrimStart<'w, T>,
+            ) -> Result<(CoaxialTrim<T>, Option<CoaxialState<T>>), SolveError>;
         let warm_then_cold = |attempt: Attempt<'_, T>| match warm {
             Some((x, s)) => attempt(TrimStart::Warm(x, s)).or_else(|_| attempt(TrimStart::Cold)),
             None => attempt(TrimStart::Cold),
         };
         let point = (target, ct_required, z_over_d, climb);
-        let nested = || warm_then_cold(&|start| self.trim_nested(point, start, reference, settings));
-        let newton =
-            || warm_then_cold(&|start| self.trim_newton(point, start, reference, settings, workspace));
+        let nested =
+            || warm_then_cold(&|start| self.trim_nested(point, start, reference, settings, keep_state));
+        let newton = || {
+            warm_then_cold(&|start| {
+                self.trim_newton(point, start, reference, settings, workspace, keep_state)
+            })
+        };
         let ((mut trim, state), solved_by) = by_method(settings.method, nested, newton)?;
         trim.trim.solved_by = solved_by;
         Ok((trim, state))
@@ -243,7 +253,8 @@ where
         reference: &ReferenceRotors<T>,
         settings: &SolverSettings<T, S>,
         workspace: &Cell<MonolithicWorkspace<T>>,
-    ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
+        keep_state: bool,
+    ) -> Result<(CoaxialTrim<T>, Option<CoaxialState<T>>), SolveError> {
         let mut problem = MonolithicResidual::trimmed(self, target, ct_required, z_over_d, climb)
             .with_workspace(workspace.take());
         let result = self.trim_newton_in(
@@ -252,6 +263,7 @@ where
             start,
             reference,
             settings,
+            keep_state,
         );
         workspace.set(problem.into_workspace());
         result
@@ -265,7 +277,8 @@ where
         start: TrimStart<'_, T>,
         reference: &ReferenceRotors<T>,
         settings: &SolverSettings<T, S>,
-    ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
+        keep_state: bool,
+    ) -> Result<(CoaxialTrim<T>, Option<CoaxialState<T>>), SolveError> {
         let x0 = match start {
             TrimStart::Warm(x, s) => problem.unknowns(s, x),
             TrimStart::Cold => match self.doubled_start(reference) {
@@ -280,7 +293,13 @@ where
         let out = Self::run_newton(problem, &x0, settings)?;
         let collectives = problem.collectives(&out.x);
         let state = Self::monolithic_state(problem, &out.x)?;
-        let solution = Self::finite(self.solution(z_over_d, climb, collectives, &state, Self::no_sweeps()))?;
+        let (solution, state) = if keep_state {
+            let solution = self.solution(z_over_d, climb, collectives, &state, Self::no_sweeps());
+            (Self::finite(solution)?, Some(state))
+        } else {
+            let solution = self.owned_solution(z_over_d, climb, collectives, state, Self::no_sweeps());
+            (Self::finite(solution)?, None)
+        };
         let trim = TrimReport {
             solved_by: SolvedBy::Newton,
             iterations: out.iterations,
@@ -301,7 +320,8 @@ where
         start: TrimStart<'_, T>,
         reference: &ReferenceRotors<T>,
         settings: &SolverSettings<T, S>,
-    ) -> Result<(CoaxialTrim<T>, CoaxialState<T>), SolveError> {
+        keep_state: bool,
+    ) -> Result<(CoaxialTrim<T>, Option<CoaxialState<T>>), SolveError> {
         let (x0, state) = match start {
             TrimStart::Warm(x, s) => (x, s.clone()),
             TrimStart::Cold => (
@@ -342,7 +362,15 @@ where
             Some(&mut history),
         )?;
         let sweeps = problem.sweeps + report.sweeps;
-        let solution = Self::finite(self.solution(z_over_d, climb, collectives, &state, report))?;
+        let (solution, state) = if keep_state {
+            let solution = self.solution(z_over_d, climb, collectives, &state, report);
+            (Self::finite(solution)?, Some(state))
+        } else {
+            (
+                Self::finite(self.owned_solution(z_over_d, climb, collectives, state, report))?,
+                None,
+            )
+        };
         let trim = TrimReport {
             solved_by: SolvedBy::Nested,
             iterations: out.iterations,
@@ -366,6 +394,23 @@ where
         state: &CoaxialState<T>,
         coupling: CouplingReport<T>,
     ) -> CoaxialSolution<T> {
+        let upper_sections = Sections::from_inflow(self.upper.grid(), &state.upper);
+        let lower_sections = Sections::from_inflow(self.lower.grid(), &state.lower);
+        let point = (z_over_d, climb, collectives);
+        self.solution_with(point, state, coupling, upper_sections, lower_sections)
+    }
+
+    /// [`Self::solution`] at (Z/d, λ_c, collectives) with the distributions
+    /// (upper, lower) given.
+    #[inline(always)]
+    fn solution_with(
+        &self,
+        (z_over_d, climb, collectives): (T, T, [T; 2]),
+        state: &CoaxialState<T>,
+        coupling: CouplingReport<T>,
+        upper_sections: Sections<T>,
+        lower_sections: Sections<T>,
+    ) -> CoaxialSolution<T> {
         let (u, l) = (&state.upper, &state.lower);
         let ku = state.contraction;
         CoaxialSolution {
@@ -382,10 +427,30 @@ where
             },
             fm_coax_eq23: coaxial_figure_of_merit_eq23(u.ct, l.ct, u.cp(), l.cp()),
             fm_coax_eq24: coaxial_figure_of_merit_eq24(u.ct, l.ct, u.cp(), l.cp()),
-            upper_sections: Sections::from_inflow(self.upper.grid(), u),
-            lower_sections: Sections::from_inflow(self.lower.grid(), l),
+            upper_sections,
+            lower_sections,
             coupling,
         }
+    }
+
+    /// [`Self::solution`] of a state that is not kept: its buffers become
+    /// the distributions (the same numbers, moved instead of copied).
+    fn owned_solution(
+        &self,
+        z_over_d: T,
+        climb: T,
+        collectives: [T; 2],
+        state: CoaxialState<T>,
+        coupling: CouplingReport<T>,
+    ) -> CoaxialSolution<T> {
+        // The performance (from the state's sums) first, then the buffers.
+        let point = (z_over_d, climb, collectives);
+        let (upper, lower) = (Sections::empty(), Sections::empty());
+        let mut solution = self.solution_with(point, &state, coupling, upper, lower);
+        let CoaxialState { upper, lower, .. } = state;
+        solution.upper_sections = Sections::from_owned_inflow(self.upper.grid(), upper);
+        solution.lower_sections = Sections::from_owned_inflow(self.lower.grid(), lower);
+        solution
     }
 
     /// The last guard before an `Ok`: every number finite.

@@ -133,6 +133,17 @@ impl<T: Real> Sections<T> {
 }
 
 impl<T: Real> Sections<T> {
+    /// No stations (no allocation), to be filled.
+    pub(crate) fn empty() -> Self {
+        Self {
+            r: Vec::new(),
+            dct_dr: Vec::new(),
+            inflow: Vec::new(),
+            alpha_deg: Vec::new(),
+            tip_loss: Vec::new(),
+        }
+    }
+
     /// [`Self::from_inflow`] in the state's own buffers (moved, not
     /// copied; α turned into degrees in place).
     pub(crate) fn from_owned_inflow(grid: &StationGrid<T>, state: RotorInflow<T>) -> Self {

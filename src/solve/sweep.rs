@@ -103,10 +103,11 @@ where
                 &reference,
                 settings,
                 &workspace,
+                true,
             );
             observe(index, result.is_ok());
             match result {
-                Ok((point, state)) => {
+                Ok((point, kept)) => {
                     let x = [
                         point.solution.upper.collective_deg.to_radians(),
                         point.solution.lower.collective_deg.to_radians(),
@@ -114,7 +115,10 @@ where
                     if solved.len() == PREDICTOR_POINTS {
                         solved.remove(0);
                     }
-                    solved.push((z, x, state));
+                    // Kept (asked for above).
+                    if let Some(state) = kept {
+                        solved.push((z, x, state));
+                    }
                     sweep.points.push(point);
                 }
                 Err(e) => sweep.failures.push(SweepFailure {
