@@ -760,14 +760,20 @@ fn station_residuals<T: Real, I>(
 ) {
     kept.clear();
     let mut hint = 0;
-    for (i, fi) in f.iter_mut().enumerate() {
-        let r = grid.r[i];
+    // Every per-station slice cut to n, so that the loop's index checks
+    // fold into these; the kept data extended by an exact-size iterator
+    // (sized once, no capacity check a station).
+    let n = f.len();
+    let (radii, inflow, q, tip) = (&grid.r[..n], &inflow[..n], &own.q[..n], &own.tip[..n]);
+    let roots = &mut roots[..n];
+    kept.extend(f.iter_mut().enumerate().map(|(i, fi)| {
+        let r = radii[i];
         let sample = sample(r, inflow[i], &mut hint);
-        let residual = station_residual(inflow[i], &coefficients(&sample.input), own.q[i], r, own.tip[i]);
+        let residual = station_residual(inflow[i], &coefficients(&sample.input), q[i], r, tip[i]);
         *fi = residual.value;
         roots[i] = !(residual.radicand < T::zero());
-        kept.push(StationAt { sample, residual });
-    }
+        StationAt { sample, residual }
+    }));
 }
 
 impl<T, P, L, W, C> Residual<T> for MonolithicResidual<'_, T, P, L, W, C>

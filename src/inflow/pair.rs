@@ -144,6 +144,7 @@ impl<T: Real> PairMap<T> {
     /// A lower station at radius `r` samples the upper rotor at
     /// r_u = r / K_u when inside the upper wake, r ≤ K_u r_tip,u; outside,
     /// it sees no loading, no induced inflow and F = 1.
+    #[inline(always)]
     pub(crate) fn lower_sample(
         &self,
         r: T,

@@ -53,7 +53,9 @@ pub fn norm2<T: Real>(v: &[T]) -> T {
 }
 
 pub(crate) fn all_finite<T: Real>(v: &[T]) -> bool {
-    v.iter().all(|x| x.is_finite())
+    // Every entry tested (no early exit: a non-finite one is rare), so
+    // that the loop vectorizes.
+    v.iter().fold(true, |all, x| all & x.is_finite())
 }
 
 /// The problem with a count of its evaluations.

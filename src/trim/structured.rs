@@ -169,27 +169,35 @@ impl<T: Real> StructuredJacobian<T> {
     /// J·x, from the structure.
     pub(crate) fn apply(&self, x: &[T], out: &mut [T]) {
         let m = self.block_dim();
-        let right_x = (0..m).fold(T::zero(), |a, c| a + self.rank_one_right[c] * x[c])
+        // Every per-row slice cut to m, so that the loops need no index
+        // checks of their own (the sums in the same order).
+        let (xb, right) = (&x[..m], &self.rank_one_right[..m]);
+        let dot = |w: &[T]| w.iter().zip(xb).fold(T::zero(), |a, (w, v)| a + *w * *v);
+        let right_x = dot(right)
             + if self.bordered {
                 self.rank_one_right_border * x[m]
             } else {
                 T::zero()
             };
-        for i in 0..m {
-            let mut acc = self.diag[i] * x[i] + self.rank_one_left[i] * right_x;
-            for (c, w) in self.off_block[i] {
+        let (x_border, out_block) = (&x[m..], &mut out[..m]);
+        let rows = (self.diag[..m].iter())
+            .zip(&self.rank_one_left[..m])
+            .zip(&self.off_block[..m])
+            .zip(&self.border_columns[..m]);
+        for (i, (((d, left), entries), columns)) in rows.enumerate() {
+            let mut acc = *d * xb[i] + *left * right_x;
+            for (c, w) in *entries {
                 acc += w * x[c];
             }
             if self.bordered {
-                acc += self.border_columns[i][0] * x[m] + self.border_columns[i][1] * x[m + 1];
+                acc += columns[0] * x_border[0] + columns[1] * x_border[1];
             }
-            out[i] = acc;
+            out_block[i] = acc;
         }
         if self.bordered {
             for t in 0..2 {
-                out[m + t] = (0..m).fold(T::zero(), |a, c| a + self.border_rows[t][c] * x[c])
-                    + self.corner[t][0] * x[m]
-                    + self.corner[t][1] * x[m + 1];
+                out[m + t] =
+                    dot(&self.border_rows[t][..m]) + self.corner[t][0] * x[m] + self.corner[t][1] * x[m + 1];
             }
         }
     }
