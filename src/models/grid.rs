@@ -145,6 +145,7 @@ pub(crate) fn weights<T: Real>(xs: &[T], x: T) -> Weights<T> {
 /// [`weights`] for increasing `x` along a loop: the search for the
 /// interval starts at `*hint` (the last call's) and walks up, so a whole
 /// grid costs O(n); any hint gives the same weights.
+#[inline(always)]
 pub(crate) fn weights_from<T: Real>(xs: &[T], x: T, hint: &mut usize) -> Weights<T> {
     let n = xs.len();
     let held = |j| Weights {
