@@ -109,9 +109,20 @@ pub(crate) fn rotor_locals<T, P, L>(
     for first in (0..n).step_by(LANES) {
         let count = LANES.min(n - first);
         // Each input written once; the lanes past `count` (not computed)
-        // repeat the group's first station.
-        let inputs: [TipLossInput<T>; LANES] =
-            std::array::from_fn(|lane| input(if lane < count { first + lane } else { first }));
+        // repeat the group's first station. A full group reads its
+        // stations through slices of LANES (no index checks).
+        let inputs: [TipLossInput<T>; LANES] = if count == LANES {
+            let (r, lam) = (&radii[first..first + LANES], &inflow[first..first + LANES]);
+            std::array::from_fn(|lane| TipLossInput {
+                r: r[lane],
+                inflow: lam[lane],
+                blades: g.blades,
+                root_radius: g.root_radius,
+                tip_radius: g.tip_radius,
+            })
+        } else {
+            std::array::from_fn(|lane| input(if lane < count { first + lane } else { first }))
+        };
         let mut lanes = [(T::zero(), T::zero()); LANES];
         rotor.tip_loss.factor_and_slope_lanes(&inputs, count, &mut lanes);
         let group = first..first + count;
