@@ -732,8 +732,14 @@ where
             self.assemble(x, &mut f, false)?;
         }
         let (nu, nl) = self.sizes();
-        let [theta_u, _] = self.collectives(x);
-        let contraction = self.contraction(self.upper.ct, theta_u)?.value;
+        // K_u as the evaluation at `x` formed it (the same C_Tu and θ_u).
+        let contraction = match self.contraction_at {
+            Some(k) => k.value,
+            None => {
+                let [theta_u, _] = self.collectives(x);
+                self.contraction(self.upper.ct, theta_u)?.value
+            }
+        };
         Ok(CoaxialState {
             upper: self.upper.to_inflow(&x[..nu]),
             lower: self.lower.to_inflow(&x[nu..nu + nl]),
@@ -754,14 +760,20 @@ fn station_residuals<T: Real, I>(
 ) {
     kept.clear();
     let mut hint = 0;
-    for (i, fi) in f.iter_mut().enumerate() {
-        let r = grid.r[i];
+    // Every per-station slice cut to n, so that the loop's index checks
+    // fold into these; the kept data extended by an exact-size iterator
+    // (sized once, no capacity check a station).
+    let n = f.len();
+    let (radii, inflow, q, tip) = (&grid.r[..n], &inflow[..n], &own.q[..n], &own.tip[..n]);
+    let roots = &mut roots[..n];
+    kept.extend(f.iter_mut().enumerate().map(|(i, fi)| {
+        let r = radii[i];
         let sample = sample(r, inflow[i], &mut hint);
-        let residual = station_residual(inflow[i], &coefficients(&sample.input), own.q[i], r, own.tip[i]);
+        let residual = station_residual(inflow[i], &coefficients(&sample.input), q[i], r, tip[i]);
         *fi = residual.value;
         roots[i] = !(residual.radicand < T::zero());
-        kept.push(StationAt { sample, residual });
-    }
+        StationAt { sample, residual }
+    }));
 }
 
 impl<T, P, L, W, C> Residual<T> for MonolithicResidual<'_, T, P, L, W, C>
