@@ -99,9 +99,9 @@ pub(crate) fn rotor_locals<T, P, L>(
     }
     // The tip loss and its slope in groups of LANES stations, each group
     // one batch for the model (`TipLoss::factor_and_slope_lanes`).
-    let input = |k: usize| TipLossInput {
-        r: radii[k],
-        inflow: inflow[k],
+    let input = |r: T, inflow: T| TipLossInput {
+        r,
+        inflow,
         blades: g.blades,
         root_radius: g.root_radius,
         tip_radius: g.tip_radius,
@@ -113,15 +113,12 @@ pub(crate) fn rotor_locals<T, P, L>(
         // stations through slices of LANES (no index checks).
         let inputs: [TipLossInput<T>; LANES] = if count == LANES {
             let (r, lam) = (&radii[first..first + LANES], &inflow[first..first + LANES]);
-            std::array::from_fn(|lane| TipLossInput {
-                r: r[lane],
-                inflow: lam[lane],
-                blades: g.blades,
-                root_radius: g.root_radius,
-                tip_radius: g.tip_radius,
-            })
+            std::array::from_fn(|lane| input(r[lane], lam[lane]))
         } else {
-            std::array::from_fn(|lane| input(if lane < count { first + lane } else { first }))
+            std::array::from_fn(|lane| {
+                let k = if lane < count { first + lane } else { first };
+                input(radii[k], inflow[k])
+            })
         };
         let mut lanes = [(T::zero(), T::zero()); LANES];
         rotor.tip_loss.factor_and_slope_lanes(&inputs, count, &mut lanes);
