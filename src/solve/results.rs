@@ -4,6 +4,7 @@ use crate::formulation::nested::{CouplingReport, CouplingSample};
 use crate::inflow::RotorInflow;
 use crate::models::StationGrid;
 use crate::traits::Real;
+use crate::trim::all_finite;
 use serde::{Deserialize, Serialize};
 
 /// `Some(x)` when x is finite.
@@ -45,13 +46,6 @@ pub fn coaxial_figure_of_merit_eq24<T: Real>(ct_u: T, ct_l: T, cp_u: T, cp_l: T)
     } else {
         None
     }
-}
-
-/// Whether every number in a slice is finite.
-fn all_finite<T: Real>(v: &[T]) -> bool {
-    // Every element tested, the answers and-ed without a branch, so that
-    // the test runs as vector compares.
-    v.iter().fold(true, |all, x| all & x.is_finite())
 }
 
 /// One rotor's integrated performance.

@@ -52,9 +52,11 @@ pub fn norm2<T: Real>(v: &[T]) -> T {
     v.iter().fold(T::zero(), |a, &b| a + b * b).sqrt()
 }
 
+/// Whether every number in a slice is finite (the solvers' and the
+/// results' guard).
 pub(crate) fn all_finite<T: Real>(v: &[T]) -> bool {
-    // Every entry tested (no early exit: a non-finite one is rare), so
-    // that the loop vectorizes.
+    // Every entry tested, the answers and-ed without a branch (no early
+    // exit: a non-finite one is rare), so that the loop vectorizes.
     v.iter().fold(true, |all, x| all & x.is_finite())
 }
 
