@@ -466,7 +466,8 @@ impl CaseFile {
             dimensions.as_ref(),
         )?;
         let (coupling, wake) = coupling_and_wake(&self.coupling)?;
-        let coaxial = CoaxialRotor::new(upper, lower, wake, coupling, self.coupling.kt.unwrap_or(0.78))?;
+        let coaxial = CoaxialRotor::new(upper, lower, wake, coupling, self.coupling.kt.unwrap_or(0.78))?
+            .with_wake_edge(self.coupling.wake_edge.unwrap_or_default());
         let op = &self.operating;
         let ct = thrust_list(op.ct.to_vec())?;
         let z_over_d = op.z_over_d.to_vec();

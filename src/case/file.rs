@@ -2,7 +2,7 @@
 //! JSON form may hold, every key as written, before defaults and checks.
 
 use super::{Case, CaseError};
-use crate::inflow::UpperPrefactor;
+use crate::inflow::{UpperPrefactor, WakeEdge};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
@@ -264,6 +264,12 @@ pub struct CouplingTable {
     /// Wake-contraction model (default landgrebe).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wake: Option<WakeChoiceInput>,
+    /// How a station's annulus sees the upper wake's edge and the other
+    /// blade's span: `"area"` (default: weighted by the annulus's area
+    /// inside, continuous) or `"midpoint"` (the station midpoint decides:
+    /// outputs step as the edge crosses a station).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wake_edge: Option<WakeEdge>,
 }
 
 /// `[operating]`.

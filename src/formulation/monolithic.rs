@@ -25,19 +25,21 @@
 //! [`crate::traits::TipLoss::inflow_slope`],
 //! [`crate::traits::WakeContraction::contraction_slopes`],
 //! [`crate::traits::CoaxialCoupling::upper_station_partials`]) and the
-//! derivatives of the linear interpolation between stations. Two places
-//! are not differentiable and are taken one-sided: the jump of a lower
-//! station across the wake edge r = K_u r_tip (its `inside` flag is held),
-//! and the root-to-no-root kink of a station (the branch at the current
-//! point is differentiated).
+//! derivatives of the linear interpolation between stations and of the
+//! edge weights (`inflow::pair`, the wake's and the span's edges by area).
+//! The places that are not differentiable are taken one-sided: the kink
+//! where an edge meets an annulus boundary (the jump of a station across
+//! the wake's edge with the midpoint edge, its `inside` flag held), and
+//! the root-to-no-root kink of a station (the branch at the current point
+//! is differentiated).
 
 use super::TrimTarget;
 use crate::checks::collectives_in_range;
 use crate::inflow::{
-    CoaxialState, CtCp, PairMap, RotorLocals, RotorView, Sample, StationResidual, rotor_locals, rotor_values,
-    station_residual,
+    CoaxialState, CtCp, PairMap, RotorLocals, RotorView, Sample, StationResidual, lower_coefficients,
+    outside_upper_wake, rotor_locals, rotor_values, station_residual,
 };
-use crate::models::{CoaxialRotor, StationGrid};
+use crate::models::{CoaxialRotor, StationGrid, WakeEdge};
 use crate::traits::{
     CoaxialCoupling, LowerStationInput, Polar, Real, Residual, ResidualFailure, StationCoefficients, TipLoss,
     UpperStationInput, WakeContraction,
@@ -310,6 +312,7 @@ where
             contraction: k.value,
             far_wake_contraction: rotor.far_wake_contraction(),
             separation_over_radius: T::constant(2.0) * self.z_over_d,
+            edge: rotor.wake_edge(),
         };
         self.upper_residuals(&map, lam_u, lam_l, &mut f[..nu]);
         self.lower_residuals(&map, lam_u, lam_l, &mut f[nu..nu + nl]);
@@ -339,7 +342,7 @@ where
         station_residuals(
             (rotor.upper.grid(), &self.upper, lam_u),
             |r, lam, hint| map.upper_sample(r, lam, &lower, hint),
-            |input| rotor.coupling.upper_station(input),
+            |sample| rotor.coupling.upper_station(&sample.input),
             (f, &mut roots, &mut kept),
         );
         self.upper.has_root = roots;
@@ -361,7 +364,7 @@ where
         station_residuals(
             (rotor.lower.grid(), &self.lower, lam_l),
             |r, _, hint| map.lower_sample(r, &upper, hint),
-            |input| rotor.coupling.lower_station(input),
+            |sample| lower_coefficients(&rotor.coupling, sample),
             (f, &mut roots, &mut kept),
         );
         self.lower.has_root = roots;
@@ -387,7 +390,7 @@ where
         }
         lin.rank_one_right[nu..].fill(T::zero());
         lin.rank_one_right_border = k.dthrust * up.dct_dtheta + k.dtheta;
-        self.linearize_upper(&k, lam_l, &mut lin);
+        self.linearize_upper(lam_l, &mut lin);
         self.linearize_lower(&k, lam_u, &mut lin);
         if let Some((target, _)) = self.trim {
             self.linearize_trim(target, &mut lin);
@@ -396,8 +399,9 @@ where
     }
 
     /// The upper rows: own inflow, the lower rotor's two interpolated
-    /// stations, θ_l through the lower loading, and K_u.
-    fn linearize_upper(&self, k: &Contraction<T>, lam_l: &[T], lin: &mut StructuredJacobian<T>) {
+    /// stations, θ_l through the lower loading, and K_u (directly, through
+    /// r_l = K_u r and through the lower span's coverage of the annulus).
+    fn linearize_upper(&self, lam_l: &[T], lin: &mut StructuredJacobian<T>) {
         let (up, lo) = (&self.upper, &self.lower);
         let nu = up.q.len();
         // Every per-station slice cut to nu, so that the loop's index
@@ -409,7 +413,7 @@ where
         for i in 0..nu {
             let (at, r) = (&stations[i], radii[i]);
             let (s, w) = (&at.residual, &at.sample.weights);
-            let r_l = k.value * r;
+            let ((cover, dcover), (r_l, drl_dk)) = (at.sample.edges.span, at.sample.edges.radius);
             let d = self.rotor.coupling.upper_station_partials(&at.sample.input);
             // Own inflow: directly, through T/F, and as the own induced input.
             let (dl, dt) = own.at(i, r, s);
@@ -423,7 +427,8 @@ where
                 s.along(&d.lower_tip_loss),
             );
             let inv_rl = T::one() / r_l;
-            let a_load_rl = a_load * inv_rl; // the loading enters as q/r_l
+            // The loading enters as (coverage q)/r_l.
+            let a_load_rl = a_load * inv_rl * cover;
             let mut entries = [(0, T::zero()); 2];
             for (entry, (j, wj)) in entries.iter_mut().zip(w.pairs()) {
                 let mut v = a_inflow * wj + a_tip * wj * lo.dtip_dinflow[j];
@@ -435,15 +440,18 @@ where
             }
             columns[i] = column;
             off_block[i] = entries;
-            // K_u: directly and through r_l = K_u r.
+            // K_u: directly, through r_l = K_u r, and through the coverage.
             let dq_at = if at.sample.in_span {
-                w.slope(&lo.q)
+                cover * w.slope(&lo.q)
             } else {
                 T::zero()
             };
             let dload_dr = (dq_at - at.sample.loading_density * inv_rl) * inv_rl;
             left[i] = s.along(&d.contraction)
-                + r * (a_load * dload_dr + a_inflow * w.slope(lam_l) + a_tip * w.slope(&lo.tip));
+                + drl_dk * (a_load * dload_dr + a_inflow * w.slope(lam_l) + a_tip * w.slope(&lo.tip));
+            if dcover != T::zero() {
+                left[i] += a_load * w.value(&lo.q) * dcover * inv_rl;
+            }
         }
     }
 
@@ -452,7 +460,6 @@ where
     fn linearize_lower(&self, k: &Contraction<T>, lam_u: &[T], lin: &mut StructuredJacobian<T>) {
         let (up, lo) = (&self.upper, &self.lower);
         let (nu, nl) = (up.q.len(), lo.q.len());
-        let inv_k = T::one() / k.value;
         // Every per-station slice cut to nl (the lower rows start at nu).
         let (stations, radii) = (&self.lower_at[..nl], &self.rotor.lower.grid().r[..nl]);
         let own = lo.own_slope_data(nl);
@@ -462,7 +469,6 @@ where
         for j in 0..nl {
             let (at, r) = (&stations[j], radii[j]);
             let (s, w) = (&at.residual, &at.sample.weights);
-            let r_u = r * inv_k;
             let d = self.rotor.coupling.lower_station_partials(&at.sample.input);
             let (dl, dt) = own.at(j, r, s);
             diag[j] = T::one() + dl;
@@ -470,15 +476,22 @@ where
             let mut column = [T::zero(), dt];
             // Outside the upper wake the row has no entries in E.
             let mut entries = [(0, T::zero()); 2];
-            let mut g_k = s.along(&d.contraction);
+            let (wake, _) = at.sample.edges.wake;
+            let mut g_k = self.lower_edge_slope(at, &d.contraction);
             if at.sample.input.inside_upper_wake {
+                let ((cover, dcover), (r_u, dru_dk)) = (at.sample.edges.span, at.sample.edges.radius);
+                // The inside part's coefficients weigh `wake` of the row.
                 let (a_load, a_ind, a_tip) = (
-                    s.along(&d.upper_loading),
-                    s.along(&d.upper_induced),
-                    s.along(&d.upper_tip_loss),
+                    wake * s.along(&d.upper_loading),
+                    wake * s.along(&d.upper_induced),
+                    wake * s.along(&d.upper_tip_loss),
                 );
-                let inv_ru = k.value / r; // 1/r_u
-                let a_load_ru = a_load * inv_ru; // the loading enters as q/r_u
+                let inv_ru = match self.rotor.wake_edge() {
+                    WakeEdge::Midpoint => k.value / r,
+                    WakeEdge::Area => T::one() / r_u,
+                };
+                // The loading enters as (coverage q)/r_u.
+                let a_load_ru = a_load * inv_ru * cover;
                 for (entry, (m, wm)) in entries.iter_mut().zip(w.pairs()) {
                     let mut v = a_ind * wm + a_tip * wm * up.dtip_dinflow[m];
                     if at.sample.in_span {
@@ -488,18 +501,42 @@ where
                     *entry = (m, v);
                 }
                 let dq_at = if at.sample.in_span {
-                    w.slope(&up.q)
+                    cover * w.slope(&up.q)
                 } else {
                     T::zero()
                 };
                 let dload_dr = (dq_at - at.sample.loading_density * inv_ru) * inv_ru;
-                let dru_dk = -r_u * inv_k; // ∂(r/K_u)/∂K_u
                 g_k += dru_dk * (a_load * dload_dr + a_ind * w.slope(lam_u) + a_tip * w.slope(&up.tip));
+                if dcover != T::zero() {
+                    g_k += a_load * w.value(&up.q) * dcover * inv_ru;
+                }
             }
             columns[j] = column;
             off_block[j] = entries;
             left[j] = g_k;
         }
+    }
+
+    /// ∂R/∂K_u of a lower station through its coefficients' own K_u
+    /// (`own`, the partial at its sample) and, where the upper wake's edge
+    /// crosses its annulus, through the area weight f of the blend
+    /// f C_in + (1 − f) C_out ([`lower_coefficients`]).
+    fn lower_edge_slope(&self, at: &LowerAt<T>, own: &StationCoefficients<T>) -> T {
+        let s = &at.residual;
+        let (f, df) = at.sample.edges.wake;
+        if f >= T::one() || f <= T::zero() {
+            return s.along(own);
+        }
+        let c = &self.rotor.coupling;
+        let outside = outside_upper_wake(&at.sample.input);
+        let (c_in, c_out) = (c.lower_station(&at.sample.input), c.lower_station(&outside));
+        let d_out = c.lower_station_partials(&outside).contraction;
+        let jump = StationCoefficients {
+            prefactor: c_in.prefactor - c_out.prefactor,
+            offset: c_in.offset - c_out.offset,
+            radicand: c_in.radicand - c_out.radicand,
+        };
+        f * s.along(own) + (T::one() - f) * s.along(&d_out) + df * s.along(&jump)
     }
 
     /// The trim rows (eq. 22's Jacobian): the trim residual
@@ -643,9 +680,11 @@ where
     /// Where the residual at the point last evaluated is not differentiable
     /// or nearly so, in words: a station whose momentum radicand S = E + T/F
     /// is within `tolerance` λ² of zero (its root appears or vanishes
-    /// there; ∂R/∂S is unbounded at S = 0⁺), and a lower station within
-    /// `tolerance` (in r) of the upper wake's edge r = K_u r_tip (where its
-    /// coefficients jump). Empty when there is none.
+    /// there; ∂R/∂S is unbounded at S = 0⁺), and the upper wake's edge
+    /// r = K_u r_tip within `tolerance` (in r) of a lower station's
+    /// midpoint (the midpoint edge: its coefficients jump there) or of an
+    /// annulus boundary (the area edge: its weight's slope jumps there).
+    /// Empty when there is none.
     pub fn kinks(&self, tolerance: T) -> Vec<String> {
         let mut found = Vec::new();
         let (nu, _) = self.sizes();
@@ -670,14 +709,26 @@ where
                     at.residual.radicand.to_f64()
                 ));
             }
-            if let Some(e) = edge
-                && (gl.r[j] - e).abs() <= tolerance
-            {
-                found.push(format!(
+            let Some(e) = edge else { continue };
+            match self.rotor.wake_edge() {
+                WakeEdge::Midpoint if (gl.r[j] - e).abs() <= tolerance => found.push(format!(
                     "lower station {j} (r = {}) on the upper wake's edge K_u r_tip = {}",
                     gl.r[j].to_f64(),
                     e.to_f64()
-                ));
+                )),
+                WakeEdge::Area => {
+                    let half = T::constant(0.5) * gl.dr;
+                    for bound in [gl.r[j] - half, gl.r[j] + half] {
+                        if (bound - e).abs() <= tolerance {
+                            found.push(format!(
+                                "lower station {j}'s annulus edge r = {} on the upper wake's edge K_u r_tip = {}",
+                                bound.to_f64(),
+                                e.to_f64()
+                            ));
+                        }
+                    }
+                }
+                WakeEdge::Midpoint => {}
             }
         }
         found
@@ -749,17 +800,18 @@ where
 }
 
 /// One rotor's station residuals, each station with its sample of the other
-/// rotor (`sample`, from its radius, its inflow and a search hint) and the
+/// rotor (`sample`, from its radius and half-width, its inflow and a search hint) and the
 /// coupling model's coefficients for it (`coefficients`): the residual into
 /// `f`, whether it has a root, and what the linearisation needs.
 fn station_residuals<T: Real, I>(
     (grid, own, inflow): (&StationGrid<T>, &RotorLocals<T>, &[T]),
-    mut sample: impl FnMut(T, T, &mut usize) -> Sample<I, T>,
-    coefficients: impl Fn(&I) -> StationCoefficients<T>,
+    mut sample: impl FnMut((T, T), T, &mut usize) -> Sample<I, T>,
+    coefficients: impl Fn(&Sample<I, T>) -> StationCoefficients<T>,
     (f, roots, kept): (&mut [T], &mut [bool], &mut Vec<StationAt<I, T>>),
 ) {
     kept.clear();
     let mut hint = 0;
+    let h = T::constant(0.5) * grid.dr;
     // Every per-station slice cut to n, so that the loop's index checks
     // fold into these; the kept data extended by an exact-size iterator
     // (sized once, no capacity check a station).
@@ -768,8 +820,8 @@ fn station_residuals<T: Real, I>(
     let roots = &mut roots[..n];
     kept.extend(f.iter_mut().enumerate().map(|(i, fi)| {
         let r = radii[i];
-        let sample = sample(r, inflow[i], &mut hint);
-        let residual = station_residual(inflow[i], &coefficients(&sample.input), q[i], r, tip[i]);
+        let sample = sample((r, h), inflow[i], &mut hint);
+        let residual = station_residual(inflow[i], &coefficients(&sample), q[i], r, tip[i]);
         *fi = residual.value;
         roots[i] = !(residual.radicand < T::zero());
         StationAt { sample, residual }

@@ -9,7 +9,9 @@
 use super::TrimTarget;
 use crate::checks::collectives_in_range;
 use crate::error::SolveError;
-use crate::inflow::{CoaxialState, PairMap, RotorView, StationTolerance, solve_rotor_stations};
+use crate::inflow::{
+    CoaxialState, PairMap, RotorView, StationTolerance, lower_coefficients, solve_rotor_stations,
+};
 use crate::models::CoaxialRotor;
 use crate::traits::{CoaxialCoupling, Polar, Real, Residual, ResidualFailure, TipLoss, WakeContraction};
 use serde::{Deserialize, Serialize};
@@ -92,6 +94,7 @@ where
             contraction: state.contraction,
             far_wake_contraction: self.far_wake_contraction(),
             separation_over_radius: T::constant(2.0) * z_over_d,
+            edge: self.wake_edge(),
         }
     }
 
@@ -107,6 +110,7 @@ where
         let map = self.pair_map(z_over_d, climb, state);
         let lower = RotorView::of(self.lower.grid(), &state.lower);
         let (gu, mut hint) = (self.upper.grid(), 0);
+        let h = T::constant(0.5) * gu.dr;
         solve_rotor_stations(
             gu,
             self.upper.section_polars(),
@@ -115,7 +119,7 @@ where
             station,
             &mut state.upper,
             |i, previous| {
-                let sample = map.upper_sample(gu.r[i], previous, &lower, &mut hint);
+                let sample = map.upper_sample((gu.r[i], h), previous, &lower, &mut hint);
                 self.coupling.upper_station(&sample.input)
             },
         );
@@ -133,6 +137,7 @@ where
         let map = self.pair_map(z_over_d, climb, state);
         let upper = RotorView::of(self.upper.grid(), &state.upper);
         let (gl, mut hint) = (self.lower.grid(), 0);
+        let h = T::constant(0.5) * gl.dr;
         solve_rotor_stations(
             gl,
             self.lower.section_polars(),
@@ -141,8 +146,8 @@ where
             station,
             &mut state.lower,
             |j, _| {
-                let sample = map.lower_sample(gl.r[j], &upper, &mut hint);
-                self.coupling.lower_station(&sample.input)
+                let sample = map.lower_sample((gl.r[j], h), &upper, &mut hint);
+                lower_coefficients(&self.coupling, &sample)
             },
         );
     }

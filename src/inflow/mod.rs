@@ -13,6 +13,7 @@ mod paper;
 mod rotor;
 mod station;
 
+pub use crate::models::WakeEdge;
 pub use coupling::{
     CoplanarCoupling, IndependentCoupling, LeishmanCoupling, isolated_coefficients, slipstream_climb_inflow,
 };
@@ -21,7 +22,7 @@ pub(crate) use locals::{RotorLocals, rotor_locals, rotor_values};
 #[cfg(feature = "derivatives")]
 pub(crate) use locals::{SumSlopes, sum_slopes};
 pub use pair::CoaxialState;
-pub(crate) use pair::{PairMap, RotorView, Sample};
+pub(crate) use pair::{PairMap, RotorView, Sample, lower_coefficients, outside_upper_wake};
 pub use paper::{PaperCoupling, UpperPrefactor};
 pub use rotor::{CtCp, RotorInflow, solve_rotor_stations};
 pub(crate) use station::{StationResidual, station_residual};

@@ -6,14 +6,21 @@
 //! rotor at r_u = r_l / K_u, and outside it sees nothing of the upper rotor.
 //! The other rotor's inflow and tip loss are linear between its station
 //! midpoints and held at the end stations' values; its loading density
-//! q = dC_T/dr is zero outside its blade span. The coupling model
+//! q = dC_T/dr is zero outside its blade span. A station stands for its
+//! annulus: with [`WakeEdge::Area`] (the default) it meets each edge (the
+//! wake's, each span's) over the part of its area on either side, so that
+//! the samples are continuous in K_u and the radii; with
+//! [`WakeEdge::Midpoint`] its midpoint decides. The coupling model
 //! ([`crate::traits::CoaxialCoupling`]) turns a sample into the station's
 //! momentum coefficients (eqs. 18-19 for the paper's model).
 
 use crate::inflow::RotorInflow;
 use crate::models::StationGrid;
+use crate::models::WakeEdge;
 use crate::models::grid::{Weights, weights_from};
-use crate::traits::{LowerStationInput, Real, UpperStationInput};
+use crate::traits::{
+    CoaxialCoupling, LowerStationInput, Real, StationCoefficients, Tangent, UpperStationInput,
+};
 
 /// The state of both rotors' stations and K_u. Keep it to warm-start the
 /// next solve.
@@ -70,14 +77,33 @@ impl<'a, T> RotorView<'a, T> {
 }
 
 /// What one station saw of the other rotor: the coupling model's input, the
-/// interpolation into the other rotor, whether the sampled radius lies on
-/// the other blade's span, and the other rotor's loading density there.
+/// interpolation into the other rotor, whether the sampled annulus reaches
+/// the other blade's span, the other rotor's loading density there, and
+/// the edge weights with their slopes in K_u.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Sample<I, T> {
     pub(crate) input: I,
     pub(crate) weights: Weights<T>,
     pub(crate) in_span: bool,
     pub(crate) loading_density: T,
+    pub(crate) edges: EdgeWeights<T>,
+}
+
+/// How much of a station's annulus the other rotor's edges leave in: each
+/// weight with its slope in K_u. With [`WakeEdge::Midpoint`] every weight
+/// is 0 or 1, its slope 0, and the sample radius ρ is r / K_u (lower) or
+/// K_u r (upper).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct EdgeWeights<T> {
+    /// The fraction of the annulus's area inside the upper wake (1 for an
+    /// upper station), and its slope in K_u.
+    pub(crate) wake: (T, T),
+    /// The fraction of that part's area on the other blade's span (the
+    /// loading's coverage), and its slope in K_u.
+    pub(crate) span: (T, T),
+    /// The sampled radius in the other rotor's coordinates, and its slope
+    /// in K_u.
+    pub(crate) radius: (T, T),
 }
 
 /// The pair's operating state that every station's sample shares.
@@ -91,11 +117,58 @@ pub(crate) struct PairMap<T> {
     pub(crate) far_wake_contraction: T,
     /// Axial separation over the upper rotor's radius, ζ = Z/R.
     pub(crate) separation_over_radius: T,
+    /// How an annulus sees the other rotor's edges.
+    pub(crate) edge: WakeEdge,
+}
+
+/// The fraction by area of the annulus [a, b] (a < b) that lies in
+/// [lo, hi]: (h² − l²)/(b² − a²) with l, h the bounds clamped to [a, b];
+/// exactly 1 when [lo, hi] covers the annulus.
+pub(crate) fn area_fraction<T: Real>(a: T, b: T, lo: T, hi: T) -> T {
+    if lo <= a && hi >= b {
+        return T::one();
+    }
+    let (l, h) = (lo.max(a).min(b), hi.max(a).min(b));
+    if h <= l {
+        T::zero()
+    } else {
+        (h * h - l * l) / (b * b - a * a)
+    }
+}
+
+/// The coverage of the lower blade's span [root, tip] by an upper
+/// station's annulus [r − h, r + h] mapped to the lower rotor, K_u (r ∓ h).
+pub(crate) fn upper_span_coverage<T: Real>(r: T, h: T, k: T, root: T, tip: T) -> T {
+    area_fraction(k * (r - h), k * (r + h), root, tip)
+}
+
+/// The edge weights of a lower station's annulus [r − h, r + h] under the
+/// upper wake of edge e = K_u r_tip,u: the area inside the wake, the
+/// coverage of the upper blade's span [root, tip] by that inside part
+/// [r − h, min(r + h, e)] seen at r_u = its radii over K_u, and the inside
+/// part's midpoint in the upper rotor's coordinates (r / K_u for an
+/// annulus wholly inside).
+pub(crate) fn lower_edge_weights<T: Real>(r: T, h: T, k: T, root: T, tip: T) -> (T, T, T) {
+    let (a, b, e) = (r - h, r + h, k * tip);
+    let wake = area_fraction(a, b, T::zero(), e);
+    if b <= e {
+        return (wake, area_fraction(a / k, b / k, root, tip), r / k);
+    }
+    if wake <= T::zero() {
+        return (wake, T::zero(), r / k);
+    }
+    let (a_u, b_u) = (a / k, tip);
+    (
+        wake,
+        area_fraction(a_u, b_u, root, tip),
+        T::constant(0.5) * (a_u + b_u),
+    )
 }
 
 /// The other rotor's loading density at radius r: linear between station
 /// midpoints, held at the end station's value between a span edge and the
-/// nearest midpoint, zero outside the blade span (contract §6).
+/// nearest midpoint, zero outside the blade span (contract §6; the
+/// midpoint edge).
 fn sampled_loading<T: Real>(other: &RotorView<'_, T>, w: &Weights<T>, r: T) -> (bool, T) {
     let g = other.grid;
     let in_span = !(r < g.root_radius || r > g.tip_radius);
@@ -110,20 +183,102 @@ fn sampled_loading<T: Real>(other: &RotorView<'_, T>, w: &Weights<T>, r: T) -> (
 }
 
 impl<T: Real> PairMap<T> {
-    /// An upper station at radius `r` with inflow `own_inflow` samples the
-    /// lower rotor at r_l = K_u r. `hint` speeds up a pass over increasing
-    /// radii ([`weights_from`]); any value gives the same sample.
+    /// The other rotor's loading density at the sample: `coverage` times its
+    /// value linear between station midpoints, held at the end stations
+    /// (contract §6, with the span's edge by the annulus's area).
+    fn loading_at(&self, other: &RotorView<'_, T>, w: &Weights<T>, rho: T, coverage: T) -> (bool, T) {
+        match self.edge {
+            WakeEdge::Midpoint => sampled_loading(other, w, rho),
+            WakeEdge::Area => {
+                let in_span = coverage > T::zero();
+                (
+                    in_span,
+                    if in_span {
+                        coverage * w.value(other.loading)
+                    } else {
+                        T::zero()
+                    },
+                )
+            }
+        }
+    }
+
+    /// The upper station's edge weights (see [`EdgeWeights`]).
+    fn upper_edges(&self, r: T, h: T, lower: &StationGrid<T>) -> EdgeWeights<T> {
+        let k = self.contraction;
+        let (root, tip) = (lower.root_radius, lower.tip_radius);
+        match self.edge {
+            WakeEdge::Midpoint => {
+                let r_l = k * r;
+                let on = if r_l < root || r_l > tip {
+                    T::zero()
+                } else {
+                    T::one()
+                };
+                EdgeWeights {
+                    wake: (T::one(), T::zero()),
+                    span: (on, T::zero()),
+                    radius: (r_l, r),
+                }
+            }
+            WakeEdge::Area => {
+                let t = |v| Tangent::constant(v);
+                let span = upper_span_coverage(t(r), t(h), Tangent::variable(k), t(root), t(tip));
+                EdgeWeights {
+                    wake: (T::one(), T::zero()),
+                    span: (span.value, span.slope),
+                    radius: (k * r, r),
+                }
+            }
+        }
+    }
+
+    /// The lower station's edge weights (see [`EdgeWeights`]).
+    fn lower_edges(&self, r: T, h: T, upper: &StationGrid<T>) -> EdgeWeights<T> {
+        let k = self.contraction;
+        let (root, tip) = (upper.root_radius, upper.tip_radius);
+        match self.edge {
+            WakeEdge::Midpoint => {
+                let (r_u, inv_k) = (r / k, T::one() / k);
+                let inside = r <= k * tip;
+                let on = inside && !(r_u < root || r_u > tip);
+                let unit = |b: bool| if b { T::one() } else { T::zero() };
+                EdgeWeights {
+                    wake: (unit(inside), T::zero()),
+                    span: (unit(on), T::zero()),
+                    radius: (r_u, -(r * inv_k) * inv_k),
+                }
+            }
+            WakeEdge::Area => {
+                let t = |v| Tangent::constant(v);
+                let (wake, span, radius) =
+                    lower_edge_weights(t(r), t(h), Tangent::variable(k), t(root), t(tip));
+                let pair = |v: Tangent<T>| (v.value, v.slope);
+                EdgeWeights {
+                    wake: pair(wake),
+                    span: pair(span),
+                    radius: pair(radius),
+                }
+            }
+        }
+    }
+
+    /// An upper station at radius `r` (annulus half-width `h`) with inflow
+    /// `own_inflow` samples the lower rotor at r_l = K_u r. `hint` speeds
+    /// up a pass over increasing radii ([`weights_from`]); any value gives
+    /// the same sample.
     #[inline(always)]
     pub(crate) fn upper_sample(
         &self,
-        r: T,
+        (r, h): (T, T),
         own_inflow: T,
         lower: &RotorView<'_, T>,
         hint: &mut usize,
     ) -> Sample<UpperStationInput<T>, T> {
-        let r_l = self.contraction * r;
+        let edges = self.upper_edges(r, h, lower.grid);
+        let r_l = edges.radius.0;
         let w = weights_from(&lower.grid.r, r_l, hint);
-        let (in_span, q_at) = sampled_loading(lower, &w, r_l);
+        let (in_span, q_at) = self.loading_at(lower, &w, r_l, edges.span.0);
         Sample {
             input: UpperStationInput {
                 climb: self.climb,
@@ -138,51 +293,89 @@ impl<T: Real> PairMap<T> {
             weights: w,
             in_span,
             loading_density: q_at,
+            edges,
         }
     }
 
-    /// A lower station at radius `r` samples the upper rotor at
-    /// r_u = r / K_u when inside the upper wake, r ≤ K_u r_tip,u; outside,
-    /// it sees no loading, no induced inflow and F = 1.
+    /// A lower station at radius `r` (annulus half-width `h`) samples the
+    /// upper rotor inside its wake: at r_u = r / K_u, or, for an annulus
+    /// that the edge K_u r_tip,u crosses, at the inside part's midpoint.
+    /// A station wholly outside sees no loading, no induced inflow and
+    /// F = 1 ([`outside_upper_wake`]); one that the edge crosses keeps the
+    /// inside sample here and is blended by [`lower_coefficients`].
     #[inline(always)]
     pub(crate) fn lower_sample(
         &self,
-        r: T,
+        (r, h): (T, T),
         upper: &RotorView<'_, T>,
         hint: &mut usize,
     ) -> Sample<LowerStationInput<T>, T> {
         let k = self.contraction;
-        let inside = r <= k * upper.grid.tip_radius;
-        let r_u = r / k;
+        let edges = self.lower_edges(r, h, upper.grid);
+        let inside = edges.wake.0 > T::zero();
+        let r_u = edges.radius.0;
         let w = weights_from(&upper.grid.r, r_u, hint);
         let (in_span, q_at) = if inside {
-            sampled_loading(upper, &w, r_u)
+            self.loading_at(upper, &w, r_u, edges.span.0)
         } else {
             (false, T::zero())
         };
-        let (upper_loading, upper_induced, upper_tip_loss) = if inside {
-            (
-                q_at / r_u,
-                w.value(upper.inflow) - self.climb,
-                w.value(upper.tip_loss),
-            )
-        } else {
-            (T::zero(), T::zero(), T::one())
+        let mut input = LowerStationInput {
+            climb: self.climb,
+            contraction: k,
+            far_wake_contraction: self.far_wake_contraction,
+            separation_over_radius: self.separation_over_radius,
+            inside_upper_wake: inside,
+            upper_loading: T::zero(),
+            upper_induced: T::zero(),
+            upper_tip_loss: T::one(),
         };
+        if inside {
+            input.upper_loading = q_at / r_u;
+            input.upper_induced = w.value(upper.inflow) - self.climb;
+            input.upper_tip_loss = w.value(upper.tip_loss);
+        }
         Sample {
-            input: LowerStationInput {
-                climb: self.climb,
-                contraction: k,
-                far_wake_contraction: self.far_wake_contraction,
-                separation_over_radius: self.separation_over_radius,
-                inside_upper_wake: inside,
-                upper_loading,
-                upper_induced,
-                upper_tip_loss,
-            },
+            input,
             weights: w,
             in_span,
             loading_density: q_at,
+            edges,
         }
+    }
+}
+
+/// The input of a lower station outside the upper wake: no loading, no
+/// induced inflow and F = 1 of the upper rotor.
+pub(crate) fn outside_upper_wake<T: Real>(inside: &LowerStationInput<T>) -> LowerStationInput<T> {
+    LowerStationInput {
+        inside_upper_wake: false,
+        upper_loading: T::zero(),
+        upper_induced: T::zero(),
+        upper_tip_loss: T::one(),
+        ..*inside
+    }
+}
+
+/// A lower station's coefficients: the coupling model's at its sample,
+/// and for an annulus that the upper wake's edge crosses, the inside and
+/// outside coefficients weighted by the annulus's area inside, f P_in +
+/// (1 − f) P_out and likewise D and E.
+#[inline(always)]
+pub(crate) fn lower_coefficients<T: Real, C: CoaxialCoupling<T>>(
+    coupling: &C,
+    sample: &Sample<LowerStationInput<T>, T>,
+) -> StationCoefficients<T> {
+    let f = sample.edges.wake.0;
+    let own = coupling.lower_station(&sample.input);
+    if f >= T::one() || f <= T::zero() {
+        return own;
+    }
+    let out = coupling.lower_station(&outside_upper_wake(&sample.input));
+    let g = T::one() - f;
+    StationCoefficients {
+        prefactor: f * own.prefactor + g * out.prefactor,
+        offset: f * own.offset + g * out.offset,
+        radicand: f * own.radicand + g * out.radicand,
     }
 }

@@ -12,7 +12,7 @@ mod tip_loss;
 
 pub use geometry::{Chord, RotorGeometry, RotorSpec, Twist};
 pub use grid::{SectionPolars, StationGrid, StationSetup};
-pub use pair::{CoaxialRotor, ContractionSlopes};
+pub use pair::{CoaxialRotor, ContractionSlopes, WakeEdge};
 pub use polar::{LinearPolar, reynolds_drag_factor};
 pub use rotor::RotorModel;
 pub use tabulated::{ReynoldsTables, TableError, TabulatedPolar};

@@ -21,6 +21,30 @@ pub struct CoaxialRotor<T: Real, P, L, W, C> {
     /// Rotor-to-rotor coupling model.
     pub coupling: C,
     far_wake_contraction: T,
+    wake_edge: WakeEdge,
+}
+
+/// How a rotor station's annulus sees the edges of the other rotor: the
+/// upper wake's edge r = K_u r_tip,u for a lower station, the other blade's
+/// span for both (the pair map, `inflow::pair`).
+///
+/// The sharp model (a radius is inside the upper wake or not, on the other
+/// blade or not) is discretised either by each annulus's area or by its
+/// midpoint alone. Both converge to the same limit as the stations are
+/// refined; only the area-weighted edge is continuous in K_u, the
+/// separation and the rotors' radii.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WakeEdge {
+    /// Each station's annulus takes the upper wake (and the other blade's
+    /// loading) over the part of its area inside it: a lower station that
+    /// the edge crosses has the inside and outside coefficients weighted
+    /// by area (the default).
+    #[default]
+    Area,
+    /// A station is inside or outside as its midpoint is: the outputs step
+    /// each time the edge crosses a station midpoint.
+    Midpoint,
 }
 
 /// ∂K_u/∂C_T,u and ∂K_u/∂θ_u (per radian of the upper collective).
@@ -55,6 +79,7 @@ where
             wake,
             coupling,
             far_wake_contraction,
+            wake_edge: WakeEdge::default(),
         })
     }
 }
@@ -63,6 +88,17 @@ impl<T: Real, P, L, W, C> CoaxialRotor<T, P, L, W, C> {
     /// K_t.
     pub fn far_wake_contraction(&self) -> T {
         self.far_wake_contraction
+    }
+
+    /// How the stations see the wake's and the blades' edges.
+    pub fn wake_edge(&self) -> WakeEdge {
+        self.wake_edge
+    }
+
+    /// The same pair with the edges discretised by `edge`.
+    pub fn with_wake_edge(mut self, edge: WakeEdge) -> Self {
+        self.wake_edge = edge;
+        self
     }
 
     /// Whether both rotors have the same geometry (then a start solved for
@@ -85,10 +121,18 @@ impl<T: Real, P, L, W, C> CoaxialRotor<T, P, L, W, C> {
     }
 
     /// How many lower stations lie inside the upper wake of contraction
-    /// `contraction` (r ≤ K_u r_tip, the pair map's rule).
+    /// `contraction`: with the midpoint edge, the midpoints r ≤ K_u r_tip;
+    /// with the area edge, the annulus boundaries r_root + k dr ≤ K_u r_tip
+    /// (where the outputs have a kink in K_u).
     pub fn stations_in_upper_wake(&self, contraction: T) -> usize {
         let edge = contraction * self.upper.grid().tip_radius;
-        self.lower.grid().r.iter().filter(|r| **r <= edge).count()
+        let g = self.lower.grid();
+        match self.wake_edge {
+            WakeEdge::Midpoint => g.r.iter().filter(|r| **r <= edge).count(),
+            WakeEdge::Area => (0..=g.len())
+                .filter(|k| g.root_radius + T::constant(*k as f64) * g.dr <= edge)
+                .count(),
+        }
     }
 }
 

@@ -263,6 +263,7 @@ pub(super) fn dual_pair(pair: &CaseCoaxial, lane: LaneOf) -> Result<DualPair, In
         dual_coupling(pair, lane),
         seed(pair.far_wake_contraction(), lane(Parameter::Kt)),
     )
+    .map(|dual| dual.with_wake_edge(pair.wake_edge()))
 }
 
 fn dual_wake(pair: &CaseCoaxial, lane: LaneOf) -> DualWake {
