@@ -37,7 +37,7 @@ use super::TrimTarget;
 use crate::checks::collectives_in_range;
 use crate::inflow::{
     CoaxialState, CtCp, PairMap, RotorLocals, RotorView, Sample, StationResidual, lower_coefficients,
-    outside_upper_wake, rotor_locals, rotor_values, station_residual,
+    outside_upper_wake, rotor_locals, rotor_values, station_residual, station_split_correction,
 };
 use crate::models::{CoaxialRotor, StationGrid, WakeEdge};
 use crate::traits::{
@@ -316,6 +316,7 @@ where
         };
         self.upper_residuals(&map, lam_u, lam_l, &mut f[..nu]);
         self.lower_residuals(&map, lam_u, lam_l, &mut f[nu..nu + nl]);
+        self.split_lower_sums(lam_l, theta_l);
         self.contraction_at = Some(k);
         // The trim residual (trim step 1).
         if let Some((target, ct_required)) = self.trim {
@@ -369,6 +370,22 @@ where
         );
         self.lower.has_root = roots;
         self.lower_at = kept;
+    }
+
+    /// The lower rotor's sums with the station that the upper wake's edge
+    /// crosses split at the edge (`inflow::edge`), from the kept samples.
+    fn split_lower_sums(&mut self, lam_l: &[T], theta_l: T) {
+        if self.rotor.wake_edge() != WakeEdge::Area {
+            return;
+        }
+        let (rotor, lower) = (self.rotor, &mut self.lower);
+        for (k, at) in self.lower_at.iter().enumerate() {
+            let d =
+                station_split_correction(&rotor.lower, &rotor.coupling, &at.sample, (k, lam_l[k], theta_l));
+            lower.ct += d[0];
+            lower.cp_induced += d[1];
+            lower.cp_profile += d[2];
+        }
     }
 
     /// ∂R/∂x at the point [`Self::residual`] last evaluated (`x`), into
@@ -680,11 +697,10 @@ where
     /// Where the residual at the point last evaluated is not differentiable
     /// or nearly so, in words: a station whose momentum radicand S = E + T/F
     /// is within `tolerance` λ² of zero (its root appears or vanishes
-    /// there; ∂R/∂S is unbounded at S = 0⁺), and the upper wake's edge
-    /// r = K_u r_tip within `tolerance` (in r) of a lower station's
-    /// midpoint (the midpoint edge: its coefficients jump there) or of an
-    /// annulus boundary (the area edge: its weight's slope jumps there).
-    /// Empty when there is none.
+    /// there; ∂R/∂S is unbounded at S = 0⁺), and, with the midpoint edge,
+    /// a lower station within `tolerance` (in r) of the upper wake's edge
+    /// r = K_u r_tip (where its coefficients jump; the area edge's kinks
+    /// are [`Self::samples_near_stations`]'). Empty when there is none.
     pub fn kinks(&self, tolerance: T) -> Vec<String> {
         let mut found = Vec::new();
         let (nu, _) = self.sizes();
@@ -709,26 +725,15 @@ where
                     at.residual.radicand.to_f64()
                 ));
             }
-            let Some(e) = edge else { continue };
-            match self.rotor.wake_edge() {
-                WakeEdge::Midpoint if (gl.r[j] - e).abs() <= tolerance => found.push(format!(
+            if let Some(e) = edge
+                && self.rotor.wake_edge() == WakeEdge::Midpoint
+                && (gl.r[j] - e).abs() <= tolerance
+            {
+                found.push(format!(
                     "lower station {j} (r = {}) on the upper wake's edge K_u r_tip = {}",
                     gl.r[j].to_f64(),
                     e.to_f64()
-                )),
-                WakeEdge::Area => {
-                    let half = T::constant(0.5) * gl.dr;
-                    for bound in [gl.r[j] - half, gl.r[j] + half] {
-                        if (bound - e).abs() <= tolerance {
-                            found.push(format!(
-                                "lower station {j}'s annulus edge r = {} on the upper wake's edge K_u r_tip = {}",
-                                bound.to_f64(),
-                                e.to_f64()
-                            ));
-                        }
-                    }
-                }
-                WakeEdge::Midpoint => {}
+                ));
             }
         }
         found
@@ -770,7 +775,60 @@ where
                 )
             })
         });
-        upper.chain(lower).collect()
+        let mut found: Vec<(String, T)> = upper.chain(lower).collect();
+        if self.rotor.wake_edge() == WakeEdge::Area {
+            found.extend(self.edges_on_annulus_bounds(tolerance));
+        }
+        found
+    }
+
+    /// With the area edge, the places where an edge meets an annulus
+    /// boundary (the edge weights' kinks): the upper wake's edge
+    /// K_u r_tip,u and a lower annulus's bound, and a blade's span edge and
+    /// the other rotor's mapped annulus bound, each in words with the
+    /// distance between the two (whose dual part says which parameters
+    /// move them across).
+    fn edges_on_annulus_bounds(&self, tolerance: T) -> Vec<(String, T)> {
+        let Some(k) = self.contraction_at.map(|k| k.value) else {
+            return Vec::new();
+        };
+        let (gu, gl) = (self.rotor.upper.grid(), self.rotor.lower.grid());
+        let mut found = Vec::new();
+        let mut near = |what: String, gap: T| {
+            if gap.abs() <= tolerance {
+                found.push((what, gap));
+            }
+        };
+        let bounds = |g: &StationGrid<T>, i: usize| {
+            let half = T::constant(0.5) * g.dr;
+            [g.r[i] - half, g.r[i] + half]
+        };
+        for j in 0..gl.len() {
+            for b in bounds(gl, j) {
+                near(
+                    format!("lower station {j}'s annulus bound on the upper wake's edge"),
+                    k * gu.tip_radius - b,
+                );
+                let r_u = b / k;
+                for edge in [gu.root_radius, gu.tip_radius] {
+                    near(
+                        format!("lower station {j}'s annulus bound on the upper blade's span edge"),
+                        edge - r_u,
+                    );
+                }
+            }
+        }
+        for i in 0..gu.len() {
+            for b in bounds(gu, i) {
+                for edge in [gl.root_radius, gl.tip_radius] {
+                    near(
+                        format!("upper station {i}'s annulus bound on the lower blade's span edge"),
+                        edge - k * b,
+                    );
+                }
+            }
+        }
+        found
     }
 
     /// The coupling state at `x` (inflow, tip loss, loading, α, roots and

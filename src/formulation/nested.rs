@@ -10,7 +10,8 @@ use super::TrimTarget;
 use crate::checks::collectives_in_range;
 use crate::error::SolveError;
 use crate::inflow::{
-    CoaxialState, PairMap, RotorView, StationTolerance, lower_coefficients, solve_rotor_stations,
+    CoaxialState, PairMap, RotorView, StationTolerance, lower_coefficients, lower_split_correction,
+    solve_rotor_stations,
 };
 use crate::models::CoaxialRotor;
 use crate::traits::{CoaxialCoupling, Polar, Real, Residual, ResidualFailure, TipLoss, WakeContraction};
@@ -150,6 +151,17 @@ where
                 lower_coefficients(&self.coupling, &sample)
             },
         );
+        // The station the upper wake's edge crosses, split at the edge.
+        let d = lower_split_correction(
+            &map,
+            (&self.lower, &upper),
+            &self.coupling,
+            &state.lower.inflow,
+            theta,
+        );
+        state.lower.ct += d[0];
+        state.lower.cp_induced += d[1];
+        state.lower.cp_profile += d[2];
     }
 
     /// The coupling iteration (contract §8) at collectives (θ_u, θ_l), from the

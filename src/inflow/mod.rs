@@ -6,6 +6,7 @@
 //! samples the other rotor at the contracted radius.
 
 mod coupling;
+mod edge;
 mod element;
 mod locals;
 mod pair;
@@ -18,6 +19,7 @@ pub use coupling::{
     CoplanarCoupling, IndependentCoupling, LeishmanCoupling, isolated_coefficients, slipstream_climb_inflow,
 };
 pub use coupling::{VortexCoupling, cylinder_upstream_weight, own_induced_inflow, upstream_climb_inflow};
+pub(crate) use edge::{lower_split_correction, station_split_correction};
 pub(crate) use locals::{RotorLocals, rotor_locals, rotor_values};
 #[cfg(feature = "derivatives")]
 pub(crate) use locals::{SumSlopes, sum_slopes};

@@ -593,7 +593,7 @@ fn lanes_pass(
         for (k, p) in chunk.iter().enumerate() {
             for (what, t) in &near {
                 if t.eps[k] != 0.0 {
-                    non_differentiable.push(format!("along {}: {what} (the interpolation's kink)", p.name()));
+                    non_differentiable.push(format!("along {}: {what} (a kink of the pair map)", p.name()));
                 }
             }
         }

@@ -1,0 +1,186 @@
+//! A lower station whose annulus the upper wake's edge crosses, split at
+//! the edge: the sharp model integrated over the annulus.
+//!
+//! The station's unknown λ_b solves the momentum balance with the inside
+//! and outside coefficients weighted by the annulus's area inside the wake,
+//! f C_in + (1 − f) C_out (`pair::lower_coefficients`): continuous in f, so
+//! the unknowns stay continuous as the edge moves. Its *outputs* are those
+//! of the two parts, each at its own inflow: the inside part (area f) at
+//! the root of the inside balance and the outside part at the root of the
+//! outside one (each solved as a station of its own, from λ_b),
+//!
+//! ```text
+//! dC_T = f q(λ_in) dr + (1 − f) q(λ_out) dr, and likewise C_P,i and C_P,0,
+//! ```
+//!
+//! with λ_part the root of λ = D + P √(E + q(λ)/(r F(λ))) for the part's
+//! coefficients and q, F the station's own blade element and tip loss. The
+//! blended λ_b alone gets the outputs right only to first order in the
+//! jump between the two parts (the power λ q is quadratic in λ): its error
+//! is a bump over each station the edge crosses, of one station's period,
+//! which dominates the outputs' slopes. At f = 0 or 1 the part of zero
+//! area has no weight and the other part's step is zero (λ_b is its root),
+//! so the outputs stay continuous.
+
+use super::element::{BladeSums, element_scales};
+use super::pair::{PairMap, RotorView, Sample, outside_upper_wake};
+use super::station::{StationTolerance, angle_of_attack, solve_station};
+use crate::models::{RotorModel, StationGrid, WakeEdge};
+use crate::traits::{CoaxialCoupling, LowerStationInput, Polar, Real, StationCoefficients, TipLoss};
+
+/// One station's blade element at inflow λ and collective θ: its loading
+/// density q and profile power ½ σ c_d r³ dr.
+struct Element<T> {
+    loading: T,
+    profile: T,
+}
+
+/// The blade element of station `k` of `rotor` at inflow `lam`.
+fn element_at<T: Real, P: Polar<T>, L: TipLoss<T>>(
+    rotor: &RotorModel<T, P, L>,
+    k: usize,
+    lam: T,
+    theta: T,
+) -> Element<T> {
+    let g = rotor.grid();
+    let polars = rotor.section_polars();
+    let polar = &polars.polars[polars.by_station[k]];
+    let r = g.r[k];
+    let alpha = angle_of_attack(g.pitch(k, theta), lam, r);
+    let scales = element_scales(g.solidity[k], r, g.dr);
+    Element {
+        loading: scales.loading * polar.cl(alpha),
+        profile: scales.profile * polar.cd(alpha),
+    }
+}
+
+/// One part's inflow: the root of its station equation with the part's
+/// coefficients and the station's own blade element and tip loss
+/// ([`solve_station`], the nested solve's station solver), from λ_b.
+fn part_inflow<T: Real, P: Polar<T>, L: TipLoss<T>>(
+    rotor: &RotorModel<T, P, L>,
+    (k, lam, theta): (usize, T, T),
+    c: &StationCoefficients<T>,
+) -> T {
+    let polars = rotor.section_polars();
+    let polar = &polars.polars[polars.by_station[k]];
+    let setup = rotor.grid().station_setup(k, theta);
+    let solved = solve_station(
+        polar,
+        &rotor.tip_loss,
+        &setup,
+        c,
+        lam,
+        &StationTolerance::default(),
+    );
+    if solved.inflow.is_finite() {
+        solved.inflow
+    } else {
+        lam
+    }
+}
+
+/// The outputs (C_T, C_P,i, C_P,0) of station `k` at inflow `lam`.
+fn outputs<T: Real>(lam: T, e: &Element<T>, dr: T) -> BladeSums<T> {
+    let mut sums = BladeSums::zero();
+    sums.add(lam, e.loading, e.profile, dr);
+    sums
+}
+
+/// What the split of lower station `k` at the upper wake's edge adds to
+/// its rotor's sums (C_T, C_P,i, C_P,0): f g(λ_in) + (1 − f) g(λ_out) −
+/// g(λ_b), at its unknown `lam` (λ_b), collective `theta`, area fraction
+/// inside `wake` (f) and the inside and outside coefficients. Zero unless
+/// 0 < f < 1.
+pub(crate) fn split_annulus_correction<T: Real, P: Polar<T>, L: TipLoss<T>>(
+    rotor: &RotorModel<T, P, L>,
+    (k, lam, theta): (usize, T, T),
+    wake: T,
+    inside: &StationCoefficients<T>,
+    outside: &StationCoefficients<T>,
+) -> [T; 3] {
+    if !(wake > T::zero() && wake < T::one()) {
+        return [T::zero(); 3];
+    }
+    let dr = rotor.grid().dr;
+    let lam_in = part_inflow(rotor, (k, lam, theta), inside);
+    let lam_out = part_inflow(rotor, (k, lam, theta), outside);
+    let (g_b, g_in, g_out) = (
+        outputs(lam, &element_at(rotor, k, lam, theta), dr),
+        outputs(lam_in, &element_at(rotor, k, lam_in, theta), dr),
+        outputs(lam_out, &element_at(rotor, k, lam_out, theta), dr),
+    );
+    let rest = T::one() - wake;
+    let split = |b: T, i: T, o: T| wake * i + rest * o - b;
+    [
+        split(g_b.ct, g_in.ct, g_out.ct),
+        split(g_b.cp_induced, g_in.cp_induced, g_out.cp_induced),
+        split(g_b.cp_profile, g_in.cp_profile, g_out.cp_profile),
+    ]
+}
+
+/// [`split_annulus_correction`] of lower station `k` from its pair-map
+/// sample (`sample`, the inside sample of [`PairMap::lower_sample`]) and the
+/// coupling model's coefficients on either side of the edge.
+pub(crate) fn station_split_correction<T, P, L, C>(
+    lower: &RotorModel<T, P, L>,
+    coupling: &C,
+    sample: &Sample<LowerStationInput<T>, T>,
+    (k, lam, theta): (usize, T, T),
+) -> [T; 3]
+where
+    T: Real,
+    P: Polar<T>,
+    L: TipLoss<T>,
+    C: CoaxialCoupling<T>,
+{
+    let wake = sample.edges.wake.0;
+    if !(wake > T::zero() && wake < T::one()) {
+        return [T::zero(); 3];
+    }
+    let inside = coupling.lower_station(&sample.input);
+    let outside = coupling.lower_station(&outside_upper_wake(&sample.input));
+    split_annulus_correction(lower, (k, lam, theta), wake, &inside, &outside)
+}
+
+/// The lower station whose annulus the upper wake's edge e = K_u r_tip,u
+/// crosses (a < e < b), if any: the nested solve's pass, which keeps no
+/// samples, finds it here.
+pub(crate) fn crossed_lower_station<T: Real>(
+    map: &PairMap<T>,
+    lower: &StationGrid<T>,
+    upper_tip: T,
+) -> Option<usize> {
+    if map.edge != WakeEdge::Area {
+        return None;
+    }
+    let e = map.contraction * upper_tip;
+    let x = ((e - lower.root_radius) / lower.dr).to_f64();
+    let k = x.floor();
+    // An edge on an annulus boundary crosses none.
+    (k >= 0.0 && (k as usize) < lower.len() && x > k).then_some(k as usize)
+}
+
+/// The split correction of the lower rotor's sums in the nested solve's
+/// pass: that of the station the edge crosses ([`crossed_lower_station`]),
+/// sampled afresh, or zero.
+pub(crate) fn lower_split_correction<T, P, L, C>(
+    map: &PairMap<T>,
+    (lower, upper): (&RotorModel<T, P, L>, &RotorView<'_, T>),
+    coupling: &C,
+    inflow: &[T],
+    theta: T,
+) -> [T; 3]
+where
+    T: Real,
+    P: Polar<T>,
+    L: TipLoss<T>,
+    C: CoaxialCoupling<T>,
+{
+    let g = lower.grid();
+    let Some(k) = crossed_lower_station(map, g, upper.grid.tip_radius) else {
+        return [T::zero(); 3];
+    };
+    let sample = map.lower_sample((g.r[k], T::constant(0.5) * g.dr), upper, &mut 0);
+    station_split_correction(lower, coupling, &sample, (k, inflow[k], theta))
+}
