@@ -686,6 +686,16 @@ where
         Ok(())
     }
 
+    /// Whether, at the point last evaluated, a lower station's annulus is
+    /// crossed by the upper wake's edge (split for its outputs,
+    /// `inflow::edge`; its sums' slopes in x are not in the trim rows).
+    pub(crate) fn has_split_station(&self) -> bool {
+        self.lower_at.iter().any(|at| {
+            let f = at.sample.edges.wake.0;
+            f > T::zero() && f < T::one()
+        })
+    }
+
     /// Each rotor's C_T, C_P,i and C_P,0 (upper, lower) at the point last
     /// evaluated.
     #[cfg(feature = "derivatives")]

@@ -49,7 +49,10 @@ use crate::solve::{CoaxialSolution, CoaxialTrim, LossFactors, ReferenceRotors};
 use crate::traits::{Real, Residual, ResidualFailure, TrimSolver};
 use crate::trim::Newton;
 use lanes::{D, Lanes, WIDTH};
-use models::{DualPair, LaneOf, doubled_upper, dual_pair, reference_upper, seed};
+use models::{
+    DualCoupling, DualPair, DualPolar, DualTipLoss, DualWake, LaneOf, doubled_upper, dual_pair,
+    reference_upper, seed,
+};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -237,6 +240,34 @@ fn dual_vector(x: &[f64], dx: &[Vec<f64>]) -> Vec<D> {
             d
         })
         .collect()
+}
+
+/// The tangents dx*/dp refined against the exact residual: J's trim rows
+/// leave out how the lower station that the upper wake's edge crosses
+/// moves its rotor's sums (`inflow::edge`), so each tangent t is corrected
+/// by t ← t − J⁻¹ (∂R/∂p + J_exact t), J_exact t and ∂R/∂p together the
+/// dual part of R(x* + Σ ε_k t_k, p + ε) (`dual`, the values-only residual
+/// with the parameters seeded). The correction contracts by the size of
+/// the terms left out; three steps reach rounding.
+fn refine_tangents(
+    problem: &mut CaseMonolithic<'_>,
+    dual: &mut DualMonolithic<'_>,
+    x: &[f64],
+    tangents: &mut [Vec<f64>],
+) -> Result<(), SolveError> {
+    let mut f = vec![D::from_re(0.0); x.len()];
+    for _ in 0..3 {
+        dual.evaluate(&dual_vector(x, tangents), &mut f)
+            .map_err(failure)?;
+        let mut defects: Vec<Vec<f64>> = (0..tangents.len())
+            .map(|k| f.iter().map(|v| v.eps[k]).collect())
+            .collect();
+        problem.tangent_solves(x, &mut defects).map_err(failure)?;
+        for (t, d) in tangents.iter_mut().zip(&defects) {
+            t.iter_mut().zip(d).for_each(|(ti, di)| *ti += *di);
+        }
+    }
+    Ok(())
 }
 
 /// ∂R/∂p of `problem` at `x` for each of the first `lanes` lanes.
@@ -432,6 +463,9 @@ pub fn of_trim(
     })
 }
 
+/// The case's monolithic system in the sensitivities' dual numbers.
+type DualMonolithic<'a> = MonolithicResidual<'a, D, DualPolar, DualTipLoss, DualWake, DualCoupling>;
+
 /// The case's monolithic system in f64.
 type CaseMonolithic<'a> = MonolithicResidual<'a, f64, PolarChoice, TipLossChoice, WakeChoice, CouplingChoice>;
 
@@ -538,6 +572,10 @@ fn lanes_pass(
     }
     // dx/dp = −J⁻¹ ∂R/∂p, with J factored once.
     problem.tangent_solves(x, &mut tangents).map_err(failure)?;
+    let split = problem.has_split_station();
+    if split {
+        refine_tangents(problem, &mut r, x, &mut tangents)?;
+    }
     if any_moving {
         let solve = |system: &mut IsolatedSystem<'_, f64, PolarChoice, TipLossChoice>, r: &mut Reference| {
             let mut moved: Vec<Vec<f64>> = r
@@ -566,9 +604,21 @@ fn lanes_pass(
     // over the stations.
     let m = x.len();
     let nu = m - 2 - pair.lower.grid().len();
-    let [sums_u, sums_l] = r.rotor_sums();
-    let upper = carried(sums_u, &slopes[0], &tangents, 0, m - 2);
-    let lower = carried(sums_l, &slopes[1], &tangents, nu, m - 1);
+    let (upper, lower) = if split {
+        // The split station's outputs depend on x beyond the sums' f64
+        // slopes: the sums from the dual residual at x* + Σ ε_k dx*/dp_k.
+        let xk = dual_vector(x, &tangents);
+        let mut f = vec![D::from_re(0.0); m];
+        r.evaluate(&xk, &mut f).map_err(failure)?;
+        let [u, l] = r.rotor_sums();
+        (u, l)
+    } else {
+        let [sums_u, sums_l] = r.rotor_sums();
+        (
+            carried(sums_u, &slopes[0], &tangents, 0, m - 2),
+            carried(sums_l, &slopes[1], &tangents, nu, m - 1),
+        )
+    };
     let moved_entry = |i: usize| {
         let mut d = D::from_re(x[i]);
         for (e, t) in d.eps.iter_mut().zip(&tangents) {
