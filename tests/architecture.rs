@@ -207,3 +207,36 @@ fn the_checker_sees_imports() {
     assert!(deps.iter().any(|d| d[0] == "models"), "{deps:?}");
     assert!(g.keys().any(|m| m[0] == "solve"));
 }
+
+/// The README's test command (the `cargo test` line of its "Two commands").
+fn readme_test_command() -> String {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let block = readme
+        .split("## Two commands")
+        .nth(1)
+        .and_then(|s| s.split("```sh\n").nth(1))
+        .and_then(|s| s.split("```").next())
+        .expect("the README's two commands");
+    let line = block
+        .lines()
+        .find(|l| l.starts_with("cargo test"))
+        .expect("a cargo test line");
+    line.split('#').next().unwrap().trim().to_string()
+}
+
+#[test]
+fn ci_runs_the_readmes_test_command_with_every_feature() {
+    // Every feature's tests: src/capi/tests.rs runs only with `capi`, which
+    // no default feature turns on.
+    let command = readme_test_command();
+    assert_eq!(command, "cargo test --release --all-features");
+    let ci = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/.ci/run")).unwrap();
+    assert!(
+        ci.lines().any(|l| l.trim() == command),
+        ".ci/run does not run `{command}`"
+    );
+    assert!(
+        !ci.lines().any(|l| l.trim() == "cargo test --release"),
+        ".ci/run still runs the default features only"
+    );
+}

@@ -70,3 +70,48 @@ fn the_vortex_coupling_is_selectable_through_the_c_abi() {
     }
     assert!((results[0] - results[1]).abs() > 0.01, "{results:?}");
 }
+
+/// The vortex case of the test above as JSON, at `stations` stations.
+fn vortex_case_json(stations: usize) -> std::ffi::CString {
+    let text = format!(
+        "{{\"rotor\": {{\"blades\": 3, \"root_cutout\": 0.191, \"chord\": 0.088, \"stations\": {stations}, \"airfoil\": {{\"kind\": \"linear\", \"lift_slope\": 5.73, \"cd\": [0.0087, -0.0216, 0.4]}}}}, \"coupling\": {{\"model\": \"vortex\"}}, \"operating\": {{\"ct\": 0.012, \"z_over_d\": 0.25}}}}"
+    );
+    std::ffi::CString::new(text).unwrap()
+}
+
+#[test]
+#[ignore = "needs the continuous wake edge ([coupling] wake_edge = \"area\", the default once it lands): \
+            with today's midpoint edge the trim fails at some station counts (30, 50, ...)"]
+fn the_vortex_case_trims_at_every_station_count() {
+    // Issue: the vortex case above (C_T 0.012, Z/d 0.25) did not trim at 30
+    // or 50 stations (both solves NoProgress) but did at 28, 29, 31, 32,
+    // 40: the upper wake's edge K_u r_tip,u sat on a lower station's
+    // midpoint. With a continuous edge every count trims.
+    let mut failed = Vec::new();
+    for stations in 20..=80 {
+        let json = vortex_case_json(stations);
+        let mut h = 0u64;
+        // SAFETY: a NUL-terminated string, a null base folder, a valid output.
+        assert_eq!(
+            unsafe { coax_case_from_json(json.as_ptr(), std::ptr::null(), &mut h) },
+            COAX_OK
+        );
+        let mut r = CoaxTrimResult::default();
+        // SAFETY: a valid output.
+        let code = unsafe { coax_trim(h, 0.012, 0.25, &mut r) };
+        if code == COAX_OK {
+            assert!(
+                (r.upper.cp - r.lower.cp).abs() < 1e-8 && (r.upper.ct + r.lower.ct - 0.012).abs() < 1e-8,
+                "{stations} stations: trimmed, but not to torque balance and C_T 0.012"
+            );
+        } else {
+            failed.push(stations);
+        }
+        assert_eq!(coax_case_free(h), COAX_OK);
+    }
+    assert!(
+        failed.is_empty(),
+        "did not trim at {} station counts: {failed:?}",
+        failed.len()
+    );
+}
