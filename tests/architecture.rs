@@ -231,8 +231,10 @@ fn ci_runs_the_readmes_test_command_with_every_feature() {
     let command = readme_test_command();
     assert_eq!(command, "cargo test --release --all-features");
     let ci = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/.ci/run")).unwrap();
+    // CI adds only --no-fail-fast (every failing test binary reported).
     assert!(
-        ci.lines().any(|l| l.trim() == command),
+        ci.lines()
+            .any(|l| l.trim() == command || l.trim() == format!("{command} --no-fail-fast")),
         ".ci/run does not run `{command}`"
     );
     assert!(
