@@ -16,15 +16,14 @@
 //!     differences spanning several station widths (Z/d ± 0.004, tip
 //!     ± 0.01) at fixed pseudo-random points.
 //!
-//! The upper wake's edge K_u r_tip,u was a step (each lower station inside
-//! or outside); the continuous, area-weighted edge (`[coupling] wake_edge =
-//! "area"`, the default) is what these checks hold. Until it lands they are
-//! `#[ignore]`d (see `WAKE_EDGE_KEY` in tests/common/continuity.rs for what
-//! to flip). `COAX_BEMT_TEST_WAKE_EDGE=midpoint` runs them on the step edge,
-//! where they fail:
+//! With the midpoint edge (`[coupling] wake_edge = "midpoint"`) the upper
+//! wake's edge K_u r_tip,u is a step (each lower station inside or
+//! outside); the continuous, area-weighted edge (`"area"`, the default) is
+//! what these checks hold. `COAX_BEMT_TEST_WAKE_EDGE=midpoint` runs them on
+//! the step edge, where they fail:
 //!
 //! ```sh
-//! COAX_BEMT_TEST_WAKE_EDGE=midpoint cargo test --release --test continuity -- --include-ignored
+//! COAX_BEMT_TEST_WAKE_EDGE=midpoint cargo test --release --test continuity
 //! ```
 //!
 //! `the_checks_fail_on_the_midpoint_edge` shows, on every run, that each
@@ -261,7 +260,6 @@ macro_rules! continuity_tests {
                 use super::*;
 
                 #[test]
-                #[ignore = "needs the continuous wake edge (wake_edge = \"area\"); fails on today's midpoint edge"]
                 fn z_sweep_has_no_jumps() {
                     let edge = Edge::from_env();
                     let mut v = z_sweep_violations($model, edge, CT);
@@ -270,7 +268,6 @@ macro_rules! continuity_tests {
                 }
 
                 #[test]
-                #[ignore = "needs the continuous wake edge (wake_edge = \"area\"); fails on today's midpoint edge"]
                 fn lower_tip_radius_sweep_has_no_jumps() {
                     assert_holds(
                         concat!($model, ": lower tip radius sweep"),
@@ -279,13 +276,11 @@ macro_rules! continuity_tests {
                 }
 
                 #[test]
-                #[ignore = "needs the continuous wake edge (wake_edge = \"area\"); fails on today's midpoint edge"]
                 fn fifty_stations_agree_with_four_hundred() {
                     assert_holds(concat!($model, ": grid"), grid_violations($model, Edge::from_env()));
                 }
 
                 #[test]
-                #[ignore = "needs the continuous wake edge (wake_edge = \"area\"); fails on today's midpoint edge"]
                 fn sensitivities_agree_with_wide_central_differences() {
                     assert_holds(
                         concat!($model, ": sensitivities"),
@@ -338,7 +333,6 @@ fn the_checks_fail_on_the_midpoint_edge() {
 }
 
 #[test]
-#[ignore = "needs the case key [coupling] wake_edge"]
 fn the_default_edge_is_the_area_edge_and_the_midpoint_edge_differs() {
     // Where the edge sits between two lower midpoints the two edges differ.
     let (ct, z) = (CT, 0.1);

@@ -80,13 +80,11 @@ fn vortex_case_json(stations: usize) -> std::ffi::CString {
 }
 
 #[test]
-#[ignore = "needs the continuous wake edge ([coupling] wake_edge = \"area\", the default once it lands): \
-            with today's midpoint edge the trim fails at some station counts (30, 50, ...)"]
 fn the_vortex_case_trims_at_every_station_count() {
-    // Issue: the vortex case above (C_T 0.012, Z/d 0.25) did not trim at 30
-    // or 50 stations (both solves NoProgress) but did at 28, 29, 31, 32,
-    // 40: the upper wake's edge K_u r_tip,u sat on a lower station's
-    // midpoint. With a continuous edge every count trims.
+    // The vortex case above (C_T 0.012, Z/d 0.25) with the midpoint edge
+    // does not trim at 22, 26, 30, ..., 58 stations (both solves
+    // NoProgress): the upper wake's edge K_u r_tip,u sits on a lower
+    // station's midpoint there. With the area edge every count trims.
     let mut failed = Vec::new();
     for stations in 20..=80 {
         let json = vortex_case_json(stations);

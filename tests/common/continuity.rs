@@ -5,18 +5,14 @@
 //! `#[path = "common/continuity.rs"] mod continuity;`).
 //!
 //! The wake edge is chosen through the case file's text, `[coupling]
-//! wake_edge = "area" | "midpoint"`: the key of the continuous edge. Until
-//! the parser has that key ([`WAKE_EDGE_KEY`] false), the key is never
-//! written: the default edge is then today's midpoint edge (the step),
-//! and asking for the area edge panics.
+//! wake_edge = "area" | "midpoint"`.
 
 #![allow(dead_code)]
 
 use coax_bemt::case::{BUILTIN, Case, CaseFile};
 
-/// Whether the case file has `[coupling] wake_edge`. FLIP to `true` once
-/// `coax_bemt::inflow::WakeEdge` and its case key exist.
-pub const WAKE_EDGE_KEY: bool = false;
+/// Whether the case file has `[coupling] wake_edge` (it has).
+pub const WAKE_EDGE_KEY: bool = true;
 
 /// Every coupling model of the case file (`[coupling] model`). Add
 /// `"biot-savart"` once it exists.
