@@ -1,5 +1,13 @@
 //! Wake-contraction models: K_u, the upper rotor's slipstream radius at the
-//! lower rotor's plane.
+//! lower rotor's plane; and the Biot-Savart kernels of axisymmetric vortex
+//! wakes (rings and semi-infinite cylinders, `vortex_tube`).
+
+mod vortex_tube;
+
+pub use vortex_tube::{
+    carlson_rc, carlson_rd, carlson_rf, carlson_rj, elliptic_e, elliptic_k, elliptic_pi, ring_axial_velocity,
+    tube_axial_velocity,
+};
 
 use crate::checks::positive;
 use crate::error::InputError;
