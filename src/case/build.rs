@@ -240,6 +240,7 @@ fn coupling_and_wake(c: &CouplingTable) -> Result<(CouplingChoice, WakeChoice), 
         CouplingName::Independent => CouplingChoice::Independent,
         CouplingName::Coplanar => CouplingChoice::Coplanar,
         CouplingName::Vortex => CouplingChoice::Vortex,
+        CouplingName::BiotSavart => CouplingChoice::BiotSavart,
     };
     let wake = match c
         .wake

@@ -1,7 +1,10 @@
 //! The models a case selects at run time: one enum per plug-in trait,
 //! dispatching to the chosen model, and the coaxial pair built from them.
 
-use crate::inflow::{CoplanarCoupling, IndependentCoupling, LeishmanCoupling, PaperCoupling, VortexCoupling};
+use crate::inflow::{
+    BiotSavartCoupling, CoplanarCoupling, IndependentCoupling, LeishmanCoupling, PaperCoupling,
+    VortexCoupling,
+};
 use crate::models::{
     CoaxialRotor, LinearPolar, NoTipLoss, PrandtlTipLoss, PrandtlTipRootLoss, TabulatedPolar,
 };
@@ -161,6 +164,9 @@ pub enum CouplingChoice<T = f64> {
     Coplanar,
     /// The two-way vortex-theory coupling (no empirical constant).
     Vortex,
+    /// The vortex-theory coupling seen off the axis by Biot-Savart (no
+    /// constant fitted to coaxial data).
+    BiotSavart,
 }
 
 impl<T: Real> CoaxialCoupling<T> for CouplingChoice<T> {
@@ -171,6 +177,7 @@ impl<T: Real> CoaxialCoupling<T> for CouplingChoice<T> {
             Self::Independent => IndependentCoupling.upper_station(s),
             Self::Coplanar => CoplanarCoupling.upper_station(s),
             Self::Vortex => VortexCoupling.upper_station(s),
+            Self::BiotSavart => BiotSavartCoupling.upper_station(s),
         }
     }
     fn lower_station(&self, s: &LowerStationInput<T>) -> StationCoefficients<T> {
@@ -180,12 +187,19 @@ impl<T: Real> CoaxialCoupling<T> for CouplingChoice<T> {
             Self::Independent => IndependentCoupling.lower_station(s),
             Self::Coplanar => CoplanarCoupling.lower_station(s),
             Self::Vortex => VortexCoupling.lower_station(s),
+            Self::BiotSavart => BiotSavartCoupling.lower_station(s),
         }
     }
     fn fixed_contraction(&self) -> Option<T> {
         match self {
             Self::Coplanar => CoaxialCoupling::<T>::fixed_contraction(&CoplanarCoupling),
             _ => None,
+        }
+    }
+    fn samples_beyond_upper_wake(&self) -> bool {
+        match self {
+            Self::BiotSavart => CoaxialCoupling::<T>::samples_beyond_upper_wake(&BiotSavartCoupling),
+            _ => false,
         }
     }
     fn upper_station_partials(&self, s: &UpperStationInput<T>) -> UpperStationPartials<T> {
@@ -195,6 +209,7 @@ impl<T: Real> CoaxialCoupling<T> for CouplingChoice<T> {
             Self::Independent => IndependentCoupling.upper_station_partials(s),
             Self::Coplanar => CoplanarCoupling.upper_station_partials(s),
             Self::Vortex => VortexCoupling.upper_station_partials(s),
+            Self::BiotSavart => BiotSavartCoupling.upper_station_partials(s),
         }
     }
     fn lower_station_partials(&self, s: &LowerStationInput<T>) -> LowerStationPartials<T> {
@@ -204,6 +219,7 @@ impl<T: Real> CoaxialCoupling<T> for CouplingChoice<T> {
             Self::Independent => IndependentCoupling.lower_station_partials(s),
             Self::Coplanar => CoplanarCoupling.lower_station_partials(s),
             Self::Vortex => VortexCoupling.lower_station_partials(s),
+            Self::BiotSavart => BiotSavartCoupling.lower_station_partials(s),
         }
     }
 }

@@ -239,14 +239,17 @@ pub enum CouplingName {
     /// The two-way vortex-theory coupling: each rotor sees the other's
     /// induced velocity (no empirical constant).
     Vortex,
+    /// The vortex coupling seen off the axis by Biot-Savart (`"biot-savart"`).
+    #[serde(rename = "biot-savart")]
+    BiotSavart,
 }
 
 /// `[coupling]`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CouplingTable {
-    /// `"paper"` (default), `"leishman"`, `"independent"`, `"coplanar"` or
-    /// `"vortex"`.
+    /// `"paper"` (default), `"leishman"`, `"independent"`, `"coplanar"`,
+    /// `"vortex"` or `"biot-savart"`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub model: Option<CouplingName>,
     /// `"kt2"` (reference) or `"kl2"` (the literal print).

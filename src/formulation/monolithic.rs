@@ -310,6 +310,7 @@ where
             contraction: k.value,
             far_wake_contraction: rotor.far_wake_contraction(),
             separation_over_radius: T::constant(2.0) * self.z_over_d,
+            beyond_wake: rotor.coupling.samples_beyond_upper_wake(),
         };
         self.upper_residuals(&map, lam_u, lam_l, &mut f[..nu]);
         self.lower_residuals(&map, lam_u, lam_l, &mut f[nu..nu + nl]);
@@ -471,13 +472,21 @@ where
             // Outside the upper wake the row has no entries in E.
             let mut entries = [(0, T::zero()); 2];
             let mut g_k = s.along(&d.contraction);
-            if at.sample.input.inside_upper_wake {
+            // A sample held at the upper tip (outside the wake, for a model
+            // that samples there) has r_u = r_tip,u, which K_u does not move.
+            let tip = at.sample.at_upper_tip;
+            let r_u = if tip {
+                self.rotor.upper.grid().tip_radius
+            } else {
+                r_u
+            };
+            if at.sample.input.inside_upper_wake || tip {
                 let (a_load, a_ind, a_tip) = (
                     s.along(&d.upper_loading),
                     s.along(&d.upper_induced),
                     s.along(&d.upper_tip_loss),
                 );
-                let inv_ru = k.value / r; // 1/r_u
+                let inv_ru = if tip { T::one() / r_u } else { k.value / r }; // 1/r_u
                 let a_load_ru = a_load * inv_ru; // the loading enters as q/r_u
                 for (entry, (m, wm)) in entries.iter_mut().zip(w.pairs()) {
                     let mut v = a_ind * wm + a_tip * wm * up.dtip_dinflow[m];
@@ -493,7 +502,7 @@ where
                     T::zero()
                 };
                 let dload_dr = (dq_at - at.sample.loading_density * inv_ru) * inv_ru;
-                let dru_dk = -r_u * inv_k; // ∂(r/K_u)/∂K_u
+                let dru_dk = if tip { T::zero() } else { -r_u * inv_k }; // ∂(r/K_u)/∂K_u
                 g_k += dru_dk * (a_load * dload_dr + a_ind * w.slope(lam_u) + a_tip * w.slope(&up.tip));
             }
             columns[j] = column;

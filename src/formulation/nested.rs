@@ -92,6 +92,7 @@ where
             contraction: state.contraction,
             far_wake_contraction: self.far_wake_contraction(),
             separation_over_radius: T::constant(2.0) * z_over_d,
+            beyond_wake: self.coupling.samples_beyond_upper_wake(),
         }
     }
 

@@ -5,6 +5,7 @@
 //! sums, the coupling models that give (P, D, E), and the pair map that
 //! samples the other rotor at the contracted radius.
 
+mod biot_savart;
 mod coupling;
 mod element;
 mod locals;
@@ -13,6 +14,7 @@ mod paper;
 mod rotor;
 mod station;
 
+pub use biot_savart::{BiotSavartCoupling, CORE_OVER_RADIUS, slipstream_profile, upstream_tube_weight};
 pub use coupling::{
     CoplanarCoupling, IndependentCoupling, LeishmanCoupling, isolated_coefficients, slipstream_climb_inflow,
 };

@@ -78,6 +78,9 @@ pub(crate) struct Sample<I, T> {
     pub(crate) weights: Weights<T>,
     pub(crate) in_span: bool,
     pub(crate) loading_density: T,
+    /// A lower station outside the upper wake that sampled the upper rotor
+    /// at its tip all the same (`PairMap::beyond_wake`).
+    pub(crate) at_upper_tip: bool,
 }
 
 /// The pair's operating state that every station's sample shares.
@@ -91,6 +94,9 @@ pub(crate) struct PairMap<T> {
     pub(crate) far_wake_contraction: T,
     /// Axial separation over the upper rotor's radius, ζ = Z/R.
     pub(crate) separation_over_radius: T,
+    /// Whether a lower station outside the upper wake samples the upper
+    /// rotor at its tip ([`crate::traits::CoaxialCoupling::samples_beyond_upper_wake`]).
+    pub(crate) beyond_wake: bool,
 }
 
 /// The other rotor's loading density at radius r: linear between station
@@ -130,6 +136,8 @@ impl<T: Real> PairMap<T> {
                 contraction: self.contraction,
                 far_wake_contraction: self.far_wake_contraction,
                 separation_over_radius: self.separation_over_radius,
+                radius: r,
+                other_tip_radius: lower.grid.tip_radius,
                 own_induced_previous: own_inflow - self.climb,
                 lower_loading: q_at / r_l,
                 lower_inflow: w.value(lower.inflow),
@@ -138,12 +146,14 @@ impl<T: Real> PairMap<T> {
             weights: w,
             in_span,
             loading_density: q_at,
+            at_upper_tip: false,
         }
     }
 
     /// A lower station at radius `r` samples the upper rotor at
     /// r_u = r / K_u when inside the upper wake, r ≤ K_u r_tip,u; outside,
-    /// it sees no loading, no induced inflow and F = 1.
+    /// it sees no loading, no induced inflow and F = 1, unless the map
+    /// samples `beyond_wake`: then the upper rotor at its tip, r_u = r_tip,u.
     #[inline(always)]
     pub(crate) fn lower_sample(
         &self,
@@ -153,14 +163,20 @@ impl<T: Real> PairMap<T> {
     ) -> Sample<LowerStationInput<T>, T> {
         let k = self.contraction;
         let inside = r <= k * upper.grid.tip_radius;
-        let r_u = r / k;
+        let at_upper_tip = !inside && self.beyond_wake;
+        let r_u = if at_upper_tip {
+            upper.grid.tip_radius
+        } else {
+            r / k
+        };
         let w = weights_from(&upper.grid.r, r_u, hint);
-        let (in_span, q_at) = if inside {
+        let sampled = inside || at_upper_tip;
+        let (in_span, q_at) = if sampled {
             sampled_loading(upper, &w, r_u)
         } else {
             (false, T::zero())
         };
-        let (upper_loading, upper_induced, upper_tip_loss) = if inside {
+        let (upper_loading, upper_induced, upper_tip_loss) = if sampled {
             (
                 q_at / r_u,
                 w.value(upper.inflow) - self.climb,
@@ -175,6 +191,8 @@ impl<T: Real> PairMap<T> {
                 contraction: k,
                 far_wake_contraction: self.far_wake_contraction,
                 separation_over_radius: self.separation_over_radius,
+                radius: r,
+                other_tip_radius: upper.grid.tip_radius,
                 inside_upper_wake: inside,
                 upper_loading,
                 upper_induced,
@@ -183,6 +201,7 @@ impl<T: Real> PairMap<T> {
             weights: w,
             in_span,
             loading_density: q_at,
+            at_upper_tip,
         }
     }
 }

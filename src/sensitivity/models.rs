@@ -289,5 +289,6 @@ fn dual_coupling(pair: &CaseCoaxial, lane: LaneOf) -> DualCoupling {
         CouplingChoice::Independent => DualCoupling::Independent,
         CouplingChoice::Coplanar => DualCoupling::Coplanar,
         CouplingChoice::Vortex => DualCoupling::Vortex,
+        CouplingChoice::BiotSavart => DualCoupling::BiotSavart,
     }
 }

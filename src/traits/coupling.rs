@@ -40,6 +40,10 @@ pub struct UpperStationInput<T> {
     pub far_wake_contraction: T,
     /// Axial separation over the upper rotor's radius, ζ = Z/R = 2 Z/d.
     pub separation_over_radius: T,
+    /// This station's radius r_u (by R, as the grids).
+    pub radius: T,
+    /// The lower rotor's tip radius r_tip,l (by R).
+    pub other_tip_radius: T,
     /// This station's induced inflow λ_iu = λ_u − λ_c from the previous sweep.
     pub own_induced_previous: T,
     /// The lower rotor's loading at r_l: T_l = q_l(r_l) / r_l.
@@ -63,9 +67,16 @@ pub struct LowerStationInput<T> {
     pub far_wake_contraction: T,
     /// Axial separation over the upper rotor's radius, ζ = Z/R = 2 Z/d.
     pub separation_over_radius: T,
+    /// This station's radius r_l (by R, as the grids).
+    pub radius: T,
+    /// The upper rotor's tip radius r_tip,u (by R; its wake's radius at the
+    /// lower plane is K_u r_tip,u).
+    pub other_tip_radius: T,
     /// Whether r_l ≤ K_u r_u,tip (inside the upper rotor's contracted wake).
     pub inside_upper_wake: bool,
-    /// The upper rotor's loading at r_u: T_u' = q_u(r_u) / r_u (0 outside).
+    /// The upper rotor's loading at r_u: T_u' = q_u(r_u) / r_u (0 outside;
+    /// for a model that [`CoaxialCoupling::samples_beyond_upper_wake`], the
+    /// upper rotor's data at its tip r_u = r_tip,u there).
     pub upper_loading: T,
     /// The upper rotor's induced inflow λ_iu at r_u (0 outside the wake).
     pub upper_induced: T,
@@ -84,6 +95,14 @@ pub trait CoaxialCoupling<T: Real> {
     /// (1 for rotors in one plane); `None` to use the wake model.
     fn fixed_contraction(&self) -> Option<T> {
         None
+    }
+    /// Whether a lower station outside the upper rotor's contracted wake
+    /// (r_l > K_u r_tip,u) still samples the upper rotor, at its tip
+    /// r_u = r_tip,u (the pair map clamps r_l/K_u to the upper span): for a
+    /// model whose slipstream has no sharp edge. `false` (the default):
+    /// outside, it sees no loading, no induced inflow and F = 1.
+    fn samples_beyond_upper_wake(&self) -> bool {
+        false
     }
     /// ∂(P, D, E)/∂ each input of an upper station (for the monolithic
     /// Newton solver's exact Jacobian). The default is central differences;
@@ -215,6 +234,8 @@ pub fn upper_partials_by_tangents<T: Real, C: CoaxialCoupling<Tangent<T>>>(
             contraction: Tangent::seeded(s.contraction, k == 4),
             far_wake_contraction: Tangent::constant(s.far_wake_contraction),
             separation_over_radius: Tangent::constant(s.separation_over_radius),
+            radius: Tangent::constant(s.radius),
+            other_tip_radius: Tangent::constant(s.other_tip_radius),
             own_induced_previous: Tangent::seeded(s.own_induced_previous, k == 0),
             lower_loading: Tangent::seeded(s.lower_loading, k == 1),
             lower_inflow: Tangent::seeded(s.lower_inflow, k == 2),
@@ -242,6 +263,8 @@ pub fn lower_partials_by_tangents<T: Real, C: CoaxialCoupling<Tangent<T>>>(
             contraction: Tangent::seeded(s.contraction, k == 3),
             far_wake_contraction: Tangent::constant(s.far_wake_contraction),
             separation_over_radius: Tangent::constant(s.separation_over_radius),
+            radius: Tangent::constant(s.radius),
+            other_tip_radius: Tangent::constant(s.other_tip_radius),
             inside_upper_wake: s.inside_upper_wake,
             upper_loading: Tangent::seeded(s.upper_loading, k == 0),
             upper_induced: Tangent::seeded(s.upper_induced, k == 1),
@@ -266,6 +289,9 @@ impl<T: Real, C: CoaxialCoupling<T> + ?Sized> CoaxialCoupling<T> for &C {
     fn fixed_contraction(&self) -> Option<T> {
         (**self).fixed_contraction()
     }
+    fn samples_beyond_upper_wake(&self) -> bool {
+        (**self).samples_beyond_upper_wake()
+    }
     fn upper_station_partials(&self, s: &UpperStationInput<T>) -> UpperStationPartials<T> {
         (**self).upper_station_partials(s)
     }
@@ -283,6 +309,9 @@ impl<T: Real, C: CoaxialCoupling<T> + ?Sized> CoaxialCoupling<T> for Box<C> {
     }
     fn fixed_contraction(&self) -> Option<T> {
         (**self).fixed_contraction()
+    }
+    fn samples_beyond_upper_wake(&self) -> bool {
+        (**self).samples_beyond_upper_wake()
     }
     fn upper_station_partials(&self, s: &UpperStationInput<T>) -> UpperStationPartials<T> {
         (**self).upper_station_partials(s)

@@ -1,0 +1,98 @@
+//! The Biot-Savart coupling: the vortex-theory coupling with the other
+//! rotor's wake seen off the axis, through the velocity field of a
+//! semi-infinite vortex cylinder with a finite core
+//! ([`crate::wake::tube_axial_velocity`]).
+
+use super::coupling::{isolated_coefficients, own_induced_inflow};
+use crate::traits::{
+    LowerStationInput, LowerStationPartials, Real, StationCoefficients, UpperStationInput,
+    UpperStationPartials, lower_partials_by_tangents, upper_partials_by_tangents,
+};
+use crate::wake::tube_axial_velocity;
+
+/// The vortex core radius of a wake's tube over the tube's radius, ε/R_w
+/// (a Rosenhead-Moore core, Vatistas n = 1; [`crate::wake`]'s kernels). A
+/// model rotor's tip vortex a revolution old has a viscous core of about
+/// 0.1-0.2 chords (Ramasamy & Leishman 2007, JAHS 52(3)), 0.005-0.02 R at
+/// the c/R of 0.05-0.1 of the built-in rotors, and wanders by a few per
+/// cent of R (Bhagwat & Leishman 2000); 0.05 covers both and spans about
+/// one station of a 30-station grid (Δr = 0.027 R), so that the grid
+/// resolves the profile across the wall. Chosen before any comparison
+/// with coaxial data, not fitted to it.
+pub const CORE_OVER_RADIUS: f64 = 0.05;
+
+/// The upper station's weight on the lower rotor's own induced inflow:
+/// 2 u(r_u, −Z)/γ of the lower rotor's wake, a semi-infinite cylinder of
+/// radius R_l (the lower tip radius) from the lower disk, core
+/// [`CORE_OVER_RADIUS`] R_l, a distance Z = ζ R upstream of it, relative
+/// to the zero-core disk value γ/2 ([`tube_axial_velocity`]). On the axis
+/// with no core it is [`super::cylinder_upstream_weight`].
+pub fn upstream_tube_weight<T: Real>(radius: T, tube_radius: T, separation: T) -> T {
+    let core = T::constant(CORE_OVER_RADIUS) * tube_radius;
+    T::constant(2.0) * tube_axial_velocity(radius, -separation, tube_radius, core)
+}
+
+/// The lower station's radial profile of the upper rotor's slipstream:
+/// u(r_l, Z)/u(0, Z) of a semi-infinite cylinder of the contracted radius
+/// R_w = K_u r_tip,u from the upper disk, core [`CORE_OVER_RADIUS`] R_w,
+/// at the lower plane a distance Z = ζ R downstream ([`tube_axial_velocity`]):
+/// 1 on the axis, about ½ on the wall, smooth across it, → 0 outside.
+pub fn slipstream_profile<T: Real>(radius: T, tube_radius: T, separation: T) -> T {
+    let core = T::constant(CORE_OVER_RADIUS) * tube_radius;
+    let on_axis = tube_axial_velocity(T::zero(), separation, tube_radius, core);
+    tube_axial_velocity(radius, separation, tube_radius, core) / on_axis
+}
+
+/// A two-way coupling from vortex theory seen off the axis, with no
+/// constant fitted to coaxial data. As [`super::VortexCoupling`], each rotor
+/// solves its own annulus momentum balance with the other rotor's induced
+/// velocity as an external climb inflow λ_ext, dC_T = 4 F λ_i (λ_c + λ_ext
+/// + λ_i) r dr, the other rotor's own part read off its balance
+/// ([`own_induced_inflow`], at the radius the pair map samples):
+///
+/// - upper station at r_u: λ_ext = λ_i,l(K_u r_u) · [`upstream_tube_weight`]
+///   (r_u, r_tip,l, ζ), the lower rotor's wake seen at the station's own
+///   radius a distance Z upstream of the lower disk;
+/// - lower station at r_l: λ_ext = λ_i,u(r_u)/K_u² · [`slipstream_profile`]
+///   (r_l, K_u r_tip,u, ζ), continuity's velocity in the contracted tube on
+///   its axis with Biot-Savart's profile across the wall, so that no station
+///   sees a step. Inside the wake r_u = r_l/K_u; outside it the pair map
+///   samples the upper rotor at its tip (the wall's strength;
+///   [`Self::samples_beyond_upper_wake`](crate::traits::CoaxialCoupling::samples_beyond_upper_wake)).
+///
+/// Limits: ζ → ∞, the weight → 0 and the upper rotor is isolated; on the
+/// axis with a zero core, both rotors' external inflows are
+/// [`super::VortexCoupling`]'s (with the core, within (ε/R)² = 0.25 %).
+/// Left out: the full superposition of nested tubes, one per annulus of
+/// the other rotor, seen by every station (a dense coupling Jacobian), the
+/// wake's contraction between the disks (the tube is a right cylinder of
+/// the contracted radius) and its swirl.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct BiotSavartCoupling;
+
+impl<T: Real> crate::traits::CoaxialCoupling<T> for BiotSavartCoupling {
+    fn upper_station(&self, s: &UpperStationInput<T>) -> StationCoefficients<T> {
+        let lower_own = own_induced_inflow(s.lower_loading, s.lower_tip_loss, s.lower_inflow);
+        let weight = upstream_tube_weight(s.radius, s.other_tip_radius, s.separation_over_radius);
+        isolated_coefficients(s.climb + weight * lower_own)
+    }
+    fn lower_station(&self, s: &LowerStationInput<T>) -> StationCoefficients<T> {
+        let upper_own = own_induced_inflow(s.upper_loading, s.upper_tip_loss, s.climb + s.upper_induced);
+        let k = s.contraction;
+        let profile = slipstream_profile(s.radius, k * s.other_tip_radius, s.separation_over_radius);
+        isolated_coefficients(s.climb + profile * upper_own / (k * k))
+    }
+    fn samples_beyond_upper_wake(&self) -> bool {
+        true
+    }
+    fn upper_station_partials(&self, s: &UpperStationInput<T>) -> UpperStationPartials<T> {
+        upper_partials_by_tangents(self, s)
+    }
+    fn lower_station_partials(&self, s: &LowerStationInput<T>) -> LowerStationPartials<T> {
+        lower_partials_by_tangents(self, s)
+    }
+}
+
+#[cfg(test)]
+#[path = "biot_savart_tests.rs"]
+mod tests;
