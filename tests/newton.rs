@@ -38,6 +38,7 @@ fn combinations() -> Vec<(String, Case)> {
         "model = \"coplanar\"",
         "model = \"vortex\"",
         "model = \"vortex\"\nwake = \"ideal\"",
+        "model = \"biot-savart\"",
         "model = \"paper\"\nwake = \"ideal\"",
         "model = \"paper\"\nwake = { constant = 0.85 }",
     ] {
@@ -80,15 +81,21 @@ fn off_solution(t: &coax_bemt::solve::CoaxialTrim<f64>) -> Vec<f64> {
 }
 
 /// The largest |J − J_fd| / (|J_fd| + 1e-4 max|J|), J_fd by central
-/// differences (h = 1e-7; their rounding is ≈ ε |R| / h ≈ 1e-10).
+/// differences at h = 1e-7 (their rounding is ≈ ε |R| / h ≈ 1e-10) or at
+/// h = 1e-6, the smaller: the Biot-Savart model's lower rows amplify the
+/// rounding of K_u by ∂λ_ext/∂K_u ≈ λ_i/ε (its steep profile across the
+/// wake's wall), 4e-5 at h = 1e-7, 2e-6 at h = 1e-6.
 fn jacobian_error<R: Residual<f64>>(r: &mut R, x: &[f64]) -> f64 {
+    jacobian_error_at(r, x, 1e-7).min(jacobian_error_at(r, x, 1e-6))
+}
+
+fn jacobian_error_at<R: Residual<f64>>(r: &mut R, x: &[f64], h: f64) -> f64 {
     let n = x.len();
     let (mut f, mut jac) = (vec![0.0; n], vec![0.0; n * n]);
     assert!(r.evaluate_with_jacobian(x, &mut f, &mut jac).unwrap());
     let scale = jac.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
     let mut worst = 0.0f64;
-    let h = 1e-7;
     for col in 0..n {
         let mut xp = x.to_vec();
         xp[col] += h;
