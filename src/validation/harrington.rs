@@ -6,7 +6,8 @@ use super::{PointError, data};
 use crate::case::calibrate::{COUPLING_BOX, SMALLEST_TRIMMED_CT, ThrustPower, harrington_points};
 use crate::fit::{FitResult, levenberg_marquardt, levenberg_marquardt_within_uncertainty};
 use crate::inflow::{
-    CoplanarCoupling, IndependentCoupling, LeishmanCoupling, PaperCoupling, UpperPrefactor, VortexCoupling,
+    BiotSavartCoupling, CoplanarCoupling, IndependentCoupling, LeishmanCoupling, PaperCoupling,
+    UpperPrefactor, VortexCoupling,
 };
 use crate::models::{
     Chord, CoaxialRotor, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, Twist,
@@ -172,17 +173,20 @@ pub enum CouplingOption {
     Coplanar,
     /// The two-way vortex-theory coupling (no empirical constant).
     Vortex,
+    /// The vortex coupling seen off the axis by Biot-Savart.
+    BiotSavart,
 }
 
 impl CouplingOption {
     /// All options.
-    pub const ALL: [CouplingOption; 6] = [
+    pub const ALL: [CouplingOption; 7] = [
         Self::PaperKt2,
         Self::PaperKl2,
         Self::Independent,
         Self::Leishman,
         Self::Coplanar,
         Self::Vortex,
+        Self::BiotSavart,
     ];
     /// Whether the model has constants a calibration can fit (A, B, K_t).
     pub fn has_constants(self) -> bool {
@@ -197,6 +201,7 @@ impl CouplingOption {
             Self::Leishman => "leishman (one-way)",
             Self::Coplanar => "coplanar",
             Self::Vortex => "vortex (two-way, no constant)",
+            Self::BiotSavart => "biot-savart (off-axis, no constant)",
         }
     }
     pub(super) fn model(self, a: f64, b: f64) -> Box<dyn CoaxialCoupling<f64>> {
@@ -215,6 +220,7 @@ impl CouplingOption {
             Self::Leishman => Box::new(LeishmanCoupling),
             Self::Coplanar => Box::new(CoplanarCoupling),
             Self::Vortex => Box::new(VortexCoupling),
+            Self::BiotSavart => Box::new(BiotSavartCoupling),
         }
     }
 }
