@@ -46,9 +46,10 @@ pub fn slipstream_profile<T: Real>(radius: T, tube_radius: T, separation: T) -> 
 /// A two-way coupling from vortex theory seen off the axis, with no
 /// constant fitted to coaxial data. As [`super::VortexCoupling`], each rotor
 /// solves its own annulus momentum balance with the other rotor's induced
-/// velocity as an external climb inflow λ_ext, dC_T = 4 F λ_i (λ_c + λ_ext
-/// + λ_i) r dr, the other rotor's own part read off its balance
-/// ([`own_induced_inflow`], at the radius the pair map samples):
+/// velocity as an external climb inflow λ_ext,
+/// dC_T = 4 F λ_i (λ_c + λ_ext + λ_i) r dr, the other rotor's own part read
+/// off its balance ([`own_induced_inflow`], at the radius the pair map
+/// samples):
 ///
 /// - upper station at r_u: λ_ext = λ_i,l(K_u r_u) · [`upstream_tube_weight`]
 ///   (r_u, r_tip,l, ζ), the lower rotor's wake seen at the station's own

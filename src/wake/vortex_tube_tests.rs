@@ -1,6 +1,6 @@
 use super::*;
 use crate::traits::{Tangent, central_difference};
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::FRAC_PI_2;
 
 fn near(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol * (1.0 + b.abs())
@@ -215,5 +215,4 @@ fn derivatives_in_tangent_numbers_match_central_differences() {
         );
         assert!(near(lifted.value, tube_axial_velocity(r, z, 0.9, 0.045), 1e-15));
     }
-    assert!(PI > 3.0);
 }
