@@ -178,6 +178,7 @@ fn validation_matrix_regression_snapshot() {
         (CouplingOption::Leishman, [0.085, -0.082], [0.045, 0.013], 0.248),
         (CouplingOption::Coplanar, [0.048, -0.033], [0.071, 0.064], 0.601),
         (CouplingOption::Vortex, [0.068, -0.062], [0.046, 0.027], 0.135),
+        (CouplingOption::BiotSavart, [0.071, -0.067], [0.045, 0.023], 0.242),
     ];
     let rows = validation_matrix(&fitted_polars());
     assert_eq!(rows.len(), snapshot.len());
