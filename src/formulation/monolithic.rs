@@ -313,6 +313,7 @@ where
             far_wake_contraction: rotor.far_wake_contraction(),
             separation_over_radius: T::constant(2.0) * self.z_over_d,
             edge: rotor.wake_edge(),
+            beyond_wake: rotor.coupling.samples_beyond_upper_wake(),
         };
         self.upper_residuals(&map, lam_u, lam_l, &mut f[..nu]);
         self.lower_residuals(&map, lam_u, lam_l, &mut f[nu..nu + nl]);
@@ -411,6 +412,7 @@ where
         self.linearize_lower(&k, lam_u, &mut lin);
         if let Some((target, _)) = self.trim {
             self.linearize_trim(target, &mut lin);
+            self.linearize_split(target, x, &mut lin);
         }
         self.lin = lin;
     }
@@ -495,7 +497,11 @@ where
             let mut entries = [(0, T::zero()); 2];
             let (wake, _) = at.sample.edges.wake;
             let mut g_k = self.lower_edge_slope(at, &d.contraction);
-            if at.sample.input.inside_upper_wake {
+            // A sample held at the upper tip (outside the wake, for a model
+            // that samples there) has r_u = r_tip,u, which K_u does not move
+            // (its `edges.radius` slope is zero).
+            let tip = at.sample.at_upper_tip;
+            if at.sample.input.inside_upper_wake || tip {
                 let ((cover, dcover), (r_u, dru_dk)) = (at.sample.edges.span, at.sample.edges.radius);
                 // The inside part's coefficients weigh `wake` of the row.
                 let (a_load, a_ind, a_tip) = (
@@ -504,8 +510,8 @@ where
                     wake * s.along(&d.upper_tip_loss),
                 );
                 let inv_ru = match self.rotor.wake_edge() {
-                    WakeEdge::Midpoint => k.value / r,
-                    WakeEdge::Area => T::one() / r_u,
+                    WakeEdge::Midpoint if !tip => k.value / r,
+                    _ => T::one() / r_u,
                 };
                 // The loading enters as (coverage q)/r_u.
                 let a_load_ru = a_load * inv_ru * cover;
@@ -967,6 +973,9 @@ where
         Ok(ok)
     }
 }
+
+#[path = "monolithic_split.rs"]
+mod split;
 
 #[cfg(test)]
 mod tests {

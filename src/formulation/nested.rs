@@ -96,6 +96,7 @@ where
             far_wake_contraction: self.far_wake_contraction(),
             separation_over_radius: T::constant(2.0) * z_over_d,
             edge: self.wake_edge(),
+            beyond_wake: self.coupling.samples_beyond_upper_wake(),
         }
     }
 

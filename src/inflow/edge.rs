@@ -24,7 +24,7 @@
 
 use super::element::{BladeSums, element_scales};
 use super::pair::{PairMap, RotorView, Sample, outside_upper_wake};
-use super::station::{StationTolerance, angle_of_attack, solve_station};
+use super::station::{StationTolerance, angle_of_attack, solve_station, station_residual};
 use crate::models::{RotorModel, StationGrid, WakeEdge};
 use crate::traits::{CoaxialCoupling, LowerStationInput, Polar, Real, StationCoefficients, TipLoss};
 
@@ -56,27 +56,39 @@ fn element_at<T: Real, P: Polar<T>, L: TipLoss<T>>(
 
 /// One part's inflow: the root of its station equation with the part's
 /// coefficients and the station's own blade element and tip loss
-/// ([`solve_station`], the nested solve's station solver), from λ_b.
+/// ([`solve_station`], the nested solve's station solver), from λ_b, then
+/// one Newton step from that root's value taken as a constant,
+/// λ_0 − R(λ_0)/R'(λ_0): the step leaves the value (R(λ_0) = 0 to
+/// rounding) and gives the root's derivatives (in dual numbers) by the
+/// implicit function theorem, where the bracketed iteration's own would
+/// not converge to them.
 fn part_inflow<T: Real, P: Polar<T>, L: TipLoss<T>>(
     rotor: &RotorModel<T, P, L>,
     (k, lam, theta): (usize, T, T),
     c: &StationCoefficients<T>,
 ) -> T {
+    let g = rotor.grid();
     let polars = rotor.section_polars();
     let polar = &polars.polars[polars.by_station[k]];
-    let setup = rotor.grid().station_setup(k, theta);
-    let solved = solve_station(
-        polar,
-        &rotor.tip_loss,
-        &setup,
-        c,
-        lam,
-        &StationTolerance::default(),
-    );
-    if solved.inflow.is_finite() {
-        solved.inflow
+    let setup = g.station_setup(k, theta);
+    let solved = solve_station(polar, &rotor.tip_loss, &setup, c, lam, &StationTolerance::default());
+    if !solved.inflow.is_finite() {
+        return lam;
+    }
+    let lam0 = T::constant(solved.inflow.to_f64());
+    let r = g.r[k];
+    let alpha = angle_of_attack(g.pitch(k, theta), lam0, r);
+    let scale = element_scales(g.solidity[k], r, g.dr).loading;
+    let (q, dq) = (scale * polar.cl(alpha), -scale * polar.cl_slope(alpha) / r);
+    let input = setup.tip_loss_input(lam0);
+    let (f, df) = (rotor.tip_loss.factor(&input), rotor.tip_loss.inflow_slope(&input));
+    let s = station_residual(lam0, c, q, r, f);
+    let slope = T::one() + s.dr_ds * (f * dq - q * df) / (r * f * f);
+    let step = s.value / slope;
+    if slope > T::zero() && step.is_finite() {
+        lam0 - step
     } else {
-        lam
+        solved.inflow
     }
 }
 

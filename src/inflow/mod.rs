@@ -5,6 +5,7 @@
 //! sums, the coupling models that give (P, D, E), and the pair map that
 //! samples the other rotor at the contracted radius.
 
+mod biot_savart;
 mod coupling;
 mod edge;
 mod element;
@@ -15,11 +16,12 @@ mod rotor;
 mod station;
 
 pub use crate::models::WakeEdge;
+pub use biot_savart::{BiotSavartCoupling, CORE_OVER_RADIUS, slipstream_profile, upstream_tube_weight};
 pub use coupling::{
     CoplanarCoupling, IndependentCoupling, LeishmanCoupling, isolated_coefficients, slipstream_climb_inflow,
 };
 pub use coupling::{VortexCoupling, cylinder_upstream_weight, own_induced_inflow, upstream_climb_inflow};
-pub(crate) use edge::{lower_split_correction, station_split_correction};
+pub(crate) use edge::{lower_split_correction, split_annulus_correction, station_split_correction};
 pub(crate) use locals::{RotorLocals, rotor_locals, rotor_values};
 #[cfg(feature = "derivatives")]
 pub(crate) use locals::{SumSlopes, sum_slopes};

@@ -87,6 +87,9 @@ pub(crate) struct Sample<I, T> {
     pub(crate) in_span: bool,
     pub(crate) loading_density: T,
     pub(crate) edges: EdgeWeights<T>,
+    /// A lower station outside the upper wake that sampled the upper rotor
+    /// at its tip all the same (`PairMap::beyond_wake`).
+    pub(crate) at_upper_tip: bool,
 }
 
 /// How much of a station's annulus the other rotor's edges leave in: each
@@ -119,6 +122,9 @@ pub(crate) struct PairMap<T> {
     pub(crate) separation_over_radius: T,
     /// How an annulus sees the other rotor's edges.
     pub(crate) edge: WakeEdge,
+    /// Whether a lower station outside the upper wake samples the upper
+    /// rotor at its tip ([`crate::traits::CoaxialCoupling::samples_beyond_upper_wake`]).
+    pub(crate) beyond_wake: bool,
 }
 
 /// The fraction by area of the annulus [a, b] (a < b) that lies in
@@ -233,11 +239,15 @@ impl<T: Real> PairMap<T> {
         }
     }
 
-    /// The lower station's edge weights (see [`EdgeWeights`]).
-    fn lower_edges(&self, r: T, h: T, upper: &StationGrid<T>) -> EdgeWeights<T> {
+    /// The lower station's edge weights (see [`EdgeWeights`]), and whether
+    /// the sample is held at the upper tip outside the wake.
+    fn lower_edges(&self, r: T, h: T, upper: &StationGrid<T>) -> (EdgeWeights<T>, bool) {
         let k = self.contraction;
         let (root, tip) = (upper.root_radius, upper.tip_radius);
-        match self.edge {
+        if self.beyond_wake {
+            return self.lower_edges_beyond_wake(r, h, upper);
+        }
+        let edges = match self.edge {
             WakeEdge::Midpoint => {
                 let (r_u, inv_k) = (r / k, T::one() / k);
                 let inside = r <= k * tip;
@@ -260,7 +270,37 @@ impl<T: Real> PairMap<T> {
                     radius: pair(radius),
                 }
             }
-        }
+        };
+        (edges, false)
+    }
+
+    /// The lower station's edge weights for a model whose slipstream has no
+    /// sharp edge ([`PairMap::beyond_wake`]): the whole annulus counts, the
+    /// sample at r_u = r / K_u held at the upper tip r_tip,u beyond it (K_u
+    /// does not move it there), the loading's coverage of the upper span at
+    /// its root only (by the annulus's area with the area edge).
+    fn lower_edges_beyond_wake(&self, r: T, h: T, upper: &StationGrid<T>) -> (EdgeWeights<T>, bool) {
+        let k = self.contraction;
+        let (root, tip) = (upper.root_radius, upper.tip_radius);
+        let (r_u, inv_k) = (r / k, T::one() / k);
+        let at_tip = !(r <= k * tip);
+        let radius = if at_tip { (tip, T::zero()) } else { (r_u, -(r * inv_k) * inv_k) };
+        let span = match self.edge {
+            WakeEdge::Midpoint => (if r_u < root { T::zero() } else { T::one() }, T::zero()),
+            WakeEdge::Area => {
+                let t = |v| Tangent::constant(v);
+                let kt = Tangent::variable(k);
+                let (a, b) = (t(r - h) / kt, t(r + h) / kt);
+                let c = area_fraction(a, b, t(root), b);
+                (c.value, c.slope)
+            }
+        };
+        let edges = EdgeWeights {
+            wake: (T::one(), T::zero()),
+            span,
+            radius,
+        };
+        (edges, at_tip)
     }
 
     /// An upper station at radius `r` (annulus half-width `h`) with inflow
@@ -285,6 +325,8 @@ impl<T: Real> PairMap<T> {
                 contraction: self.contraction,
                 far_wake_contraction: self.far_wake_contraction,
                 separation_over_radius: self.separation_over_radius,
+                radius: r,
+                other_tip_radius: lower.grid.tip_radius,
                 own_induced_previous: own_inflow - self.climb,
                 lower_loading: q_at / r_l,
                 lower_inflow: w.value(lower.inflow),
@@ -294,6 +336,7 @@ impl<T: Real> PairMap<T> {
             in_span,
             loading_density: q_at,
             edges,
+            at_upper_tip: false,
         }
     }
 
@@ -311,11 +354,12 @@ impl<T: Real> PairMap<T> {
         hint: &mut usize,
     ) -> Sample<LowerStationInput<T>, T> {
         let k = self.contraction;
-        let edges = self.lower_edges(r, h, upper.grid);
-        let inside = edges.wake.0 > T::zero();
+        let (edges, at_upper_tip) = self.lower_edges(r, h, upper.grid);
+        let inside = edges.wake.0 > T::zero() && !at_upper_tip;
         let r_u = edges.radius.0;
         let w = weights_from(&upper.grid.r, r_u, hint);
-        let (in_span, q_at) = if inside {
+        let sampled = inside || at_upper_tip;
+        let (in_span, q_at) = if sampled {
             self.loading_at(upper, &w, r_u, edges.span.0)
         } else {
             (false, T::zero())
@@ -325,12 +369,14 @@ impl<T: Real> PairMap<T> {
             contraction: k,
             far_wake_contraction: self.far_wake_contraction,
             separation_over_radius: self.separation_over_radius,
+            radius: r,
+            other_tip_radius: upper.grid.tip_radius,
             inside_upper_wake: inside,
             upper_loading: T::zero(),
             upper_induced: T::zero(),
             upper_tip_loss: T::one(),
         };
-        if inside {
+        if sampled {
             input.upper_loading = q_at / r_u;
             input.upper_induced = w.value(upper.inflow) - self.climb;
             input.upper_tip_loss = w.value(upper.tip_loss);
@@ -341,6 +387,7 @@ impl<T: Real> PairMap<T> {
             in_span,
             loading_density: q_at,
             edges,
+            at_upper_tip,
         }
     }
 }
