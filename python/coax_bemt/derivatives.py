@@ -52,7 +52,8 @@ def trim_with_sensitivities(case, ct: Optional[float] = None, z_over_d: Optional
 
 def design_parameters(case, design: Optional[Mapping[str, float]] = None) -> dict:
     """The parameters that apply to `case` (with `design`'s set), name ->
-    value (the chord scales are 1: they scale the case's chords)."""
+    value (a chord scale is the design's, 1 when unset: it scales the
+    case's chords)."""
     c, call = _resolve(case)
     pairs = call(c._native.design_parameters, [(str(k), float(v)) for k, v in (design or {}).items()])
     return dict(pairs)
@@ -99,7 +100,8 @@ def trim_batch(case, ct, z_over_d, climb_ratio=None, design: Optional[Mapping[st
     contiguous chunks, one a thread). Within a chunk the points at one
     C_T,req and λ_c share their reference rotors and form one warm-started
     sweep over their Z/d in batch order, so order the batch along Z/d for
-    speed. A point that cannot be trimmed does not
+    speed. A derivative with respect to a chord scale is with respect to
+    the design's value of it (the case's chords times that value). A point that cannot be trimmed does not
     stop the batch: its row is NaN and `errors` says why. `newton_tolerance`
     replaces the Newton solve's tolerance on the residual norm (1e-11;
     1e-14 converges to rounding, for finite-difference checks)."""

@@ -14,7 +14,7 @@
 
 use coax_bemt::case::Case;
 use coax_bemt::sensitivity::batch::{self, OperatingPoint};
-use coax_bemt::sensitivity::{DesignPoint, OUTPUTS, Parameter, of_trim, output_values};
+use coax_bemt::sensitivity::{DesignPoint, Geometry, OUTPUTS, Parameter, of_trim, output_values};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -29,6 +29,22 @@ pub type BatchResult = (
     Vec<String>,
     Vec<String>,
 );
+
+/// The chord scale `design` gives parameter `p` (the product of its
+/// values: each multiplies the rotor's chords), or `None` when `p` is not a
+/// chord scale. The library differentiates with respect to a factor on the
+/// chords as the built case has them (1 there), so a derivative with
+/// respect to the design's chord scale s is that one divided by s.
+fn chord_scale_of(p: Parameter, design: &[(String, f64)]) -> Option<f64> {
+    matches!(p, Parameter::Rotor(_, Geometry::ChordScale)).then(|| {
+        let name = p.name();
+        design
+            .iter()
+            .filter(|(n, _)| *n == name)
+            .map(|(_, v)| *v)
+            .product()
+    })
+}
 
 pub fn design_point(case: &Case, base_dir: Option<&str>, design: &[(String, f64)]) -> PyResult<DesignPoint> {
     let mut d = DesignPoint::first(case, base_dir.map(std::path::Path::new));
@@ -93,6 +109,12 @@ pub fn run_batch(
             climb_ratio: climb_ratio[i],
         })
         .collect();
+    // Derivatives with respect to the design's chord scales, not a factor
+    // on the chords they give (see `chord_scale_of`).
+    let per_unit: Vec<f64> = params
+        .iter()
+        .map(|&p| chord_scale_of(p, &design).map_or(1.0, |s| 1.0 / s))
+        .collect();
     let results = py.detach(|| batch::trim_batch(case, &points, &params, threads));
     let (no, np) = (OUTPUTS.len(), params.len());
     let mut values = vec![f64::NAN; n * no];
@@ -104,7 +126,10 @@ pub fn run_batch(
                 values[i * no..(i + 1) * no].copy_from_slice(&output_values(&t));
                 if let Some(s) = s {
                     for (o, row) in s.rows.iter().enumerate() {
-                        sens[(i * no + o) * np..(i * no + o + 1) * np].copy_from_slice(row);
+                        let out = &mut sens[(i * no + o) * np..(i * no + o + 1) * np];
+                        for ((x, d), k) in out.iter_mut().zip(row).zip(&per_unit) {
+                            *x = d * k;
+                        }
                     }
                     kinks[i] = s.non_differentiable.join("; ");
                 }
@@ -134,7 +159,10 @@ pub fn design_parameters(
     Parameter::applicable(&built)
         .into_iter()
         .map(|p| {
-            let v = d.value(p).map_err(|e| PyValueError::new_err(e.to_string()))?;
+            let v = match chord_scale_of(p, design) {
+                Some(s) => s,
+                None => d.value(p).map_err(|e| PyValueError::new_err(e.to_string()))?,
+            };
             Ok((p.name(), v))
         })
         .collect()

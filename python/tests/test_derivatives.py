@@ -63,6 +63,24 @@ def test_batch_is_the_single_trims_and_their_sensitivities():
             assert abs(d - e) <= 1e-6 * abs(e) + 1e-12, (i, p, d, e)
 
 
+def test_chord_scale_derivatives_are_with_respect_to_the_designs_value():
+    # Away from 1 (the optimization example's optimum has 0.974 and 1.026):
+    # d/d(chord_scale) of the design's value, against central differences.
+    design = {"upper.chord_scale": 0.9, "lower.chord_scale": 1.15, "lower.twist_deg": -8.0}
+    names = ["upper.chord_scale", "lower.chord_scale"]
+    assert {k: v for k, v in coax_bemt.design_parameters("ramasamy", design).items() if k in names} == \
+        {"upper.chord_scale": 0.9, "lower.chord_scale": 1.15}
+
+    def cp(d):
+        return coax_bemt.trim_batch("ramasamy", 0.012, 0.3, design=d, sensitivities=names, newton_tolerance=1e-14)
+
+    b = cp(design)
+    for p in names:
+        h = 1e-4
+        fd = (cp({**design, p: design[p] + h}).value("cp")[0] - cp({**design, p: design[p] - h}).value("cp")[0]) / (2 * h)
+        assert abs(b.derivative("cp", p)[0] - fd) <= 1e-6 * abs(fd), (p, b.derivative("cp", p)[0], fd)
+
+
 def test_a_point_that_cannot_be_trimmed_does_not_stop_the_batch():
     b = coax_bemt.trim_batch("ramasamy", [0.012, 0.012, 0.012], [0.25, -1.0, 0.5])
     assert b.ok.tolist() == [True, False, True]
