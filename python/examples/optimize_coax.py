@@ -1,6 +1,6 @@
 """The optimized coaxial rotor of docs/DESIGN.md, in one command:
 
-    python python/examples/optimize_coax.py [--out DIR] [--no-fd]
+    python python/examples/optimize_coax.py [--out DIR] [--no-fd] [--wake-edge area|midpoint]
 
 OpenMDAO's ScipyOptimizeDriver (SLSQP) minimizes the pair's power C_P at
 C_T,req = 0.012 in hover, torque-balanced (the trim enforces both to the
@@ -24,9 +24,12 @@ import time
 import numpy as np
 import openmdao.api as om
 
+import coax_bemt
 from coax_bemt.openmdao import CoaxialTrimComp
 
 CT_REQUIRED = 0.012
+# The case optimized; main's --wake-edge sets its [coupling] wake_edge.
+CASE = coax_bemt.Case.builtin("ramasamy")
 BOUNDS = {
     "upper_twist_deg": (-20.0, 0.0),
     "lower_twist_deg": (-20.0, 0.0),
@@ -43,7 +46,7 @@ OUTPUTS = ["cp", "ct", "fm_coax_eq23", "theta_upper_deg", "theta_lower_deg", "up
 def problem(exact: bool, recorder_path: str | None = None) -> om.Problem:
     p = om.Problem(reports=False)
     names = {"upper_ct": "upper.ct", "lower_ct": "lower.ct", "upper_cp": "upper.cp", "lower_cp": "lower.cp"}
-    comp = CoaxialTrimComp(case="ramasamy", num_nodes=1, outputs=[names.get(o, o) for o in OUTPUTS])
+    comp = CoaxialTrimComp(case=CASE, num_nodes=1, outputs=[names.get(o, o) for o in OUTPUTS])
     p.model.add_subsystem("rotor", comp, promotes=["*"])
     p.model.add_subsystem("area", om.ExecComp("total = upper_chord_scale + lower_chord_scale"), promotes=["*"])
     p.model.set_input_defaults("ct_required", np.array([CT_REQUIRED]))
@@ -151,7 +154,12 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="target/design-optimization")
     ap.add_argument("--no-fd", action="store_true", help="skip the finite-difference run")
+    ap.add_argument("--wake-edge", choices=["area", "midpoint"],
+                    help="[coupling] wake_edge of the case (default: the case's, \"area\")")
     args = ap.parse_args(argv)
+    global CASE
+    if args.wake_edge:
+        CASE = CASE.with_changes(coupling={"wake_edge": args.wake_edge})
     os.makedirs(args.out, exist_ok=True)
     exact = run(True, os.path.join(args.out, "exact.sql"))
     fd = None if args.no_fd else run(False, os.path.join(args.out, "fd.sql"))
