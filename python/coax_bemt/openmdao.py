@@ -70,7 +70,7 @@ class CoaxialTrimComp(om.ExplicitComponent):
 
     def initialize(self):
         self.options.declare("num_nodes", default=1, types=int, lower=1, desc="operating points")
-        self.options.declare("case", desc="a coax_bemt.Case or anything coax_bemt.trim takes")
+        self.options.declare("case", recordable=False, desc="a coax_bemt.Case or anything coax_bemt.trim takes")
         self.options.declare("design_variables", default=list(DEFAULT_DESIGN_VARIABLES), types=list,
                              desc="parameter names, each a scalar input")
         self.options.declare("outputs", default=list(DEFAULT_OUTPUTS), types=list, desc="trim scalars")
