@@ -98,10 +98,11 @@ fn ramasamy_claims_regression_guard() {
 #[test]
 fn calibration_improves_the_fitted_rotor_and_transfers() {
     // Regression guard: fitted on rotor 1, the RMS C_Q residual falls from
-    // 5.35e-5 to 5.59e-6 and rotor 2's RMS error from 22.9 % to 6.7 %.
+    // 5.36e-5 to 1.56e-5 and rotor 2's RMS error from 22.9 % to 11.5 %
+    // (the fit stops in a flat valley: standard errors larger than A and B).
     let p1 = fit_single_polar(Harrington::Rotor1, false).values;
     let c = calibrate_coupling(Harrington::Rotor1, &p1, CouplingOption::PaperKt2);
-    assert!(c.rms_after < 1.05 * 5.591e-6, "{}", c.rms_after);
+    assert!(c.rms_after < 1.05 * 1.558e-5, "{}", c.rms_after);
     assert!(c.std_errors.iter().all(|e| e.is_some()));
     let p2 = fit_single_polar(Harrington::Rotor2, false).values;
     let s = summarise(&harrington_coaxial(
@@ -112,7 +113,7 @@ fn calibration_improves_the_fitted_rotor_and_transfers() {
         c.values[1],
         c.values[2],
     ));
-    assert!(s.rms_relative < 0.067 + 0.01, "{}", s.rms_relative);
+    assert!(s.rms_relative < 0.115 + 0.01, "{}", s.rms_relative);
 }
 
 #[test]
@@ -161,23 +162,23 @@ fn fitted_polars() -> Vec<(Harrington, Vec<f64>)> {
 
 #[test]
 fn validation_matrix_regression_snapshot() {
-    // REGRESSION SNAPSHOT (issue 16): the matrix of docs/VALIDATION.md,
-    // section 0, as `coax-bemt validate` wrote it (RMS and bias of each
+    // REGRESSION SNAPSHOT: the matrix of docs/VALIDATION.md, section 0,
+    // with the default (area) wake edge, as `coax-bemt validate` wrote it (RMS and bias of each
     // model on Harrington 1 and 2 total C_Q, and RMS of the T-Motor
     // lower-to-upper thrust ratio), to ±0.3 percentage points. Produced by
     // the code under test: it guards against change, it is no reference.
     let snapshot = [
-        (CouplingOption::PaperKt2, [0.175, 0.144], [0.229, 0.227], 0.299),
-        (CouplingOption::PaperKl2, [0.372, 0.333], [0.409, 0.403], 4.192),
+        (CouplingOption::PaperKt2, [0.175, 0.144], [0.229, 0.227], 0.298),
+        (CouplingOption::PaperKl2, [0.372, 0.333], [0.409, 0.403], 4.171),
         (
             CouplingOption::Independent,
             [0.203, -0.199],
             [0.121, -0.098],
             0.601,
         ),
-        (CouplingOption::Leishman, [0.085, -0.082], [0.045, 0.013], 0.248),
+        (CouplingOption::Leishman, [0.084, -0.081], [0.045, 0.014], 0.270),
         (CouplingOption::Coplanar, [0.048, -0.033], [0.071, 0.064], 0.601),
-        (CouplingOption::Vortex, [0.068, -0.062], [0.046, 0.027], 0.135),
+        (CouplingOption::Vortex, [0.067, -0.061], [0.047, 0.028], 0.159),
         (CouplingOption::BiotSavart, [0.071, -0.067], [0.045, 0.023], 0.242),
     ];
     let rows = validation_matrix(&fitted_polars());

@@ -35,8 +35,12 @@ where
     /// collective `theta`, area fraction `wake` and sample `input`.
     fn split_at(&self, j: usize, (lam, theta, wake): (T, T, T), input: &LowerStationInput<T>) -> CtCp<T> {
         let c = &self.rotor.coupling;
-        let (inside, outside) = (c.lower_station(input), c.lower_station(&outside_upper_wake(input)));
-        let [ct, cpi, cp0] = split_annulus_correction(&self.rotor.lower, (j, lam, theta), wake, &inside, &outside);
+        let (inside, outside) = (
+            c.lower_station(input),
+            c.lower_station(&outside_upper_wake(input)),
+        );
+        let [ct, cpi, cp0] =
+            split_annulus_correction(&self.rotor.lower, (j, lam, theta), wake, &inside, &outside);
         CtCp { ct, cp: cpi + cp0 }
     }
 

@@ -71,7 +71,14 @@ fn part_inflow<T: Real, P: Polar<T>, L: TipLoss<T>>(
     let polars = rotor.section_polars();
     let polar = &polars.polars[polars.by_station[k]];
     let setup = g.station_setup(k, theta);
-    let solved = solve_station(polar, &rotor.tip_loss, &setup, c, lam, &StationTolerance::default());
+    let solved = solve_station(
+        polar,
+        &rotor.tip_loss,
+        &setup,
+        c,
+        lam,
+        &StationTolerance::default(),
+    );
     if !solved.inflow.is_finite() {
         return lam;
     }

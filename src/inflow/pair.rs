@@ -284,7 +284,11 @@ impl<T: Real> PairMap<T> {
         let (root, tip) = (upper.root_radius, upper.tip_radius);
         let (r_u, inv_k) = (r / k, T::one() / k);
         let at_tip = !(r <= k * tip);
-        let radius = if at_tip { (tip, T::zero()) } else { (r_u, -(r * inv_k) * inv_k) };
+        let radius = if at_tip {
+            (tip, T::zero())
+        } else {
+            (r_u, -(r * inv_k) * inv_k)
+        };
         let span = match self.edge {
             WakeEdge::Midpoint => (if r_u < root { T::zero() } else { T::one() }, T::zero()),
             WakeEdge::Area => {
