@@ -37,7 +37,7 @@ use super::TrimTarget;
 use crate::checks::collectives_in_range;
 use crate::inflow::{
     CoaxialState, CtCp, PairMap, RotorLocals, RotorView, Sample, StationResidual, lower_coefficients,
-    outside_upper_wake, rotor_locals, rotor_values, station_residual, station_split_correction,
+    rotor_locals, rotor_values, station_residual,
 };
 use crate::models::{CoaxialRotor, StationGrid, WakeEdge};
 use crate::traits::{
@@ -373,22 +373,6 @@ where
         self.lower_at = kept;
     }
 
-    /// The lower rotor's sums with the station that the upper wake's edge
-    /// crosses split at the edge (`inflow::edge`), from the kept samples.
-    fn split_lower_sums(&mut self, lam_l: &[T], theta_l: T) {
-        if self.rotor.wake_edge() != WakeEdge::Area {
-            return;
-        }
-        let (rotor, lower) = (self.rotor, &mut self.lower);
-        for (k, at) in self.lower_at.iter().enumerate() {
-            let d =
-                station_split_correction(&rotor.lower, &rotor.coupling, &at.sample, (k, lam_l[k], theta_l));
-            lower.ct += d[0];
-            lower.cp_induced += d[1];
-            lower.cp_profile += d[2];
-        }
-    }
-
     /// ∂R/∂x at the point [`Self::residual`] last evaluated (`x`), into
     /// `self.lin`, from the data it kept.
     fn linearize(&mut self, x: &[T]) {
@@ -540,28 +524,6 @@ where
         }
     }
 
-    /// ∂R/∂K_u of a lower station through its coefficients' own K_u
-    /// (`own`, the partial at its sample) and, where the upper wake's edge
-    /// crosses its annulus, through the area weight f of the blend
-    /// f C_in + (1 − f) C_out ([`lower_coefficients`]).
-    fn lower_edge_slope(&self, at: &LowerAt<T>, own: &StationCoefficients<T>) -> T {
-        let s = &at.residual;
-        let (f, df) = at.sample.edges.wake;
-        if f >= T::one() || f <= T::zero() {
-            return s.along(own);
-        }
-        let c = &self.rotor.coupling;
-        let outside = outside_upper_wake(&at.sample.input);
-        let (c_in, c_out) = (c.lower_station(&at.sample.input), c.lower_station(&outside));
-        let d_out = c.lower_station_partials(&outside).contraction;
-        let jump = StationCoefficients {
-            prefactor: c_in.prefactor - c_out.prefactor,
-            offset: c_in.offset - c_out.offset,
-            radicand: c_in.radicand - c_out.radicand,
-        };
-        f * s.along(own) + (T::one() - f) * s.along(&d_out) + df * s.along(&jump)
-    }
-
     /// The trim rows (eq. 22's Jacobian): the trim residual
     /// ([`TrimTarget::residual`]) applied
     /// to the derivatives of each rotor's C_T and C_P, with C_T,req = 0
@@ -692,16 +654,6 @@ where
         Ok(())
     }
 
-    /// Whether, at the point last evaluated, a lower station's annulus is
-    /// crossed by the upper wake's edge (split for its outputs,
-    /// `inflow::edge`; its sums' slopes in x are not in the trim rows).
-    pub(crate) fn has_split_station(&self) -> bool {
-        self.lower_at.iter().any(|at| {
-            let f = at.sample.edges.wake.0;
-            f > T::zero() && f < T::one()
-        })
-    }
-
     /// Each rotor's C_T, C_P,i and C_P,0 (upper, lower) at the point last
     /// evaluated.
     #[cfg(feature = "derivatives")]
@@ -794,55 +746,6 @@ where
         let mut found: Vec<(String, T)> = upper.chain(lower).collect();
         if self.rotor.wake_edge() == WakeEdge::Area {
             found.extend(self.edges_on_annulus_bounds(tolerance));
-        }
-        found
-    }
-
-    /// With the area edge, the places where an edge meets an annulus
-    /// boundary (the edge weights' kinks): the upper wake's edge
-    /// K_u r_tip,u and a lower annulus's bound, and a blade's span edge and
-    /// the other rotor's mapped annulus bound, each in words with the
-    /// distance between the two (whose dual part says which parameters
-    /// move them across).
-    fn edges_on_annulus_bounds(&self, tolerance: T) -> Vec<(String, T)> {
-        let Some(k) = self.contraction_at.map(|k| k.value) else {
-            return Vec::new();
-        };
-        let (gu, gl) = (self.rotor.upper.grid(), self.rotor.lower.grid());
-        let mut found = Vec::new();
-        let mut near = |what: String, gap: T| {
-            if gap.abs() <= tolerance {
-                found.push((what, gap));
-            }
-        };
-        let bounds = |g: &StationGrid<T>, i: usize| {
-            let half = T::constant(0.5) * g.dr;
-            [g.r[i] - half, g.r[i] + half]
-        };
-        for j in 0..gl.len() {
-            for b in bounds(gl, j) {
-                near(
-                    format!("lower station {j}'s annulus bound on the upper wake's edge"),
-                    k * gu.tip_radius - b,
-                );
-                let r_u = b / k;
-                for edge in [gu.root_radius, gu.tip_radius] {
-                    near(
-                        format!("lower station {j}'s annulus bound on the upper blade's span edge"),
-                        edge - r_u,
-                    );
-                }
-            }
-        }
-        for i in 0..gu.len() {
-            for b in bounds(gu, i) {
-                for edge in [gl.root_radius, gl.tip_radius] {
-                    near(
-                        format!("upper station {i}'s annulus bound on the lower blade's span edge"),
-                        edge - k * b,
-                    );
-                }
-            }
         }
         found
     }
@@ -974,8 +877,8 @@ where
     }
 }
 
-#[path = "monolithic_split.rs"]
-mod split;
+#[path = "monolithic_edge.rs"]
+mod edge;
 
 #[cfg(test)]
 mod tests {

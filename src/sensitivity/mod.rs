@@ -643,7 +643,14 @@ fn lanes_pass(
         for (k, p) in chunk.iter().enumerate() {
             for (what, t) in &near {
                 if t.eps[k] != 0.0 {
-                    non_differentiable.push(format!("along {}: {what} (a kink of the pair map)", p.name()));
+                    // An interpolation's kink, or an edge on an annulus bound
+                    // (whose words say so).
+                    let kind = if what.contains(" samples ") {
+                        " (the interpolation's kink)"
+                    } else {
+                        ""
+                    };
+                    non_differentiable.push(format!("along {}: {what}{kind}", p.name()));
                 }
             }
         }
