@@ -6,11 +6,14 @@
 mod common;
 use common::{HoverFloor, hover_rotor, separations};
 
-use coax_bemt::inflow::solve_linear_lift;
+use coax_bemt::inflow::{BiotSavartCoupling, VortexCoupling, WakeEdge, solve_linear_lift};
 use coax_bemt::models::PrandtlTipLoss;
+use coax_bemt::models::{CoaxialRotor, LinearPolar};
 use coax_bemt::solve::CoaxialMethod;
 use coax_bemt::traits::TipLoss;
 use coax_bemt::traits::kernels::LANES;
+use coax_bemt::traits::{CoaxialCoupling, Polar, WakeContraction};
+use coax_bemt::wake::Landgrebe;
 use coax_bemt::{SolverSettings, cases};
 use std::hint::black_box;
 
@@ -79,6 +82,27 @@ fn main() {
                     .ct;
             }
         }
+        "coax_trim_ramasamy_50_midpoint" => {
+            let pair = cases::ramasamy::<f64>(50)
+                .unwrap()
+                .with_wake_edge(WakeEdge::Midpoint);
+            sink += cold_trims(&pair, count, &default);
+        }
+        "coax_trim_ramasamy_50_vortex" | "coax_trim_ramasamy_50_vortex_midpoint" => {
+            let edge = if name.ends_with("midpoint") {
+                WakeEdge::Midpoint
+            } else {
+                WakeEdge::Area
+            };
+            sink += cold_trims(
+                &ramasamy_with(VortexCoupling).with_wake_edge(edge),
+                count,
+                &default,
+            );
+        }
+        "coax_trim_ramasamy_50_biot_savart" => {
+            sink += cold_trims(&ramasamy_with(BiotSavartCoupling), count, &default);
+        }
         "coax_trim_ramasamy_50_held_references" => {
             // The trim with reference rotors the caller holds
             // (`trim_with_references`), made once outside the loop.
@@ -145,4 +169,29 @@ fn main() {
         }
     }
     println!("{sink}");
+}
+
+/// The built-in Ramasamy pair with another coupling model.
+fn ramasamy_with<C: CoaxialCoupling<f64>>(
+    coupling: C,
+) -> CoaxialRotor<f64, LinearPolar<f64>, PrandtlTipLoss, Landgrebe<f64>, C> {
+    let paper = cases::ramasamy::<f64>(50).unwrap();
+    CoaxialRotor::new(paper.upper, paper.lower, Landgrebe::default(), coupling, 0.78).unwrap()
+}
+
+/// `count` cold trims of `pair` at C_T 0.014, Z/d 0.25 (the sum of C_Tu).
+fn cold_trims<P: Polar<f64> + Clone, W: WakeContraction<f64>, C: CoaxialCoupling<f64>>(
+    pair: &CoaxialRotor<f64, P, PrandtlTipLoss, W, C>,
+    count: usize,
+    settings: &SolverSettings<f64>,
+) -> f64 {
+    (0..count)
+        .map(|_| {
+            pair.trim(black_box(0.014), 0.25, 0.0, settings)
+                .unwrap()
+                .solution
+                .upper
+                .ct
+        })
+        .sum()
 }

@@ -72,6 +72,10 @@ pub struct MonolithicResidual<'a, T: Real, P, L, W, C> {
     factored_at_norm: Option<T>,
     /// Evaluations without the blade-element slopes ([`Self::values_only`]).
     values_only: bool,
+    /// The lower station split at the upper wake's edge at the last
+    /// evaluation and its parts' roots (`inflow::edge`), the next one's
+    /// start.
+    split_roots: Option<(usize, [T; 2])>,
 }
 
 /// The work space of a [`MonolithicResidual`] (station locals, the
@@ -193,6 +197,7 @@ where
             contraction_at: None,
             factored_at_norm: None,
             values_only: false,
+            split_roots: None,
         }
     }
 
@@ -223,6 +228,7 @@ where
         (self.assembled_at, self.upper_at, self.lower_at) = (assembled_at, upper_at, lower_at);
         self.contraction_at = None;
         self.factored_at_norm = None;
+        self.split_roots = None;
         self
     }
 

@@ -6,11 +6,12 @@
 
 use super::{LowerAt, MonolithicResidual};
 use crate::formulation::TrimTarget;
-use crate::inflow::{CtCp, outside_upper_wake, split_annulus_correction, station_split_correction};
+use crate::inflow::{
+    CtCp, PartSlopes, outside_upper_wake, part_slopes, split_annulus_correction, station_split_correction,
+};
 use crate::models::{StationGrid, WakeEdge};
 use crate::traits::{
     CoaxialCoupling, LowerStationInput, Polar, Real, StationCoefficients, TipLoss, WakeContraction,
-    central_difference,
 };
 use crate::trim::structured::StructuredJacobian;
 
@@ -36,45 +37,83 @@ where
     C: CoaxialCoupling<T>,
 {
     /// The split's correction of lower station `j` at inflow `lam`,
-    /// collective `theta`, area fraction `wake` and sample `input`.
-    fn split_at(&self, j: usize, (lam, theta, wake): (T, T, T), input: &LowerStationInput<T>) -> CtCp<T> {
+    /// collective `theta`, area fraction `wake` and sample `input`, its
+    /// parts' roots sought from `starts`; with the roots.
+    fn split_at(
+        &self,
+        j: usize,
+        (lam, theta, wake): (T, T, T),
+        input: &LowerStationInput<T>,
+        starts: [T; 2],
+    ) -> (CtCp<T>, [T; 2]) {
         let c = &self.rotor.coupling;
         let (inside, outside) = (
             c.lower_station(input),
             c.lower_station(&outside_upper_wake(input)),
         );
-        let [ct, cpi, cp0] =
-            split_annulus_correction(&self.rotor.lower, (j, lam, theta), wake, &inside, &outside);
-        CtCp { ct, cp: cpi + cp0 }
+        let ([ct, cpi, cp0], roots) = split_annulus_correction(
+            &self.rotor.lower,
+            (j, lam, theta),
+            (wake, starts),
+            &inside,
+            &outside,
+        );
+        (CtCp { ct, cp: cpi + cp0 }, roots)
     }
 
-    /// [`SplitSlopes`] of lower station `j` by central differences (the
-    /// split solves each part's station equation, whose second derivatives
-    /// the polar and tip-loss traits do not carry).
+    /// [`SplitSlopes`] of lower station `j`, exact: with each part's
+    /// inflow λ_p the root of its residual R_p, dλ_p = −dR_p / ∂R_p/∂λ (the
+    /// implicit function theorem), and the correction f g(λ_in) + (1 − f)
+    /// g(λ_out) − g(λ_b) differentiated through g's slopes (`part_slopes`).
+    /// The outside coefficients see none of the upper rotor's data (only
+    /// K_u).
     fn split_slopes(&self, j: usize, at: &LowerAt<T>, lam: T, theta: T) -> SplitSlopes<T> {
-        let (wake, s) = (at.sample.edges.wake.0, at.sample.input);
-        let along = |f: &dyn Fn(T) -> CtCp<T>, x: T| CtCp {
-            ct: central_difference(|v| f(v).ct, x),
-            cp: central_difference(|v| f(v).cp, x),
+        let (f, s) = (at.sample.edges.wake.0, at.sample.input);
+        let (_, [lam_in, lam_out]) = self.split_at(j, (lam, theta, f), &s, [lam, lam]);
+        let c = &self.rotor.coupling;
+        let outside = outside_upper_wake(&s);
+        let (c_in, c_out) = (c.lower_station(&s), c.lower_station(&outside));
+        let (d_in, d_out) = (c.lower_station_partials(&s), c.lower_station_partials(&outside));
+        let lower = &self.rotor.lower;
+        let (p_in, p_out, p_b) = (
+            part_slopes(lower, (j, lam_in, theta), &c_in),
+            part_slopes(lower, (j, lam_out, theta), &c_out),
+            part_slopes(lower, (j, lam, theta), &c_in),
+        );
+        let scaled = |d: CtCp<T>, a: T| CtCp {
+            ct: d.ct * a,
+            cp: d.cp * a,
         };
-        let field = |set: &dyn Fn(&mut LowerStationInput<T>, T), x: T| {
-            along(
-                &|v| {
-                    let mut moved = s;
-                    set(&mut moved, v);
-                    self.split_at(j, (lam, theta, wake), &moved)
-                },
-                x,
+        let sum = |a: CtCp<T>, b: CtCp<T>| CtCp {
+            ct: a.ct + b.ct,
+            cp: a.cp + b.cp,
+        };
+        // ∂Δ along a change of one part's coefficients: weight × g_λ × dλ_p.
+        let along_part = |p: &PartSlopes<T>, weight: T, dc: &StationCoefficients<T>| {
+            scaled(
+                p.outputs_by_inflow,
+                -weight * p.residual.along(dc) / p.residual_by_inflow,
             )
         };
+        let by_theta = |p: &PartSlopes<T>, weight: T| {
+            let dl = -p.residual_by_theta / p.residual_by_inflow;
+            scaled(sum(scaled(p.outputs_by_inflow, dl), p.outputs_by_theta), weight)
+        };
+        let rest = T::one() - f;
         SplitSlopes {
-            inflow: along(&|v| self.split_at(j, (v, theta, wake), &s), lam),
-            theta: along(&|v| self.split_at(j, (lam, v, wake), &s), theta),
-            wake: along(&|v| self.split_at(j, (lam, theta, v), &s), wake),
-            loading: field(&|m, v| m.upper_loading = v, s.upper_loading),
-            induced: field(&|m, v| m.upper_induced = v, s.upper_induced),
-            tip_loss: field(&|m, v| m.upper_tip_loss = v, s.upper_tip_loss),
-            contraction: field(&|m, v| m.contraction = v, s.contraction),
+            inflow: scaled(p_b.outputs_by_inflow, -T::one()),
+            theta: sum(
+                sum(by_theta(&p_in, f), by_theta(&p_out, rest)),
+                scaled(p_b.outputs_by_theta, -T::one()),
+            ),
+            wake: sum(p_in.outputs, scaled(p_out.outputs, -T::one())),
+            loading: along_part(&p_in, f, &d_in.upper_loading),
+            induced: along_part(&p_in, f, &d_in.upper_induced),
+            tip_loss: along_part(&p_in, f, &d_in.upper_tip_loss),
+            contraction: sum(
+                along_part(&p_in, f, &d_in.contraction),
+                along_part(&p_out, rest, &d_out.contraction),
+            ),
         }
     }
 
@@ -167,8 +206,20 @@ where
         }
         let (rotor, lower) = (self.rotor, &mut self.lower);
         for (k, at) in self.lower_at.iter().enumerate() {
-            let d =
-                station_split_correction(&rotor.lower, &rotor.coupling, &at.sample, (k, lam_l[k], theta_l));
+            let f = at.sample.edges.wake.0;
+            if !(f > T::zero() && f < T::one()) {
+                continue;
+            }
+            // The parts' roots of the last evaluation start this one's.
+            let starts = self.split_roots.filter(|(j, _)| *j == k).map(|(_, r)| r);
+            let (d, roots) = station_split_correction(
+                &rotor.lower,
+                &rotor.coupling,
+                &at.sample,
+                (k, lam_l[k], theta_l),
+                starts,
+            );
+            self.split_roots = Some((k, roots));
             lower.ct += d[0];
             lower.cp_induced += d[1];
             lower.cp_profile += d[2];

@@ -24,7 +24,8 @@
 
 use super::element::{BladeSums, element_scales};
 use super::pair::{PairMap, RotorView, Sample, outside_upper_wake};
-use super::station::{StationTolerance, angle_of_attack, solve_station, station_residual};
+use super::rotor::CtCp;
+use super::station::{StationResidual, StationTolerance, angle_of_attack, solve_station, station_residual};
 use crate::models::{RotorModel, StationGrid, WakeEdge};
 use crate::traits::{CoaxialCoupling, LowerStationInput, Polar, Real, StationCoefficients, TipLoss};
 
@@ -56,7 +57,8 @@ fn element_at<T: Real, P: Polar<T>, L: TipLoss<T>>(
 
 /// One part's inflow: the root of its station equation with the part's
 /// coefficients and the station's own blade element and tip loss
-/// ([`solve_station`], the nested solve's station solver), from λ_b, then
+/// ([`solve_station`], the nested solve's station solver), from `start`
+/// (λ_b, or the part's root at a nearby point), then
 /// one Newton step from that root's value taken as a constant,
 /// λ_0 − R(λ_0)/R'(λ_0): the step leaves the value (R(λ_0) = 0 to
 /// rounding) and gives the root's derivatives (in dual numbers) by the
@@ -66,6 +68,7 @@ fn part_inflow<T: Real, P: Polar<T>, L: TipLoss<T>>(
     rotor: &RotorModel<T, P, L>,
     (k, lam, theta): (usize, T, T),
     c: &StationCoefficients<T>,
+    start: T,
 ) -> T {
     let g = rotor.grid();
     let polars = rotor.section_polars();
@@ -76,7 +79,7 @@ fn part_inflow<T: Real, P: Polar<T>, L: TipLoss<T>>(
         &rotor.tip_loss,
         &setup,
         c,
-        lam,
+        start,
         &StationTolerance::default(),
     );
     if !solved.inflow.is_finite() {
@@ -109,21 +112,22 @@ fn outputs<T: Real>(lam: T, e: &Element<T>, dr: T) -> BladeSums<T> {
 /// What the split of lower station `k` at the upper wake's edge adds to
 /// its rotor's sums (C_T, C_P,i, C_P,0): f g(λ_in) + (1 − f) g(λ_out) −
 /// g(λ_b), at its unknown `lam` (λ_b), collective `theta`, area fraction
-/// inside `wake` (f) and the inside and outside coefficients. Zero unless
-/// 0 < f < 1.
+/// inside `wake` (f) and the inside and outside coefficients, each part's
+/// root sought from `starts` (λ_b for both, or their roots nearby). Zero
+/// unless 0 < f < 1; with it, the parts' roots.
 pub(crate) fn split_annulus_correction<T: Real, P: Polar<T>, L: TipLoss<T>>(
     rotor: &RotorModel<T, P, L>,
     (k, lam, theta): (usize, T, T),
-    wake: T,
+    (wake, starts): (T, [T; 2]),
     inside: &StationCoefficients<T>,
     outside: &StationCoefficients<T>,
-) -> [T; 3] {
+) -> ([T; 3], [T; 2]) {
     if !(wake > T::zero() && wake < T::one()) {
-        return [T::zero(); 3];
+        return ([T::zero(); 3], starts);
     }
     let dr = rotor.grid().dr;
-    let lam_in = part_inflow(rotor, (k, lam, theta), inside);
-    let lam_out = part_inflow(rotor, (k, lam, theta), outside);
+    let lam_in = part_inflow(rotor, (k, lam, theta), inside, starts[0]);
+    let lam_out = part_inflow(rotor, (k, lam, theta), outside, starts[1]);
     let (g_b, g_in, g_out) = (
         outputs(lam, &element_at(rotor, k, lam, theta), dr),
         outputs(lam_in, &element_at(rotor, k, lam_in, theta), dr),
@@ -131,22 +135,26 @@ pub(crate) fn split_annulus_correction<T: Real, P: Polar<T>, L: TipLoss<T>>(
     );
     let rest = T::one() - wake;
     let split = |b: T, i: T, o: T| wake * i + rest * o - b;
-    [
+    let sums = [
         split(g_b.ct, g_in.ct, g_out.ct),
         split(g_b.cp_induced, g_in.cp_induced, g_out.cp_induced),
         split(g_b.cp_profile, g_in.cp_profile, g_out.cp_profile),
-    ]
+    ];
+    (sums, [lam_in, lam_out])
 }
 
 /// [`split_annulus_correction`] of lower station `k` from its pair-map
 /// sample (`sample`, the inside sample of [`PairMap::lower_sample`]) and the
-/// coupling model's coefficients on either side of the edge.
+/// coupling model's coefficients on either side of the edge, the parts'
+/// roots sought from `starts` (`None`: from the station's inflow); with
+/// the parts' roots.
 pub(crate) fn station_split_correction<T, P, L, C>(
     lower: &RotorModel<T, P, L>,
     coupling: &C,
     sample: &Sample<LowerStationInput<T>, T>,
     (k, lam, theta): (usize, T, T),
-) -> [T; 3]
+    starts: Option<[T; 2]>,
+) -> ([T; 3], [T; 2])
 where
     T: Real,
     P: Polar<T>,
@@ -154,12 +162,13 @@ where
     C: CoaxialCoupling<T>,
 {
     let wake = sample.edges.wake.0;
+    let starts = starts.unwrap_or([lam, lam]);
     if !(wake > T::zero() && wake < T::one()) {
-        return [T::zero(); 3];
+        return ([T::zero(); 3], starts);
     }
     let inside = coupling.lower_station(&sample.input);
     let outside = coupling.lower_station(&outside_upper_wake(&sample.input));
-    split_annulus_correction(lower, (k, lam, theta), wake, &inside, &outside)
+    split_annulus_correction(lower, (k, lam, theta), (wake, starts), &inside, &outside)
 }
 
 /// The lower station whose annulus the upper wake's edge e = K_u r_tip,u
@@ -201,5 +210,69 @@ where
         return [T::zero(); 3];
     };
     let sample = map.lower_sample((g.r[k], T::constant(0.5) * g.dr), upper, &mut 0);
-    station_split_correction(lower, coupling, &sample, (k, inflow[k], theta))
+    station_split_correction(lower, coupling, &sample, (k, inflow[k], theta), None).0
+}
+
+/// A station's blade element at one inflow with its slopes: the outputs g
+/// (C_T and C_P = C_P,i + C_P,0 of the station) and ∂g/∂λ, ∂g/∂θ, and its
+/// momentum residual with ∂R/∂λ and ∂R/∂θ, for given coefficients.
+pub(crate) struct PartSlopes<T> {
+    /// g = (q dr, λ q dr + ½ σ c_d r³ dr).
+    pub(crate) outputs: CtCp<T>,
+    /// ∂g/∂λ.
+    pub(crate) outputs_by_inflow: CtCp<T>,
+    /// ∂g/∂θ_0.
+    pub(crate) outputs_by_theta: CtCp<T>,
+    /// The residual R = λ − D − P √(E + q/(r F)).
+    pub(crate) residual: StationResidual<T>,
+    /// ∂R/∂λ (q and F with λ).
+    pub(crate) residual_by_inflow: T,
+    /// ∂R/∂θ_0 (through q).
+    pub(crate) residual_by_theta: T,
+}
+
+/// [`PartSlopes`] of station `k` at inflow `lam`, collective `theta` and
+/// coefficients `c`: α = θ(r) − λ/r, q = ½ σ r² c_l(α), the profile power
+/// ½ σ r³ dr c_d(α), their slopes by the polar's `cl_slope` and
+/// `cd_slope`, F's by the tip loss's `inflow_slope`.
+pub(crate) fn part_slopes<T: Real, P: Polar<T>, L: TipLoss<T>>(
+    rotor: &RotorModel<T, P, L>,
+    (k, lam, theta): (usize, T, T),
+    c: &StationCoefficients<T>,
+) -> PartSlopes<T> {
+    let g = rotor.grid();
+    let polars = rotor.section_polars();
+    let polar = &polars.polars[polars.by_station[k]];
+    let (r, dr, pitch_by_theta) = (g.r[k], g.dr, g.pitch_scale[k]);
+    let alpha = angle_of_attack(g.pitch(k, theta), lam, r);
+    let scales = element_scales(g.solidity[k], r, dr);
+    let (cl, dcl, cd, dcd) = (
+        polar.cl(alpha),
+        polar.cl_slope(alpha),
+        polar.cd(alpha),
+        polar.cd_slope(alpha),
+    );
+    let q = scales.loading * cl;
+    let (dq_dl, dq_dt) = (-scales.loading * dcl / r, scales.loading * dcl * pitch_by_theta);
+    let (dp_dl, dp_dt) = (-scales.profile * dcd / r, scales.profile * dcd * pitch_by_theta);
+    let input = g.station_setup(k, theta).tip_loss_input(lam);
+    let (f, df) = (rotor.tip_loss.factor(&input), rotor.tip_loss.inflow_slope(&input));
+    let residual = station_residual(lam, c, q, r, f);
+    PartSlopes {
+        outputs: CtCp {
+            ct: q * dr,
+            cp: lam * q * dr + scales.profile * cd,
+        },
+        outputs_by_inflow: CtCp {
+            ct: dq_dl * dr,
+            cp: (q + lam * dq_dl) * dr + dp_dl,
+        },
+        outputs_by_theta: CtCp {
+            ct: dq_dt * dr,
+            cp: lam * dq_dt * dr + dp_dt,
+        },
+        residual_by_inflow: T::one() + residual.dr_ds * (f * dq_dl - q * df) / (r * f * f),
+        residual_by_theta: residual.dr_ds * dq_dt / (r * f),
+        residual,
+    }
 }

@@ -21,7 +21,9 @@ pub use coupling::{
     CoplanarCoupling, IndependentCoupling, LeishmanCoupling, isolated_coefficients, slipstream_climb_inflow,
 };
 pub use coupling::{VortexCoupling, cylinder_upstream_weight, own_induced_inflow, upstream_climb_inflow};
-pub(crate) use edge::{lower_split_correction, split_annulus_correction, station_split_correction};
+pub(crate) use edge::{
+    PartSlopes, lower_split_correction, part_slopes, split_annulus_correction, station_split_correction,
+};
 pub(crate) use locals::{RotorLocals, rotor_locals, rotor_values};
 #[cfg(feature = "derivatives")]
 pub(crate) use locals::{SumSlopes, sum_slopes};

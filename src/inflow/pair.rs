@@ -227,6 +227,12 @@ impl<T: Real> PairMap<T> {
                     radius: (r_l, r),
                 }
             }
+            // An annulus wholly on the lower span (most are): coverage 1.
+            WakeEdge::Area if k * (r - h) >= root && k * (r + h) <= tip => EdgeWeights {
+                wake: (T::one(), T::zero()),
+                span: (T::one(), T::zero()),
+                radius: (k * r, r),
+            },
             WakeEdge::Area => {
                 let t = |v| Tangent::constant(v);
                 let span = upper_span_coverage(t(r), t(h), Tangent::variable(k), t(root), t(tip));
@@ -257,6 +263,18 @@ impl<T: Real> PairMap<T> {
                     wake: (unit(inside), T::zero()),
                     span: (unit(on), T::zero()),
                     radius: (r_u, -(r * inv_k) * inv_k),
+                }
+            }
+            // An annulus wholly inside the wake and on the upper span, or
+            // wholly outside the wake (most are): no edge to weigh.
+            WakeEdge::Area if (r + h <= k * tip && r - h >= k * root) || r - h >= k * tip => {
+                let inside = r + h <= k * tip;
+                let unit = if inside { T::one() } else { T::zero() };
+                let r_u = r / k;
+                EdgeWeights {
+                    wake: (unit, T::zero()),
+                    span: (unit, T::zero()),
+                    radius: (r_u, -r_u / k),
                 }
             }
             WakeEdge::Area => {

@@ -242,13 +242,13 @@ fn dual_vector(x: &[f64], dx: &[Vec<f64>]) -> Vec<D> {
         .collect()
 }
 
-/// The tangents dx*/dp refined against the exact residual: J's trim rows
-/// leave out how the lower station that the upper wake's edge crosses
-/// moves its rotor's sums (`inflow::edge`), so each tangent t is corrected
-/// by t ← t − J⁻¹ (∂R/∂p + J_exact t), J_exact t and ∂R/∂p together the
+/// The tangents dx*/dp refined against the exact residual where the upper
+/// wake's edge crosses a lower station (`inflow::edge`, whose split moves
+/// its rotor's sums): each tangent t is corrected by
+/// t ← t − J⁻¹ (∂R/∂p + J_exact t), J_exact t and ∂R/∂p together the
 /// dual part of R(x* + Σ ε_k t_k, p + ε) (`dual`, the values-only residual
-/// with the parameters seeded). The correction contracts by the size of
-/// the terms left out; three steps reach rounding.
+/// with the parameters seeded): a safeguard, which leaves t unchanged to
+/// rounding while J carries the split's slopes exactly.
 fn refine_tangents(
     problem: &mut CaseMonolithic<'_>,
     dual: &mut DualMonolithic<'_>,
