@@ -80,14 +80,6 @@ where
             part_slopes(lower, (j, lam_out, theta), &c_out),
             part_slopes(lower, (j, lam, theta), &c_in),
         );
-        let scaled = |d: CtCp<T>, a: T| CtCp {
-            ct: d.ct * a,
-            cp: d.cp * a,
-        };
-        let sum = |a: CtCp<T>, b: CtCp<T>| CtCp {
-            ct: a.ct + b.ct,
-            cp: a.cp + b.cp,
-        };
         // ∂Δ along a change of one part's coefficients: weight × g_λ × dλ_p.
         let along_part = |p: &PartSlopes<T>, weight: T, dc: &StationCoefficients<T>| {
             scaled(
@@ -130,14 +122,6 @@ where
             cp: T::zero(),
         };
         let row = |d: CtCp<T>| target.residual(T::zero(), zero, d);
-        let scaled = |d: CtCp<T>, a: T| CtCp {
-            ct: d.ct * a,
-            cp: d.cp * a,
-        };
-        let sum = |a: CtCp<T>, b: CtCp<T>| CtCp {
-            ct: a.ct + b.ct,
-            cp: a.cp + b.cp,
-        };
         for (j, at) in self.lower_at.iter().enumerate() {
             let (f, df) = at.sample.edges.wake;
             if !(f > T::zero() && f < T::one()) {
@@ -312,5 +296,21 @@ where
             }
         }
         found
+    }
+}
+
+/// `d` times `a`, both coefficients.
+fn scaled<T: Real>(d: CtCp<T>, a: T) -> CtCp<T> {
+    CtCp {
+        ct: d.ct * a,
+        cp: d.cp * a,
+    }
+}
+
+/// `a + b`, both coefficients.
+fn sum<T: Real>(a: CtCp<T>, b: CtCp<T>) -> CtCp<T> {
+    CtCp {
+        ct: a.ct + b.ct,
+        cp: a.cp + b.cp,
     }
 }
