@@ -73,14 +73,7 @@ fn main() {
             } else {
                 &default
             };
-            for _ in 0..count {
-                sink += pair
-                    .trim(black_box(0.014), 0.25, 0.0, s)
-                    .unwrap()
-                    .solution
-                    .upper
-                    .ct;
-            }
+            sink += cold_trims(&pair, count, s);
         }
         "coax_trim_ramasamy_50_midpoint" => {
             let pair = cases::ramasamy::<f64>(50)

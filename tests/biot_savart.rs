@@ -4,39 +4,12 @@
 
 use coax_bemt::case::CouplingName;
 use coax_bemt::inflow::{BiotSavartCoupling, LeishmanCoupling, VortexCoupling};
-use coax_bemt::solve::{CoaxialMethod, CoaxialTrim};
 use coax_bemt::wake::{ConstantContraction, Landgrebe};
 use coax_bemt::{CoaxialRotor, SolverSettings, cases};
 
-const METHODS: [CoaxialMethod; 2] = [CoaxialMethod::Nested, CoaxialMethod::Newton];
-
-/// Settings of `method`, the nested solve's tolerances tightened.
-fn settings(method: CoaxialMethod) -> SolverSettings<f64> {
-    let mut s = SolverSettings::<f64> {
-        method,
-        ..SolverSettings::default()
-    };
-    s.coupling.ct = 1e-14;
-    s.coupling.cp = 1e-15;
-    s.coupling.max_sweeps = 5000;
-    s.trim.tolerance = 1e-13;
-    s
-}
-
-/// The largest |a − b| of both rotors' C_T, C_P and collective (radians).
-fn largest_difference(a: &CoaxialTrim<f64>, b: &CoaxialTrim<f64>) -> f64 {
-    let (a, b) = (&a.solution, &b.solution);
-    [
-        a.upper.ct - b.upper.ct,
-        a.lower.ct - b.lower.ct,
-        a.upper.cp - b.upper.cp,
-        a.lower.cp - b.lower.cp,
-        (a.upper.collective_deg - b.upper.collective_deg).to_radians(),
-        (a.lower.collective_deg - b.lower.collective_deg).to_radians(),
-    ]
-    .iter()
-    .fold(0.0f64, |m, d| m.max(d.abs()))
-}
+#[path = "common/methods.rs"]
+mod methods;
+use methods::{METHODS, largest_difference, settings};
 
 #[test]
 fn far_apart_the_upper_rotor_is_isolated() {

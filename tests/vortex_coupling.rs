@@ -1,45 +1,16 @@
-//! The vortex-theory coupling (issue 16): its exact limits, the coplanar
+//! The vortex-theory coupling: its exact limits, the coplanar
 //! 2N_b-blade rotor at Z → 0 with K_u = 1 and the one-way (Leishman) model
 //! far apart, in both solution methods; a trim of each built-in data case.
 
 use coax_bemt::case::CouplingName;
 use coax_bemt::inflow::{CoplanarCoupling, LeishmanCoupling, VortexCoupling, cylinder_upstream_weight};
 use coax_bemt::models::{LinearPolar, PrandtlTipLoss};
-use coax_bemt::solve::{CoaxialMethod, CoaxialTrim};
 use coax_bemt::wake::{ConstantContraction, Landgrebe};
 use coax_bemt::{CoaxialRotor, SolverSettings, cases};
 
-const METHODS: [CoaxialMethod; 2] = [CoaxialMethod::Nested, CoaxialMethod::Newton];
-
-/// Settings of `method` with the nested solve's coupling and trim
-/// tolerances tightened so that both solves stop well inside 1e-10.
-fn settings(method: CoaxialMethod) -> SolverSettings<f64> {
-    let mut s = SolverSettings::<f64> {
-        method,
-        ..SolverSettings::default()
-    };
-    s.coupling.ct = 1e-14;
-    s.coupling.cp = 1e-15;
-    s.coupling.max_sweeps = 5000;
-    s.trim.tolerance = 1e-13;
-    s
-}
-
-/// |a − b| for every number two trims report: both rotors' C_T, C_P and
-/// collective (radians), the largest.
-fn largest_difference(a: &CoaxialTrim<f64>, b: &CoaxialTrim<f64>) -> f64 {
-    let (a, b) = (&a.solution, &b.solution);
-    [
-        a.upper.ct - b.upper.ct,
-        a.lower.ct - b.lower.ct,
-        a.upper.cp - b.upper.cp,
-        a.lower.cp - b.lower.cp,
-        (a.upper.collective_deg - b.upper.collective_deg).to_radians(),
-        (a.lower.collective_deg - b.lower.collective_deg).to_radians(),
-    ]
-    .iter()
-    .fold(0.0f64, |m, d| m.max(d.abs()))
-}
+#[path = "common/methods.rs"]
+mod methods;
+use methods::{METHODS, largest_difference, settings};
 
 #[test]
 fn the_weight_is_the_cylinder_formula_and_its_limits() {

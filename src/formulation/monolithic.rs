@@ -499,6 +499,8 @@ where
                     wake * s.along(&d.upper_induced),
                     wake * s.along(&d.upper_tip_loss),
                 );
+                // The midpoint edge forms 1/r_u as K_u/r, as it always has
+                // (its outputs byte for byte).
                 let inv_ru = match self.rotor.wake_edge() {
                     WakeEdge::Midpoint if !tip => k.value / r,
                     _ => T::one() / r_u,

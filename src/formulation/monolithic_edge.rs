@@ -69,7 +69,11 @@ where
     /// K_u).
     fn split_slopes(&self, j: usize, at: &LowerAt<T>, lam: T, theta: T) -> SplitSlopes<T> {
         let (f, s) = (at.sample.edges.wake.0, at.sample.input);
-        let (_, [lam_in, lam_out]) = self.split_at(j, (lam, theta, f), &s, [lam, lam]);
+        // The parts' roots as the residual at this point found them.
+        let [lam_in, lam_out] = match self.split_roots {
+            Some((k, roots)) if k == j => roots,
+            _ => self.split_at(j, (lam, theta, f), &s, [lam, lam]).1,
+        };
         let c = &self.rotor.coupling;
         let outside = outside_upper_wake(&s);
         let (c_in, c_out) = (c.lower_station(&s), c.lower_station(&outside));

@@ -86,16 +86,9 @@ fn part_inflow<T: Real, P: Polar<T>, L: TipLoss<T>>(
         return lam;
     }
     let lam0 = T::constant(solved.inflow.to_f64());
-    let r = g.r[k];
-    let alpha = angle_of_attack(g.pitch(k, theta), lam0, r);
-    let scale = element_scales(g.solidity[k], r, g.dr).loading;
-    let (q, dq) = (scale * polar.cl(alpha), -scale * polar.cl_slope(alpha) / r);
-    let input = setup.tip_loss_input(lam0);
-    let (f, df) = (rotor.tip_loss.factor(&input), rotor.tip_loss.inflow_slope(&input));
-    let s = station_residual(lam0, c, q, r, f);
-    let slope = T::one() + s.dr_ds * (f * dq - q * df) / (r * f * f);
-    let step = s.value / slope;
-    if slope > T::zero() && step.is_finite() {
+    let at = part_slopes(rotor, (k, lam0, theta), c);
+    let step = at.residual.value / at.residual_by_inflow;
+    if at.residual_by_inflow > T::zero() && step.is_finite() {
         lam0 - step
     } else {
         solved.inflow

@@ -171,13 +171,23 @@ pub(crate) fn lower_edge_weights<T: Real>(r: T, h: T, k: T, root: T, tip: T) -> 
     )
 }
 
+/// Whether radius `r` lies on the blade span [r_root, r_tip] of `grid`'s
+/// rotor (the midpoint edge's test).
+fn on_span<T: Real>(grid: &StationGrid<T>, r: T) -> bool {
+    !(r < grid.root_radius || r > grid.tip_radius)
+}
+
+/// 1 where `b`, else 0.
+fn unit<T: Real>(b: bool) -> T {
+    if b { T::one() } else { T::zero() }
+}
+
 /// The other rotor's loading density at radius r: linear between station
 /// midpoints, held at the end station's value between a span edge and the
 /// nearest midpoint, zero outside the blade span (contract §6; the
 /// midpoint edge).
 fn sampled_loading<T: Real>(other: &RotorView<'_, T>, w: &Weights<T>, r: T) -> (bool, T) {
-    let g = other.grid;
-    let in_span = !(r < g.root_radius || r > g.tip_radius);
+    let in_span = on_span(other.grid, r);
     (
         in_span,
         if in_span {
@@ -216,14 +226,9 @@ impl<T: Real> PairMap<T> {
         match self.edge {
             WakeEdge::Midpoint => {
                 let r_l = k * r;
-                let on = if r_l < root || r_l > tip {
-                    T::zero()
-                } else {
-                    T::one()
-                };
                 EdgeWeights {
                     wake: (T::one(), T::zero()),
-                    span: (on, T::zero()),
+                    span: (unit(on_span(lower, r_l)), T::zero()),
                     radius: (r_l, r),
                 }
             }
@@ -257,23 +262,20 @@ impl<T: Real> PairMap<T> {
             WakeEdge::Midpoint => {
                 let (r_u, inv_k) = (r / k, T::one() / k);
                 let inside = r <= k * tip;
-                let on = inside && !(r_u < root || r_u > tip);
-                let unit = |b: bool| if b { T::one() } else { T::zero() };
                 EdgeWeights {
                     wake: (unit(inside), T::zero()),
-                    span: (unit(on), T::zero()),
+                    span: (unit(inside && on_span(upper, r_u)), T::zero()),
                     radius: (r_u, -(r * inv_k) * inv_k),
                 }
             }
             // An annulus wholly inside the wake and on the upper span, or
             // wholly outside the wake (most are): no edge to weigh.
             WakeEdge::Area if (r + h <= k * tip && r - h >= k * root) || r - h >= k * tip => {
-                let inside = r + h <= k * tip;
-                let unit = if inside { T::one() } else { T::zero() };
+                let inside = unit(r + h <= k * tip);
                 let r_u = r / k;
                 EdgeWeights {
-                    wake: (unit, T::zero()),
-                    span: (unit, T::zero()),
+                    wake: (inside, T::zero()),
+                    span: (inside, T::zero()),
                     radius: (r_u, -r_u / k),
                 }
             }
@@ -308,7 +310,7 @@ impl<T: Real> PairMap<T> {
             (r_u, -(r * inv_k) * inv_k)
         };
         let span = match self.edge {
-            WakeEdge::Midpoint => (if r_u < root { T::zero() } else { T::one() }, T::zero()),
+            WakeEdge::Midpoint => (unit(!(r_u < root)), T::zero()),
             WakeEdge::Area => {
                 let t = |v| Tangent::constant(v);
                 let kt = Tangent::variable(k);

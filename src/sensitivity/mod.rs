@@ -49,10 +49,7 @@ use crate::solve::{CoaxialSolution, CoaxialTrim, LossFactors, ReferenceRotors};
 use crate::traits::{Real, Residual, ResidualFailure, TrimSolver};
 use crate::trim::Newton;
 use lanes::{D, Lanes, WIDTH};
-use models::{
-    DualCoupling, DualPair, DualPolar, DualTipLoss, DualWake, LaneOf, doubled_upper, dual_pair,
-    reference_upper, seed,
-};
+use models::{DualPair, LaneOf, doubled_upper, dual_pair, reference_upper, seed};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -240,34 +237,6 @@ fn dual_vector(x: &[f64], dx: &[Vec<f64>]) -> Vec<D> {
             d
         })
         .collect()
-}
-
-/// The tangents dx*/dp refined against the exact residual where the upper
-/// wake's edge crosses a lower station (`inflow::edge`, whose split moves
-/// its rotor's sums): each tangent t is corrected by
-/// t ← t − J⁻¹ (∂R/∂p + J_exact t), J_exact t and ∂R/∂p together the
-/// dual part of R(x* + Σ ε_k t_k, p + ε) (`dual`, the values-only residual
-/// with the parameters seeded): a safeguard, which leaves t unchanged to
-/// rounding while J carries the split's slopes exactly.
-fn refine_tangents(
-    problem: &mut CaseMonolithic<'_>,
-    dual: &mut DualMonolithic<'_>,
-    x: &[f64],
-    tangents: &mut [Vec<f64>],
-) -> Result<(), SolveError> {
-    let mut f = vec![D::from_re(0.0); x.len()];
-    for _ in 0..3 {
-        dual.evaluate(&dual_vector(x, tangents), &mut f)
-            .map_err(failure)?;
-        let mut defects: Vec<Vec<f64>> = (0..tangents.len())
-            .map(|k| f.iter().map(|v| v.eps[k]).collect())
-            .collect();
-        problem.tangent_solves(x, &mut defects).map_err(failure)?;
-        for (t, d) in tangents.iter_mut().zip(&defects) {
-            t.iter_mut().zip(d).for_each(|(ti, di)| *ti += *di);
-        }
-    }
-    Ok(())
 }
 
 /// ∂R/∂p of `problem` at `x` for each of the first `lanes` lanes.
@@ -463,9 +432,6 @@ pub fn of_trim(
     })
 }
 
-/// The case's monolithic system in the sensitivities' dual numbers.
-type DualMonolithic<'a> = MonolithicResidual<'a, D, DualPolar, DualTipLoss, DualWake, DualCoupling>;
-
 /// The case's monolithic system in f64.
 type CaseMonolithic<'a> = MonolithicResidual<'a, f64, PolarChoice, TipLossChoice, WakeChoice, CouplingChoice>;
 
@@ -573,9 +539,6 @@ fn lanes_pass(
     // dx/dp = −J⁻¹ ∂R/∂p, with J factored once.
     problem.tangent_solves(x, &mut tangents).map_err(failure)?;
     let split = problem.has_split_station();
-    if split {
-        refine_tangents(problem, &mut r, x, &mut tangents)?;
-    }
     if any_moving {
         let solve = |system: &mut IsolatedSystem<'_, f64, PolarChoice, TipLossChoice>, r: &mut Reference| {
             let mut moved: Vec<Vec<f64>> = r
