@@ -248,22 +248,22 @@ const OPEN: [(&str, &str, &str); 4] = [
     (
         "vortex",
         "grid",
-        "θ_l at 50 stations up to 0.069° from 400 (0.05° wanted); C_P within 0.1 %",
+        "θ_l at 50 stations up to 0.053° from 400 (0.05° wanted); C_P within 0.1 %: the upper rotor's outer stations sample the lower inflow across the split station at the wake's edge",
     ),
     (
         "vortex",
         "sensitivities",
-        "along the lower tip radius 7-20 % from ± 0.01 central differences, θ_l along Z/d up to 10 %",
+        "along the lower tip radius 5-8 % from ± 0.01 central differences: as the grid check",
     ),
     (
         "leishman",
         "sensitivities",
-        "d θ_l / d Z/d 9 % from the central difference at one of four points",
+        "d θ_l / d Z/d 6 % from the central difference at one of four points",
     ),
     (
         "coplanar",
         "sensitivities",
-        "along the lower tip radius: the upper stations see the lower loading held at its last station out to its tip",
+        "along the lower tip radius (C_P a factor 4-7, θ_l 13-27 %): an upper station that the lower span's edge crosses takes the coverage-weighted loading into one balance (not split into its two parts)",
     ),
 ];
 

@@ -168,18 +168,18 @@ fn validation_matrix_regression_snapshot() {
     // lower-to-upper thrust ratio), to ±0.3 percentage points. Produced by
     // the code under test: it guards against change, it is no reference.
     let snapshot = [
-        (CouplingOption::PaperKt2, [0.175, 0.144], [0.229, 0.227], 0.298),
-        (CouplingOption::PaperKl2, [0.372, 0.333], [0.409, 0.403], 4.171),
+        (CouplingOption::PaperKt2, [0.175, 0.144], [0.229, 0.227], 0.297),
+        (CouplingOption::PaperKl2, [0.372, 0.333], [0.409, 0.403], 4.170),
         (
             CouplingOption::Independent,
             [0.203, -0.199],
             [0.121, -0.098],
             0.601,
         ),
-        (CouplingOption::Leishman, [0.084, -0.081], [0.045, 0.014], 0.270),
+        (CouplingOption::Leishman, [0.084, -0.081], [0.045, 0.014], 0.271),
         (CouplingOption::Coplanar, [0.048, -0.033], [0.071, 0.064], 0.601),
-        (CouplingOption::Vortex, [0.067, -0.061], [0.047, 0.028], 0.159),
-        (CouplingOption::BiotSavart, [0.071, -0.067], [0.045, 0.023], 0.242),
+        (CouplingOption::Vortex, [0.067, -0.061], [0.047, 0.028], 0.163),
+        (CouplingOption::BiotSavart, [0.072, -0.067], [0.045, 0.022], 0.244),
     ];
     let rows = validation_matrix(&fitted_polars());
     assert_eq!(rows.len(), snapshot.len());

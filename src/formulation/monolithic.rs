@@ -724,29 +724,24 @@ where
     /// rotor's span (beyond its stations: its weight the constant 0) is
     /// left out.
     pub fn samples_near_stations(&self, tolerance: T) -> Vec<(String, T)> {
-        let near = |j0: usize, j1: usize, t: T| {
-            j0 != j1 && (t.abs() <= tolerance || (T::one() - t).abs() <= tolerance)
-        };
+        let (nu, nl) = (self.upper.q.len(), self.lower.q.len());
         let upper = self.upper_at.iter().enumerate().filter_map(|(i, at)| {
             let w = &at.sample.weights;
-            near(w.j0, w.j1, w.t).then(|| {
+            w.station_near(tolerance, nl).map(|m| {
                 (
-                    format!(
-                        "upper station {i} samples the lower rotor at its station {}",
-                        if w.t.abs() <= tolerance { w.j0 } else { w.j1 }
-                    ),
+                    format!("upper station {i} samples the lower rotor at its station {m}"),
                     w.t,
                 )
             })
         });
         let lower = self.lower_at.iter().enumerate().filter_map(|(j, at)| {
             let w = &at.sample.weights;
-            (at.sample.input.inside_upper_wake && near(w.j0, w.j1, w.t)).then(|| {
+            let m = w
+                .station_near(tolerance, nu)
+                .filter(|_| at.sample.input.inside_upper_wake);
+            m.map(|m| {
                 (
-                    format!(
-                        "lower station {j} samples the upper rotor at its station {}",
-                        if w.t.abs() <= tolerance { w.j0 } else { w.j1 }
-                    ),
+                    format!("lower station {j} samples the upper rotor at its station {m}"),
                     w.t,
                 )
             })

@@ -4,9 +4,11 @@
 //! An upper station at r_u sees the lower rotor at r_l = K_u r_u; a lower
 //! station at r_l inside the upper wake (r_l ≤ K_u r_tip,u) sees the upper
 //! rotor at r_u = r_l / K_u, and outside it sees nothing of the upper rotor.
-//! The other rotor's inflow and tip loss are linear between its station
-//! midpoints and held at the end stations' values; its loading density
-//! q = dC_T/dr is zero outside its blade span. A station stands for its
+//! The other rotor's inflow, tip loss and loading density q = dC_T/dr are
+//! linear between its station midpoints; between an end station and its
+//! span's edge they are held at the end station's value (midpoint edge) or
+//! continue the end segment's line (area edge, C¹ there); q is zero
+//! outside the blade span. A station stands for its
 //! annulus: with [`WakeEdge::Area`] (the default) it meets each edge (the
 //! wake's, each span's) over the part of its area on either side, so that
 //! the samples are continuous in K_u and the radii; with
@@ -17,7 +19,7 @@
 use crate::inflow::RotorInflow;
 use crate::models::StationGrid;
 use crate::models::WakeEdge;
-use crate::models::grid::{Weights, weights_from};
+use crate::models::grid::{Weights, weights_from, weights_on_span};
 use crate::traits::{
     CoaxialCoupling, LowerStationInput, Real, StationCoefficients, Tangent, UpperStationInput,
 };
@@ -148,6 +150,14 @@ pub(crate) fn upper_span_coverage<T: Real>(r: T, h: T, k: T, root: T, tip: T) ->
     area_fraction(k * (r - h), k * (r + h), root, tip)
 }
 
+/// The midpoint of the part of [a, b] on the span [root, tip]; that of
+/// [a, b] if none of it is.
+pub(crate) fn covered_midpoint<T: Real>(a: T, b: T, root: T, tip: T) -> T {
+    let (l, h) = (a.max(root), b.min(tip));
+    let half = T::constant(0.5);
+    if h > l { half * (l + h) } else { half * (a + b) }
+}
+
 /// The edge weights of a lower station's annulus [r − h, r + h] under the
 /// upper wake of edge e = K_u r_tip,u: the area inside the wake, the
 /// coverage of the upper blade's span [root, tip] by that inside part
@@ -199,9 +209,23 @@ fn sampled_loading<T: Real>(other: &RotorView<'_, T>, w: &Weights<T>, r: T) -> (
 }
 
 impl<T: Real> PairMap<T> {
+    /// The interpolation weights of the other rotor's station values at
+    /// radius `rho`: held at the end stations with the midpoint edge
+    /// (contract §6); with the area edge, the end segments continued out
+    /// to the span's edges ([`weights_on_span`]), so that the
+    /// reconstruction is C¹ there and a sample between an end station and
+    /// its span edge sees the trend, not a constant.
+    #[inline(always)]
+    fn weights(&self, other: &StationGrid<T>, rho: T, hint: &mut usize) -> Weights<T> {
+        match self.edge {
+            WakeEdge::Midpoint => weights_from(&other.r, rho, hint),
+            WakeEdge::Area => weights_on_span(&other.r, rho, (other.root_radius, other.tip_radius), hint),
+        }
+    }
+
     /// The other rotor's loading density at the sample: `coverage` times its
-    /// value linear between station midpoints, held at the end stations
-    /// (contract §6, with the span's edge by the annulus's area).
+    /// reconstructed value ([`PairMap::weights`]; with the span's edge by
+    /// the annulus's area).
     fn loading_at(&self, other: &RotorView<'_, T>, w: &Weights<T>, rho: T, coverage: T) -> (bool, T) {
         match self.edge {
             WakeEdge::Midpoint => sampled_loading(other, w, rho),
@@ -240,11 +264,13 @@ impl<T: Real> PairMap<T> {
             },
             WakeEdge::Area => {
                 let t = |v| Tangent::constant(v);
-                let span = upper_span_coverage(t(r), t(h), Tangent::variable(k), t(root), t(tip));
+                let kt = Tangent::variable(k);
+                let span = upper_span_coverage(t(r), t(h), kt, t(root), t(tip));
+                let radius = covered_midpoint(kt * t(r - h), kt * t(r + h), t(root), t(tip));
                 EdgeWeights {
                     wake: (T::one(), T::zero()),
                     span: (span.value, span.slope),
-                    radius: (k * r, r),
+                    radius: (radius.value, radius.slope),
                 }
             }
         }
@@ -341,7 +367,7 @@ impl<T: Real> PairMap<T> {
     ) -> Sample<UpperStationInput<T>, T> {
         let edges = self.upper_edges(r, h, lower.grid);
         let r_l = edges.radius.0;
-        let w = weights_from(&lower.grid.r, r_l, hint);
+        let w = self.weights(lower.grid, r_l, hint);
         let (in_span, q_at) = self.loading_at(lower, &w, r_l, edges.span.0);
         Sample {
             input: UpperStationInput {
@@ -381,7 +407,7 @@ impl<T: Real> PairMap<T> {
         let (edges, at_upper_tip) = self.lower_edges(r, h, upper.grid);
         let inside = edges.wake.0 > T::zero() && !at_upper_tip;
         let r_u = edges.radius.0;
-        let w = weights_from(&upper.grid.r, r_u, hint);
+        let w = self.weights(upper.grid, r_u, hint);
         let sampled = inside || at_upper_tip;
         let (in_span, q_at) = if sampled {
             self.loading_at(upper, &w, r_u, edges.span.0)

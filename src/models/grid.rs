@@ -134,8 +134,11 @@ pub(crate) struct Weights<T> {
     pub(crate) j1: usize,
     /// The weight of `j1`.
     pub(crate) t: T,
-    /// x[j1] − x[j0] (0 where held).
+    /// x[j1] − x[j0] (0 where held or clamped at a span edge).
     width: T,
+    /// Whether the end segments continue straight out to the span's edges
+    /// ([`weights_on_span`]): then the end stations are no kinks.
+    extends: bool,
 }
 
 pub(crate) fn weights<T: Real>(xs: &[T], x: T) -> Weights<T> {
@@ -153,6 +156,7 @@ pub(crate) fn weights_from<T: Real>(xs: &[T], x: T, hint: &mut usize) -> Weights
         j1: j,
         t: T::zero(),
         width: T::zero(),
+        extends: false,
     };
     if x <= xs[0] {
         return held(0);
@@ -176,6 +180,35 @@ pub(crate) fn weights_from<T: Real>(xs: &[T], x: T, hint: &mut usize) -> Weights
         j1: j,
         t: (x - xs[j - 1]) / width,
         width,
+        extends: false,
+    }
+}
+
+/// The weights of a C¹ reconstruction of station values over the blade
+/// span [lo, hi]: linear between stations as [`weights_from`], and beyond
+/// the end stations the end segment continued straight out to the span's
+/// edge (so no kink at the end stations), held at the edge beyond it.
+#[inline(always)]
+pub(crate) fn weights_on_span<T: Real>(xs: &[T], x: T, (lo, hi): (T, T), hint: &mut usize) -> Weights<T> {
+    let n = xs.len();
+    if n < 2 || (x > xs[0] && x < xs[n - 1]) {
+        let mut w = weights_from(xs, x, hint);
+        w.extends = n >= 2;
+        return w;
+    }
+    let (j0, at) = if x <= xs[0] {
+        (0, x.max(lo))
+    } else {
+        (n - 2, x.min(hi))
+    };
+    let width = xs[j0 + 1] - xs[j0];
+    let inside = at == x;
+    Weights {
+        j0,
+        j1: j0 + 1,
+        t: (at - xs[j0]) / width,
+        width: if inside { width } else { T::zero() },
+        extends: true,
     }
 }
 
@@ -192,6 +225,23 @@ impl<T: Real> Weights<T> {
             T::zero()
         }
     }
+    /// The station at which the reconstruction has a kink within
+    /// `tolerance` (in weight) of the sample, if any: an interior station
+    /// (and, when held, an end station) that t is near, of `n` stations.
+    pub(crate) fn station_near(&self, tolerance: T, n: usize) -> Option<usize> {
+        if self.j0 == self.j1 || self.width <= T::zero() {
+            return None;
+        }
+        let first_open = !(self.extends && self.j0 == 0);
+        let last_open = !(self.extends && self.j1 + 1 == n);
+        if self.t.abs() <= tolerance && first_open {
+            Some(self.j0)
+        } else if (T::one() - self.t).abs() <= tolerance && last_open {
+            Some(self.j1)
+        } else {
+            None
+        }
+    }
     /// The two stations with their weights.
     pub(crate) fn pairs(&self) -> [(usize, T); 2] {
         [(self.j0, T::one() - self.t), (self.j1, self.t)]
@@ -201,6 +251,33 @@ impl<T: Real> Weights<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn on_the_span_the_end_segments_continue_to_the_edges() {
+        // Stations of a span [0.2, 1.0], values of a line: the
+        // reconstruction is that line out to the span's edges (C¹ at the
+        // end stations), then held at the edge's value.
+        let xs = [0.3, 0.5, 0.7, 0.9];
+        let line = |x: f64| 2.0 - 3.0 * x;
+        let ys = xs.map(line);
+        for x in [0.2, 0.25, 0.3, 0.4, 0.9, 0.95, 1.0] {
+            let w = weights_on_span(&xs, x, (0.2, 1.0), &mut 0);
+            assert!((w.value(&ys) - line(x)).abs() < 1e-14, "x = {x}");
+            assert!((w.slope(&ys) + 3.0).abs() < 1e-14, "x = {x}");
+        }
+        for (x, edge) in [(0.1, 0.2), (1.05, 1.0)] {
+            let w = weights_on_span(&xs, x, (0.2, 1.0), &mut 0);
+            assert!((w.value(&ys) - line(edge)).abs() < 1e-14, "x = {x}");
+            assert_eq!(w.slope(&ys), 0.0, "x = {x}");
+        }
+        // The end stations are no kinks; an interior station is.
+        let near = |x: f64| weights_on_span(&xs, x, (0.2, 1.0), &mut 0).station_near(1e-9, 4);
+        assert_eq!(near(0.9), None);
+        assert_eq!(near(0.3), None);
+        assert_eq!(near(0.5), Some(1));
+        // Held (the midpoint edge's weights), the end stations are kinks.
+        assert_eq!(weights(&xs, 0.9 - 1e-12).station_near(1e-9, 4), Some(3));
+    }
 
     #[test]
     fn weights_from_a_hint_are_the_weights() {
