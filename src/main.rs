@@ -7,9 +7,49 @@ use coax_bemt::case::{self, Case, CaseError};
 use coax_bemt::report::{self, ReportError, SweepJson};
 use coax_bemt::solve::{CoaxialTrim, Sweep};
 use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// The exit code when stdout is closed early (a reader such as `head` went
+/// away): the command finishes (its files are written), the rest of its
+/// stdout is dropped, and it exits as if done.
+const CLOSED_STDOUT_EXIT: u8 = 0;
+
+/// Set once a write to stdout found it closed (a broken pipe).
+static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
+
+/// Writes to stdout: a broken pipe marks stdout closed and drops this and
+/// every later write; any other write error is a failure (exit code 1).
+fn emit(args: std::fmt::Arguments) -> Result<(), Failure> {
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return Ok(());
+    }
+    let mut out = std::io::stdout().lock();
+    match out.write_fmt(args).and_then(|()| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+            STDOUT_CLOSED.store(true, Ordering::Relaxed);
+            Ok(())
+        }
+        Err(e) => Err(Failure {
+            code: 1,
+            message: format!("cannot write to stdout: {e}"),
+        }),
+        Ok(()) => Ok(()),
+    }
+}
+
+/// `print!` through [`emit`] (returns its failure from the function).
+macro_rules! out {
+    ($($t:tt)*) => { emit(format_args!($($t)*))? };
+}
+
+/// `println!` through [`emit`].
+macro_rules! outln {
+    () => { emit(format_args!("\n"))? };
+    ($($t:tt)*) => { emit(format_args!("{}\n", format_args!($($t)*)))? };
+}
 
 #[derive(Parser)]
 #[command(
@@ -110,7 +150,8 @@ enum Command {
     },
 }
 
-/// A failure with its exit code: 2 bad input, 3 no convergence, 1 output.
+/// A failure with its exit code: 2 bad input, 3 no convergence, 1 output
+/// (a report file, or stdout other than closed: see [`CLOSED_STDOUT_EXIT`]).
 struct Failure {
     code: u8,
     message: String,
@@ -193,63 +234,68 @@ fn json<T: serde::Serialize>(v: &T) -> String {
     serde_json::to_string_pretty(v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
 }
 
-fn print_trim(p: &CoaxialTrim<f64>, dims: Option<&case::Dimensions>) {
+fn print_trim(p: &CoaxialTrim<f64>, dims: Option<&case::Dimensions>) -> Result<(), Failure> {
     let s = &p.solution;
     let opt = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
-    println!(
+    outln!(
         "Z/d = {}, C_T,req = {}, climb ratio λ_c = {}",
-        s.z_over_d, p.ct_required, s.climb_ratio
+        s.z_over_d,
+        p.ct_required,
+        s.climb_ratio
     );
-    println!("                      upper       lower");
-    println!(
+    outln!("                      upper       lower");
+    outln!(
         "collective (°)   {:>10.4}  {:>10.4}",
-        s.upper.collective_deg, s.lower.collective_deg
+        s.upper.collective_deg,
+        s.lower.collective_deg
     );
-    println!("C_T              {:>10.6}  {:>10.6}", s.upper.ct, s.lower.ct);
-    println!("C_P (= C_Q)      {:>10.7}  {:>10.7}", s.upper.cp, s.lower.cp);
-    println!(
+    outln!("C_T              {:>10.6}  {:>10.6}", s.upper.ct, s.lower.ct);
+    outln!("C_P (= C_Q)      {:>10.7}  {:>10.7}", s.upper.cp, s.lower.cp);
+    outln!(
         "  induced        {:>10.7}  {:>10.7}",
-        s.upper.cp_induced, s.lower.cp_induced
+        s.upper.cp_induced,
+        s.lower.cp_induced
     );
-    println!(
+    outln!(
         "  profile        {:>10.7}  {:>10.7}",
-        s.upper.cp_profile, s.lower.cp_profile
+        s.upper.cp_profile,
+        s.lower.cp_profile
     );
-    println!(
+    outln!(
         "FM               {:>10}  {:>10}",
         opt(s.upper.fm),
         opt(s.lower.fm)
     );
-    println!(
+    outln!(
         "κ (eq. 26)       {:>10}  {:>10}",
         opt(p.losses.kappa_upper),
         opt(p.losses.kappa_lower)
     );
     if let Some(d) = dims {
-        println!(
+        outln!(
             "thrust (N)       {:>10}  {:>10}",
             report::sig(d.thrust_n(s.upper.ct)),
             report::sig(d.thrust_n(s.lower.ct))
         );
-        println!(
+        outln!(
             "power (W)        {:>10}  {:>10}",
             report::sig(d.power_w(s.upper.cp)),
             report::sig(d.power_w(s.lower.cp))
         );
-        println!(
+        outln!(
             "torque (N·m)     {:>10}  {:>10}",
             report::sig(d.torque_n_m(s.upper.cp)),
             report::sig(d.torque_n_m(s.lower.cp))
         );
     }
     let (ct, cp) = (s.upper.ct + s.lower.ct, s.upper.cp + s.lower.cp);
-    println!(
+    outln!(
         "pair: C_T = {ct:.6}, C_P = {cp:.7}, thrust ratio C_Tl/C_Tu = {}, wake contraction K_u = {:.4}, K_l = {:.4}",
         opt(s.thrust_ratio),
         s.ku,
         s.kl
     );
-    println!(
+    outln!(
         "      FM eq. 23 (total thrust) = {}, FM eq. 24 (Ramasamy's) = {}, κ_sep = {}, κ_int = {}",
         opt(s.fm_coax_eq23),
         opt(s.fm_coax_eq24),
@@ -258,7 +304,7 @@ fn print_trim(p: &CoaxialTrim<f64>, dims: Option<&case::Dimensions>) {
     );
     if let Some(d) = dims {
         let (t, pw) = (d.thrust_n(ct), d.power_w(cp));
-        println!(
+        outln!(
             "      R = {:.4} m, {:.0} RPM (ΩR = {:.2} m/s): thrust {} N ({} g), power {} W, \
              power loading {} N/W, disk loading {} N/m²",
             d.radius_m,
@@ -273,10 +319,13 @@ fn print_trim(p: &CoaxialTrim<f64>, dims: Option<&case::Dimensions>) {
             report::sig(d.disk_loading_n_m2(ct))
         );
     }
-    println!(
+    outln!(
         "trim: {} iterations, ‖F‖ = {:.2e}, {} coupling sweeps",
-        p.trim.iterations, p.trim.residual_norm, p.trim.coupling_sweeps
+        p.trim.iterations,
+        p.trim.residual_norm,
+        p.trim.coupling_sweeps
     );
+    Ok(())
 }
 
 /// Validity warnings on stderr (the results stand; see `report::warnings`).
@@ -293,19 +342,19 @@ fn write(path: &Path, text: &str) -> Result<(), Failure> {
 /// `run`: the sweeps' tables on stdout and the report folder in `out`.
 fn run(case: &Case, out: &Path, quiet: bool) -> Result<bool, Failure> {
     let all = sweeps(case, quiet)?;
-    println!(
+    outln!(
         "{}: {}",
         case.name,
         case.file.description.as_deref().unwrap_or("")
     );
     for s in &all {
-        println!();
-        print!("{}", report::sweep_table(s, case.dimensions.as_ref()));
+        outln!();
+        out!("{}", report::sweep_table(s, case.dimensions.as_ref()));
     }
-    println!("\n{}", report::SWEEP_TABLE_LEGEND.trim_end());
+    outln!("\n{}", report::SWEEP_TABLE_LEGEND.trim_end());
     sweep_warnings(case, &all);
     let folder = report::write_report_folder(case, &all, out)?;
-    println!(
+    outln!(
         "\nreport written to {}/ ({} files)",
         out.display(),
         folder.files.len()
@@ -344,10 +393,10 @@ fn trim(
             j.sensitivities = Some(s.by_name());
             j.non_differentiable = Some(s.non_differentiable);
         }
-        println!("{}", json(&j));
+        outln!("{}", json(&j));
     } else {
         let p = c.point(ct, z)?;
-        print_trim(&p, c.dimensions.as_ref());
+        print_trim(&p, c.dimensions.as_ref())?;
         warn("", &report::warnings::point(&c, &p));
     }
     Ok(true)
@@ -358,12 +407,12 @@ fn sweep(case_arg: &str, as_json: bool, sections: bool, quiet: bool) -> Result<b
     let c = load_case(Some(case_arg))?;
     let all = sweeps(&c, quiet)?;
     if as_json {
-        println!("{}", json(&SweepJson::for_case(&c, &all, sections)));
+        outln!("{}", json(&SweepJson::for_case(&c, &all, sections)));
     } else {
         for s in &all {
-            print!("{}", report::sweep_table(s, c.dimensions.as_ref()));
+            out!("{}", report::sweep_table(s, c.dimensions.as_ref()));
         }
-        println!("{}", report::SWEEP_TABLE_LEGEND.trim_end());
+        outln!("{}", report::SWEEP_TABLE_LEGEND.trim_end());
     }
     sweep_warnings(&c, &all);
     Ok(all.iter().all(|s| s.failures.is_empty()))
@@ -380,15 +429,19 @@ fn single(case_arg: &str, pitch_deg: Option<f64>, ct: Option<f64>, as_json: bool
     }
     let j = report::single_json(&c, pitch_deg, ct)?;
     if as_json {
-        println!("{}", json(&j));
+        outln!("{}", json(&j));
     } else {
         let fm = j.fm.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
-        println!(
+        outln!(
             "θ_0 = {:.4}°, C_T = {:.6}, C_P = {:.7} (induced {:.7}, profile {:.7}), FM = {fm}",
-            j.theta_deg, j.ct, j.cp, j.cp_induced, j.cp_profile
+            j.theta_deg,
+            j.ct,
+            j.cp,
+            j.cp_induced,
+            j.cp_profile
         );
         if let Some(d) = &j.dimensional {
-            println!(
+            outln!(
                 "R = {:.4} m, {:.0} RPM: thrust {} N ({} g), power {} W, torque {} N·m, \
                  power loading {} N/W, disk loading {} N/m²",
                 d.radius_m,
@@ -420,8 +473,8 @@ fn validate(out: &Path, quiet: bool) -> Result<bool, Failure> {
     for (stem, plot) in &r.plots {
         write(&out.join(format!("{stem}.svg")), &plot.to_svg())?;
     }
-    print!("{}", r.markdown);
-    println!(
+    out!("{}", r.markdown);
+    outln!(
         "\nwritten to {}/ (VALIDATION.md and {} plots)",
         out.display(),
         r.plots.len()
@@ -451,7 +504,7 @@ fn calibrate(name: &str, data: &Path, params: &str, target: Option<&Path>) -> Re
     let points = harrington_points(&text);
     let params = calibration_parameters(params)?;
     let (fit, fitted) = calibrate_case(&file, dir.as_deref(), &points, &params)?;
-    println!(
+    outln!(
         "{} points; RMS C_Q residual {:.4e} before, {:.4e} after ({:?}, {} iterations)",
         fit.residuals.len(),
         fit.rms_before,
@@ -459,17 +512,23 @@ fn calibrate(name: &str, data: &Path, params: &str, target: Option<&Path>) -> Re
         fit.stop,
         fit.iterations
     );
-    println!(
+    outln!(
         "{:<12} {:>12} {:>14} {:>14}",
-        "parameter", "start", "fitted", "std. error"
+        "parameter",
+        "start",
+        "fitted",
+        "std. error"
     );
     for i in 0..fit.names.len() {
         let se = fit.std_errors[i]
             .map(|v| format!("{v:.4e}"))
             .unwrap_or_else(|| "-".into());
-        println!(
+        outln!(
             "{:<12} {:>12.6} {:>14.6} {:>14}",
-            fit.names[i], fit.start[i], fit.values[i], se
+            fit.names[i],
+            fit.start[i],
+            fit.values[i],
+            se
         );
     }
     // A fitted polar with negative drag inside the α range the fitted
@@ -501,7 +560,7 @@ fn calibrate(name: &str, data: &Path, params: &str, target: Option<&Path>) -> Re
     }
     if let Some(t) = target {
         write(t, &fitted.to_toml())?;
-        println!("calibrated case written to {}", t.display());
+        outln!("calibrated case written to {}", t.display());
     }
     use coax_bemt::fit::FitStop;
     let why = match &fit.stop {
@@ -528,7 +587,7 @@ fn calibrate(name: &str, data: &Path, params: &str, target: Option<&Path>) -> Re
 fn cases(name: Option<&str>) -> Result<bool, Failure> {
     let Some(n) = name else {
         for (name, about, _) in case::BUILTIN {
-            println!("{name:<14} {about}");
+            outln!("{name:<14} {about}");
         }
         return Ok(true);
     };
@@ -536,7 +595,7 @@ fn cases(name: Option<&str>) -> Result<bool, Failure> {
         .iter()
         .find(|(b, _, _)| *b == n)
         .ok_or_else(|| Failure::from(CaseError::UnknownBuiltin(n.to_string())))?;
-    print!("{text}");
+    out!("{text}");
     Ok(true)
 }
 
@@ -581,6 +640,7 @@ fn main() -> ExitCode {
     }));
     let cli = Cli::parse();
     match execute(cli) {
+        Ok(true) if STDOUT_CLOSED.load(Ordering::Relaxed) => ExitCode::from(CLOSED_STDOUT_EXIT),
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => {
             eprintln!(

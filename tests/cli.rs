@@ -840,3 +840,68 @@ fn figures_show_everything_at_the_cases_separations() {
         "model and data share a colour"
     );
 }
+
+/// Runs `args` with stdout a pipe that is closed after `lines` lines have
+/// been read (0: closed before the command writes anything); its exit code
+/// and stderr.
+fn with_stdout_closed_after(args: &[&str], lines: usize) -> (Option<i32>, String) {
+    use std::io::{BufRead, BufReader, Read};
+    use std::process::Stdio;
+    let mut child = bin()
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    let mut reader = BufReader::new(child.stdout.take().unwrap());
+    for _ in 0..lines {
+        let mut line = String::new();
+        assert!(
+            reader.read_line(&mut line).unwrap() > 0,
+            "{args:?}: fewer than {lines} lines"
+        );
+    }
+    drop(reader);
+    let mut err = String::new();
+    child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+    (child.wait().unwrap().code(), err)
+}
+
+#[test]
+fn a_closed_stdout_ends_every_command_quietly_with_exit_0() {
+    let dir = temp_dir("closed-pipe");
+    let out = dir.join("report");
+    let out = out.to_str().unwrap();
+    // 550 kB of JSON: the command blocks on the full pipe, which is then
+    // closed after one line; the others find it closed before they write.
+    let cases: [(&[&str], usize); 6] = [
+        (&["sweep", "ramasamy", "--json", "--sections"], 1),
+        (&["sweep", "ramasamy"], 0),
+        (&["trim", "ramasamy"], 0),
+        (&["trim", "ramasamy", "--sensitivities"], 0),
+        (&["run", "ramasamy", "--quiet", "--out", out], 0),
+        (&["cases", "ramasamy"], 0),
+    ];
+    for (args, lines) in cases {
+        let (code, err) = with_stdout_closed_after(args, lines);
+        assert_eq!(code, Some(0), "{args:?}: {err}");
+        assert!(!err.contains("internal error"), "{args:?}: {err}");
+        assert!(!err.contains("cannot write"), "{args:?}: {err}");
+    }
+    // `run` still wrote its report folder.
+    assert!(dir.join("report").join("index.html").is_file());
+    // Closed after its first line, the way `| head -1` does it.
+    for args in [["sweep", "ramasamy"], ["trim", "ramasamy"]] {
+        let (code, err) = with_stdout_closed_after(&args, 1);
+        assert_eq!(code, Some(0), "{args:?}: {err}");
+        assert!(!err.contains("internal error"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn a_stdout_that_cannot_be_written_is_exit_1() {
+    let full = std::fs::File::create("/dev/full").expect("/dev/full");
+    let o = bin().args(["cases", "ramasamy"]).stdout(full).output().unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("cannot write to stdout"), "{}", stderr(&o));
+}
