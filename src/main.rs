@@ -364,10 +364,11 @@ fn run(case: &Case, out: &Path, quiet: bool) -> Result<bool, Failure> {
 
 /// Every point's validity warnings, on stderr.
 fn sweep_warnings(case: &Case, all: &[Sweep<f64>]) {
+    warn("", &report::warnings::case_inputs(case));
     for s in all {
         for p in &s.points {
             let at = format!(" (C_T = {}, Z/d = {})", p.ct_required, p.solution.z_over_d);
-            warn(&at, &report::warnings::point(case, p));
+            warn(&at, &report::warnings::point_results(case, p));
         }
     }
 }

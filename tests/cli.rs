@@ -905,3 +905,199 @@ fn a_stdout_that_cannot_be_written_is_exit_1() {
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("cannot write to stdout"), "{}", stderr(&o));
 }
+
+/// A coaxial drone pair (2 + 2 blades, R = 0.381 m, 20° root to 8° tip,
+/// 0.1 m apart, 3000 RPM, 60 N) with `chord` (c/R; 0.045 m is 0.118) and
+/// `radius_m`.
+fn drone(chord: &str, radius_m: &str) -> String {
+    format!(
+        r#"name = "drone"
+[rotor]
+blades = 2
+root_cutout = 0.15
+chord = {chord}
+twist_deg = -14.12
+stations = 50
+[rotor.airfoil]
+kind = "linear"
+lift_slope = 5.73
+cd = [0.0087, -0.0216, 0.4]
+[operating]
+ct = 0.0075
+z_over_d = 0.131
+radius_m = {radius_m}
+rpm = 3000
+"#
+    )
+}
+
+/// What marks the warnings on a case's inputs and a point's loading.
+const INPUT_WARNINGS: [&str; 7] = [
+    "chord c/R",
+    "solidity",
+    "radius R =",
+    "tip Mach",
+    "disk loading",
+    "negative at the torque-balanced trim",
+    "Reynolds numbers outside",
+];
+
+/// The warnings of `trim --json` on a case file of `text`, and the stderr
+/// of the plain `trim`.
+fn trim_warnings(dir: &TempDir, name: &str, text: &str) -> (Vec<String>, String) {
+    let path = case_file(dir, name, text);
+    let v = json(&run(&["trim", &path, "--json"]));
+    let w = v["warnings"].as_array().unwrap();
+    let w = w.iter().map(|x| x.as_str().unwrap().to_string()).collect();
+    let o = run(&["trim", &path]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    (w, stderr(&o))
+}
+
+fn has(warnings: &[String], parts: &[&str]) -> bool {
+    warnings.iter().any(|w| parts.iter().all(|p| w.contains(p)))
+}
+
+#[test]
+fn a_chord_out_of_range_warns_with_its_value_and_key() {
+    let dir = temp_dir("warn-chord");
+    // c/R = 45 (a chord in millimetres): chord, solidity and the lower
+    // rotor pushing down at the torque balance.
+    let (w, err) = trim_warnings(&dir, "c45.toml", &drone("45", "0.381"));
+    assert!(
+        has(
+            &w,
+            &["upper rotor: chord c/R = 45.0000", "rotor.chord", "[0.01, 0.5]"]
+        ),
+        "{w:?}"
+    );
+    assert!(
+        has(&w, &["lower rotor: solidity σ = ", "rotor.chord", "[0.01, 0.3]"]),
+        "{w:?}"
+    );
+    assert!(
+        has(
+            &w,
+            &[
+                "lower rotor thrust C_T = -",
+                "negative at the torque-balanced trim"
+            ]
+        ),
+        "{w:?}"
+    );
+    assert!(err.contains("warning: upper rotor: chord c/R = 45.0000"), "{err}");
+    // Too slender, and only where the file says so.
+    let text = drone("0.118", "0.381").replace("[operating]", "[lower]\nchord = 0.005\n[operating]");
+    let (w, _) = trim_warnings(&dir, "c0005.toml", &text);
+    assert!(
+        has(&w, &["lower rotor: chord c/R = 0.0050", "(lower.chord)"]),
+        "{w:?}"
+    );
+    assert!(!has(&w, &["upper rotor: chord"]), "{w:?}");
+}
+
+#[test]
+fn a_radius_in_inches_warns_by_tip_mach_and_disk_loading() {
+    let dir = temp_dir("warn-radius");
+    // 15 (inches typed as metres) at 3000 RPM: ΩR = 4712 m/s.
+    let (w, _) = trim_warnings(&dir, "r15.toml", &drone("0.118", "15"));
+    assert!(
+        has(&w, &["tip Mach number 13.8", "operating.rpm = 3000", "340.3 m/s"]),
+        "{w:?}"
+    );
+    assert!(has(&w, &["disk loading ", "N/m²", "above 1500"]), "{w:?}");
+    // A radius no rotor has.
+    let (w, _) = trim_warnings(&dir, "r20.toml", &drone("0.118", "20"));
+    assert!(
+        has(&w, &["radius R = 20 m (operating.radius_m)", "[0.01, 16]"]),
+        "{w:?}"
+    );
+    // In the report (the case's warnings once, above the points') and the
+    // single rotor's JSON too.
+    let path = case_file(
+        &dir,
+        "r20-run.toml",
+        &drone("0.118", "20").replace("z_over_d = 0.131", "z_over_d = [0.131, 0.2]"),
+    );
+    let out = dir.join("report");
+    let o = run(&["run", &path, "--quiet", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert_eq!(html.matches("radius R = 20 m").count(), 1, "said once");
+    assert_eq!(html.matches("disk loading ").count(), 2, "at each point");
+    assert_eq!(
+        stderr(&o).matches("radius R = 20 m").count(),
+        1,
+        "said once: {}",
+        stderr(&o)
+    );
+    let v = json(&run(&["single", &path, "--pitch-deg", "8", "--json"]));
+    assert!(v["warnings"].to_string().contains("radius R = 20 m"), "{v}");
+    let text = drone("0.118", "0.381").replace("radius_m = 0.381", "diameter_m = 0.01");
+    let (w, _) = trim_warnings(&dir, "d001.toml", &text);
+    assert!(has(&w, &["radius R = 0.005 m (operating.diameter_m)"]), "{w:?}");
+    // The same pair at its real size warns of none of them.
+    let (w, _) = trim_warnings(&dir, "drone.toml", &drone("0.118", "0.381"));
+    for m in INPUT_WARNINGS {
+        assert!(!has(&w, &[m]), "{m}: {w:?}");
+    }
+}
+
+#[test]
+fn a_chord_in_metres_where_c_over_r_is_expected_is_in_range() {
+    // 0.045 m typed as c/R is c/R = 0.045 (solidity 0.029): a slender but
+    // real blade, so none of the input warnings (the slip shows only as
+    // stations past stall).
+    let dir = temp_dir("warn-chord-m");
+    let (w, _) = trim_warnings(&dir, "c0045.toml", &drone("0.045", "0.381"));
+    for m in INPUT_WARNINGS {
+        assert!(!has(&w, &[m]), "{m}: {w:?}");
+    }
+}
+
+#[test]
+fn stations_outside_the_reynolds_tables_warn() {
+    let dir = temp_dir("warn-reynolds");
+    let root = env!("CARGO_MANIFEST_DIR");
+    let case = |re: &str| {
+        format!(
+            "[rotor]\nblades = 2\nroot_cutout = 0.2\nchord = 0.12\nstations = 30\n[rotor.airfoil]\n\
+             kind = \"reynolds\"\nfiles = [\"{root}/validation/data/tmotor28/GOE_450.dat\", \
+             \"{root}/validation/data/tmotor28/NACA_4412.dat\"]\nreynolds = {re}\n\
+             [operating]\nct = 0.006\nz_over_d = 0.1\nradius_m = 1.0\ntip_speed_m_s = 50.0\n"
+        )
+    };
+    // Re = ρ ΩR r c R / μ from 8e4 to 4e5 along the blade.
+    let (w, _) = trim_warnings(&dir, "re.toml", &case("[1e5, 1e6]"));
+    assert!(
+        has(
+            &w,
+            &[
+                "upper rotor: ",
+                "outside the polar tables' 1.000e5 to 1.000e6",
+                "airfoil.reynolds"
+            ]
+        ),
+        "{w:?}"
+    );
+    let (w, _) = trim_warnings(&dir, "re-wide.toml", &case("[5e4, 1e6]"));
+    assert!(!has(&w, &["Reynolds numbers outside"]), "{w:?}");
+}
+
+#[test]
+fn the_builtin_cases_raise_none_of_the_input_warnings() {
+    let list = stdout(&run(&["cases"]));
+    let names: Vec<&str> = list.lines().filter_map(|l| l.split_whitespace().next()).collect();
+    assert!(names.len() >= 3, "{list}");
+    for name in names {
+        let v = json(&run(&["sweep", name, "--json"]));
+        let points = v["points"].as_array().unwrap();
+        assert!(!points.is_empty(), "{name}");
+        for p in points {
+            let w = p["warnings"].to_string();
+            for m in INPUT_WARNINGS {
+                assert!(!w.contains(m), "{name}: {m}: {w}");
+            }
+        }
+    }
+}

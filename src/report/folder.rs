@@ -156,10 +156,10 @@ figcaption{{font-size:0.85em}}pre{{background:#f4f4f4;padding:0.5em;overflow-x:a
     }
     h.push_str("<p>Files: <a href=\"sweep.csv\">sweep.csv</a>, <a href=\"sweep.json\">sweep.json</a> (with radial distributions).</p>\n");
     // Warnings first: they qualify everything below.
-    let mut warned = Vec::new();
+    let mut warned = warnings::case_inputs(case);
     for s in sweeps {
         for p in &s.points {
-            for w in warnings::point(case, p) {
+            for w in warnings::point_results(case, p) {
                 warned.push(format!(
                     "C_T = {}, Z/d = {}: {w}",
                     s.ct_required, p.solution.z_over_d
@@ -175,7 +175,7 @@ figcaption{{font-size:0.85em}}pre{{background:#f4f4f4;padding:0.5em;overflow-x:a
     }
     h.push_str("<h2 id=\"warnings\">Validity warnings</h2>\n");
     if warned.is_empty() {
-        h.push_str("<p>None: every point stays within the model's stated ranges (stations below the linear polar's stall angle, collectives within the small-angle range).</p>\n");
+        h.push_str("<p>None: the case and every point stay within the model's stated ranges (chord, solidity, radius, tip Mach number and disk loading within those of rotors flown, stations below the linear polar's stall angle, collectives within the small-angle range).</p>\n");
     } else {
         h.push_str("<ul class=\"warn\">\n");
         for w in &warned {

@@ -393,7 +393,7 @@ pub fn sweep_json(case: &Case, sections: bool) -> Result<SweepJson, SolveError> 
 pub fn single_json(case: &Case, pitch_deg: Option<f64>, ct: Option<f64>) -> Result<SingleJson, SolveError> {
     let s = case.single(pitch_deg, ct)?;
     let mut j = SingleJson::new(&s, case.dimensions.as_ref());
-    j.warnings = warnings::isolated(case, j.theta_deg, &s.sections);
+    j.warnings = warnings::isolated(case, j.theta_deg, j.ct, &s.sections);
     Ok(j)
 }
 

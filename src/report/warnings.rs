@@ -6,6 +6,9 @@
 use crate::case::{AirfoilInput, Case, CaseFile};
 use crate::solve::{CoaxialTrim, Sections};
 
+pub mod limits;
+pub use limits::{case_inputs, point_loading};
+
 /// The stall angle stated for a linear polar, degrees: a linear lift curve
 /// has no stall, so a station past this angle of attack (about where a
 /// NACA 0012 stalls at rotor Reynolds numbers) has a lift it would not
@@ -71,9 +74,12 @@ fn collective(which: &str, deg: f64) -> Option<String> {
     })
 }
 
-/// The warnings of an isolated rotor (the upper rotor of `case`).
-pub fn isolated(case: &Case, collective_deg: f64, sections: &Sections<f64>) -> Vec<String> {
-    let mut out = Vec::new();
+/// The warnings of an isolated rotor (the upper rotor of `case`) at
+/// thrust `ct`: the case's ([`case_inputs`]), its disk loading, stall and
+/// collective.
+pub fn isolated(case: &Case, collective_deg: f64, ct: f64, sections: &Sections<f64>) -> Vec<String> {
+    let mut out = case_inputs(case);
+    out.extend(limits::disk_loading(case, ct));
     if linear_polar(&case.file, "upper") {
         out.extend(stall("upper", sections));
     }
@@ -81,10 +87,20 @@ pub fn isolated(case: &Case, collective_deg: f64, sections: &Sections<f64>) -> V
     out
 }
 
-/// The warnings of a trimmed point of `case`.
+/// The warnings of a trimmed point of `case`: the case's
+/// ([`case_inputs`]) and the point's own ([`point_results`]).
 pub fn point(case: &Case, p: &CoaxialTrim<f64>) -> Vec<String> {
+    let mut out = case_inputs(case);
+    out.extend(point_results(case, p));
+    out
+}
+
+/// The warnings of a trimmed point that are its own, not the case's: its
+/// loading ([`point_loading`]), stations past stall on a linear polar,
+/// collectives outside their range, FM by eq. 23 above 1.
+pub fn point_results(case: &Case, p: &CoaxialTrim<f64>) -> Vec<String> {
     let s = &p.solution;
-    let mut out = Vec::new();
+    let mut out = point_loading(case, p);
     for (which, sections) in [("upper", &s.upper_sections), ("lower", &s.lower_sections)] {
         if linear_polar(&case.file, which) {
             out.extend(stall(which, sections));
