@@ -59,7 +59,12 @@ document.getElementById('f').addEventListener('load', () => {
 
 /// Loads `dir/index.html` through the checker page; the checker's JSON.
 fn check_in_chromium(browser: &Path, dir: &Path) -> serde_json::Value {
-    std::fs::write(dir.join("check.html"), CHECKER).unwrap();
+    check_with(browser, dir, CHECKER)
+}
+
+/// Loads `dir/index.html` through the page `checker`; its JSON.
+fn check_with(browser: &Path, dir: &Path, checker: &str) -> serde_json::Value {
+    std::fs::write(dir.join("check.html"), checker).unwrap();
     let profile = dir.join("chromium-profile");
     let out = Command::new(browser)
         .args([
@@ -131,4 +136,77 @@ fn the_report_index_renders_every_figure_in_chromium() {
         &vec![serde_json::Value::from("fig09_ku_ct0.014.svg")],
         "{v}"
     );
+}
+
+/// A page that loads `index.html` in a 1280-px-wide frame and writes each
+/// figure's displayed width over its natural width, by file name.
+const SIZES: &str = r#"<!DOCTYPE html>
+<html><body style="margin:0">
+<iframe id="f" src="index.html" width="1280" height="900" style="border:0"></iframe>
+<pre id="out">pending</pre>
+<script>
+document.getElementById('f').addEventListener('load', () => {
+  const d = document.getElementById('f').contentDocument;
+  const imgs = Array.from(d.querySelectorAll('figure img'));
+  const wait = imgs.map(i => i.complete ? Promise.resolve()
+      : new Promise(r => { i.addEventListener('load', r); i.addEventListener('error', r); }));
+  Promise.all(wait).then(() => {
+    const out = {};
+    for (const i of imgs) {
+      out[i.getAttribute('src')] = [i.getBoundingClientRect().width, i.naturalWidth];
+    }
+    document.getElementById('out').textContent = 'RESULT' + JSON.stringify(out) + 'END';
+  });
+});
+</script>
+</body></html>
+"#;
+
+/// The smallest displayed-over-natural width of the report's figures in a
+/// 1280-px-wide window, with the figure it belongs to.
+fn smallest_scale(browser: &Path, dir: &Path) -> (f64, String) {
+    let v = check_with(browser, dir, SIZES);
+    let sizes = v.as_object().unwrap();
+    assert_eq!(sizes.len(), 24, "{v}");
+    sizes
+        .iter()
+        .map(|(name, wn)| {
+            let (shown, natural) = (wn[0].as_f64().unwrap(), wn[1].as_f64().unwrap());
+            assert!(natural > 0.0, "{name} did not load: {v}");
+            (shown / natural, name.clone())
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .unwrap()
+}
+
+#[test]
+fn the_report_figures_show_near_their_natural_size_in_chromium() {
+    let Some(browser) = chromium() else {
+        assert!(
+            std::env::var_os("COAX_BEMT_REQUIRE_CHROMIUM").is_none(),
+            "COAX_BEMT_REQUIRE_CHROMIUM is set but no chromium is on PATH"
+        );
+        eprintln!("report_html: no chromium on PATH; the figure-size check did not run");
+        return;
+    };
+    let dir = TempDir::new("report-html-sizes");
+    let out = dir.join("report");
+    let o = Command::new(env!("CARGO_BIN_EXE_coax-bemt"))
+        .args(["run", "ramasamy", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The figures' text is 13 px at their natural size: at 0.8 of it, at
+    // least 10.4 px.
+    let (scale, name) = smallest_scale(&browser, &out);
+    assert!(scale >= 0.8, "{name} is shown at {scale:.3} of its natural width");
+
+    // The check can fail: figures squeezed to 48 % of the page are found.
+    let index = out.join("index.html");
+    let html = std::fs::read_to_string(&index).unwrap();
+    let squeezed = html.replace("</style>", "figure{width:48%}figure img{width:100%}</style>");
+    std::fs::write(&index, squeezed).unwrap();
+    let (scale, name) = smallest_scale(&browser, &out);
+    assert!(scale < 0.6 && name.starts_with("fig12"), "{name} at {scale:.3}");
 }

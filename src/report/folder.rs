@@ -145,10 +145,10 @@ fn index_html(case: &Case, sweeps: &[Sweep<f64>], figs: &[(f64, String, String)]
     let title = escape(&case.name);
     h.push_str(&format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>coax-bemt report: {title}</title>\n\
-<style>body{{font-family:sans-serif;max-width:1100px;margin:1em auto;padding:0 1em}}\
+<style>body{{font-family:sans-serif;max-width:1200px;margin:1em auto;padding:0 1em}}\
 table{{border-collapse:collapse;font-size:0.85em}}td,th{{border:1px solid #ccc;padding:2px 5px;text-align:right}}\
-figure{{display:inline-block;width:48%;margin:0.5%;vertical-align:top}}figure img{{width:100%}}\
-figcaption{{font-size:0.85em}}pre{{background:#f4f4f4;padding:0.5em;overflow-x:auto}}\
+figure{{display:inline-block;box-sizing:border-box;max-width:100%;margin:0 0 1em;padding-right:1em;vertical-align:top}}\
+figure img{{display:block;max-width:100%;height:auto}}figcaption{{font-size:0.85em;width:0;min-width:100%}}pre{{background:#f4f4f4;padding:0.5em;overflow-x:auto}}\
 .warn{{color:#a33}}</style>\n</head>\n<body>\n<h1>coax-bemt report: {title}</h1>\n"
     ));
     if let Some(d) = &case.file.description {
