@@ -342,30 +342,51 @@ fn the_readme_c_example_compiles_and_runs_as_written() {
     // target folder just built (the README's first command).
     std::os::unix::fs::symlink(root().join("include"), dir.join("include")).unwrap();
     std::os::unix::fs::symlink(lib.parent().unwrap(), dir.join("target")).unwrap();
+    let stdout = run_readme_c_commands(dir.path(), None);
+    assert!(stdout.starts_with("collectives "), "{stdout}");
+    assert!(stdout.contains("\"theta_upper_deg\""), "{stdout}");
+    assert_eq!(stdout.matches("Z/d ").count(), 16, "the sweep: {stdout}");
+}
+
+/// The README's C commands after its first (the build, which
+/// [`build_shared_library`] ran), in one shell in `dir` with `my_program.c`
+/// written there, `CARGO_TARGET_DIR` set to `target_dir` or unset; the
+/// program's stdout.
+fn run_readme_c_commands(dir: &Path, target_dir: Option<&Path>) -> String {
     std::fs::write(dir.join("my_program.c"), readme_block("**C and C++**", "c")).unwrap();
     let commands = readme_block("**C and C++**", "sh");
     let lines: Vec<&str> = commands.lines().collect();
     assert!(lines[0].starts_with("cargo rustc --release --lib --features capi --crate-type cdylib"));
-    let mut stdout = String::new();
-    for line in &lines[1..] {
-        let o = Command::new("sh")
-            .arg("-c")
-            .arg(line)
-            .current_dir(dir.path())
-            .env_remove("LD_LIBRARY_PATH")
-            .output()
-            .unwrap();
-        assert!(
-            o.status.success(),
-            "`{line}` failed: {}{}",
-            String::from_utf8_lossy(&o.stdout),
-            String::from_utf8_lossy(&o.stderr)
-        );
-        stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    let script = format!("set -e\n{}", lines[1..].join("\n"));
+    let mut sh = Command::new("sh");
+    sh.arg("-c")
+        .arg(&script)
+        .current_dir(dir)
+        .env_remove("LD_LIBRARY_PATH")
+        .env_remove("CARGO_TARGET_DIR");
+    if let Some(t) = target_dir {
+        sh.env("CARGO_TARGET_DIR", t);
     }
+    let o = sh.output().unwrap();
+    assert!(
+        o.status.success(),
+        "`{script}` failed: {}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+#[test]
+fn the_readme_c_build_line_follows_cargo_target_dir() {
+    let lib = build_shared_library();
+    let dir = TempDir::new("readme-c-target-dir");
+    // No `target` folder here: the library is found through
+    // CARGO_TARGET_DIR alone.
+    std::os::unix::fs::symlink(root().join("include"), dir.join("include")).unwrap();
+    let stdout = run_readme_c_commands(dir.path(), Some(lib.parent().unwrap()));
     assert!(stdout.starts_with("collectives "), "{stdout}");
-    assert!(stdout.contains("\"theta_upper_deg\""), "{stdout}");
-    assert_eq!(stdout.matches("Z/d ").count(), 16, "the sweep: {stdout}");
+    assert!(!dir.join("target").exists());
 }
 
 #[test]
