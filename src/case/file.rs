@@ -52,21 +52,29 @@ pub enum ChordInput {
 
 /// `twist_deg = -8.0` (linear, degrees per unit r), `"ideal"`, or
 /// `{ r = [..], deg = [..] }`.
+///
+/// Twist is relative to the collective θ_0 (the pitch at 0.75 R, trimmed or
+/// given by `collectives_deg`): a linear twist is a slope, and a table's
+/// absolute offset is dropped. A blade at 20° at its root (r/R = 0.15) and
+/// 8° at its tip is `twist_deg = (8 - 20) / (1 - 0.15) = -14.12`, or the
+/// table `{ r = [0.15, 1.0], deg = [20, 8] }`; either way its absolute
+/// pitch, 11.53° at 0.75 R, is the collective's.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(
     untagged,
     expecting = "a number (degrees per unit r), \"ideal\" or { r = [..], deg = [..] }"
 )]
 pub enum TwistInput {
-    /// θ(r) = θ_0 + twist_deg (r − 0.75).
+    /// θ(r) = θ_0 + twist_deg (r − 0.75): degrees per R, a slope.
     Linear(f64),
     /// θ r constant.
     Named(IdealTwist),
-    /// Tabulated, degrees.
+    /// Tabulated, degrees: θ(r) = θ_0 + t(r) − t(0.75) (only the
+    /// differences count).
     Table {
         /// Radii r/R.
         r: Vec<f64>,
-        /// Twist in degrees.
+        /// Twist t(r) in degrees.
         deg: Vec<f64>,
     },
 }
