@@ -205,7 +205,7 @@ fn build_rotor(
     Ok(RotorModel::with_sections(geometry, sections, tip).map_err(|e| e.within(which))?)
 }
 
-fn check_list(field: &str, v: &[f64], min_exclusive: Option<f64>) -> Result<(), InputError> {
+pub(super) fn check_list(field: &str, v: &[f64], min_exclusive: Option<f64>) -> Result<(), InputError> {
     if v.is_empty() {
         return Err(InputError::new(field, "must hold at least one value"));
     }
@@ -254,14 +254,16 @@ fn coupling_and_wake(c: &CouplingTable) -> Result<(CouplingChoice, WakeChoice), 
     Ok((coupling, wake))
 }
 
-/// The checked thrust list of `[operating]`.
-fn thrust_list(ct: Vec<f64>) -> Result<Vec<f64>, CaseError> {
-    check_list("operating.ct", &ct, Some(0.0))?;
+/// The checked thrust list of `[operating]` (`key`: `ct`, or `thrust_n`
+/// whose C_T these are).
+fn thrust_list(ct: Vec<f64>, key: &str) -> Result<Vec<f64>, CaseError> {
+    let key = format!("operating.{key}");
+    check_list(&key, &ct, Some(0.0))?;
     for (i, &x) in ct.iter().enumerate() {
         let field = if ct.len() == 1 {
-            "operating.ct".to_string()
+            key.clone()
         } else {
-            format!("operating.ct[{i}]")
+            format!("{key}[{i}]")
         };
         crate::checks::check_thrust(x).map_err(|e| InputError::new(field, e.problem))?;
     }
@@ -325,7 +327,7 @@ fn newton_tolerance(v: f64) -> Result<f64, CaseError> {
 }
 
 /// The trim mode of `[trim]`.
-fn trim_mode(t: &TrimTable) -> Result<TrimMode, CaseError> {
+pub(super) fn trim_mode(t: &TrimTable) -> Result<TrimMode, CaseError> {
     Ok(match t.mode.unwrap_or(TrimModeName::TorqueBalance) {
         TrimModeName::TorqueBalance => TrimMode::Trim(TrimTarget::TorqueBalance),
         TrimModeName::ThrustRatio => {
@@ -412,14 +414,15 @@ impl CaseFile {
                 }
             };
         let size = one_of(("radius_m", op.radius_m), ("diameter_m", op.diameter_m))?;
-        let speed = one_of(("tip_speed_m_s", op.tip_speed_m_s), ("rpm", op.rpm))?;
+        let rpm = super::physical::one_rpm(op.rpm.as_ref())?;
+        let speed = one_of(("tip_speed_m_s", op.tip_speed_m_s), ("rpm", rpm))?;
         let dimensions = match (size, speed) {
             (Some((si, s)), Some((vi, v))) => {
                 let radius_m = if si == 0 { s } else { 0.5 * s };
                 let tip_speed_m_s = if vi == 0 {
                     v
                 } else {
-                    v * std::f64::consts::TAU / 60.0 * radius_m
+                    super::physical::tip_speed_from_rpm(v, radius_m)
                 };
                 Some(Dimensions {
                     radius_m,
@@ -452,35 +455,49 @@ impl CaseFile {
 
     /// Builds and validates the case; polar files are relative to `dir`.
     pub fn build_in(&self, dir: Option<&Path>) -> Result<Case, CaseError> {
+        use super::physical;
         let dimensions = self.dimensions()?;
         check_tip_radii(self)?;
-        let upper = build_rotor(
+        physical::check_one_form(self)?;
+        let (upper, upper_pitch) = physical::in_coefficients(
             &self.rotor.merged_with(self.upper.as_ref()),
             "upper",
-            dir,
             dimensions.as_ref(),
         )?;
-        let lower = build_rotor(
+        let (lower, lower_pitch) = physical::in_coefficients(
             &self.rotor.merged_with(self.lower.as_ref()),
             "lower",
-            dir,
             dimensions.as_ref(),
         )?;
+        let upper = build_rotor(&upper, "upper", dir, dimensions.as_ref())?;
+        let lower = build_rotor(&lower, "lower", dir, dimensions.as_ref())?;
         let (coupling, wake) = coupling_and_wake(&self.coupling)?;
         let coaxial = CoaxialRotor::new(upper, lower, wake, coupling, self.coupling.kt.unwrap_or(0.78))?
             .with_wake_edge(self.coupling.wake_edge.unwrap_or_default());
         let op = &self.operating;
-        let ct = thrust_list(op.ct.to_vec())?;
-        let z_over_d = op.z_over_d.to_vec();
+        let t = self.trim.clone().unwrap_or_default();
+        let ct = match physical::thrust_coefficients(self, dimensions.as_ref())? {
+            Some(ct) if op.ct.is_some() => thrust_list(ct, "ct")?,
+            Some(ct) => thrust_list(ct, "thrust_n")?,
+            // At prescribed collectives the thrust is an output.
+            None if t.mode == Some(TrimModeName::Collectives) => vec![0.0],
+            None => {
+                return Err(InputError::new(
+                    "operating.ct",
+                    "missing: give the total thrust as ct (C_T) or thrust_n (N)",
+                )
+                .into());
+            }
+        };
+        let z_over_d = physical::separations(self, dimensions.as_ref())?;
         check_list("operating.z_over_d", &z_over_d, None)?;
         let climb_ratio = op.climb_ratio.unwrap_or(0.0);
         finite("operating.climb_ratio", climb_ratio)?;
         if climb_ratio < 0.0 {
             return Err(InputError::new("operating.climb_ratio", "must be ≥ 0 (hover or climb)").into());
         }
-        let t = self.trim.clone().unwrap_or_default();
         let settings = solver_settings(self.solver.as_ref(), &t)?;
-        let trim = trim_mode(&t)?;
+        let trim = physical::trim_mode_with_pitch(self, &t, [upper_pitch, lower_pitch])?;
         Ok(Case {
             name: self.name.clone().unwrap_or_else(|| "case".into()),
             trim,

@@ -1,7 +1,7 @@
 //! The case file's tables as serde types: what a case file (TOML) or its
 //! JSON form may hold, every key as written, before defaults and checks.
 
-use super::{Case, CaseError};
+use super::{Case, CaseError, ChordMetresInput, PitchTableInput};
 use crate::inflow::{UpperPrefactor, WakeEdge};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -166,12 +166,19 @@ pub struct RotorTable {
     /// Tip radius by the upper rotor's radius (default 1).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tip_radius: Option<f64>,
-    /// Chord law.
+    /// Chord law, c/R.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub chord: Option<ChordInput>,
+    /// Chord law in metres (instead of `chord`; needs the radius).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chord_m: Option<ChordMetresInput>,
     /// Twist law (default 0).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub twist_deg: Option<TwistInput>,
+    /// The blade's absolute pitch, degrees, at radii in metres or r/R
+    /// (instead of `twist_deg`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pitch_deg: Option<PitchTableInput>,
     /// Station count (default 50).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stations: Option<usize>,
@@ -185,15 +192,29 @@ pub struct RotorTable {
 
 impl RotorTable {
     /// One rotor's keys: `own`'s (`[upper]` or `[lower]`) where it sets
-    /// them, else these (`[rotor]`'s).
+    /// them, else these (`[rotor]`'s). The two forms of one quantity
+    /// (`chord` and `chord_m`, `twist_deg` and `pitch_deg`) go together: a
+    /// table setting either form replaces both.
     pub fn merged_with(&self, own: Option<&RotorTable>) -> RotorTable {
         let Some(o) = own else { return self.clone() };
+        let chord_from = if o.chord.is_some() || o.chord_m.is_some() {
+            o
+        } else {
+            self
+        };
+        let pitch_from = if o.twist_deg.is_some() || o.pitch_deg.is_some() {
+            o
+        } else {
+            self
+        };
         RotorTable {
+            chord: chord_from.chord.clone(),
+            chord_m: chord_from.chord_m.clone(),
+            twist_deg: pitch_from.twist_deg.clone(),
+            pitch_deg: pitch_from.pitch_deg.clone(),
             blades: o.blades.or(self.blades),
             root_cutout: o.root_cutout.or(self.root_cutout),
             tip_radius: o.tip_radius.or(self.tip_radius),
-            chord: o.chord.clone().or_else(|| self.chord.clone()),
-            twist_deg: o.twist_deg.clone().or_else(|| self.twist_deg.clone()),
             stations: o.stations.or(self.stations),
             tip_loss: o.tip_loss.or(self.tip_loss),
             airfoil: o.airfoil.clone().or_else(|| self.airfoil.clone()),
@@ -279,10 +300,18 @@ pub struct CouplingTable {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OperatingTable {
-    /// Required total C_T, one or several.
-    pub ct: OneOrMany,
-    /// Separations Z/d, one or several.
-    pub z_over_d: OneOrMany,
+    /// Required total C_T, one or several (or `thrust_n`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ct: Option<OneOrMany>,
+    /// Required total thrust in newtons, one or several (instead of `ct`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thrust_n: Option<OneOrMany>,
+    /// Separations Z/d, one or several (or `separation_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub z_over_d: Option<OneOrMany>,
+    /// Separations in metres, one or several (instead of `z_over_d`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub separation_m: Option<OneOrMany>,
     /// Climb inflow ratio λ_c (default 0, hover).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub climb_ratio: Option<f64>,
@@ -296,9 +325,9 @@ pub struct OperatingTable {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub diameter_m: Option<f64>,
     /// Rotational speed in revolutions per minute (instead of
-    /// `tip_speed_m_s`).
+    /// `tip_speed_m_s`): one, or a list run as one case per speed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rpm: Option<f64>,
+    pub rpm: Option<OneOrMany>,
     /// Air density in kg/m³ (default 1.225 when dimensions are given).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub density_kg_m3: Option<f64>,

@@ -13,9 +13,15 @@ mod build;
 pub mod calibrate;
 mod choice;
 mod file;
+mod physical;
+mod pybemt;
+#[cfg(test)]
+mod pybemt_tests;
 mod run;
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod units_tests;
 
 pub use choice::{CaseCoaxial, CouplingChoice, PolarChoice, TipLossChoice, WakeChoice};
 pub use file::{
@@ -23,6 +29,11 @@ pub use file::{
     RotorTable, SectionInput, SolverTable, TipLossName, TrimModeName, TrimSolverName, TrimTable, TwistInput,
     WakeChoiceInput, WakeName,
 };
+pub use physical::{
+    ChordMetresInput, PitchTableInput, build_each_rpm, climb_ratio_from_speed, length_by_radius,
+    omega_from_rpm, pitch_at_three_quarters, separation_by_diameter, thrust_coefficient, tip_speed_from_rpm,
+};
+pub use pybemt::from_pybemt_ini;
 pub use run::{Case, Dimensions, TrimMode, power_loading_n_w};
 
 use crate::error::InputError;
@@ -58,6 +69,22 @@ pub enum CaseError {
     /// A value is out of range.
     #[error("invalid case: {0}")]
     Invalid(#[from] InputError),
+    /// One quantity given both in coefficients and in physical units.
+    #[error("invalid case: {first} and {second} give the same quantity two ways; keep one")]
+    BothForms {
+        /// The first key, e.g. `rotor.chord`.
+        first: String,
+        /// The second key, e.g. `rotor.chord_m`.
+        second: String,
+    },
+    /// A pyBEMT case file (`.ini`) the tool cannot read as written.
+    #[error("pyBEMT case file: {key}: {problem}")]
+    PyBemt {
+        /// The section and key, e.g. `[case] rpm2`, or a line number.
+        key: String,
+        /// What is wrong, or what the tool does instead.
+        problem: String,
+    },
     /// A polar file is malformed.
     #[error("polar file {path}: {error}")]
     Polar {
@@ -110,7 +137,7 @@ pub fn read_text(path: &std::path::Path, what: &'static str) -> Result<String, C
 /// Reads and builds a case file from disk.
 pub fn load(path: &std::path::Path) -> Result<Case, CaseError> {
     let text = read_text(path, "case file")?;
-    CaseFile::from_toml(&text)?.build_in(path.parent())
+    parse_case_text(path, &text)?.build_in(path.parent())
 }
 
 /// The built-in case names, for messages.
@@ -185,8 +212,20 @@ pub fn resolve(arg: &str) -> Result<(CaseFile, Option<std::path::PathBuf>), Case
         }
     }
     let text = read_text(path, "case file")?;
-    Ok((
-        CaseFile::from_toml(&text)?,
-        path.parent().map(std::path::Path::to_path_buf),
-    ))
+    let dir = path.parent().map(std::path::Path::to_path_buf);
+    Ok((parse_case_text(path, &text)?, dir))
+}
+
+/// A case file's text, by its extension: `.ini` is a pyBEMT case file
+/// ([`from_pybemt_ini`], named by its stem), anything else TOML.
+fn parse_case_text(path: &std::path::Path, text: &str) -> Result<CaseFile, CaseError> {
+    let is_ini = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("ini"));
+    if !is_ini {
+        return CaseFile::from_toml(text);
+    }
+    let mut file = from_pybemt_ini(text, path.parent())?;
+    if let Some(stem) = path.file_stem() {
+        file.name = Some(stem.to_string_lossy().into_owned());
+    }
+    Ok(file)
 }

@@ -75,7 +75,7 @@ fn errors_name_line_key_and_range() {
     assert!(m.contains("upper.chord") && m.contains("missing"), "{m}");
     // The case file applies the solver's own thrust range (C_T,req ≥ 1e-6).
     let mut file = builtin("ramasamy").unwrap();
-    file.operating.ct = OneOrMany::Many(vec![0.014, 1e-7]);
+    file.operating.ct = Some(OneOrMany::Many(vec![0.014, 1e-7]));
     let m = file.build().unwrap_err().to_string();
     assert!(m.contains("operating.ct[1]") && m.contains("≥ 0.000001"), "{m}");
 }
