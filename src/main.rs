@@ -46,6 +46,9 @@ enum Command {
         /// Required total C_T (default: the case's first).
         #[arg(long, allow_negative_numbers = true)]
         ct: Option<f64>,
+        /// Rotational speed, RPM (default: the case's first).
+        #[arg(long, allow_negative_numbers = true)]
+        rpm: Option<f64>,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -78,6 +81,9 @@ enum Command {
         /// Thrust coefficient to trim to.
         #[arg(long, allow_negative_numbers = true)]
         ct: Option<f64>,
+        /// Rotational speed, RPM (default: the case's first).
+        #[arg(long, allow_negative_numbers = true)]
+        rpm: Option<f64>,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -160,10 +166,22 @@ fn case_file(arg: &str) -> Result<(case::CaseFile, Option<PathBuf>), Failure> {
     Ok(case::resolve(arg)?)
 }
 
-/// A case from a file path, or a built-in case by name.
-fn load_case(arg: Option<&str>) -> Result<Case, Failure> {
-    let (file, dir) = case_file(arg.unwrap_or("ramasamy"))?;
+/// A case from a file path, or a built-in case by name, at `rpm` (default:
+/// the case's first speed).
+fn load_case_at(arg: &str, rpm: Option<f64>) -> Result<Case, Failure> {
+    let (file, dir) = case_file(arg)?;
+    let file = match rpm {
+        Some(rpm) => file.at_rpm(rpm),
+        None => file.at_first_rpm(),
+    };
     Ok(file.build_in(dir.as_deref())?)
+}
+
+/// Every case of a file path or built-in case: one per entry of its RPM
+/// list (one when it has one speed or none).
+fn load_cases(arg: Option<&str>) -> Result<Vec<Case>, Failure> {
+    let (file, dir) = case_file(arg.unwrap_or("ramasamy"))?;
+    Ok(case::build_each_rpm(&file, dir.as_deref())?)
 }
 
 fn progress(total: usize, quiet: bool) -> ProgressBar {
@@ -290,6 +308,26 @@ fn write(path: &Path, text: &str) -> Result<(), Failure> {
     std::fs::write(path, text).map_err(|e| output_error(path, e))
 }
 
+/// `run` on every case of a file: one report folder, or with an RPM list
+/// one per speed (`out/rpm-<rpm>`).
+fn run_each(cases: &[Case], out: &Path, quiet: bool) -> Result<bool, Failure> {
+    if let [case] = cases {
+        return run(case, out, quiet);
+    }
+    let mut all_ok = true;
+    for (i, case) in cases.iter().enumerate() {
+        if i > 0 {
+            println!();
+        }
+        let rpm = match &case.file.operating.rpm {
+            Some(case::OneOrMany::One(rpm)) => rpm.to_string(),
+            _ => (i + 1).to_string(),
+        };
+        all_ok &= run(case, &out.join(format!("rpm-{rpm}")), quiet)?;
+    }
+    Ok(all_ok)
+}
+
 /// `run`: the sweeps' tables on stdout and the report folder in `out`.
 fn run(case: &Case, out: &Path, quiet: bool) -> Result<bool, Failure> {
     let all = sweeps(case, quiet)?;
@@ -328,11 +366,11 @@ fn sweep_warnings(case: &Case, all: &[Sweep<f64>]) {
 fn trim(
     case_arg: &str,
     z_over_d: Option<f64>,
-    ct: Option<f64>,
+    (ct, rpm): (Option<f64>, Option<f64>),
     as_json: bool,
     sensitivities: bool,
 ) -> Result<bool, Failure> {
-    let c = load_case(Some(case_arg))?;
+    let c = load_case_at(case_arg, rpm)?;
     let z = z_over_d.unwrap_or(c.z_over_d[0]);
     let ct = ct.unwrap_or(c.ct[0]);
     if as_json || sensitivities {
@@ -353,25 +391,41 @@ fn trim(
     Ok(true)
 }
 
-/// `sweep`: the case's sweeps as tables or JSON.
+/// `sweep`: the case's sweeps as tables or JSON; with an RPM list, each
+/// speed's in turn (tables headed by their RPM; JSON as an array, one
+/// entry per speed).
 fn sweep(case_arg: &str, as_json: bool, sections: bool, quiet: bool) -> Result<bool, Failure> {
-    let c = load_case(Some(case_arg))?;
-    let all = sweeps(&c, quiet)?;
-    if as_json {
-        println!("{}", json(&SweepJson::for_case(&c, &all, sections)));
-    } else {
-        for s in &all {
-            print!("{}", report::sweep_table(s, c.dimensions.as_ref()));
+    let cases = load_cases(Some(case_arg))?;
+    let mut all_ok = true;
+    let mut jsons = Vec::new();
+    for c in &cases {
+        let all = sweeps(c, quiet)?;
+        if as_json {
+            jsons.push(SweepJson::for_case(c, &all, sections));
+        } else {
+            for s in &all {
+                print!("{}", report::sweep_table(s, c.dimensions.as_ref()));
+            }
         }
-        println!("{}", report::SWEEP_TABLE_LEGEND.trim_end());
+        sweep_warnings(c, &all);
+        all_ok &= all.iter().all(|s| s.failures.is_empty());
     }
-    sweep_warnings(&c, &all);
-    Ok(all.iter().all(|s| s.failures.is_empty()))
+    match jsons.as_slice() {
+        [] => println!("{}", report::SWEEP_TABLE_LEGEND.trim_end()),
+        [one] => println!("{}", json(one)),
+        many => println!("{}", json(&many)),
+    }
+    Ok(all_ok)
 }
 
 /// `single`: the upper rotor alone.
-fn single(case_arg: &str, pitch_deg: Option<f64>, ct: Option<f64>, as_json: bool) -> Result<bool, Failure> {
-    let c = load_case(Some(case_arg))?;
+fn single(
+    case_arg: &str,
+    (pitch_deg, ct): (Option<f64>, Option<f64>),
+    rpm: Option<f64>,
+    as_json: bool,
+) -> Result<bool, Failure> {
+    let c = load_case_at(case_arg, rpm)?;
     if pitch_deg.is_none() && ct.is_none() {
         return Err(Failure {
             code: 2,
@@ -545,21 +599,23 @@ fn execute(cli: Cli) -> Result<bool, Failure> {
         case: None,
         out: PathBuf::from("coax-bemt-report"),
     }) {
-        Command::Run { case, out } => run(&load_case(case.as_deref())?, &out, cli.quiet),
+        Command::Run { case, out } => run_each(&load_cases(case.as_deref())?, &out, cli.quiet),
         Command::Trim {
             case,
             z_over_d,
             ct,
+            rpm,
             json,
             sensitivities,
-        } => trim(&case, z_over_d, ct, json, sensitivities),
+        } => trim(&case, z_over_d, (ct, rpm), json, sensitivities),
         Command::Sweep { case, json, sections } => sweep(&case, json, sections, cli.quiet),
         Command::Single {
             case,
             pitch_deg,
             ct,
+            rpm,
             json,
-        } => single(&case, pitch_deg, ct, json),
+        } => single(&case, (pitch_deg, ct), rpm, json),
         Command::Validate { out } => validate(&out, cli.quiet),
         Command::Calibrate {
             case,

@@ -1,0 +1,148 @@
+//! The command-line tool on case files in physical units and on pyBEMT's
+//! `.ini` case files, run as a user runs it.
+
+use std::process::{Command, Output};
+
+#[path = "common/temp.rs"]
+mod temp;
+use temp::TempDir;
+
+const TMOTOR_INI: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/validation/data/tmotor28/tmotor28_coaxial.ini"
+);
+const TMOTOR_TOML: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/tmotor28.toml");
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_coax-bemt"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A drone pair in physical units: R = 0.381 m, 0.045 m chord, 20° at the
+/// root to 8° at the tip, 0.1 m apart, sea level, 60 N.
+const DRONE: &str = r#"
+name = "drone"
+[rotor]
+blades = 2
+root_cutout = 0.15
+chord_m = 0.045
+pitch_deg = { r_m = [0.05715, 0.381], deg = [20, 8] }
+[rotor.airfoil]
+kind = "linear"
+lift_slope = 5.73
+cd = [0.0087, -0.0216, 0.4]
+[operating]
+radius_m = 0.381
+separation_m = 0.1
+thrust_n = 60
+"#;
+
+#[test]
+fn trim_of_the_pybemt_ini_equals_its_toml_case() {
+    let ini = run(&["trim", TMOTOR_INI, "--json"]);
+    assert!(ini.status.success(), "{}", stderr(&ini));
+    let toml = run(&["trim", TMOTOR_TOML, "--json"]);
+    assert!(toml.status.success(), "{}", stderr(&toml));
+    assert_eq!(stdout(&ini), stdout(&toml));
+    let j: serde_json::Value = serde_json::from_slice(&ini.stdout).unwrap();
+    // Fixed pitch at the table's 7.8° at 0.75 R, both rotors, 2200 RPM.
+    assert!((j["theta_upper_deg"].as_f64().unwrap() - 7.8).abs() < 1e-9, "{j}");
+    assert!(
+        (j["dimensional"]["rpm"].as_f64().unwrap() - 2200.0).abs() < 1e-9,
+        "{j}"
+    );
+    assert!(j["upper"]["thrust_n"].as_f64().unwrap() > 0.0);
+    // The table form prints too, with the case's RPM.
+    let table = run(&["trim", TMOTOR_INI]);
+    assert!(table.status.success(), "{}", stderr(&table));
+    assert!(stdout(&table).contains("2200 RPM"), "{}", stdout(&table));
+}
+
+#[test]
+fn a_pybemt_ini_with_two_speeds_or_an_unread_key_exits_2_naming_it() {
+    let dir = TempDir::new("pybemt-ini");
+    let text = std::fs::read_to_string(TMOTOR_INI).unwrap();
+    for (edit, says) in [
+        (text.replace("rpm2 = 2200.0", "rpm2 = 2230.0"), "[case] rpm2"),
+        (
+            text.replace("v_inf = 0.0", "v_inf = 0.0\r\ntwist3 = 1"),
+            "[case] twist3",
+        ),
+    ] {
+        let path = dir.join("case.ini");
+        std::fs::write(&path, edit).unwrap();
+        let o = run(&["trim", path.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{}", stderr(&o));
+    }
+}
+
+#[test]
+fn an_rpm_list_sweeps_one_table_per_speed() {
+    let dir = TempDir::new("rpm-list");
+    let path = dir.join("drone.toml");
+    std::fs::write(&path, format!("{DRONE}rpm = [2500, 3000, 3500]\n")).unwrap();
+    let o = run(&["sweep", path.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for rpm in ["2500 RPM", "3000 RPM", "3500 RPM"] {
+        assert_eq!(out.matches(rpm).count(), 1, "{rpm}: {out}");
+    }
+    // JSON: one entry per speed, each trimmed to 60 N.
+    let o = run(&["sweep", path.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let speeds = j.as_array().expect("an array, one per speed");
+    assert_eq!(speeds.len(), 3);
+    // `trim` takes the first speed, or --rpm; 60 N at each.
+    for (args, rpm) in [(vec![], 2500.0), (vec!["--rpm", "3500"], 3500.0)] {
+        let mut all = vec!["trim", path.to_str().unwrap(), "--json"];
+        all.extend(args);
+        let o = run(&all);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let d = &j["dimensional"];
+        assert!((d["rpm"].as_f64().unwrap() - rpm).abs() < 1e-9, "{d}");
+        assert!((d["thrust_n"].as_f64().unwrap() - 60.0).abs() < 1e-5, "{d}");
+    }
+    // `run` writes one report folder per speed.
+    let out = dir.join("report");
+    let o = run(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for rpm in ["2500", "3000", "3500"] {
+        assert!(
+            out.join(format!("rpm-{rpm}")).join("index.html").exists(),
+            "rpm-{rpm}"
+        );
+    }
+}
+
+#[test]
+fn mixed_forms_exit_2_naming_both_keys() {
+    let dir = TempDir::new("mixed-forms");
+    let path = dir.join("drone.toml");
+    std::fs::write(&path, format!("{DRONE}rpm = 3000\nct = 0.0075\n")).unwrap();
+    let o = run(&["trim", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("operating.ct") && e.contains("operating.thrust_n"),
+        "{e}"
+    );
+}
