@@ -205,7 +205,7 @@ fn build_rotor(
     Ok(RotorModel::with_sections(geometry, sections, tip).map_err(|e| e.within(which))?)
 }
 
-pub(super) fn check_list(field: &str, v: &[f64], min_exclusive: Option<f64>) -> Result<(), InputError> {
+fn check_list(field: &str, v: &[f64], min_exclusive: Option<f64>) -> Result<(), InputError> {
     if v.is_empty() {
         return Err(InputError::new(field, "must hold at least one value"));
     }
@@ -327,7 +327,7 @@ fn newton_tolerance(v: f64) -> Result<f64, CaseError> {
 }
 
 /// The trim mode of `[trim]`.
-pub(super) fn trim_mode(t: &TrimTable) -> Result<TrimMode, CaseError> {
+fn trim_mode(t: &TrimTable) -> Result<TrimMode, CaseError> {
     Ok(match t.mode.unwrap_or(TrimModeName::TorqueBalance) {
         TrimModeName::TorqueBalance => TrimMode::Trim(TrimTarget::TorqueBalance),
         TrimModeName::ThrustRatio => {
@@ -476,6 +476,12 @@ impl CaseFile {
             .with_wake_edge(self.coupling.wake_edge.unwrap_or_default());
         let op = &self.operating;
         let t = self.trim.clone().unwrap_or_default();
+        if let Some(n) = &op.thrust_n {
+            check_list("operating.thrust_n", &n.to_vec(), Some(0.0))?;
+        }
+        if let Some(z) = &op.separation_m {
+            check_list("operating.separation_m", &z.to_vec(), None)?;
+        }
         let ct = match physical::thrust_coefficients(self, dimensions.as_ref())? {
             Some(ct) if op.ct.is_some() => thrust_list(ct, "ct")?,
             Some(ct) => thrust_list(ct, "thrust_n")?,
@@ -497,7 +503,10 @@ impl CaseFile {
             return Err(InputError::new("operating.climb_ratio", "must be ≥ 0 (hover or climb)").into());
         }
         let settings = solver_settings(self.solver.as_ref(), &t)?;
-        let trim = physical::trim_mode_with_pitch(self, &t, [upper_pitch, lower_pitch])?;
+        let trim = match physical::fixed_pitch_from_tables(self, &t, [upper_pitch, lower_pitch])? {
+            Some(fixed) => fixed,
+            None => trim_mode(&t)?,
+        };
         Ok(Case {
             name: self.name.clone().unwrap_or_else(|| "case".into()),
             trim,

@@ -3,7 +3,6 @@
 //! forms the model works in: one function per conversion, each on the
 //! case's radius R, rotational speed Ω = 2π rpm / 60 and density ρ.
 
-use super::build::trim_mode;
 use super::{Case, CaseError, CaseFile, ChordInput, Dimensions, OneOrMany, RotorTable, TrimMode, TwistInput};
 use super::{TrimModeName, TrimTable};
 use crate::error::InputError;
@@ -209,9 +208,9 @@ pub(super) fn thrust_coefficients(
             "a thrust in newtons needs operating.radius_m (or diameter_m) and a speed (rpm or tip_speed_m_s)",
         )
     })?;
-    let t = t.to_vec();
-    super::build::check_list("operating.thrust_n", &t, Some(0.0))?;
-    Ok(Some(t.iter().map(|&x| thrust_coefficient(x, dims)).collect()))
+    Ok(Some(
+        t.to_vec().iter().map(|&x| thrust_coefficient(x, dims)).collect(),
+    ))
 }
 
 /// `[operating]` `z_over_d`, or `separation_m` as Z/d.
@@ -227,10 +226,11 @@ pub(super) fn separations(file: &CaseFile, dims: Option<&Dimensions>) -> Result<
         )
         .into());
     };
-    let z = z.to_vec();
-    super::build::check_list("operating.separation_m", &z, None)?;
     let radius = radius_for("operating.separation_m", dims)?;
-    Ok(z.iter().map(|&x| separation_by_diameter(x, radius)).collect())
+    Ok(z.to_vec()
+        .iter()
+        .map(|&x| separation_by_diameter(x, radius))
+        .collect())
 }
 
 /// Which table (`rotor`, `upper`, `lower`) sets a rotor's pitch law.
@@ -246,20 +246,21 @@ fn pitch_source(file: &CaseFile, which: &str) -> String {
     }
 }
 
-/// The trim mode, with the blades' pitch tables: at fixed pitch
+/// The fixed-pitch trim mode the blades' pitch tables give, if any
+/// (None: the `[trim]` table alone decides): at fixed pitch
 /// (`mode = "collectives"`) a rotor with `pitch_deg` runs at its table
 /// (its collective is the table's 0.75 R value) and `collectives_deg`
 /// must not be given; in a trim mode the table gives the blade's shape and
 /// the trim finds the collective (the pitch at 0.75 R), which adds one
 /// uniform offset to the table.
-pub(super) fn trim_mode_with_pitch(
+pub(super) fn fixed_pitch_from_tables(
     file: &CaseFile,
     t: &TrimTable,
     pitch_75: [Option<f64>; 2],
-) -> Result<TrimMode, CaseError> {
+) -> Result<Option<TrimMode>, CaseError> {
     let fixed = t.mode == Some(TrimModeName::Collectives);
     if !fixed || pitch_75 == [None, None] {
-        return trim_mode(t);
+        return Ok(None);
     }
     let sources = [pitch_source(file, "upper"), pitch_source(file, "lower")];
     if t.collectives_deg.is_some() {
@@ -271,7 +272,7 @@ pub(super) fn trim_mode_with_pitch(
         return Err(both("trim.collectives_deg".into(), by_table.clone()));
     }
     match pitch_75 {
-        [Some(u), Some(l)] => Ok(TrimMode::Collectives([u.to_radians(), l.to_radians()])),
+        [Some(u), Some(l)] => Ok(Some(TrimMode::Collectives([u.to_radians(), l.to_radians()]))),
         _ => {
             let (with, without) = if pitch_75[0].is_some() {
                 (&sources[0], "lower")

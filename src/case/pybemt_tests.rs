@@ -65,24 +65,6 @@ fn the_tmotor_ini_reads_as_its_published_geometry() {
     assert!((case.z_over_d[0] - 0.115 / 0.7112).abs() < 1e-15);
 }
 
-#[cfg(feature = "validation")]
-#[test]
-fn the_tmotor_ini_gives_the_validation_modules_prediction() {
-    use crate::validation::{CouplingOption, TMOTOR_DENSITY, TMOTOR_RADIUS, tmotor_coaxial};
-    let mut file = from_pybemt_ini(TMOTOR_INI, Some(tmotor_dir())).unwrap();
-    file.coupling.model = Some(CouplingName::Paper);
-    let case = file.build_in(Some(tmotor_dir())).unwrap();
-    let p = case.point(0.0, case.z_over_d[0]).unwrap().solution;
-    let [upper, lower] = tmotor_coaxial(CouplingOption::PaperKt2, 0.5, 0.12, 0.78);
-    for (rows, ct) in [(&upper.thrust, p.upper.ct), (&lower.thrust, p.lower.ct)] {
-        let row = &rows[0];
-        let tip_speed = row.x * std::f64::consts::PI / 30.0 * TMOTOR_RADIUS;
-        let thrust = ct * TMOTOR_DENSITY * std::f64::consts::PI * TMOTOR_RADIUS.powi(2) * tip_speed.powi(2);
-        let expected = row.predicted.unwrap();
-        assert!((thrust - expected).abs() < 1e-9 * expected, "{thrust} {expected}");
-    }
-}
-
 #[test]
 fn different_rotor_speeds_are_refused_naming_rpm2() {
     let (key, problem) = ini_error_key(&TMOTOR_INI.replace("rpm2 = 2200.0", "rpm2 = 2222.0"));

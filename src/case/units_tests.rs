@@ -181,9 +181,9 @@ fn physical_and_coefficient_forms_give_identical_outputs() {
     let c = build(&coefficient).unwrap();
     assert_eq!(p.z_over_d, c.z_over_d);
     assert_eq!(p.coaxial.upper.geometry(), c.coaxial.upper.geometry());
-    let json =
-        |case: &Case| serde_json::to_string(&crate::report::trim_json(case, None, None).unwrap()).unwrap();
-    assert_eq!(json(&p), json(&c));
+    // Debug prints every float exactly: equal text, equal bits.
+    let point = |case: &Case| format!("{:?}", case.point(case.ct[0], case.z_over_d[0]).unwrap());
+    assert_eq!(point(&p), point(&c));
 }
 
 #[test]

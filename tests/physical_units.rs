@@ -1,5 +1,6 @@
-//! The command-line tool on case files in physical units and on pyBEMT's
-//! `.ini` case files, run as a user runs it.
+//! Case files in physical units and pyBEMT's `.ini` case files: the
+//! command-line tool run as a user runs it, and the library on the
+//! published T-Motor file.
 
 use std::process::{Command, Output};
 
@@ -145,4 +146,28 @@ fn mixed_forms_exit_2_naming_both_keys() {
         e.contains("operating.ct") && e.contains("operating.thrust_n"),
         "{e}"
     );
+}
+
+/// The published T-Motor `.ini` read by the library gives the validation
+/// module's prediction of that pair (its own blade tables, docs/VALIDATION.md).
+#[cfg(feature = "validation")]
+#[test]
+fn the_tmotor_ini_gives_the_validation_modules_prediction() {
+    use coax_bemt::case::{CouplingName, from_pybemt_ini};
+    use coax_bemt::validation::{CouplingOption, TMOTOR_DENSITY, TMOTOR_RADIUS, tmotor_coaxial};
+    let dir = std::path::Path::new(TMOTOR_INI).parent();
+    let text = std::fs::read_to_string(TMOTOR_INI).unwrap();
+    let mut file = from_pybemt_ini(&text, dir).unwrap();
+    file.coupling.model = Some(CouplingName::Paper);
+    let case = file.build_in(dir).unwrap();
+    let p = case.point(0.0, case.z_over_d[0]).unwrap().solution;
+    let [upper, lower] = tmotor_coaxial(CouplingOption::PaperKt2, 0.5, 0.12, 0.78);
+    for (rows, ct) in [(&upper.thrust, p.upper.ct), (&lower.thrust, p.lower.ct)] {
+        // The module's thrust at the row's RPM, T = C_T ρ π R² (ΩR)².
+        let row = &rows[0];
+        let tip_speed = row.x * std::f64::consts::PI / 30.0 * TMOTOR_RADIUS;
+        let thrust = ct * TMOTOR_DENSITY * std::f64::consts::PI * TMOTOR_RADIUS.powi(2) * tip_speed.powi(2);
+        let expected = row.predicted.unwrap();
+        assert!((thrust - expected).abs() < 1e-9 * expected, "{thrust} {expected}");
+    }
 }
