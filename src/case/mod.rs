@@ -1,4 +1,5 @@
-//! Case files (TOML): a coaxial rotor, its models and its operating points.
+//! Case files (TOML, or pyBEMT's `.ini`): a coaxial rotor, its models and
+//! its operating points, in coefficients or in physical units.
 //!
 //! `[rotor]` holds the keys shared by both rotors; `[upper]` and `[lower]`
 //! override any of them (a table such as `airfoil` is replaced as a whole).
