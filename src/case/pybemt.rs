@@ -267,15 +267,9 @@ fn rotor_table(
     Ok((table, diameter))
 }
 
-/// A pyBEMT case file (`.ini` text) as a case: the coaxial pair of
-/// `[rotor]` (upper) and `[rotor2]` (lower) at fixed pitch (`mode =
-/// "collectives"`, each blade at its pitch table plus `[case] twist` /
-/// `twist2`), `[case] rpm` (rpm2 must equal it), separation `dz` (m),
-/// climb speed `v_inf` (m/s) as λ_c = v_inf / ΩR, `[fluid] rho` and `mu`.
-/// Polar files are looked up relative to `dir`, the file's folder.
-pub fn from_pybemt_ini(text: &str, dir: Option<&Path>) -> Result<CaseFile, CaseError> {
-    let sections = parse_ini(text)?;
-    for s in &sections {
+/// Refuses the sections the tool has no counterpart for, by name.
+fn refuse_unread_sections(sections: &[IniSection]) -> Result<(), CaseError> {
+    for s in sections {
         match s.name.as_str() {
             "case" | "rotor" | "rotor2" | "fluid" => {}
             "turbine" => {
@@ -300,6 +294,18 @@ pub fn from_pybemt_ini(text: &str, dir: Option<&Path>) -> Result<CaseFile, CaseE
             }
         }
     }
+    Ok(())
+}
+
+/// A pyBEMT case file (`.ini` text) as a case: the coaxial pair of
+/// `[rotor]` (upper) and `[rotor2]` (lower) at fixed pitch (`mode =
+/// "collectives"`, each blade at its pitch table plus `[case] twist` /
+/// `twist2`), `[case] rpm` (rpm2 must equal it), separation `dz` (m),
+/// climb speed `v_inf` (m/s) as λ_c = v_inf / ΩR, `[fluid] rho` and `mu`.
+/// Polar files are looked up relative to `dir`, the file's folder.
+pub fn from_pybemt_ini(text: &str, dir: Option<&Path>) -> Result<CaseFile, CaseError> {
+    let sections = parse_ini(text)?;
+    refuse_unread_sections(&sections)?;
     let mut case = Keys::of(&sections, "case")?;
     let rpm = case.required("rpm")?;
     if !(rpm > 0.0) {
