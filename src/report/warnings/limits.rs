@@ -141,7 +141,12 @@ pub fn case_inputs(case: &Case) -> Vec<String> {
         .max(case.coaxial.lower.geometry().tip_radius());
     let mach = d.tip_speed_m_s * tip / SPEED_OF_SOUND_M_S;
     if mach > TIP_MACH {
-        let from = match (op.rpm, op.tip_speed_m_s) {
+        let rpm = match &op.rpm {
+            Some(crate::case::OneOrMany::One(rpm)) => Some(*rpm),
+            Some(crate::case::OneOrMany::Many(list)) => list.first().copied(),
+            None => None,
+        };
+        let from = match (rpm, op.tip_speed_m_s) {
             (Some(rpm), _) => format!("operating.rpm = {rpm} on R = {} m", d.radius_m),
             _ => format!("operating.tip_speed_m_s = {}", d.tip_speed_m_s),
         };
