@@ -7,49 +7,15 @@ use coax_bemt::case::{self, Case, CaseError};
 use coax_bemt::report::{self, ReportError, SweepJson};
 use coax_bemt::solve::{CoaxialTrim, Sweep};
 use indicatif::{ProgressBar, ProgressStyle};
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::Ordering;
 
-/// The exit code when stdout is closed early (a reader such as `head` went
-/// away): the command finishes (its files are written), the rest of its
-/// stdout is dropped, and it exits as if done.
-const CLOSED_STDOUT_EXIT: u8 = 0;
-
-/// Set once a write to stdout found it closed (a broken pipe).
-static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
-
-/// Writes to stdout: a broken pipe marks stdout closed and drops this and
-/// every later write; any other write error is a failure (exit code 1).
-fn emit(args: std::fmt::Arguments) -> Result<(), Failure> {
-    if STDOUT_CLOSED.load(Ordering::Relaxed) {
-        return Ok(());
-    }
-    let mut out = std::io::stdout().lock();
-    match out.write_fmt(args).and_then(|()| out.flush()) {
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
-            STDOUT_CLOSED.store(true, Ordering::Relaxed);
-            Ok(())
-        }
-        Err(e) => Err(Failure {
-            code: 1,
-            message: format!("cannot write to stdout: {e}"),
-        }),
-        Ok(()) => Ok(()),
-    }
-}
-
-/// `print!` through [`emit`] (returns its failure from the function).
-macro_rules! out {
-    ($($t:tt)*) => { emit(format_args!($($t)*))? };
-}
-
-/// `println!` through [`emit`].
-macro_rules! outln {
-    () => { emit(format_args!("\n"))? };
-    ($($t:tt)*) => { emit(format_args!("{}\n", format_args!($($t)*)))? };
-}
+#[macro_use]
+#[path = "cli/stdout.rs"]
+mod stdout;
+use stdout::{CLOSED_STDOUT_EXIT, STDOUT_CLOSED};
 
 #[derive(Parser)]
 #[command(
@@ -252,6 +218,29 @@ fn json<T: serde::Serialize>(v: &T) -> String {
     serde_json::to_string_pretty(v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
 }
 
+/// The trim table's rows in newtons, watts and newton-metres.
+fn print_rotor_dimensions(
+    s: &coax_bemt::solve::CoaxialSolution<f64>,
+    d: &case::Dimensions,
+) -> Result<(), Failure> {
+    outln!(
+        "thrust (N)       {:>10}  {:>10}",
+        report::sig(d.thrust_n(s.upper.ct)),
+        report::sig(d.thrust_n(s.lower.ct))
+    );
+    outln!(
+        "power (W)        {:>10}  {:>10}",
+        report::sig(d.power_w(s.upper.cp)),
+        report::sig(d.power_w(s.lower.cp))
+    );
+    outln!(
+        "torque (N·m)     {:>10}  {:>10}",
+        report::sig(d.torque_n_m(s.upper.cp)),
+        report::sig(d.torque_n_m(s.lower.cp))
+    );
+    Ok(())
+}
+
 fn print_trim(p: &CoaxialTrim<f64>, dims: Option<&case::Dimensions>) -> Result<(), Failure> {
     let s = &p.solution;
     let opt = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
@@ -290,21 +279,7 @@ fn print_trim(p: &CoaxialTrim<f64>, dims: Option<&case::Dimensions>) -> Result<(
         opt(p.losses.kappa_lower)
     );
     if let Some(d) = dims {
-        outln!(
-            "thrust (N)       {:>10}  {:>10}",
-            report::sig(d.thrust_n(s.upper.ct)),
-            report::sig(d.thrust_n(s.lower.ct))
-        );
-        outln!(
-            "power (W)        {:>10}  {:>10}",
-            report::sig(d.power_w(s.upper.cp)),
-            report::sig(d.power_w(s.lower.cp))
-        );
-        outln!(
-            "torque (N·m)     {:>10}  {:>10}",
-            report::sig(d.torque_n_m(s.upper.cp)),
-            report::sig(d.torque_n_m(s.lower.cp))
-        );
+        print_rotor_dimensions(s, d)?;
     }
     let (ct, cp) = (s.upper.ct + s.lower.ct, s.upper.cp + s.lower.cp);
     outln!(
