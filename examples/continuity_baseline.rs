@@ -1,5 +1,5 @@
 //! How far the coupled models are from continuous in separation, lower tip
-//! radius and grid: the numbers behind `tests/continuity.rs`, as a table.
+//! radius and grid: the numbers behind `tests/it/continuity.rs`, as a table.
 //!
 //! ```sh
 //! cargo run --release --example continuity_baseline              # the default edge
@@ -15,7 +15,7 @@
 //! wide central differences (the ratios, which the tests want within
 //! 0.95..1.05).
 
-#[path = "../tests/common/continuity.rs"]
+#[path = "../tests/it/common/continuity.rs"]
 mod continuity;
 
 use continuity::*;

@@ -2,7 +2,7 @@
 //! name, trim a point, run the case's sweeps, solve the isolated rotor,
 //! write the report folder; results as plain C structs (scalars) or JSON
 //! strings (everything). The header is `include/coax_bemt.h`;
-//! `tests/capi.rs` checks that it matches this file and runs C programs
+//! `tests/it/capi.rs` checks that it matches this file and runs C programs
 //! against the library. The boundary machinery (registries, the panic
 //! guard, pointer checks) is in `capi/boundary.rs`.
 //!

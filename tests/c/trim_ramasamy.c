@@ -1,6 +1,6 @@
 /* Trims the built-in Ramasamy case through the C API, as a C user would,
  * checks torque balance and total thrust, and prints the scalar results
- * (%.17g) and the JSON for tests/capi.rs to compare with the CLI.
+ * (%.17g) and the JSON for tests/it/capi.rs to compare with the CLI.
  *
  * usage: trim_ramasamy CT Z_OVER_D  → stdout: "key value" lines, then the JSON
  */

@@ -1,5 +1,5 @@
 /* Writes the report folder of a built-in case through the C API, as a C
- * user would, and checks that bad arguments are error codes; tests/capi.rs
+ * user would, and checks that bad arguments are error codes; tests/it/capi.rs
  * compares the folder with the one `coax-bemt run` writes.
  *
  * usage: write_report CASE OUT_DIR  → the report folder in OUT_DIR

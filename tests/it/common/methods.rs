@@ -1,6 +1,6 @@
 //! What the coupling models' tests share: both solution methods, their
 //! settings with the nested solve's tolerances tightened, and the largest
-//! difference between two trims (`#[path = "common/methods.rs"] mod methods;`).
+//! difference between two trims (`crate::common::methods`).
 
 #![allow(dead_code)]
 

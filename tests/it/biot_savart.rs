@@ -7,9 +7,7 @@ use coax_bemt::inflow::{BiotSavartCoupling, LeishmanCoupling, VortexCoupling};
 use coax_bemt::wake::{ConstantContraction, Landgrebe};
 use coax_bemt::{CoaxialRotor, SolverSettings, cases};
 
-#[path = "common/methods.rs"]
-mod methods;
-use methods::{METHODS, largest_difference, settings};
+use crate::common::methods::{METHODS, largest_difference, settings};
 
 #[test]
 fn far_apart_the_upper_rotor_is_isolated() {

@@ -23,16 +23,13 @@
 //! the step edge, where they fail:
 //!
 //! ```sh
-//! COAX_BEMT_TEST_WAKE_EDGE=midpoint cargo test --release --test continuity
+//! COAX_BEMT_TEST_WAKE_EDGE=midpoint cargo test --release --test it continuity::
 //! ```
 //!
 //! `the_checks_fail_on_the_midpoint_edge` shows, on every run, that each
 //! check can fail; `examples/continuity_baseline.rs` prints the numbers.
 
-#[path = "common/continuity.rs"]
-mod continuity;
-
-use continuity::*;
+use crate::common::continuity::*;
 
 // ---------------------------------------------------------------------------
 // The jump detector itself.

@@ -1,6 +1,6 @@
 //! A temporary folder that is removed when it goes out of scope, whether
-//! the test passes or panics (shared by the integration tests through
-//! `#[path = "common/temp.rs"] mod temp;`).
+//! the test passes or panics (shared by the integration tests as
+//! `crate::common::temp`).
 
 #![allow(dead_code)]
 

@@ -4,8 +4,7 @@
 use coax_bemt::case::{CaseError, CaseFile};
 use coax_bemt::traits::Polar;
 
-#[path = "common/temp.rs"]
-mod temp;
+use crate::common::temp;
 
 fn data(f: &str) -> String {
     format!("{}/validation/data/{f}", env!("CARGO_MANIFEST_DIR"))

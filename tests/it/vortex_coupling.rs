@@ -8,9 +8,7 @@ use coax_bemt::models::{LinearPolar, PrandtlTipLoss};
 use coax_bemt::wake::{ConstantContraction, Landgrebe};
 use coax_bemt::{CoaxialRotor, SolverSettings, cases};
 
-#[path = "common/methods.rs"]
-mod methods;
-use methods::{METHODS, largest_difference, settings};
+use crate::common::methods::{METHODS, largest_difference, settings};
 
 #[test]
 fn the_weight_is_the_cylinder_formula_and_its_limits() {

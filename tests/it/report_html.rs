@@ -10,9 +10,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-#[path = "common/temp.rs"]
-mod temp;
-use temp::TempDir;
+use crate::common::temp::TempDir;
 
 fn chromium() -> Option<PathBuf> {
     let names = [

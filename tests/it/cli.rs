@@ -2,9 +2,7 @@
 
 use std::process::{Command, Output};
 
-#[path = "common/temp.rs"]
-mod temp;
-use temp::TempDir;
+use crate::common::temp::TempDir;
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_coax-bemt"))
@@ -437,7 +435,7 @@ fn temp_folders_are_removed_on_drop_pass_or_panic() {
 
 #[test]
 fn no_test_makes_a_temp_folder_without_the_guard() {
-    let tests = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests");
+    let tests = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/it");
     for entry in std::fs::read_dir(&tests).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "rs") {
@@ -445,7 +443,7 @@ fn no_test_makes_a_temp_folder_without_the_guard() {
             let needle = ["std::env::", "temp_dir()"].concat();
             assert!(
                 !text.contains(&needle),
-                "{} makes a temp folder without tests/common/temp.rs's TempDir",
+                "{} makes a temp folder without tests/it/common/temp.rs's TempDir",
                 path.display()
             );
         }

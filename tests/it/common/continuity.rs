@@ -1,8 +1,8 @@
 //! Continuity of the coupled models in separation, lower tip radius and
 //! grid (the upper wake's edge K_u r_tip,u against the lower stations):
-//! the cases, sweeps and the jump detector shared by `tests/continuity.rs`
-//! and `examples/continuity_baseline.rs` (through
-//! `#[path = "common/continuity.rs"] mod continuity;`).
+//! the cases, sweeps and the jump detector shared by `tests/it/continuity.rs`
+//! and `examples/continuity_baseline.rs` (`crate::common::continuity` here,
+//! `#[path = "../tests/it/common/continuity.rs"] mod continuity;` there).
 //!
 //! The wake edge is chosen through the case file's text, `[coupling]
 //! wake_edge = "area" | "midpoint"`.
@@ -53,7 +53,7 @@ impl Edge {
             (Edge::Midpoint, false) => None,
             (Edge::Area, false) => panic!(
                 "wake_edge = \"area\" needs the case key [coupling] wake_edge \
-                 (set WAKE_EDGE_KEY in tests/common/continuity.rs once it exists)"
+                 (set WAKE_EDGE_KEY in tests/it/common/continuity.rs once it exists)"
             ),
         }
     }

@@ -1,0 +1,6 @@
+//! What several test modules share.
+
+#[cfg(feature = "derivatives")]
+pub mod continuity;
+pub mod methods;
+pub mod temp;
