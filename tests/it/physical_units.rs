@@ -4,9 +4,7 @@
 
 use std::process::{Command, Output};
 
-#[path = "common/temp.rs"]
-mod temp;
-use temp::TempDir;
+use crate::common::temp::TempDir;
 
 const TMOTOR_INI: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
