@@ -959,8 +959,7 @@ fn has(warnings: &[String], parts: &[&str]) -> bool {
 #[test]
 fn a_chord_out_of_range_warns_with_its_value_and_key() {
     let dir = temp_dir("warn-chord");
-    // c/R = 45 (a chord in millimetres): chord, solidity and the lower
-    // rotor pushing down at the torque balance.
+    // c/R = 45 (a chord in millimetres): chord and solidity.
     let (w, err) = trim_warnings(&dir, "c45.toml", &drone("45", "0.381"));
     assert!(
         has(
@@ -973,16 +972,6 @@ fn a_chord_out_of_range_warns_with_its_value_and_key() {
         has(&w, &["lower rotor: solidity σ = ", "rotor.chord", "[0.01, 0.3]"]),
         "{w:?}"
     );
-    assert!(
-        has(
-            &w,
-            &[
-                "lower rotor thrust C_T = -",
-                "negative at the torque-balanced trim"
-            ]
-        ),
-        "{w:?}"
-    );
     assert!(err.contains("warning: upper rotor: chord c/R = 45.0000"), "{err}");
     // Too slender, and only where the file says so.
     let text = drone("0.118", "0.381").replace("[operating]", "[lower]\nchord = 0.005\n[operating]");
@@ -992,6 +981,27 @@ fn a_chord_out_of_range_warns_with_its_value_and_key() {
         "{w:?}"
     );
     assert!(!has(&w, &["upper rotor: chord"]), "{w:?}");
+}
+
+#[test]
+fn a_lower_rotor_pushing_down_at_the_torque_balance_warns() {
+    let dir = temp_dir("warn-negative-thrust");
+    // A lower blade three times the upper's chord at a light total thrust:
+    // its profile torque alone outweighs the upper rotor's, so the torque
+    // balance needs it to push down (C_T,l ≈ −0.0007).
+    let text = drone("0.1", "0.381")
+        .replace("ct = 0.0075", "ct = 0.002")
+        .replace("[operating]", "[lower]\nchord = 0.3\n[operating]");
+    let (w, err) = trim_warnings(&dir, "negative.toml", &text);
+    let marks = [
+        "lower rotor thrust C_T = -",
+        "negative at the torque-balanced trim",
+    ];
+    assert!(has(&w, &marks), "{w:?}");
+    assert!(err.contains("warning: lower rotor thrust C_T = -"), "{err}");
+    // The same pair at its design thrust pushes up: no such warning.
+    let (w, _) = trim_warnings(&dir, "positive.toml", &drone("0.1", "0.381"));
+    assert!(!has(&w, &marks), "{w:?}");
 }
 
 #[test]
