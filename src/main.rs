@@ -360,6 +360,7 @@ fn run(case: &Case, out: &Path, quiet: bool) -> Result<bool, Failure> {
         case.name,
         case.file.description.as_deref().unwrap_or("")
     );
+    outln!("coupling model: {}", case.coupling_name());
     for s in &all {
         outln!();
         out!("{}", report::sweep_table(s, case.dimensions.as_ref()));
@@ -410,6 +411,7 @@ fn trim(
         outln!("{}", json(&j));
     } else {
         let p = c.point(ct, z)?;
+        outln!("coupling model: {}", c.coupling_name());
         print_trim(&p, c.dimensions.as_ref())?;
         warn("", &report::warnings::point(&c, &p));
     }
@@ -428,6 +430,7 @@ fn sweep(case_arg: &str, as_json: bool, sections: bool, quiet: bool) -> Result<b
         if as_json {
             jsons.push(SweepJson::for_case(c, &all, sections));
         } else {
+            outln!("coupling model: {}", c.coupling_name());
             for s in &all {
                 out!("{}", report::sweep_table(s, c.dimensions.as_ref()));
             }

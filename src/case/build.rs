@@ -3,8 +3,9 @@
 
 use super::{
     AirfoilInput, Case, CaseError, CaseFile, ChordInput, CouplingChoice, CouplingName, CouplingTable,
-    Dimensions, IdealTwist, PolarChoice, RotorTable, SolverTable, TipLossChoice, TipLossName, TrimMode,
-    TrimModeName, TrimSolverName, TrimTable, TwistInput, WakeChoice, WakeChoiceInput, WakeName,
+    DEFAULT_COUPLING, Dimensions, IdealTwist, PolarChoice, RotorTable, SolverTable, TipLossChoice,
+    TipLossName, TrimMode, TrimModeName, TrimSolverName, TrimTable, TwistInput, WakeChoice, WakeChoiceInput,
+    WakeName,
 };
 use crate::checks::{finite, positive};
 use crate::error::InputError;
@@ -234,7 +235,7 @@ fn coupling_and_wake(c: &CouplingTable) -> Result<(CouplingChoice, WakeChoice), 
         upper_prefactor: c.upper_prefactor.unwrap_or_default(),
     };
     coupling.validate()?;
-    let coupling = match c.model.unwrap_or(CouplingName::Paper) {
+    let coupling = match c.model.unwrap_or(DEFAULT_COUPLING) {
         CouplingName::Paper => CouplingChoice::Paper(coupling),
         CouplingName::Leishman => CouplingChoice::Leishman,
         CouplingName::Independent => CouplingChoice::Independent,

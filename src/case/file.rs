@@ -253,6 +253,12 @@ pub enum WakeName {
     Ideal,
 }
 
+/// The coupling model of a case without `[coupling] model`: the one
+/// docs/VALIDATION.md ("Which coupling model to use") ranks best for total
+/// power at a total thrust, `vortex` (no fitted constant). The built-in
+/// cases write `model = "paper"`, so that they reproduce the paper.
+pub const DEFAULT_COUPLING: CouplingName = CouplingName::Vortex;
+
 /// Coupling models by name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -273,12 +279,26 @@ pub enum CouplingName {
     BiotSavart,
 }
 
+impl CouplingName {
+    /// The name as a case file writes it (`"vortex"`, `"biot-savart"`, ...).
+    pub fn key(self) -> &'static str {
+        match self {
+            Self::Paper => "paper",
+            Self::Leishman => "leishman",
+            Self::Independent => "independent",
+            Self::Coplanar => "coplanar",
+            Self::Vortex => "vortex",
+            Self::BiotSavart => "biot-savart",
+        }
+    }
+}
+
 /// `[coupling]`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CouplingTable {
-    /// `"paper"` (default), `"leishman"`, `"independent"`, `"coplanar"`,
-    /// `"vortex"` or `"biot-savart"`.
+    /// `"vortex"` (default, [`DEFAULT_COUPLING`]), `"paper"`,
+    /// `"leishman"`, `"independent"`, `"coplanar"` or `"biot-savart"`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub model: Option<CouplingName>,
     /// `"kt2"` (reference) or `"kl2"` (the literal print).

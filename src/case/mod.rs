@@ -26,9 +26,9 @@ mod units_tests;
 
 pub use choice::{CaseCoaxial, CouplingChoice, PolarChoice, TipLossChoice, WakeChoice};
 pub use file::{
-    AirfoilInput, CaseFile, ChordInput, CouplingName, CouplingTable, IdealTwist, OneOrMany, OperatingTable,
-    RotorTable, SectionInput, SolverTable, TipLossName, TrimModeName, TrimSolverName, TrimTable, TwistInput,
-    WakeChoiceInput, WakeName,
+    AirfoilInput, CaseFile, ChordInput, CouplingName, CouplingTable, DEFAULT_COUPLING, IdealTwist, OneOrMany,
+    OperatingTable, RotorTable, SectionInput, SolverTable, TipLossName, TrimModeName, TrimSolverName,
+    TrimTable, TwistInput, WakeChoiceInput, WakeName,
 };
 pub use physical::{
     ChordMetresInput, PitchTableInput, build_each_rpm, climb_ratio_from_speed, length_by_radius,

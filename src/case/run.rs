@@ -103,6 +103,12 @@ pub struct Case {
 }
 
 impl Case {
+    /// The coupling model this case runs, as a case file names it (its
+    /// `[coupling] model`, or [`super::DEFAULT_COUPLING`]'s without one).
+    pub fn coupling_name(&self) -> &'static str {
+        self.file.coupling.model.unwrap_or(super::DEFAULT_COUPLING).key()
+    }
+
     /// The upper rotor alone at a collective (degrees) or trimmed to a
     /// thrust. Exactly one of the two must be given.
     pub fn single(

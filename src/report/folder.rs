@@ -154,6 +154,10 @@ figure img{{display:block;max-width:100%;height:auto}}figcaption{{font-size:0.85
     if let Some(d) = &case.file.description {
         h.push_str(&format!("<p>{}</p>\n", escape(d)));
     }
+    h.push_str(&format!(
+        "<p>Coupling model: <code>{}</code>.</p>\n",
+        case.coupling_name()
+    ));
     h.push_str("<p>Files: <a href=\"sweep.csv\">sweep.csv</a>, <a href=\"sweep.json\">sweep.json</a> (with radial distributions).</p>\n");
     // Warnings first: they qualify everything below.
     let mut warned = warnings::case_inputs(case);

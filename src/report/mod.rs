@@ -142,6 +142,10 @@ pub struct PairSectionsJson {
 /// A trimmed point in the JSON output (stable key names, see the README).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrimJson {
+    /// The coupling model that produced it (`"vortex"`, `"paper"`, ...;
+    /// absent where no case is known).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub coupling: Option<String>,
     /// Separation Z/d.
     pub z_over_d: f64,
     /// Required total C_T.
@@ -212,6 +216,7 @@ impl TrimJson {
     pub fn new(p: &CoaxialTrim<f64>, dims: Option<&Dimensions>, sections: bool) -> Self {
         let s = &p.solution;
         Self {
+            coupling: None,
             z_over_d: s.z_over_d,
             ct_required: p.ct_required,
             climb_ratio: s.climb_ratio,
@@ -252,6 +257,7 @@ impl TrimJson {
     /// warnings ([`warnings::point`]).
     pub fn for_case(case: &Case, p: &CoaxialTrim<f64>, sections: bool) -> Self {
         let mut j = Self::new(p, case.dimensions.as_ref(), sections);
+        j.coupling = Some(case.coupling_name().into());
         j.warnings = warnings::point(case, p);
         j
     }
@@ -284,6 +290,7 @@ impl SweepJson {
         let mut j = Self::new(sweeps, case.dimensions.as_ref(), sections);
         let points = sweeps.iter().flat_map(|s| &s.points);
         for (json, p) in j.points.iter_mut().zip(points) {
+            json.coupling = Some(case.coupling_name().into());
             json.warnings = warnings::point(case, p);
         }
         j

@@ -387,7 +387,8 @@ fn the_vortex_coupling_runs_from_a_case_file() {
     // different split from the paper's model at the same point.
     let dir = temp_dir("vortex");
     let path = dir.join("vortex.toml");
-    let text = ramasamy_text().replace("[coupling]\n", "[coupling]\nmodel = \"vortex\"\n");
+    let text = crate::common::without_model_line(&ramasamy_text())
+        .replace("[coupling]\n", "[coupling]\nmodel = \"vortex\"\n");
     assert!(text.contains("model = \"vortex\""), "{text}");
     std::fs::write(&path, text).unwrap();
     let args = ["--z-over-d", "0.25", "--ct", "0.014", "--json"];
@@ -409,7 +410,8 @@ fn the_vortex_coupling_runs_from_a_case_file() {
     // A misspelt model is named.
     let bad = broken(
         "vortexx",
-        &ramasamy_text().replace("[coupling]\n", "[coupling]\nmodel = \"vortexx\"\n"),
+        &crate::common::without_model_line(&ramasamy_text())
+            .replace("[coupling]\n", "[coupling]\nmodel = \"vortexx\"\n"),
     );
     assert_eq!(bad.status.code(), Some(2));
     assert!(stderr(&bad).contains("`vortex`"), "{}", stderr(&bad));
@@ -641,7 +643,8 @@ fn dimensional_results_everywhere_and_rpm_diameter_inputs() {
 fn the_run_summary_has_power_per_rotor_thrust_and_a_legend() {
     let o = run(&["sweep", "ramasamy"]);
     let out = stdout(&o);
-    let head = out.lines().nth(1).unwrap();
+    assert_eq!(out.lines().next(), Some("coupling model: paper"), "{out}");
+    let head = out.lines().nth(2).unwrap();
     for col in ["C_Tu", "C_Tl", "C_P", "FM23"] {
         assert!(head.split_whitespace().any(|c| c == col), "{col} not in {head}");
     }
@@ -920,6 +923,8 @@ stations = 50
 kind = "linear"
 lift_slope = 5.73
 cd = [0.0087, -0.0216, 0.4]
+[coupling]
+model = "paper"
 [operating]
 ct = 0.0075
 z_over_d = 0.131
@@ -1108,4 +1113,39 @@ fn the_builtin_cases_raise_none_of_the_input_warnings() {
             }
         }
     }
+}
+
+#[test]
+fn a_case_without_a_model_line_runs_vortex_and_every_output_names_its_model() {
+    let dir = temp_dir("default-model");
+    // The built-in cases write model = "paper"; without the line, vortex.
+    let builtin = ramasamy_text();
+    assert!(builtin.contains("model = \"paper\""), "{builtin}");
+    let bare = case_file(&dir, "bare.toml", &crate::common::without_model_line(&builtin));
+    let vortex = case_file(
+        &dir,
+        "vortex.toml",
+        &crate::common::without_model_line(&builtin)
+            .replace("[coupling]\n", "[coupling]\nmodel = \"vortex\"\n"),
+    );
+    let trim = |case: &str| json(&run(&["trim", case, "--json"]));
+    let (b, v, p) = (trim(&bare), trim(&vortex), trim("ramasamy"));
+    assert_eq!(b["coupling"], "vortex");
+    assert_eq!(p["coupling"], "paper");
+    assert_eq!(b["theta_lower_deg"], v["theta_lower_deg"]);
+    assert_ne!(b["theta_lower_deg"], p["theta_lower_deg"]);
+    let sweep = json(&run(&["sweep", &bare, "--json"]));
+    let points = sweep["points"].as_array().unwrap();
+    assert!(points.iter().all(|q| q["coupling"] == "vortex"));
+    for args in [vec!["trim", bare.as_str()], vec!["sweep", bare.as_str()]] {
+        let out = stdout(&run(&args));
+        assert!(
+            out.lines().any(|l| l == "coupling model: vortex"),
+            "{args:?}: {out}"
+        );
+    }
+    let report = dir.path().join("report");
+    run(&["run", &bare, "--quiet", "--out", report.to_str().unwrap()]);
+    let index = std::fs::read_to_string(report.join("index.html")).unwrap();
+    assert!(index.contains("Coupling model: <code>vortex</code>"));
 }

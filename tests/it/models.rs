@@ -123,7 +123,7 @@ fn every_model_is_selectable_in_a_case_file() {
         ("independent", "{ constant = 0.85 }", "none"),
         ("coplanar", "\"landgrebe\"", "prandtl"),
     ] {
-        let text = base
+        let text = crate::common::without_model_line(&base)
             .replace("[coupling]\n", &format!("[coupling]\nmodel = \"{coupling}\"\n"))
             .replace("wake = \"landgrebe\"", &format!("wake = {wake}"))
             .replace("tip_loss = \"prandtl\"", &format!("tip_loss = \"{tip}\""))

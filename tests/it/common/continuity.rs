@@ -109,7 +109,7 @@ impl Variant {
             coupling.push_str(line);
             coupling.push('\n');
         }
-        let mut text = base
+        let mut text = without_model_line(base)
             .replace("stations = 50", &stations)
             .replacen("[coupling]\n", &coupling, 1);
         if let Some(r) = self.lower_tip {
@@ -452,3 +452,12 @@ pub const GRID_Z: [f64; 5] = [0.03, 0.08, 0.15, 0.3, 0.7];
 pub const SENSITIVITY_SEED: u64 = 0x5EED_C0A7;
 /// The sensitivity checks' point count per model.
 pub const SENSITIVITY_POINTS: usize = 4;
+
+/// A case file's text without its `[coupling] model = ...` line (the
+/// built-in cases write `model = "paper"`), so that a check sets its own.
+fn without_model_line(text: &str) -> String {
+    text.lines()
+        .filter(|l| !l.trim_start().starts_with("model ="))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
