@@ -1149,3 +1149,51 @@ fn a_case_without_a_model_line_runs_vortex_and_every_output_names_its_model() {
     let index = std::fs::read_to_string(report.join("index.html")).unwrap();
     assert!(index.contains("Coupling model: <code>vortex</code>"));
 }
+
+/// The fenced block of `lang` that follows `after` in the README.
+fn readme_block(after: &str, lang: &str) -> String {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let from = readme.find(after).expect("the README's section");
+    let fence = format!("```{lang}\n");
+    let start = readme[from..].find(&fence).expect("a fenced block") + from + fence.len();
+    let end = readme[start..].find("```").unwrap() + start;
+    readme[start..end].to_string()
+}
+
+#[test]
+fn the_readmes_drone_example_runs_as_written_and_prints_what_it_shows() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let case = std::fs::read_to_string(format!("{root}/examples/drone.toml")).unwrap();
+    assert_eq!(readme_block("### A coaxial drone", "toml"), case);
+    let command = readme_block("### A coaxial drone", "sh");
+    let args: Vec<&str> = command
+        .trim()
+        .strip_prefix("cargo run --release -- ")
+        .expect("the README's command")
+        .split_whitespace()
+        .collect();
+    let o = bin().current_dir(root).args(&args).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for line in readme_block("### A coaxial drone", "text").lines() {
+        assert!(out.lines().any(|l| l == line), "{line:?} not in\n{out}");
+    }
+    // 60 N in all, equal torques (hand check of the printed rows).
+    let v = json(
+        &bin()
+            .current_dir(root)
+            .args([args[0], args[1], "--json"])
+            .output()
+            .unwrap(),
+    );
+    let (tu, tl) = (
+        v["upper"]["thrust_n"].as_f64().unwrap(),
+        v["lower"]["thrust_n"].as_f64().unwrap(),
+    );
+    assert!((tu + tl - 60.0).abs() < 1e-6, "{tu} + {tl}");
+    let (qu, ql) = (
+        v["upper"]["torque_n_m"].as_f64().unwrap(),
+        v["lower"]["torque_n_m"].as_f64().unwrap(),
+    );
+    assert!((qu - ql).abs() < 1e-8 * qu, "{qu} {ql}");
+}
