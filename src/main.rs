@@ -218,11 +218,18 @@ fn json<T: serde::Serialize>(v: &T) -> String {
     serde_json::to_string_pretty(v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
 }
 
-/// The trim table's rows in newtons, watts and newton-metres.
+/// The trim table's rows in RPM, newtons, watts and newton-metres, the
+/// lower rotor at `ratio` times the upper's speed.
 fn print_rotor_dimensions(
     s: &coax_bemt::solve::CoaxialSolution<f64>,
     d: &case::Dimensions,
+    ratio: f64,
 ) -> Result<(), Failure> {
+    outln!(
+        "speed (RPM)      {:>10}  {:>10}",
+        report::sig(d.rpm()),
+        report::sig(d.rpm() * ratio)
+    );
     outln!(
         "thrust (N)       {:>10}  {:>10}",
         report::sig(d.thrust_n(s.upper.ct)),
@@ -236,12 +243,13 @@ fn print_rotor_dimensions(
     outln!(
         "torque (N·m)     {:>10}  {:>10}",
         report::sig(d.torque_n_m(s.upper.cp)),
-        report::sig(d.torque_n_m(s.lower.cp))
+        report::sig(d.torque_at_speed_n_m(s.lower.cp, ratio))
     );
     Ok(())
 }
 
-fn print_trim(p: &CoaxialTrim<f64>, dims: Option<&case::Dimensions>) -> Result<(), Failure> {
+fn print_trim(p: &CoaxialTrim<f64>, c: &Case) -> Result<(), Failure> {
+    let (dims, ratio) = (c.dimensions.as_ref(), c.coaxial.speed_ratio());
     let s = &p.solution;
     let opt = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
     outln!(
@@ -257,7 +265,12 @@ fn print_trim(p: &CoaxialTrim<f64>, dims: Option<&case::Dimensions>) -> Result<(
         s.lower.collective_deg
     );
     outln!("C_T              {:>10.6}  {:>10.6}", s.upper.ct, s.lower.ct);
-    outln!("C_P (= C_Q)      {:>10.7}  {:>10.7}", s.upper.cp, s.lower.cp);
+    outln!("C_P              {:>10.7}  {:>10.7}", s.upper.cp, s.lower.cp);
+    outln!(
+        "C_Q              {:>10.7}  {:>10.7}",
+        s.upper.cp,
+        s.lower.cp / ratio
+    );
     outln!(
         "  induced        {:>10.7}  {:>10.7}",
         s.upper.cp_induced,
@@ -279,7 +292,7 @@ fn print_trim(p: &CoaxialTrim<f64>, dims: Option<&case::Dimensions>) -> Result<(
         opt(p.losses.kappa_lower)
     );
     if let Some(d) = dims {
-        print_rotor_dimensions(s, d)?;
+        print_rotor_dimensions(s, d, ratio)?;
     }
     let (ct, cp) = (s.upper.ct + s.lower.ct, s.upper.cp + s.lower.cp);
     outln!(
@@ -399,6 +412,18 @@ fn trim(
     let c = load_case_at(case_arg, rpm)?;
     let z = z_over_d.unwrap_or(c.z_over_d[0]);
     let ct = ct.unwrap_or(c.ct[0]);
+    // A trim by speed: the case at the speeds found, its thrust by them.
+    let (c, ct, by_speed) = if let case::TrimMode::Speeds { .. } = c.trim {
+        let dir = case_file(case_arg)?.1;
+        let found = c.trim_speeds(dir.as_deref(), ct, z)?;
+        let how = format!(
+            "speed trim: {} iterations, {} fixed-pitch solves",
+            found.report.iterations, found.report.evaluations
+        );
+        (found.case, found.ct_required, Some(how))
+    } else {
+        (c, ct, None)
+    };
     if as_json || sensitivities {
         let mut j = report::trim_json(&c, Some(ct), Some(z))?;
         warn("", &j.warnings);
@@ -412,7 +437,10 @@ fn trim(
     } else {
         let p = c.point(ct, z)?;
         outln!("coupling model: {}", c.coupling_name());
-        print_trim(&p, c.dimensions.as_ref())?;
+        print_trim(&p, &c)?;
+        if let Some(how) = by_speed {
+            outln!("{how}");
+        }
         warn("", &report::warnings::point(&c, &p));
     }
     Ok(true)

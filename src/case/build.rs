@@ -340,11 +340,11 @@ fn trim_mode(t: &TrimTable) -> Result<TrimMode, CaseError> {
             })?;
             TrimMode::Trim(TrimTarget::ThrustRatio(positive("trim.thrust_ratio", r)?))
         }
-        TrimModeName::Collectives => {
+        mode @ (TrimModeName::Collectives | TrimModeName::Speeds | TrimModeName::Speed) => {
             let [u, l] = t.collectives_deg.ok_or_else(|| {
                 InputError::new(
                     "trim.collectives_deg",
-                    "missing: needed with mode = \"collectives\"",
+                    "missing: needed at fixed pitch (mode = \"collectives\", \"speeds\" or \"speed\") without pitch_deg tables",
                 )
             })?;
             for (f, v) in [("trim.collectives_deg[0]", u), ("trim.collectives_deg[1]", l)] {
@@ -353,9 +353,21 @@ fn trim_mode(t: &TrimTable) -> Result<TrimMode, CaseError> {
                     return Err(InputError::new(f, format!("must lie within ±90°, got {v}")).into());
                 }
             }
-            TrimMode::Collectives([u.to_radians(), l.to_radians()])
+            fixed_pitch_mode(mode, [u.to_radians(), l.to_radians()])
         }
     })
+}
+
+/// The fixed-pitch trim mode `mode` at `collectives` (radians): none, or by
+/// the speeds.
+pub(super) fn fixed_pitch_mode(mode: TrimModeName, collectives: [f64; 2]) -> TrimMode {
+    match mode {
+        TrimModeName::Speeds | TrimModeName::Speed => TrimMode::Speeds {
+            collectives,
+            hold_ratio: mode == TrimModeName::Speed,
+        },
+        _ => TrimMode::Collectives(collectives),
+    }
 }
 
 /// The tip radii: the upper rotor's radius is the unit of length (so
@@ -470,11 +482,18 @@ impl CaseFile {
             "lower",
             dimensions.as_ref(),
         )?;
+        let speed_ratio = super::speeds::speed_ratio(self)?;
+        // The lower rotor's Reynolds numbers at its own speed.
+        let lower_dims = dimensions.map(|d| Dimensions {
+            tip_speed_m_s: d.tip_speed_m_s * speed_ratio,
+            ..d
+        });
         let upper = build_rotor(&upper, "upper", dir, dimensions.as_ref())?;
-        let lower = build_rotor(&lower, "lower", dir, dimensions.as_ref())?;
+        let lower = build_rotor(&lower, "lower", dir, lower_dims.as_ref())?;
         let (coupling, wake) = coupling_and_wake(&self.coupling)?;
         let coaxial = CoaxialRotor::new(upper, lower, wake, coupling, self.coupling.kt.unwrap_or(0.78))?
-            .with_wake_edge(self.coupling.wake_edge.unwrap_or_default());
+            .with_wake_edge(self.coupling.wake_edge.unwrap_or_default())
+            .with_speed_ratio(speed_ratio)?;
         let op = &self.operating;
         let t = self.trim.clone().unwrap_or_default();
         if let Some(n) = &op.thrust_n {

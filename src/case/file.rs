@@ -356,6 +356,14 @@ pub struct OperatingTable {
     /// `tip_speed_m_s`): one, or a list run as one case per speed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rpm: Option<OneOrMany>,
+    /// The lower rotor's rotational speed in revolutions per minute, with
+    /// `rpm` the upper rotor's (a list pairs with `rpm`'s entry by entry).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rpm_lower: Option<OneOrMany>,
+    /// The lower rotor's rotational speed over the upper's, Ω_l/Ω_u
+    /// (default 1; instead of `rpm_lower`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_ratio: Option<f64>,
     /// Air density in kg/m³ (default 1.225 when dimensions are given).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub density_kg_m3: Option<f64>,
@@ -374,6 +382,14 @@ pub enum TrimModeName {
     ThrustRatio,
     /// No trim: `collectives_deg` prescribed (the `ct` list is ignored).
     Collectives,
+    /// Fixed pitch (`collectives_deg` or pitch tables) trimmed by both
+    /// rotors' speeds to C_Qu = C_Ql and the total thrust, as a coaxial
+    /// drone's motors trim it; `rpm` and `rpm_lower` (or `speed_ratio`)
+    /// are the start.
+    Speeds,
+    /// Fixed pitch trimmed to the total thrust by one speed scale on both
+    /// rotors, their ratio held (`rpm_lower`/`rpm` or `speed_ratio`).
+    Speed,
 }
 
 /// `[trim] solver`.

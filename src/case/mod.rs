@@ -19,6 +19,7 @@ mod pybemt;
 #[cfg(test)]
 mod pybemt_tests;
 mod run;
+mod speeds;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
@@ -36,6 +37,7 @@ pub use physical::{
 };
 pub use pybemt::from_pybemt_ini;
 pub use run::{Case, Dimensions, TrimMode, power_loading_n_w};
+pub use speeds::SpeedTrim;
 
 use crate::error::InputError;
 use crate::models::TableError;

@@ -258,7 +258,11 @@ pub(super) fn fixed_pitch_from_tables(
     t: &TrimTable,
     pitch_75: [Option<f64>; 2],
 ) -> Result<Option<TrimMode>, CaseError> {
-    let fixed = t.mode == Some(TrimModeName::Collectives);
+    let mode = t.mode.unwrap_or(TrimModeName::TorqueBalance);
+    let fixed = matches!(
+        mode,
+        TrimModeName::Collectives | TrimModeName::Speeds | TrimModeName::Speed
+    );
     if !fixed || pitch_75 == [None, None] {
         return Ok(None);
     }
@@ -272,7 +276,10 @@ pub(super) fn fixed_pitch_from_tables(
         return Err(both("trim.collectives_deg".into(), by_table.clone()));
     }
     match pitch_75 {
-        [Some(u), Some(l)] => Ok(Some(TrimMode::Collectives([u.to_radians(), l.to_radians()]))),
+        [Some(u), Some(l)] => Ok(Some(super::build::fixed_pitch_mode(
+            mode,
+            [u.to_radians(), l.to_radians()],
+        ))),
         _ => {
             let (with, without) = if pitch_75[0].is_some() {
                 (&sources[0], "lower")
@@ -300,9 +307,16 @@ impl CaseFile {
         match &self.operating.rpm {
             Some(OneOrMany::Many(list)) if list.len() > 1 => list
                 .iter()
-                .map(|&rpm| {
+                .enumerate()
+                .map(|(i, &rpm)| {
                     let mut one = self.clone();
                     one.operating.rpm = Some(OneOrMany::One(rpm));
+                    // A lower-rotor list as long pairs entry by entry.
+                    if let Some(OneOrMany::Many(lower)) = &self.operating.rpm_lower
+                        && lower.len() == list.len()
+                    {
+                        one.operating.rpm_lower = Some(OneOrMany::One(lower[i]));
+                    }
                     let name = self.name.as_deref().unwrap_or("case");
                     one.name = Some(format!("{name} at {rpm} RPM"));
                     one
@@ -316,6 +330,14 @@ impl CaseFile {
     /// list).
     pub fn at_rpm(&self, rpm: f64) -> CaseFile {
         let mut one = self.clone();
+        // A lower-rotor speed paired with this entry of the list goes along.
+        if let (Some(OneOrMany::Many(list)), Some(OneOrMany::Many(lower))) =
+            (&self.operating.rpm, &self.operating.rpm_lower)
+            && let Some(i) = list.iter().position(|&v| v == rpm)
+            && lower.len() == list.len()
+        {
+            one.operating.rpm_lower = Some(OneOrMany::One(lower[i]));
+        }
         one.operating.rpm = Some(OneOrMany::One(rpm));
         one
     }

@@ -151,16 +151,12 @@ impl<'a> Keys<'a> {
     }
 }
 
-/// The one rotational speed of both rotors from `[case] rpm` and `rpm2`:
-/// the model turns both rotors at one speed, so rpm2 must equal rpm.
-fn one_speed(rpm: f64, rpm2: f64) -> Result<f64, CaseError> {
-    if rpm2 != rpm {
-        return Err(ini_error(
-            "[case] rpm2",
-            format!("rpm2 = {rpm2} differs from rpm = {rpm}; both rotors turn at one speed in this version"),
-        ));
+/// The lower rotor's speed `[case] rpm2`, which must be positive.
+fn lower_speed(rpm2: f64) -> Result<f64, CaseError> {
+    if !(rpm2 > 0.0) {
+        return Err(ini_error("[case] rpm2", format!("must be > 0, got {rpm2}")));
     }
-    Ok(rpm)
+    Ok(rpm2)
 }
 
 /// A section's polar file: `<name>.dat` beside the case file, else in
@@ -300,7 +296,7 @@ fn refuse_unread_sections(sections: &[IniSection]) -> Result<(), CaseError> {
 /// A pyBEMT case file (`.ini` text) as a case: the coaxial pair of
 /// `[rotor]` (upper) and `[rotor2]` (lower) at fixed pitch (`mode =
 /// "collectives"`, each blade at its pitch table plus `[case] twist` /
-/// `twist2`), `[case] rpm` (rpm2 must equal it), separation `dz` (m),
+/// `twist2`), `[case] rpm` and `rpm2` (each rotor's own speed), separation `dz` (m),
 /// climb speed `v_inf` (m/s) as λ_c = v_inf / ΩR, `[fluid] rho` and `mu`.
 /// Polar files are looked up relative to `dir`, the file's folder.
 pub fn from_pybemt_ini(text: &str, dir: Option<&Path>) -> Result<CaseFile, CaseError> {
@@ -324,7 +320,7 @@ pub fn from_pybemt_ini(text: &str, dir: Option<&Path>) -> Result<CaseFile, CaseE
             "the tool reads coaxial cases: set coaxial = True with a [rotor2] and dz, rpm2",
         ));
     }
-    let rpm = one_speed(rpm, case.required("rpm2")?)?;
+    let rpm2 = lower_speed(case.required("rpm2")?)?;
     let dz = case.required("dz")?;
     let twist = [
         case.number("twist")?.unwrap_or(0.0),
@@ -345,7 +341,9 @@ pub fn from_pybemt_ini(text: &str, dir: Option<&Path>) -> Result<CaseFile, CaseE
     let tip_speed = super::tip_speed_from_rpm(rpm, radius);
     Ok(CaseFile {
         name: Some("pybemt".into()),
-        description: Some(format!("pyBEMT case: fixed pitch at {rpm} RPM, dz = {dz} m")),
+        description: Some(format!(
+            "pyBEMT case: fixed pitch at {rpm} and {rpm2} RPM, dz = {dz} m"
+        )),
         rotor: RotorTable::default(),
         upper: Some(upper),
         lower: Some(lower),
@@ -360,6 +358,8 @@ pub fn from_pybemt_ini(text: &str, dir: Option<&Path>) -> Result<CaseFile, CaseE
             tip_speed_m_s: None,
             diameter_m: Some(diameter),
             rpm: Some(OneOrMany::One(rpm)),
+            rpm_lower: (rpm2 != rpm).then_some(OneOrMany::One(rpm2)),
+            speed_ratio: None,
             density_kg_m3: Some(rho),
             viscosity_pa_s: Some(mu),
         },

@@ -15,6 +15,25 @@ pub enum TrimMode {
     Trim(TrimTarget<f64>),
     /// Prescribed collectives, radians.
     Collectives([f64; 2]),
+    /// Fixed pitch (collectives in radians) trimmed by the rotors' speeds
+    /// ([`Case::trim_speeds`]): both speeds to torque balance and thrust,
+    /// or (`hold_ratio`) one scale on both to the thrust.
+    Speeds {
+        /// [upper, lower] collectives, radians.
+        collectives: [f64; 2],
+        /// Whether the speed ratio is held (`mode = "speed"`).
+        hold_ratio: bool,
+    },
+}
+
+/// The error of a solve that a speed trim cannot serve: its speeds are
+/// outputs, so its points come with their own case ([`Case::trim_speeds`]).
+fn speed_trim_elsewhere() -> crate::SolveError {
+    InputError::new(
+        "trim.mode",
+        "a trim by speed finds each point's own speeds: run it by `trim` (Case::trim_speeds), one point at a time",
+    )
+    .into()
 }
 
 /// Dimensional reference quantities, when the case gives them.
@@ -48,6 +67,11 @@ impl Dimensions {
     /// Torque in N·m for a C_Q (= C_P): Q = C_Q ρ π R² (ΩR)² R.
     pub fn torque_n_m(&self, cq: f64) -> f64 {
         self.power_w(cq) / self.omega_rad_s()
+    }
+    /// Torque in N·m of a rotor at `speed_ratio` times the reference speed
+    /// with power coefficient `cp` (by the reference Ω R): Q = P/(s Ω).
+    pub fn torque_at_speed_n_m(&self, cp: f64, speed_ratio: f64) -> f64 {
+        self.power_w(cp) / (self.omega_rad_s() * speed_ratio)
     }
     /// Rotational speed Ω = ΩR / R, rad/s.
     pub fn omega_rad_s(&self) -> f64 {
@@ -150,6 +174,7 @@ impl Case {
                 self.coaxial
                     .at_collectives(c, z_over_d, self.climb_ratio, &self.settings)
             }
+            TrimMode::Speeds { .. } => Err(speed_trim_elsewhere()),
         }
     }
 
@@ -168,6 +193,7 @@ impl Case {
                 &self.settings,
                 observe,
             ),
+            TrimMode::Speeds { .. } => Err(speed_trim_elsewhere()),
             TrimMode::Collectives(c) => {
                 let mut observe = observe;
                 let mut sweep = crate::solve::Sweep {
@@ -203,7 +229,7 @@ impl Case {
     /// prescribed collectives.
     pub fn thrusts(&self) -> Vec<f64> {
         match self.trim {
-            TrimMode::Trim(_) => self.ct.clone(),
+            TrimMode::Trim(_) | TrimMode::Speeds { .. } => self.ct.clone(),
             TrimMode::Collectives(_) => vec![self.ct[0]],
         }
     }

@@ -29,7 +29,9 @@ pub enum TrimTarget<T> {
 
 impl<T: Real> TrimTarget<T> {
     /// The trim residual (the paper's trim step 1, whose Jacobian is eq. 22):
-    /// F_1 = C_Pu − C_Pl (or C_Tu − ratio C_Tl), F_2 = C_Tu + C_Tl − C_T,req.
+    /// F_1 = C_Qu − C_Ql (or C_Tu − ratio C_Tl), F_2 = C_Tu + C_Tl − C_T,req,
+    /// each rotor given as (C_T, C_Q) ([`CtCp::thrust_torque`]; C_Q = C_P
+    /// for rotors at one speed).
     /// Both are linear in the rotors' C_T and C_P, so the same function gives
     /// the Jacobian's trim rows from their derivatives, with `ct_required` = 0.
     pub fn residual(&self, ct_required: T, upper: CtCp<T>, lower: CtCp<T>) -> [T; 2] {

@@ -328,7 +328,12 @@ where
         // The trim residual (trim step 1).
         if let Some((target, ct_required)) = self.trim {
             let (up, lo) = (&self.upper, &self.lower);
-            let [first, thrust] = target.residual(ct_required, up.thrust_power(), lo.thrust_power());
+            let (su, sl) = (rotor.upper.grid().speed, rotor.lower.grid().speed);
+            let [first, thrust] = target.residual(
+                ct_required,
+                up.thrust_power().thrust_torque(su),
+                lo.thrust_power().thrust_torque(sl),
+            );
             (f[n - 2], f[n - 1]) = (first, thrust);
         }
         self.assembled_at.extend_from_slice(x);
@@ -550,20 +555,23 @@ where
                 ct: up.dq_dinflow[i] * gu.dr,
                 cp: up.dcp_dinflow[i],
             };
-            [lin.border_rows[0][i], lin.border_rows[1][i]] = row(d, zero);
+            [lin.border_rows[0][i], lin.border_rows[1][i]] = row(d.thrust_torque(gu.speed), zero);
         }
         for j in 0..lo.q.len() {
             let d = CtCp {
                 ct: lo.dq_dinflow[j] * gl.dr,
                 cp: lo.dcp_dinflow[j],
             };
-            [lin.border_rows[0][nu + j], lin.border_rows[1][nu + j]] = row(zero, d);
+            [lin.border_rows[0][nu + j], lin.border_rows[1][nu + j]] = row(zero, d.thrust_torque(gl.speed));
         }
         let by_theta = |l: &RotorLocals<T>| CtCp {
             ct: l.dct_dtheta,
             cp: l.dcp_dtheta,
         };
-        let (du, dl) = (row(by_theta(up), zero), row(zero, by_theta(lo)));
+        let (du, dl) = (
+            row(by_theta(up).thrust_torque(gu.speed), zero),
+            row(zero, by_theta(lo).thrust_torque(gl.speed)),
+        );
         lin.corner = [[du[0], dl[0]], [du[1], dl[1]]];
     }
 

@@ -125,7 +125,8 @@ where
             ct: T::zero(),
             cp: T::zero(),
         };
-        let row = |d: CtCp<T>| target.residual(T::zero(), zero, d);
+        let speed = self.rotor.lower.grid().speed;
+        let row = |d: CtCp<T>| target.residual(T::zero(), zero, d.thrust_torque(speed));
         for (j, at) in self.lower_at.iter().enumerate() {
             let (f, df) = at.sample.edges.wake;
             if !(f > T::zero() && f < T::one()) {

@@ -300,9 +300,12 @@ where
                 self.sweeps += report.sweeps;
                 self.good.copy_from(&self.state);
                 let (u, l) = (&self.state.upper, &self.state.lower);
-                let [first, thrust] =
-                    self.target
-                        .residual(self.ct_required, u.thrust_power(), l.thrust_power());
+                let (su, sl) = (self.rotor.upper.grid().speed, self.rotor.lower.grid().speed);
+                let [first, thrust] = self.target.residual(
+                    self.ct_required,
+                    u.thrust_power().thrust_torque(su),
+                    l.thrust_power().thrust_torque(sl),
+                );
                 (f[0], f[1]) = (first, thrust);
                 Ok(())
             }

@@ -46,9 +46,9 @@ fn element_at<T: Real, P: Polar<T>, L: TipLoss<T>>(
     let g = rotor.grid();
     let polars = rotor.section_polars();
     let polar = &polars.polars[polars.by_station[k]];
-    let r = g.r[k];
-    let alpha = angle_of_attack(g.pitch(k, theta), lam, r);
-    let scales = element_scales(g.solidity[k], r, g.dr);
+    let rho = g.element_radius(k);
+    let alpha = angle_of_attack(g.pitch(k, theta), lam, rho);
+    let scales = element_scales(g.solidity[k], rho, g.dr);
     Element {
         loading: scales.loading * polar.cl(alpha),
         profile: scales.profile * polar.cd(alpha),
@@ -237,8 +237,10 @@ pub(crate) fn part_slopes<T: Real, P: Polar<T>, L: TipLoss<T>>(
     let polars = rotor.section_polars();
     let polar = &polars.polars[polars.by_station[k]];
     let (r, dr, pitch_by_theta) = (g.r[k], g.dr, g.pitch_scale[k]);
-    let alpha = angle_of_attack(g.pitch(k, theta), lam, r);
-    let scales = element_scales(g.solidity[k], r, dr);
+    // The element at ρ = s r (`StationGrid::speed`), its annulus at r.
+    let rho = g.element_radius(k);
+    let alpha = angle_of_attack(g.pitch(k, theta), lam, rho);
+    let scales = element_scales(g.solidity[k], rho, dr);
     let (cl, dcl, cd, dcd) = (
         polar.cl(alpha),
         polar.cl_slope(alpha),
@@ -246,10 +248,13 @@ pub(crate) fn part_slopes<T: Real, P: Polar<T>, L: TipLoss<T>>(
         polar.cd_slope(alpha),
     );
     let q = scales.loading * cl;
-    let (dq_dl, dq_dt) = (-scales.loading * dcl / r, scales.loading * dcl * pitch_by_theta);
-    let (dp_dl, dp_dt) = (-scales.profile * dcd / r, scales.profile * dcd * pitch_by_theta);
+    let (dq_dl, dq_dt) = (-scales.loading * dcl / rho, scales.loading * dcl * pitch_by_theta);
+    let (dp_dl, dp_dt) = (-scales.profile * dcd / rho, scales.profile * dcd * pitch_by_theta);
     let input = g.station_setup(k, theta).tip_loss_input(lam);
-    let (f, df) = (rotor.tip_loss.factor(&input), rotor.tip_loss.inflow_slope(&input));
+    let (f, df) = (
+        rotor.tip_loss.factor(&input),
+        rotor.tip_loss.inflow_slope(&input) / g.speed,
+    );
     let residual = station_residual(lam, c, q, r, f);
     PartSlopes {
         outputs: CtCp {

@@ -74,12 +74,14 @@ pub(crate) fn rotor_locals<T, P, L>(
     for k in 0..n {
         let (r, sigma, lam, pitch_scale) = (radii[k], solidity[k], inflow[k], scale[k]);
         let polar = &polars.polars[by_station[k]];
-        let alpha = angle_of_attack(g.pitch(k, theta), lam, r);
+        // The element at s r (`StationGrid::speed`).
+        let rho = g.speed * r;
+        let alpha = angle_of_attack(g.pitch(k, theta), lam, rho);
         let (cl, cl1) = (polar.cl(alpha), polar.cl_slope(alpha));
         let (cd, cd1) = (polar.cd(alpha), polar.cd_slope(alpha));
-        // q = ½σ c_l r², ∂α/∂λ = −1/r, ∂α/∂θ = pitch_scale; the profile
-        // power ½σ c_d r³ dr.
-        let scales = element_scales(sigma, r, g.dr);
+        // q = ½σ c_l ρ², ∂α/∂λ = −1/ρ, ∂α/∂θ = pitch_scale; the profile
+        // power ½σ c_d ρ³ dr (ρ = s r).
+        let scales = element_scales(sigma, rho, g.dr);
         let (lift_scale, q_scale, profile_scale) = (scales.lift, scales.loading, scales.profile);
         let q = q_scale * cl;
         let dq_dl = -lift_scale * cl1;
@@ -99,9 +101,10 @@ pub(crate) fn rotor_locals<T, P, L>(
     }
     // The tip loss and its slope in groups of LANES stations, each group
     // one batch for the model (`TipLoss::factor_and_slope_lanes`).
+    // The tip loss at the rotor's own inflow ratio λ/s; ∂F/∂λ = F'(λ/s)/s.
     let input = |r: T, inflow: T| TipLossInput {
         r,
-        inflow,
+        inflow: inflow / g.speed,
         blades: g.blades,
         root_radius: g.root_radius,
         tip_radius: g.tip_radius,
@@ -126,7 +129,7 @@ pub(crate) fn rotor_locals<T, P, L>(
         let (tips, slopes) = (&mut tip_out[group.clone()], &mut dtip_out[group]);
         for ((tip, slope), &(f, d)) in tips.iter_mut().zip(slopes.iter_mut()).zip(&lanes) {
             *tip = f;
-            *slope = d;
+            *slope = d / g.speed;
         }
     }
     out.ct = sums.ct;
@@ -162,8 +165,9 @@ pub(crate) fn rotor_values<T, P, L>(
     for k in 0..n {
         let (r, sigma, lam) = (g.r[k], g.solidity[k], inflow[k]);
         let polar = &polars.polars[polars.by_station[k]];
-        let alpha = angle_of_attack(g.pitch(k, theta), lam, r);
-        let scales = element_scales(sigma, r, g.dr);
+        let rho = g.speed * r;
+        let alpha = angle_of_attack(g.pitch(k, theta), lam, rho);
+        let scales = element_scales(sigma, rho, g.dr);
         let q = scales.loading * polar.cl(alpha);
         let profile = scales.profile * polar.cd(alpha);
         out.q[k] = q;
@@ -171,7 +175,7 @@ pub(crate) fn rotor_values<T, P, L>(
         out.has_root[k] = true;
         out.tip[k] = rotor.tip_loss.factor(&TipLossInput {
             r,
-            inflow: lam,
+            inflow: lam / g.speed,
             blades: g.blades,
             root_radius: g.root_radius,
             tip_radius: g.tip_radius,
@@ -318,11 +322,12 @@ where
     for k in 0..n {
         let (r, lam) = (g.r[k], inflow[k]);
         let polar = &polars.polars[polars.by_station[k]];
-        let alpha = angle_of_attack(g.pitch(k, theta), lam, r);
+        let rho = g.speed * r;
+        let alpha = angle_of_attack(g.pitch(k, theta), lam, rho);
         let (cl, cl1, cd1) = (polar.cl(alpha), polar.cl_slope(alpha), polar.cd_slope(alpha));
-        let scales = element_scales(g.solidity[k], r, g.dr);
+        let scales = element_scales(g.solidity[k], rho, g.dr);
         let q = scales.loading * cl;
-        // ∂α/∂λ = −1/r, ∂α/∂θ = pitch_scale.
+        // ∂α/∂λ = −1/ρ, ∂α/∂θ = pitch_scale (ρ = s r).
         let dq_dl = -scales.lift * cl1;
         let dq_dt = scales.loading * cl1 * g.pitch_scale[k];
         out.ct.push(dq_dl * g.dr);

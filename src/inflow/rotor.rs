@@ -14,8 +14,21 @@ use std::ops::Range;
 pub struct CtCp<T> {
     /// C_T.
     pub ct: T,
-    /// C_P (= C_Q).
+    /// C_P (= C_Q at the reference speed; C_Q = C_P/s at speed ratio s).
     pub cp: T,
+}
+
+impl<T: Real> CtCp<T> {
+    /// (C_T, C_Q) of a rotor at speed ratio `speed` (s = Ω/Ω_ref): its
+    /// torque coefficient by the reference speed is C_Q = C_P/s, since
+    /// P = Ω Q. What the torque balance compares (and, the map being
+    /// linear, its derivatives too).
+    pub fn thrust_torque(self, speed: T) -> Self {
+        Self {
+            ct: self.ct,
+            cp: self.cp / speed,
+        }
+    }
 }
 
 /// The state of one rotor's stations: inflow, tip loss, loading, and the
@@ -173,9 +186,10 @@ pub fn solve_rotor_stations<T, P, L, C>(
             // Every lane of the group was started, so its polar is kept;
             // the lookup is only the fallback that keeps this panic-free.
             let polar = lanes.polars[lane].unwrap_or_else(|| polars.at(group.start + lane));
-            let r = lanes.inputs[lane].r;
-            let alpha = angle_of_attack(lanes.pitch[lane], lanes.inflow[lane], r);
-            let scales = element_scales(lanes.solidity[lane], r, grid.dr);
+            // The element at s r (`StationGrid::speed`).
+            let rho = grid.speed * lanes.inputs[lane].r;
+            let alpha = angle_of_attack(lanes.pitch[lane], lanes.inflow[lane], rho);
+            let scales = element_scales(lanes.solidity[lane], rho, grid.dr);
             let q = scales.loading * polar.cl(alpha);
             sums.add(lanes.inflow[lane], q, scales.profile * polar.cd(alpha), grid.dr);
             inflow[lane] = lanes.inflow[lane];
@@ -225,6 +239,8 @@ struct LockstepGroup<'a, T, P> {
     converged: [bool; LANES],
     /// Steps taken by every running lane (lanes start together).
     steps: usize,
+    /// The rotor's speed ratio s: the tip loss takes λ/s.
+    speed: T,
 }
 
 impl<'a, T: Real, P: Polar<T>> LockstepGroup<'a, T, P> {
@@ -253,6 +269,7 @@ impl<'a, T: Real, P: Polar<T>> LockstepGroup<'a, T, P> {
             running: [false; LANES],
             converged: [true; LANES],
             steps: 0,
+            speed: T::one(),
         }
     }
 
@@ -274,6 +291,7 @@ impl<'a, T: Real, P: Polar<T>> LockstepGroup<'a, T, P> {
         coefficients: &mut C,
     ) {
         let count = group.len();
+        self.speed = grid.speed;
         for (lane, i) in group.enumerate() {
             let s = grid.station_setup(i, collective);
             let c = coefficients(i, state.inflow[i]);
@@ -281,15 +299,15 @@ impl<'a, T: Real, P: Polar<T>> LockstepGroup<'a, T, P> {
             self.roots[lane] = StationRoot::new(polar, &s, &c);
             self.polars[lane] = Some(polar);
             self.inputs[lane] = s.tip_loss_input(state.inflow[i]);
+            self.x_prev[lane] = state.inflow[i];
             (self.pitch[lane], self.solidity[lane]) = (s.pitch, s.solidity);
         }
         let active: [bool; LANES] = std::array::from_fn(|k| k < count);
         tip.factor_lanes(&self.inputs, &active, &mut self.tip_loss);
         let finished = tip.is_constant() || tol.max_iterations == 0;
         for k in 0..count {
-            let start = self.inputs[k].inflow;
+            let start = self.x_prev[k];
             let (inflow, has_root) = self.roots[k].at(self.tip_loss[k]);
-            self.x_prev[k] = start;
             self.g_prev[k] = inflow - start;
             (self.x[k], self.inflow[k], self.has_root[k]) = (inflow, inflow, has_root);
             (self.running[k], self.converged[k]) = (!finished, finished);
@@ -308,7 +326,7 @@ impl<'a, T: Real, P: Polar<T>> LockstepGroup<'a, T, P> {
         while self.running.contains(&true) {
             let capped = self.steps == tol.max_iterations;
             for k in 0..LANES {
-                self.inputs[k].inflow = if capped { self.inflow[k] } else { self.x[k] };
+                self.inputs[k].inflow = (if capped { self.inflow[k] } else { self.x[k] }) / self.speed;
             }
             tip.factor_lanes(&self.inputs, &self.running, &mut factors);
             if capped {

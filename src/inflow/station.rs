@@ -49,10 +49,13 @@ pub fn angle_of_attack<T: Real>(pitch: T, inflow: T, r: T) -> T {
     pitch - inflow_angle(inflow, r)
 }
 
-/// Blade-element loading T = dC_T/(r dr) = ½ σ c_l(α) r (contract §3, §6).
+/// Blade-element loading T = dC_T/(r dr) = ½ σ c_l(α) r (contract §3, §6);
+/// at speed s, ½ σ c_l(α) s² r with α = θ − λ/(s r) (the element at s r,
+/// its annulus at r).
 pub fn blade_element_loading<T: Real, P: Polar<T>>(polar: &P, s: &StationSetup<T>, inflow: T) -> T {
-    let lift = element_scales(s.solidity, s.r, T::zero()).lift;
-    lift * polar.cl(angle_of_attack(s.pitch, inflow, s.r))
+    let rho = s.element_radius();
+    let lift = element_scales(s.solidity, rho, T::zero()).lift * s.speed;
+    lift * polar.cl(angle_of_attack(s.pitch, inflow, rho))
 }
 
 /// Residual of the momentum equation in x = λ − D ≥ 0:
@@ -99,10 +102,12 @@ pub(crate) struct LinearRoot<T> {
 }
 
 impl<T: Real> LinearRoot<T> {
-    /// The station's constant terms: k = ½ σ a, b = P² k, k (θ_e r − D).
+    /// The station's constant terms: k = ½ σ a, b = P² k, k (θ_e r − D);
+    /// at speed s, T(λ) = k s (θ_e s r − λ), so k s and s r stand for k
+    /// and r.
     pub(crate) fn new(s: &StationSetup<T>, c: &StationCoefficients<T>, slope: T, zero_lift_angle: T) -> Self {
         let p2 = c.prefactor * c.prefactor;
-        let k = T::constant(0.5) * s.solidity * slope;
+        let k = T::constant(0.5) * s.solidity * slope * s.speed;
         let b = p2 * k;
         Self {
             offset: c.offset,
@@ -110,7 +115,7 @@ impl<T: Real> LinearRoot<T> {
             p2,
             b,
             b2: b * b,
-            loading: k * ((s.pitch - zero_lift_angle) * s.r - c.offset),
+            loading: k * ((s.pitch - zero_lift_angle) * s.element_radius() - c.offset),
         }
     }
 
@@ -367,6 +372,7 @@ mod tests {
             blades: 3.0,
             root_radius: 0.191,
             tip_radius: 1.0,
+            speed: 1.0,
         }
     }
 

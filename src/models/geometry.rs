@@ -320,6 +320,7 @@ impl<T: Real> RotorGeometry<T> {
             pitch_offset: Vec::with_capacity(n),
             twist_slope_scale_deg: T::zero(),
             twist_slope_offset_deg: T::zero(),
+            speed: T::one(),
         };
         for i in 0..n {
             let r = r0 + (T::from_count(i) + half) * dr;

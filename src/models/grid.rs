@@ -21,14 +21,25 @@ pub struct StationSetup<T> {
     pub root_radius: T,
     /// Tip radius of this rotor.
     pub tip_radius: T,
+    /// The rotor's rotational speed over the reference speed s = Ω/Ω_ref
+    /// ([`StationGrid::speed`]).
+    pub speed: T,
 }
 
 impl<T: Real> StationSetup<T> {
-    /// The tip-loss model's input at this station and `inflow`.
+    /// The radius at which the blade element sees its speed: s r, its
+    /// tangential speed by Ω_ref R ([`StationGrid::element_radius`]).
+    pub fn element_radius(&self) -> T {
+        self.speed * self.r
+    }
+
+    /// The tip-loss model's input at this station and `inflow` (by the
+    /// reference speed): the rotor's own inflow ratio λ/s, which makes
+    /// r φ = λ/s with φ = λ/(s r).
     pub fn tip_loss_input(&self, inflow: T) -> TipLossInput<T> {
         TipLossInput {
             r: self.r,
-            inflow,
+            inflow: inflow / self.speed,
             blades: self.blades,
             root_radius: self.root_radius,
             tip_radius: self.tip_radius,
@@ -83,6 +94,12 @@ pub struct StationGrid<T> {
     pub twist_slope_scale_deg: T,
     /// Least-squares slope over the stations of pitch_offset, degrees per unit r.
     pub twist_slope_offset_deg: T,
+    /// The rotor's rotational speed over the reference speed, s = Ω/Ω_ref
+    /// (1 unless set; a pair's reference is its upper rotor). Every inflow
+    /// and coefficient is by Ω_ref R: a station at r sees the tangential
+    /// speed s r, φ = λ/(s r), dC_T = ½ σ c_l (s r)² dr and
+    /// dC_P = λ dC_T + ½ σ c_d (s r)³ dr, and its torque is C_P/s.
+    pub speed: T,
 }
 
 impl<T: Real> StationGrid<T> {
@@ -93,6 +110,12 @@ impl<T: Real> StationGrid<T> {
     /// Whether there are no stations (never, for a validated geometry).
     pub fn is_empty(&self) -> bool {
         self.r.is_empty()
+    }
+    /// Station `i`'s blade-element radius s r_i: the radius at which a rotor
+    /// at reference speed would see the tangential speed this one sees
+    /// ([`StationGrid::speed`]).
+    pub fn element_radius(&self, i: usize) -> T {
+        self.speed * self.r[i]
     }
     /// Pitch θ(r_i) at collective θ_0 (radians).
     pub fn pitch(&self, i: usize, collective: T) -> T {
@@ -107,6 +130,7 @@ impl<T: Real> StationGrid<T> {
             blades: self.blades,
             root_radius: self.root_radius,
             tip_radius: self.tip_radius,
+            speed: self.speed,
         }
     }
     /// The linear twist θ_tw (degrees per unit r) that Landgrebe's model sees:

@@ -101,10 +101,28 @@ impl<T: Real, P, L, W, C> CoaxialRotor<T, P, L, W, C> {
         self
     }
 
-    /// Whether both rotors have the same geometry (then a start solved for
-    /// one serves both).
+    /// Whether both rotors have the same geometry and speed (then a start
+    /// solved for one serves both).
     pub fn rotors_alike(&self) -> bool {
-        self.lower.geometry() == self.upper.geometry()
+        self.lower.geometry() == self.upper.geometry() && self.lower.speed_ratio() == self.upper.speed_ratio()
+    }
+
+    /// The lower rotor's rotational speed over the upper's, Ω_l/Ω_u (1
+    /// unless set): the pair's coefficients are by the upper rotor's Ω R.
+    pub fn speed_ratio(&self) -> T {
+        self.lower.speed_ratio() / self.upper.speed_ratio()
+    }
+
+    /// The same pair with the lower rotor at `ratio` times the upper
+    /// rotor's speed (Ω_l/Ω_u), the upper rotor the reference: every
+    /// coefficient, inflow and output stays by the upper rotor's Ω R, the
+    /// torque balance compares torques (C_Q,l = C_P,l/ratio), and the wake
+    /// model sees the upper rotor's own loading. An error unless `ratio` is
+    /// finite and positive.
+    pub fn with_speed_ratio(mut self, ratio: T) -> Result<Self, InputError> {
+        self.upper = self.upper.with_speed_ratio(T::one())?;
+        self.lower = self.lower.with_speed_ratio(ratio)?;
+        Ok(self)
     }
 
     /// What the wake model sees at separation Z/d with the upper rotor at

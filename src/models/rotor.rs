@@ -152,6 +152,8 @@ impl<T: Real, P, L> RotorModel<T, P, L> {
                 ),
             ));
         }
+        let mut grid = grid;
+        grid.speed = U::constant(self.grid.speed.to_f64());
         Ok(RotorModel {
             geometry,
             grid,
@@ -176,6 +178,22 @@ impl<T: Real, P, L> RotorModel<T, P, L> {
             station_polar: self.station_polar.clone(),
             tip_loss: self.tip_loss.clone(),
         }
+    }
+
+    /// The rotor's rotational speed over the reference speed, s = Ω/Ω_ref
+    /// ([`StationGrid::speed`]; 1 unless set).
+    pub fn speed_ratio(&self) -> T {
+        self.grid.speed
+    }
+
+    /// The same rotor turning at `speed` times the reference speed: every
+    /// inflow and coefficient stays by the reference Ω R, the blade
+    /// elements see s r, the torque is C_P/s ([`StationGrid::speed`]). An
+    /// error unless `speed` is finite and positive.
+    pub fn with_speed_ratio(mut self, speed: T) -> Result<Self, InputError> {
+        crate::checks::positive("speed_ratio", speed)?;
+        self.grid.speed = speed;
+        Ok(self)
     }
 
     /// The same rotor with another blade count.

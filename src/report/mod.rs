@@ -43,6 +43,10 @@ pub struct RotorJson {
     /// Shaft torque, N·m (when the case gives dimensions).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub torque_n_m: Option<f64>,
+    /// Rotational speed, revolutions per minute (when the case gives
+    /// dimensions).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub rpm: Option<f64>,
 }
 
 impl RotorJson {
@@ -57,6 +61,17 @@ impl RotorJson {
             thrust_n: dims.map(|d| d.thrust_n(p.ct)),
             power_w: dims.map(|d| d.power_w(p.cp)),
             torque_n_m: dims.map(|d| d.torque_n_m(p.cp)),
+            rpm: dims.map(|d| d.rpm()),
+        }
+    }
+
+    /// The same rotor turning at `speed_ratio` times the reference speed:
+    /// its torque P/(s Ω) and its own RPM (the coefficients stay by the
+    /// reference Ω R).
+    fn at_speed_ratio(&mut self, speed_ratio: f64, dims: Option<&Dimensions>) {
+        if let Some(d) = dims {
+            self.torque_n_m = Some(d.torque_at_speed_n_m(self.cp, speed_ratio));
+            self.rpm = Some(d.rpm() * speed_ratio);
         }
     }
 }
@@ -191,6 +206,10 @@ pub struct TrimJson {
     pub trim_iterations: usize,
     /// Final trim residual ‖F‖₂.
     pub trim_residual: f64,
+    /// The lower rotor's speed over the upper's, Ω_l/Ω_u (every
+    /// coefficient is by the upper rotor's Ω R).
+    #[serde(default = "one")]
+    pub speed_ratio: f64,
     /// Dimensional totals (when the case gives a size and a speed).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub dimensional: Option<DimensionalJson>,
@@ -239,6 +258,7 @@ impl TrimJson {
             coupling_sweeps: p.trim.coupling_sweeps,
             trim_iterations: p.trim.iterations,
             trim_residual: p.trim.residual_norm,
+            speed_ratio: 1.0,
             dimensional: dims
                 .map(|d| DimensionalJson::new(d, s.upper.ct + s.lower.ct, s.upper.cp + s.lower.cp)),
             warnings: Vec::new(),
@@ -259,8 +279,21 @@ impl TrimJson {
         let mut j = Self::new(p, case.dimensions.as_ref(), sections);
         j.coupling = Some(case.coupling_name().into());
         j.warnings = warnings::point(case, p);
+        j.at_speed_ratio(case);
         j
     }
+
+    /// The lower rotor at the case's speed ratio ([`RotorJson`]'s torque
+    /// and RPM).
+    fn at_speed_ratio(&mut self, case: &Case) {
+        self.speed_ratio = case.coaxial.speed_ratio();
+        self.lower
+            .at_speed_ratio(self.speed_ratio, case.dimensions.as_ref());
+    }
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 /// A sweep in the JSON output.
@@ -292,6 +325,7 @@ impl SweepJson {
         for (json, p) in j.points.iter_mut().zip(points) {
             json.coupling = Some(case.coupling_name().into());
             json.warnings = warnings::point(case, p);
+            json.at_speed_ratio(case);
         }
         j
     }

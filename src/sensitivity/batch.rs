@@ -104,7 +104,7 @@ fn run_group(case: &Case, ct: f64, climb: f64, z: &[f64], parameters: &[Paramete
             },
             |zi| case.coaxial.trim_to(target, ct, zi, climb, &case.settings),
         ),
-        TrimMode::Collectives(_) => {
+        TrimMode::Collectives(_) | TrimMode::Speeds { .. } => {
             let mut c = case.clone();
             c.climb_ratio = climb;
             c.z_over_d = z.to_vec();

@@ -12,6 +12,7 @@ mod point;
 mod reference;
 pub mod results;
 pub mod settings;
+mod speed_trim;
 mod starts;
 mod sweep;
 
@@ -22,6 +23,7 @@ pub use results::{
     figure_of_merit, finite_value, positive_ratio,
 };
 pub use settings::{CoaxialMethod, SolverSettings};
+pub use speed_trim::{SPEED_TRIM_TOLERANCE, SpeedTrimReport, trim_by_speeds};
 pub use starts::collective_guess;
 
 use crate::error::SolveError;

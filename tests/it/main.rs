@@ -22,6 +22,7 @@ mod plugins;
 mod polar_cases;
 mod properties;
 mod report_html;
+mod speeds;
 mod tip_loss_kernel;
 #[cfg(feature = "validation")]
 mod validation;
