@@ -353,21 +353,9 @@ fn trim_mode(t: &TrimTable) -> Result<TrimMode, CaseError> {
                     return Err(InputError::new(f, format!("must lie within ±90°, got {v}")).into());
                 }
             }
-            fixed_pitch_mode(mode, [u.to_radians(), l.to_radians()])
+            TrimMode::fixed_pitch(mode, [u.to_radians(), l.to_radians()])
         }
     })
-}
-
-/// The fixed-pitch trim mode `mode` at `collectives` (radians): none, or by
-/// the speeds.
-pub(super) fn fixed_pitch_mode(mode: TrimModeName, collectives: [f64; 2]) -> TrimMode {
-    match mode {
-        TrimModeName::Speeds | TrimModeName::Speed => TrimMode::Speeds {
-            collectives,
-            hold_ratio: mode == TrimModeName::Speed,
-        },
-        _ => TrimMode::Collectives(collectives),
-    }
 }
 
 /// The tip radii: the upper rotor's radius is the unit of length (so

@@ -276,7 +276,7 @@ pub(super) fn fixed_pitch_from_tables(
         return Err(both("trim.collectives_deg".into(), by_table.clone()));
     }
     match pitch_75 {
-        [Some(u), Some(l)] => Ok(Some(super::build::fixed_pitch_mode(
+        [Some(u), Some(l)] => Ok(Some(TrimMode::fixed_pitch(
             mode,
             [u.to_radians(), l.to_radians()],
         ))),

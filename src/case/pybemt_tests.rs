@@ -69,7 +69,7 @@ fn the_tmotor_ini_reads_as_its_published_geometry() {
 fn each_rotor_keeps_its_own_speed_from_rpm2() {
     let file = from_pybemt_ini(&TMOTOR_INI.replace("rpm2 = 2200.0", "rpm2 = 2222.0"), None).unwrap();
     assert_eq!(file.operating.rpm_lower, Some(OneOrMany::One(2222.0)));
-    let case = file.build_in(None).unwrap();
+    let case = file.build_in(Some(tmotor_dir())).unwrap();
     assert!((case.coaxial.speed_ratio() - 2222.0 / 2200.0).abs() < 1e-15);
     let (key, problem) = ini_error_key(&TMOTOR_INI.replace("rpm2 = 2200.0", "rpm2 = -5"));
     assert_eq!(key, "[case] rpm2");

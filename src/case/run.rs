@@ -26,6 +26,21 @@ pub enum TrimMode {
     },
 }
 
+impl TrimMode {
+    /// The fixed-pitch trim mode `mode` at `collectives` (radians): none, or
+    /// by the speeds.
+    pub(super) fn fixed_pitch(mode: super::TrimModeName, collectives: [f64; 2]) -> Self {
+        use super::TrimModeName::{Speed, Speeds};
+        match mode {
+            Speeds | Speed => Self::Speeds {
+                collectives,
+                hold_ratio: mode == Speed,
+            },
+            _ => Self::Collectives(collectives),
+        }
+    }
+}
+
 /// The error of a solve that a speed trim cannot serve: its speeds are
 /// outputs, so its points come with their own case ([`Case::trim_speeds`]).
 fn speed_trim_elsewhere() -> crate::SolveError {

@@ -68,11 +68,11 @@ fn trim_of_the_pybemt_ini_equals_its_toml_case() {
 }
 
 #[test]
-fn a_pybemt_ini_with_two_speeds_or_an_unread_key_exits_2_naming_it() {
+fn a_pybemt_ini_with_an_unread_key_exits_2_naming_it() {
     let dir = TempDir::new("pybemt-ini");
     let text = std::fs::read_to_string(TMOTOR_INI).unwrap();
     for (edit, says) in [
-        (text.replace("rpm2 = 2200.0", "rpm2 = 2230.0"), "[case] rpm2"),
+        (text.replace("rpm2 = 2200.0", "rpm2 = -1"), "[case] rpm2"),
         (
             text.replace("v_inf = 0.0", "v_inf = 0.0\r\ntwist3 = 1"),
             "[case] twist3",
@@ -84,6 +84,32 @@ fn a_pybemt_ini_with_two_speeds_or_an_unread_key_exits_2_naming_it() {
         assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
         assert!(stderr(&o).contains(says), "{}", stderr(&o));
     }
+}
+
+#[test]
+fn a_pybemt_ini_with_two_speeds_runs_each_rotor_at_its_own() {
+    let data = std::path::Path::new(TMOTOR_INI).parent().unwrap();
+    let text = std::fs::read_to_string(TMOTOR_INI).unwrap();
+    // Beside its polar files, as pyBEMT keeps them.
+    let dir = TempDir::new("pybemt-two-speeds");
+    for polar in ["GOE_450.dat", "GOE_408.dat"] {
+        std::fs::copy(data.join(polar), dir.join(polar)).unwrap();
+    }
+    let path = dir.join("two-speeds.ini");
+    std::fs::write(&path, text.replace("rpm2 = 2200.0", "rpm2 = 2244.0")).unwrap();
+    let o = run(&["trim", path.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let j: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!((j["speed_ratio"].as_f64().unwrap() - 2244.0 / 2200.0).abs() < 1e-15);
+    assert!((j["upper"]["rpm"].as_f64().unwrap() - 2200.0).abs() < 1e-9);
+    assert!((j["lower"]["rpm"].as_f64().unwrap() - 2244.0).abs() < 1e-9);
+    // The lower rotor's torque is its power over its own speed.
+    let omega_l = 2244.0 * std::f64::consts::TAU / 60.0;
+    let (p, q) = (
+        j["lower"]["power_w"].as_f64().unwrap(),
+        j["lower"]["torque_n_m"].as_f64().unwrap(),
+    );
+    assert!((q - p / omega_l).abs() < 1e-12 * q, "{q} {p}");
 }
 
 #[test]

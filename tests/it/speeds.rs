@@ -182,13 +182,24 @@ fn the_speed_trim_balances_torque_and_meets_the_thrust_in_newtons() {
     // The pair's own speed trim (the speeds through the pair's ratio and
     // λ_c only, no case rebuilt) finds the same speeds: the polar here
     // does not depend on the Reynolds number.
-    let TrimMode::Speeds { collectives, .. } = case.trim else { unreachable!() };
+    let TrimMode::Speeds { collectives, .. } = case.trim else {
+        unreachable!()
+    };
     let (report, _) = case
         .coaxial
-        .trim_speeds(collectives, case.ct[0], (case.z_over_d[0], 0.0), false, &case.settings)
+        .trim_speeds(
+            collectives,
+            case.ct[0],
+            (case.z_over_d[0], 0.0),
+            false,
+            &case.settings,
+        )
         .unwrap();
     for k in 0..2 {
-        assert!((report.speeds[k] - found.report.speeds[k]).abs() < 1e-9, "{report:?}");
+        assert!(
+            (report.speeds[k] - found.report.speeds[k]).abs() < 1e-9,
+            "{report:?}"
+        );
     }
 
     // A held ratio: one scale on both speeds to the thrust.
