@@ -6,7 +6,7 @@ use super::matrix::{MatrixRow, leave_one_rotor_out, matrix_table, validation_mat
 use super::{
     CouplingOption, Harrington, PeerRow, PointError, TmotorComparison, calibrate_coupling,
     ccblade_crosscheck, fit_single_polar, harrington_coaxial, ramasamy_claims, summarise, tmotor_coaxial,
-    tmotor_single,
+    tmotor_single, tmotor_speed_trims,
 };
 use crate::error::SolveError;
 use crate::fit::FitResult;
@@ -239,7 +239,7 @@ fn per_point_tables(md: &mut String, per_point: &[(Harrington, Vec<PointError>)]
 /// comparisons (upper, lower).
 fn tmotor_section(md: &mut String, plots: &mut Plots) -> Option<[TmotorComparison; 2]> {
     md.push_str("## 4. T-Motor 28-inch pair: fixed pitch, GOE polars, each rotor against RPM\n\n");
-    md.push_str("Prescribed collectives (the blade's pitch table at 0.75 R, 7.8°), no trim, Z/d = 0.162. The model's C_T and C_P do not depend on RPM (no Reynolds or Mach dependence), so it predicts thrust ∝ RPM² and power ∝ RPM³; each rotor is made dimensional with its own measured RPM. The nondimensional coupling assumes equal tip speeds: the upper rotor's RPM is about 1.3 % above the lower's, which the coupling leaves out (a thrust effect of order 2.5 %).\n\n");
+    md.push_str("Prescribed collectives (the blade's pitch table at 0.75 R, 7.8°), no trim, Z/d = 0.162. Each measured row is solved at its own two speeds: the lower rotor at Ω_l/Ω_u = RPM_l/RPM_u (0.987 at the slowest row, 1.007 at the fastest), the coefficients by the upper rotor's Ω R and made dimensional with its measured RPM. The polars do not depend on the Reynolds number, so apart from that ratio the model predicts thrust ∝ RPM² and power ∝ RPM³.\n\n");
     md.push_str("| rotor | thrust RMS | thrust bias | power RMS | power bias |\n|---|---|---|---|---|\n");
     let single = tmotor_single();
     let mut rowsum = |r: &TmotorComparison| {
@@ -268,7 +268,29 @@ fn tmotor_section(md: &mut String, plots: &mut Plots) -> Option<[TmotorCompariso
         tmotor_plots(plots, up, low, &single);
     }
     md.push('\n');
+    tmotor_speed_trim_table(md);
     reference
+}
+
+/// Section 4's speed trim: the pair (the default coupling model) trimmed
+/// by its two speeds to each row's measured total thrust with torque
+/// balance, the speeds found against the measured ones.
+fn tmotor_speed_trim_table(md: &mut String) {
+    md.push_str("Trimmed by speed (`[trim] mode = \"speeds\"`, the default model `vortex`): both RPMs found for each row's measured total thrust with equal torques, against the RPMs measured. The measured pair was not flown torque-balanced (its torques differ by the percentage shown), so the speeds found differ from the measured ones by about what balancing those torques takes.\n\n");
+    md.push_str("| measured RPM (upper, lower) | thrust (N) | measured torque (N·m, upper, lower) | torque gap | RPM found (upper, lower) | torque at the trim (N·m) |\n|---|---|---|---|---|---|\n");
+    for r in tmotor_speed_trims(CouplingOption::Vortex) {
+        let [qu, ql] = r.measured_torque_n_m;
+        let found = r.trimmed_rpm.map_or("did not trim".into(), |[u, l]| format!("{u:.0}, {l:.0}"));
+        let q = r.trimmed_torque_n_m.map_or("-".into(), |q| format!("{q:.3}"));
+        md.push_str(&format!(
+            "| {:.0}, {:.0} | {:.2} | {qu:.3}, {ql:.3} | {} | {found} | {q} |\n",
+            r.measured_rpm[0],
+            r.measured_rpm[1],
+            r.thrust_n,
+            pct((ql - qu) / qu),
+        ));
+    }
+    md.push('\n');
 }
 
 /// Section 4's plots: thrust and power against RPM, measured and predicted.

@@ -134,13 +134,9 @@ pub fn tmotor_single() -> TmotorComparison {
     )
 }
 
-/// The T-Motor pair at fixed pitch (prescribed collectives, no trim) and
-/// Z/d = 0.115/0.7112. The model is solved once in nondimensional form,
-/// which assumes both rotors at the same tip speed; each rotor's thrust and
-/// power are then made dimensional with its own measured RPM. The two RPMs
-/// differ by about 1 % (the upper runs faster), a tip-speed mismatch the
-/// nondimensional coupling leaves out.
-pub fn tmotor_coaxial(coupling: CouplingOption, a: f64, b: f64, kt: f64) -> [TmotorComparison; 2] {
+/// The T-Motor pair's measured rows: (lower, upper) thrust and power at
+/// each rotor's own RPM (the file's rotor A is the lower one, B the upper).
+pub fn tmotor_pair_measurements() -> (Vec<RotorMeasurement>, Vec<RotorMeasurement>) {
     let mut lower = vec![];
     let mut upper = vec![];
     for l in data::TMOTOR_COAX.lines().skip(1) {
@@ -158,39 +154,133 @@ pub fn tmotor_coaxial(coupling: CouplingOption, a: f64, b: f64, kt: f64) -> [Tmo
             });
         }
     }
+    (lower, upper)
+}
+
+/// The T-Motor pair (`CoaxialRotor`) with coupling `coupling` and its
+/// collective (the blades' pitch at 0.75 R), radians.
+pub fn tmotor_pair(coupling: CouplingOption, a: f64, b: f64, kt: f64) -> (TmotorPair, f64) {
     let (rotor, theta) = tmotor_rotor(true);
-    let pair = CoaxialRotor::new(
-        rotor.clone(),
-        rotor,
-        Landgrebe::default(),
-        coupling.model(a, b),
-        kt,
-    )
-    .expect("valid pair");
-    let sol = pair
-        .solve_at_collectives([theta, theta], 0.115 / 0.7112, 0.0, &SolverSettings::default())
-        .ok();
-    let pick = |up: bool| {
-        sol.as_ref().map(|s| {
-            if up {
-                (s.upper.ct, s.upper.cp)
-            } else {
-                (s.lower.ct, s.lower.cp)
+    let pair = CoaxialRotor::new(rotor.clone(), rotor, Landgrebe::default(), coupling.model(a, b), kt)
+        .expect("valid pair");
+    (pair, theta)
+}
+
+/// The T-Motor pair's type.
+pub type TmotorPair =
+    CoaxialRotor<f64, TabulatedPolar<f64>, PrandtlTipLoss, Landgrebe<f64>, Box<dyn crate::traits::CoaxialCoupling<f64>>>;
+
+/// The T-Motor pair at fixed pitch (prescribed collectives, no trim) and
+/// Z/d = 0.115/0.7112, each measured row at its own two speeds: the lower
+/// rotor at Ω_l/Ω_u = RPM_l/RPM_u (0.987 to 1.007 over the rows), the
+/// coefficients by the upper rotor's Ω R and made dimensional with the
+/// upper rotor's measured RPM. The polars do not depend on the Reynolds
+/// number, so only the ratio changes the coefficients.
+pub fn tmotor_coaxial(coupling: CouplingOption, a: f64, b: f64, kt: f64) -> [TmotorComparison; 2] {
+    let (lower, upper) = tmotor_pair_measurements();
+    let z = 0.115 / 0.7112;
+    let settings = SolverSettings::default();
+    let rows: Vec<Option<(f64, f64, f64, f64)>> = upper
+        .iter()
+        .zip(&lower)
+        .map(|(u, l)| {
+            let (pair, theta) = tmotor_pair(coupling, a, b, kt);
+            let pair = pair.with_speed_ratio(l.rpm / u.rpm).ok()?;
+            let s = pair.solve_at_collectives([theta, theta], z, 0.0, &settings).ok()?;
+            Some((s.upper.ct, s.upper.cp, s.lower.ct, s.lower.cp))
+        })
+        .collect();
+    let side = |meas: &[RotorMeasurement], pick: fn(&(f64, f64, f64, f64)) -> (f64, f64)| {
+        let rows = |which: usize| -> Vec<PointError> {
+            meas.iter()
+                .zip(&upper)
+                .zip(&rows)
+                .map(|((m, u), p)| PointError {
+                    x: m.rpm,
+                    measured: if which == 0 { m.thrust_n } else { m.power_w },
+                    predicted: p.as_ref().map(|p| {
+                        let (t, w) = dimensional(u, pick(p).0, pick(p).1);
+                        if which == 0 { t } else { w }
+                    }),
+                })
+                .collect()
+        };
+        (rows(0), rows(1))
+    };
+    let (ut, up) = side(&upper, |p| (p.0, p.1));
+    let (lt, lp) = side(&lower, |p| (p.2, p.3));
+    [
+        TmotorComparison {
+            rotor: format!("upper ({})", coupling.name()),
+            thrust: ut,
+            power: up,
+        },
+        TmotorComparison {
+            rotor: format!("lower ({})", coupling.name()),
+            thrust: lt,
+            power: lp,
+        },
+    ]
+}
+
+/// One measured row of the T-Motor pair trimmed by speed to its measured
+/// total thrust with torque balance: the speeds found against the
+/// measured ones.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SpeedTrimRow {
+    /// Measured upper and lower RPM.
+    pub measured_rpm: [f64; 2],
+    /// Measured total thrust, N.
+    pub thrust_n: f64,
+    /// Measured upper and lower torque, N·m (the pair was not flown
+    /// torque-balanced: they differ).
+    pub measured_torque_n_m: [f64; 2],
+    /// The RPMs the speed trim finds (None where it failed).
+    pub trimmed_rpm: Option<[f64; 2]>,
+    /// The torque of each rotor at the trim, N·m.
+    pub trimmed_torque_n_m: Option<f64>,
+}
+
+/// The T-Motor pair with coupling `coupling` trimmed by speed
+/// ([`crate::solve::trim_by_speeds`]) at fixed pitch to the measured total
+/// thrust of each row, from the measured speeds.
+pub fn tmotor_speed_trims(coupling: CouplingOption) -> Vec<SpeedTrimRow> {
+    let (lower, upper) = tmotor_pair_measurements();
+    let torques: Vec<[f64; 2]> = data::TMOTOR_COAX
+        .lines()
+        .skip(1)
+        .filter_map(|l| {
+            let v: Vec<f64> = l.split(',').filter_map(|x| x.trim().parse().ok()).collect();
+            (v.len() == 8).then(|| [v[5], v[2]])
+        })
+        .collect();
+    let settings = SolverSettings::default();
+    let z = 0.115 / 0.7112;
+    let area = std::f64::consts::PI * TMOTOR_RADIUS * TMOTOR_RADIUS;
+    upper
+        .iter()
+        .zip(&lower)
+        .zip(&torques)
+        .map(|((u, l), &q)| {
+            let thrust = u.thrust_n + l.thrust_n;
+            let ct = thrust / (TMOTOR_DENSITY * area * omega_r(u.rpm).powi(2));
+            let found = crate::solve::trim_by_speeds(l.rpm / u.rpm, ct, false, |_, s| {
+                let (pair, theta) = tmotor_pair(coupling, 0.5, 0.12, 0.78);
+                let pair = pair.with_speed_ratio(s).map_err(|e| e.to_string())?;
+                pair.solve_at_collectives([theta, theta], z, 0.0, &settings)
+                    .map_err(|e| e.to_string())
+            })
+            .ok();
+            SpeedTrimRow {
+                measured_rpm: [u.rpm, l.rpm],
+                thrust_n: thrust,
+                measured_torque_n_m: q,
+                trimmed_rpm: found.as_ref().map(|(r, _)| [u.rpm * r.speeds[0], l.rpm * r.speeds[1]]),
+                trimmed_torque_n_m: found.as_ref().map(|(r, s)| {
+                    let v = omega_r(u.rpm * r.speeds[0]);
+                    s.upper.cp * TMOTOR_DENSITY * area * v.powi(3) / (v / TMOTOR_RADIUS)
+                }),
             }
         })
-    };
-    [
-        compare(
-            &format!("upper ({})", coupling.name()),
-            &upper,
-            pick(true).map(|p| p.0),
-            pick(true).map(|p| p.1),
-        ),
-        compare(
-            &format!("lower ({})", coupling.name()),
-            &lower,
-            pick(false).map(|p| p.0),
-            pick(false).map(|p| p.1),
-        ),
-    ]
+        .collect()
 }

@@ -84,6 +84,20 @@ fn tmotor_regression_guard() {
 }
 
 #[test]
+fn the_tmotor_pair_trims_by_speed_at_every_measured_thrust() {
+    // Every row trims, at speeds within ±50 % of those measured (the trim's
+    // torque balance and thrust are checked in `speeds::`).
+    let rows = coax_bemt::validation::tmotor_speed_trims(CouplingOption::Vortex);
+    assert_eq!(rows.len(), 19);
+    for r in &rows {
+        let [u, l] = r.trimmed_rpm.expect("trimmed");
+        assert!(u > 0.5 * r.measured_rpm[0] && u < 1.5 * r.measured_rpm[0], "{r:?}");
+        assert!(l > 0.5 * r.measured_rpm[1] && l < 1.5 * r.measured_rpm[1], "{r:?}");
+        assert!(r.trimmed_torque_n_m.unwrap() > 0.0);
+    }
+}
+
+#[test]
 fn ramasamy_claims_regression_guard() {
     // Which of the paper's claims the built-in case reproduces (section 5).
     let claims = ramasamy_claims().unwrap();
@@ -168,18 +182,18 @@ fn validation_matrix_regression_snapshot() {
     // lower-to-upper thrust ratio), to ±0.3 percentage points. Produced by
     // the code under test: it guards against change, it is no reference.
     let snapshot = [
-        (CouplingOption::PaperKt2, [0.175, 0.144], [0.229, 0.227], 0.297),
-        (CouplingOption::PaperKl2, [0.372, 0.333], [0.409, 0.403], 4.170),
+        (CouplingOption::PaperKt2, [0.175, 0.144], [0.229, 0.227], 0.299),
+        (CouplingOption::PaperKl2, [0.372, 0.333], [0.409, 0.403], 4.160),
         (
             CouplingOption::Independent,
             [0.203, -0.199],
             [0.121, -0.098],
             0.601,
         ),
-        (CouplingOption::Leishman, [0.084, -0.081], [0.045, 0.014], 0.271),
-        (CouplingOption::Coplanar, [0.048, -0.033], [0.071, 0.064], 0.601),
-        (CouplingOption::Vortex, [0.067, -0.061], [0.047, 0.028], 0.163),
-        (CouplingOption::BiotSavart, [0.072, -0.067], [0.045, 0.022], 0.244),
+        (CouplingOption::Leishman, [0.084, -0.081], [0.045, 0.014], 0.273),
+        (CouplingOption::Coplanar, [0.048, -0.033], [0.071, 0.064], 0.600),
+        (CouplingOption::Vortex, [0.067, -0.061], [0.047, 0.028], 0.166),
+        (CouplingOption::BiotSavart, [0.072, -0.067], [0.045, 0.022], 0.246),
     ];
     let rows = validation_matrix(&fitted_polars());
     assert_eq!(rows.len(), snapshot.len());
