@@ -280,7 +280,9 @@ fn tmotor_speed_trim_table(md: &mut String) {
     md.push_str("| measured RPM (upper, lower) | thrust (N) | measured torque (N·m, upper, lower) | torque gap | RPM found (upper, lower) | torque at the trim (N·m) |\n|---|---|---|---|---|---|\n");
     for r in tmotor_speed_trims(CouplingOption::Vortex) {
         let [qu, ql] = r.measured_torque_n_m;
-        let found = r.trimmed_rpm.map_or("did not trim".into(), |[u, l]| format!("{u:.0}, {l:.0}"));
+        let found = r
+            .trimmed_rpm
+            .map_or("did not trim".into(), |[u, l]| format!("{u:.0}, {l:.0}"));
         let q = r.trimmed_torque_n_m.map_or("-".into(), |q| format!("{q:.3}"));
         md.push_str(&format!(
             "| {:.0}, {:.0} | {:.2} | {qu:.3}, {ql:.3} | {} | {found} | {q} |\n",

@@ -34,8 +34,8 @@ pub use reynolds::{
     fit_scaled_polar_at, ft_s, reference_reynolds, rotor2_single_at,
 };
 pub use tmotor::{
-    RotorMeasurement, SpeedTrimRow, TMOTOR_DENSITY, TMOTOR_RADIUS, TmotorComparison, TmotorPair, tmotor_coaxial,
-    tmotor_pair, tmotor_pair_measurements, tmotor_rotor, tmotor_single, tmotor_speed_trims,
+    RotorMeasurement, SpeedTrimRow, TMOTOR_DENSITY, TMOTOR_RADIUS, TmotorComparison, TmotorPair,
+    tmotor_coaxial, tmotor_pair, tmotor_pair_measurements, tmotor_rotor, tmotor_single, tmotor_speed_trims,
 };
 
 use serde::{Deserialize, Serialize};

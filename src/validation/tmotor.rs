@@ -161,14 +161,25 @@ pub fn tmotor_pair_measurements() -> (Vec<RotorMeasurement>, Vec<RotorMeasuremen
 /// collective (the blades' pitch at 0.75 R), radians.
 pub fn tmotor_pair(coupling: CouplingOption, a: f64, b: f64, kt: f64) -> (TmotorPair, f64) {
     let (rotor, theta) = tmotor_rotor(true);
-    let pair = CoaxialRotor::new(rotor.clone(), rotor, Landgrebe::default(), coupling.model(a, b), kt)
-        .expect("valid pair");
+    let pair = CoaxialRotor::new(
+        rotor.clone(),
+        rotor,
+        Landgrebe::default(),
+        coupling.model(a, b),
+        kt,
+    )
+    .expect("valid pair");
     (pair, theta)
 }
 
 /// The T-Motor pair's type.
-pub type TmotorPair =
-    CoaxialRotor<f64, TabulatedPolar<f64>, PrandtlTipLoss, Landgrebe<f64>, Box<dyn crate::traits::CoaxialCoupling<f64>>>;
+pub type TmotorPair = CoaxialRotor<
+    f64,
+    TabulatedPolar<f64>,
+    PrandtlTipLoss,
+    Landgrebe<f64>,
+    Box<dyn crate::traits::CoaxialCoupling<f64>>,
+>;
 
 /// The T-Motor pair at fixed pitch (prescribed collectives, no trim) and
 /// Z/d = 0.115/0.7112, each measured row at its own two speeds: the lower
@@ -186,7 +197,9 @@ pub fn tmotor_coaxial(coupling: CouplingOption, a: f64, b: f64, kt: f64) -> [Tmo
         .map(|(u, l)| {
             let (pair, theta) = tmotor_pair(coupling, a, b, kt);
             let pair = pair.with_speed_ratio(l.rpm / u.rpm).ok()?;
-            let s = pair.solve_at_collectives([theta, theta], z, 0.0, &settings).ok()?;
+            let s = pair
+                .solve_at_collectives([theta, theta], z, 0.0, &settings)
+                .ok()?;
             Some((s.upper.ct, s.upper.cp, s.lower.ct, s.lower.cp))
         })
         .collect();
@@ -275,7 +288,9 @@ pub fn tmotor_speed_trims(coupling: CouplingOption) -> Vec<SpeedTrimRow> {
                 measured_rpm: [u.rpm, l.rpm],
                 thrust_n: thrust,
                 measured_torque_n_m: q,
-                trimmed_rpm: found.as_ref().map(|(r, _)| [u.rpm * r.speeds[0], l.rpm * r.speeds[1]]),
+                trimmed_rpm: found
+                    .as_ref()
+                    .map(|(r, _)| [u.rpm * r.speeds[0], l.rpm * r.speeds[1]]),
                 trimmed_torque_n_m: found.as_ref().map(|(r, s)| {
                     let v = omega_r(u.rpm * r.speeds[0]);
                     s.upper.cp * TMOTOR_DENSITY * area * v.powi(3) / (v / TMOTOR_RADIUS)

@@ -1197,3 +1197,25 @@ fn the_readmes_drone_example_runs_as_written_and_prints_what_it_shows() {
     );
     assert!((qu - ql).abs() < 1e-8 * qu, "{qu} {ql}");
 }
+
+#[test]
+fn the_readmes_speed_trim_example_runs_as_written_and_prints_what_it_shows() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let section = "### Each rotor its own speed, and trims by speed";
+    let drone = std::fs::read_to_string(format!("{root}/examples/drone.toml")).unwrap();
+    let case = std::fs::read_to_string(format!("{root}/examples/drone-speeds.toml")).unwrap();
+    assert_eq!(case, format!("{drone}\n{}", readme_block(section, "toml")));
+    let command = readme_block(section, "sh");
+    let args: Vec<&str> = command
+        .trim()
+        .strip_prefix("cargo run --release -- ")
+        .expect("the README's command")
+        .split_whitespace()
+        .collect();
+    let o = bin().current_dir(root).args(&args).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for line in readme_block(section, "text").lines() {
+        assert!(out.lines().any(|l| l == line), "{line:?} not in\n{out}");
+    }
+}

@@ -91,8 +91,14 @@ fn the_tmotor_pair_trims_by_speed_at_every_measured_thrust() {
     assert_eq!(rows.len(), 19);
     for r in &rows {
         let [u, l] = r.trimmed_rpm.expect("trimmed");
-        assert!(u > 0.5 * r.measured_rpm[0] && u < 1.5 * r.measured_rpm[0], "{r:?}");
-        assert!(l > 0.5 * r.measured_rpm[1] && l < 1.5 * r.measured_rpm[1], "{r:?}");
+        assert!(
+            u > 0.5 * r.measured_rpm[0] && u < 1.5 * r.measured_rpm[0],
+            "{r:?}"
+        );
+        assert!(
+            l > 0.5 * r.measured_rpm[1] && l < 1.5 * r.measured_rpm[1],
+            "{r:?}"
+        );
         assert!(r.trimmed_torque_n_m.unwrap() > 0.0);
     }
 }
