@@ -262,8 +262,9 @@ pub(super) fn dual_pair(pair: &CaseCoaxial, lane: LaneOf) -> Result<DualPair, In
         dual_wake(pair, lane),
         dual_coupling(pair, lane),
         seed(pair.far_wake_contraction(), lane(Parameter::Kt)),
-    )
-    .map(|dual| dual.with_wake_edge(pair.wake_edge()))
+    )?
+    .with_wake_edge(pair.wake_edge())
+    .with_speed_ratio(seed(pair.speed_ratio(), lane(Parameter::SpeedRatio)))
 }
 
 fn dual_wake(pair: &CaseCoaxial, lane: LaneOf) -> DualWake {

@@ -67,7 +67,7 @@ impl Geometry {
 }
 
 /// A parameter to differentiate with respect to. In JSON and Python, by
-/// its [`Parameter::name`]: `ct_required`, `z_over_d`, `climb_ratio`,
+/// its [`Parameter::name`]: `ct_required`, `z_over_d`, `climb_ratio`, `speed_ratio`,
 /// `upper.chord_scale` … `lower.tip_radius`, `a`, `b`, `kt`,
 /// `wake_constant`, `lift_slope`, `cd0`, `cd1`, `cd2`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -78,6 +78,8 @@ pub enum Parameter {
     ZOverD,
     /// Climb inflow ratio λ_c.
     ClimbRatio,
+    /// The lower rotor's speed over the upper's, Ω_l/Ω_u (`speed_ratio`).
+    SpeedRatio,
     /// One rotor's geometry.
     Rotor(Which, Geometry),
     /// The paper coupling's lower-on-upper constant (`a`, eq. 18).
@@ -101,7 +103,7 @@ pub enum Parameter {
 impl Parameter {
     /// Every parameter, in the order of [`Parameter::applicable`].
     pub fn all() -> Vec<Parameter> {
-        let mut v = vec![Self::CtRequired, Self::ZOverD, Self::ClimbRatio];
+        let mut v = vec![Self::CtRequired, Self::ZOverD, Self::ClimbRatio, Self::SpeedRatio];
         for w in [Which::Upper, Which::Lower] {
             for g in Geometry::ALL {
                 if !(w == Which::Upper && g == Geometry::TipRadius) {
@@ -128,6 +130,7 @@ impl Parameter {
             Self::CtRequired => "ct_required".into(),
             Self::ZOverD => "z_over_d".into(),
             Self::ClimbRatio => "climb_ratio".into(),
+            Self::SpeedRatio => "speed_ratio".into(),
             Self::Rotor(w, g) => format!("{}.{}", w.name(), g.name()),
             Self::A => "a".into(),
             Self::B => "b".into(),
@@ -212,6 +215,11 @@ impl Parameter {
                     _ => None,
                 }
             }
+            Self::SpeedRatio if reynolds(Which::Lower) => Some(
+                "the lower rotor's polars depend on its station Reynolds numbers, which move with its speed; \
+                 a speed sensitivity would hold them fixed and is not offered"
+                    .into(),
+            ),
             Self::A | Self::B if !matches!(pair.coupling, CouplingChoice::Paper(_)) => {
                 Some("only the paper's coupling has the constants a and b".into())
             }
@@ -330,6 +338,7 @@ impl DesignPoint {
             Parameter::CtRequired => self.ct_required,
             Parameter::ZOverD => self.z_over_d,
             Parameter::ClimbRatio => case.climb_ratio,
+            Parameter::SpeedRatio => pair.speed_ratio(),
             Parameter::Rotor(w, g) => {
                 let spec = rotor(w).geometry().spec();
                 match g {
@@ -370,6 +379,10 @@ impl DesignPoint {
             Parameter::CtRequired => d.ct_required = value,
             Parameter::ZOverD => d.z_over_d = value,
             Parameter::ClimbRatio => f.operating.climb_ratio = Some(value),
+            Parameter::SpeedRatio => {
+                f.operating.rpm_lower = None;
+                f.operating.speed_ratio = Some(value);
+            }
             Parameter::Rotor(w, g) => {
                 let chord = chord_of(f, w);
                 let t = own_table(f, w);

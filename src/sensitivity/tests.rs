@@ -114,6 +114,18 @@ fn paper_coupling_on_ramasamy() {
 }
 
 #[test]
+fn every_sensitivity_with_the_rotors_at_different_speeds() {
+    // The lower rotor 6 % faster than the upper: each parameter, the speed
+    // ratio among them, against central differences.
+    for model in [CouplingName::Vortex, CouplingName::Paper] {
+        let mut d = ramasamy_with(model);
+        d.file.operating.speed_ratio = Some(1.06);
+        assert_eq!(d.value(Parameter::SpeedRatio).unwrap(), 1.06);
+        println!("worst {:e}", check(&d, &HOVER));
+    }
+}
+
+#[test]
 fn leishman_coupling_on_ramasamy() {
     println!(
         "worst {:e}",
@@ -248,8 +260,9 @@ fn parameters_that_do_not_apply_are_refused_by_name() {
 
 #[test]
 fn the_thrust_trim_equation_gives_exact_identities() {
-    // d(C_Tu + C_Tl)/dC_T,req = 1 and, with torque balance, dC_Pu = dC_Pl
-    // along every parameter (by hand from the trim equations).
+    // d(C_Tu + C_Tl)/dC_T,req = 1 and, with torque balance C_Pu = C_Pl/s,
+    // dC_Pu = dC_Pl/s − C_Pl ds/s² along every parameter (by hand from the
+    // trim equations; s = 1 here, moved only along speed_ratio).
     let d = tapered_twisted();
     let case = d.case().unwrap();
     let trim = case.point(d.ct_required, d.z_over_d).unwrap();
@@ -257,7 +270,10 @@ fn the_thrust_trim_equation_gives_exact_identities() {
     let s = of_trim(&case, &trim, &params).unwrap();
     assert!((s.get("ct", Parameter::CtRequired).unwrap() - 1.0).abs() < 1e-9);
     for p in params {
-        let (u, l) = (s.get("upper.cp", p).unwrap(), s.get("lower.cp", p).unwrap());
+        let (u, mut l) = (s.get("upper.cp", p).unwrap(), s.get("lower.cp", p).unwrap());
+        if p == Parameter::SpeedRatio {
+            l -= trim.solution.lower.cp;
+        }
         assert!(
             (u - l).abs() <= 1e-8 * u.abs().max(1e-6),
             "{}: {u} vs {l}",
