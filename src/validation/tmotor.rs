@@ -181,6 +181,9 @@ pub type TmotorPair = CoaxialRotor<
     Box<dyn crate::traits::CoaxialCoupling<f64>>,
 >;
 
+/// One solved T-Motor pair row: upper C_T, upper C_P, lower C_T, lower C_P.
+type PairRow = (f64, f64, f64, f64);
+
 /// The T-Motor pair at fixed pitch (prescribed collectives, no trim) and
 /// Z/d = 0.115/0.7112, each measured row at its own two speeds: the lower
 /// rotor at Ω_l/Ω_u = RPM_l/RPM_u (0.987 to 1.007 over the rows), the
@@ -191,7 +194,7 @@ pub fn tmotor_coaxial(coupling: CouplingOption, a: f64, b: f64, kt: f64) -> [Tmo
     let (lower, upper) = tmotor_pair_measurements();
     let z = 0.115 / 0.7112;
     let settings = SolverSettings::default();
-    let rows: Vec<Option<(f64, f64, f64, f64)>> = upper
+    let rows: Vec<Option<PairRow>> = upper
         .iter()
         .zip(&lower)
         .map(|(u, l)| {
@@ -203,7 +206,7 @@ pub fn tmotor_coaxial(coupling: CouplingOption, a: f64, b: f64, kt: f64) -> [Tmo
             Some((s.upper.ct, s.upper.cp, s.lower.ct, s.lower.cp))
         })
         .collect();
-    let side = |meas: &[RotorMeasurement], pick: fn(&(f64, f64, f64, f64)) -> (f64, f64)| {
+    let side = |meas: &[RotorMeasurement], pick: fn(&PairRow) -> (f64, f64)| {
         let rows = |which: usize| -> Vec<PointError> {
             meas.iter()
                 .zip(&upper)
