@@ -4,7 +4,7 @@
 //! process's start-up and the case set-up.
 
 mod common;
-use common::{HoverFloor, hover_rotor, separations};
+use common::{HoverFloor, hover_rotor, separations, speed_trim_pitch};
 
 use coax_bemt::inflow::{BiotSavartCoupling, VortexCoupling, WakeEdge, solve_linear_lift};
 use coax_bemt::models::PrandtlTipLoss;
@@ -110,6 +110,12 @@ fn main() {
                     .ct;
             }
         }
+        "coax_speed_trim_ramasamy_50" => {
+            sink += speed_trims(&cases::ramasamy::<f64>(50).unwrap(), count, &default);
+        }
+        "coax_speed_trim_ramasamy_50_vortex" => {
+            sink += speed_trims(&ramasamy_with(VortexCoupling), count, &default);
+        }
         "coax_sweep_ramasamy_50x50" | "coax_sweep_ramasamy_50x50_newton" => {
             let pair = cases::ramasamy::<f64>(50).unwrap();
             let s = if name.ends_with("newton") {
@@ -185,6 +191,24 @@ fn cold_trims<P: Polar<f64> + Clone, W: WakeContraction<f64>, C: CoaxialCoupling
                 .solution
                 .upper
                 .ct
+        })
+        .sum()
+}
+
+/// `count` speed trims of `pair` at one fixed pitch (`speed_trim_pitch`)
+/// to the thrust and separation of [`cold_trims`] (the sum of C_Tu).
+fn speed_trims<P: Polar<f64> + Clone, W: WakeContraction<f64> + Clone, C: CoaxialCoupling<f64> + Clone>(
+    pair: &CoaxialRotor<f64, P, PrandtlTipLoss, W, C>,
+    count: usize,
+    settings: &SolverSettings<f64>,
+) -> f64 {
+    let pitch = speed_trim_pitch(pair);
+    (0..count)
+        .map(|_| {
+            let (_, trim) = pair
+                .trim_speeds(pitch, black_box(0.014), (0.25, 0.0), false, settings)
+                .unwrap();
+            trim.solution.upper.ct
         })
         .sum()
 }

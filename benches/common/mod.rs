@@ -105,3 +105,20 @@ impl HoverFloor {
         }
     }
 }
+
+/// The fixed pitch of the speed-trim benches: both rotors at the mean of
+/// the collectives that trim `pair` by pitch at C_T 0.014, Z/d 0.25, so
+/// that the speed trim to the same thrust must find a speed ratio ≠ 1.
+#[allow(dead_code)] // used by some of the bench binaries
+pub fn speed_trim_pitch<P, W, C>(
+    pair: &coax_bemt::models::CoaxialRotor<f64, P, PrandtlTipLoss, W, C>,
+) -> [f64; 2]
+where
+    P: coax_bemt::traits::Polar<f64> + Clone,
+    W: coax_bemt::traits::WakeContraction<f64>,
+    C: coax_bemt::traits::CoaxialCoupling<f64>,
+{
+    let t = pair.trim(0.014, 0.25, 0.0, &SolverSettings::default()).unwrap();
+    let mean_deg = 0.5 * (t.solution.upper.collective_deg + t.solution.lower.collective_deg);
+    [mean_deg.to_radians(); 2]
+}

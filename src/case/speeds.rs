@@ -8,10 +8,10 @@
 //! ratio λ_c = V/(Ω_u R) and a thrust given by C_T follow the speed) and
 //! solves it at its collectives by the case's solution method.
 
-use super::{Case, CaseError, CaseFile, OneOrMany, TrimMode, TrimModeName};
+use super::{AirfoilInput, Case, CaseError, CaseFile, OneOrMany, TrimMode, TrimModeName};
 use crate::checks::positive;
 use crate::error::{InputError, SolveError};
-use crate::solve::{CoaxialSolution, CoaxialTrim, SpeedTrimReport, trim_by_speeds};
+use crate::solve::{CoaxialSolution, CoaxialTrim, SpeedTarget, SpeedTrimReport, trim_by_speeds};
 
 /// The lower rotor's speed over the upper's from `operating.rpm_lower`
 /// (over `rpm`, entry by entry for a list: the first pair here) or
@@ -109,9 +109,30 @@ pub struct SpeedTrim {
     pub point: CoaxialTrim<f64>,
 }
 
-/// A case's speed trim at one C_T and Z/d: each trial the case rebuilt at
-/// the trial speeds ([`at_speeds`]), so that Reynolds-dependent polars
-/// follow them, and solved at its collectives.
+/// Whether the upper (`lower` false) or lower rotor's polars in `file`
+/// depend on the station Reynolds number (interpolated tables, or the
+/// linear polar's drag scaling `n`, `re_ref`), which moves with the
+/// rotor's speed and geometry.
+pub fn follows_reynolds(file: &CaseFile, lower: bool) -> bool {
+    let own = if lower {
+        file.lower.as_ref()
+    } else {
+        file.upper.as_ref()
+    };
+    matches!(
+        file.rotor.merged_with(own).airfoil,
+        Some(AirfoilInput::Reynolds { .. })
+            | Some(AirfoilInput::Linear { n: Some(_), .. })
+            | Some(AirfoilInput::Linear { re_ref: Some(_), .. })
+    )
+}
+
+/// A case's speed trim at one C_T and Z/d. Where the polars depend on the
+/// Reynolds number, each trial is the case rebuilt at the trial speeds
+/// ([`at_speeds`]) and solved at its collectives; otherwise the speeds
+/// enter only through their ratio and λ_c, and the case's pair is trimmed
+/// by [`crate::models::CoaxialRotor::trim_speeds`], the case rebuilt once
+/// at the speeds found.
 fn trim_by_speed(
     case: &Case,
     dir: Option<&std::path::Path>,
@@ -121,20 +142,44 @@ fn trim_by_speed(
 ) -> Result<SpeedTrim, SolveError> {
     let ratio = speed_ratio(&case.file).map_err(|e| InputError::new("operating", e.to_string()))?;
     let collectives_deg = collectives.map(f64::to_degrees);
-    let (report, trial) = trim_by_speeds(ratio, ct_required, hold_ratio, |x, _| {
-        let file = at_speeds(&case.file, collectives_deg, ratio, x);
-        let case = file.build_in(dir).map_err(|e| e.to_string())?;
+    let rebuilt = |x: [f64; 2]| at_speeds(&case.file, collectives_deg, ratio, x).build_in(dir);
+    if !(follows_reynolds(&case.file, false) || follows_reynolds(&case.file, true)) {
+        let point = (z_over_d, case.climb_ratio);
+        let (report, point) =
+            case.coaxial
+                .trim_speeds(collectives, ct_required, point, hold_ratio, &case.settings)?;
+        let case = rebuilt(report.speeds).map_err(|e| InputError::new("speed trim", e.to_string()))?;
+        let x = report.speeds[0];
+        let ct_required = ct_required / (x * x);
+        return Ok(SpeedTrim {
+            report,
+            case,
+            ct_required,
+            point,
+        });
+    }
+    let target = SpeedTarget {
+        ratio,
+        ct_required,
+        hold_ratio,
+        scale_free: false,
+    };
+    let (report, trial) = trim_by_speeds(target, |x, _| {
+        let case = rebuilt(x).map_err(|e| e.to_string())?;
         let point = case
             .point(ct_required / (x[0] * x[0]), z_over_d)
             .map_err(|e| e.to_string())?;
         Ok(Trial { case, point })
     })?;
     let x = report.speeds[0];
+    let mut point = trial.point;
+    point.trim.iterations = report.iterations;
+    point.trim.evaluations = report.evaluations;
     Ok(SpeedTrim {
         report,
         case: trial.case,
         ct_required: ct_required / (x * x),
-        point: trial.point,
+        point,
     })
 }
 

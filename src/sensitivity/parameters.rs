@@ -173,14 +173,7 @@ impl Parameter {
     /// Why this parameter does not apply to `case`, or `None` when it does.
     pub fn not_applicable(self, case: &Case) -> Option<String> {
         let pair = &case.coaxial;
-        let reynolds = |w: Which| {
-            matches!(
-                rotor_table(&case.file, w).airfoil,
-                Some(AirfoilInput::Reynolds { .. })
-                    | Some(AirfoilInput::Linear { n: Some(_), .. })
-                    | Some(AirfoilInput::Linear { re_ref: Some(_), .. })
-            )
-        };
+        let reynolds = |w: Which| crate::case::follows_reynolds(&case.file, w == Which::Lower);
         let linear_polars = pair
             .upper
             .polars()

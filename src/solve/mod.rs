@@ -23,7 +23,7 @@ pub use results::{
     figure_of_merit, finite_value, positive_ratio,
 };
 pub use settings::{CoaxialMethod, SolverSettings};
-pub use speed_trim::{SPEED_TRIM_TOLERANCE, SpeedTrimReport, trim_by_speeds};
+pub use speed_trim::{SPEED_TRIM_TOLERANCE, SpeedTarget, SpeedTrimReport, trim_by_speeds};
 pub use starts::collective_guess;
 
 use crate::error::SolveError;

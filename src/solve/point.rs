@@ -30,6 +30,9 @@ pub(super) fn check_point<T: Real>(z_over_d: T, climb: T) -> Result<(), InputErr
     check_climb(climb)
 }
 
+/// A solve's solution and the coupling state it stands for.
+pub(crate) type Solved<T> = (CoaxialSolution<T>, CoaxialState<T>);
+
 /// A trimmed point's target, required thrust, separation and climb ratio.
 type PointSpec<T> = (TrimTarget<T>, T, T, T);
 
@@ -139,8 +142,20 @@ where
         settings: &SolverSettings<T, S>,
     ) -> Result<CoaxialTrim<T>, SolveError> {
         let (solution, solved_by) = self.solve_at_collectives_by(collectives, z_over_d, climb, settings)?;
+        self.fixed_pitch_point(solution, solved_by, settings)
+    }
+
+    /// A fixed-pitch solution reported like a trimmed point
+    /// ([`Self::at_collectives`]): reference rotors at its total thrust and
+    /// climb ratio, and its loss factors.
+    pub(crate) fn fixed_pitch_point<S: TrimSolver<T>>(
+        &self,
+        solution: CoaxialSolution<T>,
+        solved_by: SolvedBy,
+        settings: &SolverSettings<T, S>,
+    ) -> Result<CoaxialTrim<T>, SolveError> {
         let ct = solution.upper.ct + solution.lower.ct;
-        let reference = self.reference_rotors(ct, climb, settings)?;
+        let reference = self.reference_rotors(ct, solution.climb_ratio, settings)?;
         let losses = Self::loss_factors(ct, &solution, &reference);
         let trim = TrimReport {
             solved_by,
@@ -180,11 +195,27 @@ where
         climb: T,
         settings: &SolverSettings<T, S>,
     ) -> Result<(CoaxialSolution<T>, SolvedBy), SolveError> {
+        self.solve_at_collectives_from(collectives, (z_over_d, climb), settings, None)
+            .map(|((s, _), by)| (s, by))
+    }
+
+    /// The pair at prescribed collectives from the coupling state `warm`
+    /// (a nearby solve's: the Newton solve's unknowns, the nested solve's
+    /// start), falling back to a cold start where that fails; without
+    /// `warm`, from a cold start. Returns the solution, its coupling state
+    /// and which solve produced it.
+    pub(crate) fn solve_at_collectives_from<S>(
+        &self,
+        collectives: [T; 2],
+        (z_over_d, climb): (T, T),
+        settings: &SolverSettings<T, S>,
+        warm: Option<&CoaxialState<T>>,
+    ) -> Result<(Solved<T>, SolvedBy), SolveError> {
         check_collective("collective_upper", collectives[0])?;
         check_collective("collective_lower", collectives[1])?;
         check_point(z_over_d, climb)?;
-        let nested = || {
-            let mut state = self.unloaded_state(climb);
+        let nested = |warm: Option<&CoaxialState<T>>| -> Result<Solved<T>, SolveError> {
+            let mut state = warm.cloned().unwrap_or_else(|| self.unloaded_state(climb));
             let report = self.couple(
                 collectives,
                 z_over_d,
@@ -194,16 +225,31 @@ where
                 &mut state,
                 None,
             )?;
-            Self::finite(self.solution(z_over_d, climb, collectives, &state, report))
+            let solution = Self::finite(self.solution(z_over_d, climb, collectives, &state, report))?;
+            Ok((solution, state))
         };
-        let newton = || -> Result<CoaxialSolution<T>, SolveError> {
+        let newton = |warm: Option<&CoaxialState<T>>| -> Result<Solved<T>, SolveError> {
             let mut problem = MonolithicResidual::at_collectives(self, collectives, z_over_d, climb);
-            let x0 = self.isolated_start(collectives, climb, settings, &problem, None)?;
+            let x0 = match warm {
+                Some(state) => problem.unknowns(state, collectives),
+                None => self.isolated_start(collectives, climb, settings, &problem, None)?,
+            };
             let out = Self::run_newton(&mut problem, &x0, settings)?;
             let state = Self::monolithic_state(&mut problem, &out.x)?;
-            Self::finite(self.solution(z_over_d, climb, collectives, &state, Self::no_sweeps()))
+            let solution = self.solution(z_over_d, climb, collectives, &state, Self::no_sweeps());
+            Ok((Self::finite(solution)?, state))
         };
-        by_method(settings.method, nested, newton)
+        type Attempt<'s, T> =
+            &'s dyn for<'w> Fn(Option<&'w CoaxialState<T>>) -> Result<Solved<T>, SolveError>;
+        let warm_then_cold = |solve: Attempt<'_, T>| match warm {
+            Some(w) => solve(Some(w)).or_else(|_| solve(None)),
+            None => solve(None),
+        };
+        by_method(
+            settings.method,
+            || warm_then_cold(&nested),
+            || warm_then_cold(&newton),
+        )
     }
 
     /// One trimmed point by the method the settings ask for

@@ -28,12 +28,17 @@ pub struct Broyden<T> {
     pub fd_step: T,
     /// Step halvings tried before a fresh Jacobian.
     pub max_backtracks: usize,
+    /// Start from the problem's own Jacobian
+    /// ([`Residual::evaluate_with_jacobian`], one evaluation with F) where
+    /// it offers one, instead of differencing F; later fresh Jacobians are
+    /// differenced. Default false.
+    pub problem_jacobian: bool,
 }
 
 impl<T: Real> Default for Broyden<T> {
     /// tolerance 1e-8, 50 iterations, 400 evaluations, steps of
     /// at most 0.05 (≈ 2.9° for collectives), finite-difference step
-    /// max(1e-5, 10 √ε), 10 halvings.
+    /// max(1e-5, 10 √ε), 10 halvings, a differenced initial Jacobian.
     fn default() -> Self {
         let eps = T::epsilon();
         Self {
@@ -43,6 +48,7 @@ impl<T: Real> Default for Broyden<T> {
             max_step: T::constant(0.05),
             fd_step: T::constant(1e-5).max(T::constant(10.0) * eps.sqrt()),
             max_backtracks: 10,
+            problem_jacobian: false,
         }
     }
 }
@@ -80,6 +86,21 @@ impl<'a, T: Real, R: Residual<T>> Counter<'a, T, R> {
     fn eval(&mut self, x: &[T], f: &mut [T]) -> bool {
         self.evaluations += 1;
         self.problem.evaluate(x, f).is_ok() && all_finite(f)
+    }
+
+    /// Evaluates F and, where the problem has one, its own Jacobian into
+    /// `jacobian`: `Some(true)` with a finite Jacobian, `Some(false)` with
+    /// F only, `None` when F has no value.
+    fn eval_with_jacobian(&mut self, x: &[T], f: &mut [T], jacobian: &mut [T]) -> Option<bool> {
+        self.evaluations += 1;
+        match self.problem.evaluate_with_jacobian(x, f, jacobian) {
+            Ok(true) => all_finite(f).then(|| all_finite(jacobian)),
+            Ok(false) => {
+                self.evaluations -= 1;
+                self.eval(x, f).then_some(false)
+            }
+            Err(_) => None,
+        }
     }
 }
 
@@ -227,22 +248,29 @@ impl<T: Real> TrimSolver<T> for Broyden<T> {
             let stop = StopReason::StartFailed("non-finite start".into());
             return outcome(x, f, 0, 0, vec![], stop);
         }
-        if !c.eval(&x, &mut f) {
+        let mut inverse = vec![T::zero(); n * n];
+        let start = if self.problem_jacobian {
+            c.eval_with_jacobian(&x, &mut f, &mut inverse)
+        } else {
+            c.eval(&x, &mut f).then_some(false)
+        };
+        let Some(own_jacobian) = start else {
             let stop = StopReason::StartFailed("the residual could not be evaluated at the start".into());
             return outcome(x, f, 0, c.evaluations, vec![], stop);
-        }
+        };
         let tolerance = self.tolerance.max(c.problem.noise_floor());
         let mut norm = norm2(&f);
         let mut history = vec![norm];
         if norm < tolerance {
             return outcome(x, f, 0, c.evaluations, history, StopReason::Converged);
         }
-        let mut inverse = vec![T::zero(); n * n];
-        if !self.finite_difference_inverse(&mut c, &x, &f, &mut inverse) {
+        let own_inverse = own_jacobian && invert_in_place(n, &mut inverse);
+        if !own_inverse && !self.finite_difference_inverse(&mut c, &x, &f, &mut inverse) {
             return outcome(x, f, 0, c.evaluations, history, StopReason::SingularJacobian);
         }
-        // Whether `inverse` is a finite-difference one from the current x.
-        let mut fresh = true;
+        // Whether `inverse` is a finite-difference one from the current x
+        // (the problem's own is not: it gets a differenced one on failure).
+        let mut fresh = !own_inverse;
         let mut iterations = 0;
         let (mut trial, mut f_trial, mut step) = (vec![T::zero(); n], vec![T::zero(); n], vec![T::zero(); n]);
         let (mut s, mut y) = (vec![T::zero(); n], vec![T::zero(); n]);

@@ -280,7 +280,14 @@ pub fn tmotor_speed_trims(coupling: CouplingOption) -> Vec<SpeedTrimRow> {
         .map(|((u, l), &q)| {
             let thrust = u.thrust_n + l.thrust_n;
             let ct = thrust / (TMOTOR_DENSITY * area * omega_r(u.rpm).powi(2));
-            let found = crate::solve::trim_by_speeds(l.rpm / u.rpm, ct, false, |_, s| {
+            // Hover, polars without a Reynolds number: scale-free.
+            let target = crate::solve::SpeedTarget {
+                ratio: l.rpm / u.rpm,
+                ct_required: ct,
+                hold_ratio: false,
+                scale_free: true,
+            };
+            let found = crate::solve::trim_by_speeds(target, |_, s| {
                 let (pair, theta) = tmotor_pair(coupling, 0.5, 0.12, 0.78);
                 let pair = pair.with_speed_ratio(s).map_err(|e| e.to_string())?;
                 pair.solve_at_collectives([theta, theta], z, 0.0, &settings)

@@ -173,23 +173,33 @@ fn mixed_forms_exit_2_naming_both_keys() {
 }
 
 /// The published T-Motor `.ini` read by the library gives the validation
-/// module's prediction of that pair (its own blade tables, docs/VALIDATION.md).
+/// module's prediction of that pair (its own blade tables, docs/VALIDATION.md)
+/// when its `rpm` and `rpm2` are the first measured row's two speeds.
 #[cfg(feature = "validation")]
 #[test]
 fn the_tmotor_ini_gives_the_validation_modules_prediction() {
     use coax_bemt::case::{CouplingName, from_pybemt_ini};
-    use coax_bemt::validation::{CouplingOption, TMOTOR_DENSITY, TMOTOR_RADIUS, tmotor_coaxial};
+    use coax_bemt::validation::{
+        CouplingOption, TMOTOR_DENSITY, TMOTOR_RADIUS, tmotor_coaxial, tmotor_pair_measurements,
+    };
     let dir = std::path::Path::new(TMOTOR_INI).parent();
-    let text = std::fs::read_to_string(TMOTOR_INI).unwrap();
+    let (lower_rows, upper_rows) = tmotor_pair_measurements();
+    let (rpm_u, rpm_l) = (upper_rows[0].rpm, lower_rows[0].rpm);
+    assert!((rpm_l / rpm_u - 1.0).abs() > 1e-3, "the row's speeds differ");
+    let text = std::fs::read_to_string(TMOTOR_INI)
+        .unwrap()
+        .replace("rpm = 2200.0", &format!("rpm = {rpm_u}"))
+        .replace("rpm2 = 2200.0", &format!("rpm2 = {rpm_l}"));
     let mut file = from_pybemt_ini(&text, dir).unwrap();
     file.coupling.model = Some(CouplingName::Paper);
     let case = file.build_in(dir).unwrap();
     let p = case.point(0.0, case.z_over_d[0]).unwrap().solution;
     let [upper, lower] = tmotor_coaxial(CouplingOption::PaperKt2, 0.5, 0.12, 0.78);
+    // Both coefficients by the upper rotor's Ω R.
+    let tip_speed = rpm_u * std::f64::consts::PI / 30.0 * TMOTOR_RADIUS;
     for (rows, ct) in [(&upper.thrust, p.upper.ct), (&lower.thrust, p.lower.ct)] {
-        // The module's thrust at the row's RPM, T = C_T ρ π R² (ΩR)².
+        // The module's thrust at the row's speeds, T = C_T ρ π R² (Ω_u R)².
         let row = &rows[0];
-        let tip_speed = row.x * std::f64::consts::PI / 30.0 * TMOTOR_RADIUS;
         let thrust = ct * TMOTOR_DENSITY * std::f64::consts::PI * TMOTOR_RADIUS.powi(2) * tip_speed.powi(2);
         let expected = row.predicted.unwrap();
         assert!((thrust - expected).abs() < 1e-9 * expected, "{thrust} {expected}");

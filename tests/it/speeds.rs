@@ -179,26 +179,36 @@ fn the_speed_trim_balances_torque_and_meets_the_thrust_in_newtons() {
     // The upper rotor, which would take more torque at one speed, turns slower.
     assert!(ratio > 1.0, "{ratio}");
 
-    // The pair's own speed trim (the speeds through the pair's ratio and
-    // λ_c only, no case rebuilt) finds the same speeds: the polar here
-    // does not depend on the Reynolds number.
+    // The case's trim, whose polar here does not depend on the Reynolds
+    // number, iterates on the speed ratio alone and scales both speeds to
+    // the thrust.
     let TrimMode::Speeds { collectives, .. } = case.trim else {
         unreachable!()
     };
-    let (report, _) = case
-        .coaxial
-        .trim_speeds(
-            collectives,
-            case.ct[0],
-            (case.z_over_d[0], 0.0),
-            false,
-            &case.settings,
-        )
-        .unwrap();
+    // The same trim iterated on both speeds and the thrust (not reduced to
+    // the ratio alone, each trial from a cold start) finds the same speeds.
+    let target = coax_bemt::solve::SpeedTarget {
+        ratio: case.coaxial.speed_ratio(),
+        ct_required: case.ct[0],
+        hold_ratio: false,
+        scale_free: false,
+    };
+    let (report, _) = coax_bemt::solve::trim_by_speeds(target, |_, s| {
+        let pair = case
+            .coaxial
+            .clone()
+            .with_speed_ratio(s)
+            .map_err(|e| e.to_string())?;
+        pair.solve_at_collectives(collectives, case.z_over_d[0], 0.0, &case.settings)
+            .map_err(|e| e.to_string())
+    })
+    .unwrap();
+    assert!(report.iterations >= 2, "{report:?}");
     for k in 0..2 {
         assert!(
             (report.speeds[k] - found.report.speeds[k]).abs() < 1e-9,
-            "{report:?}"
+            "{report:?} {:?}",
+            found.report
         );
     }
 
