@@ -1,7 +1,7 @@
 //! The criterion benches (docs/PERFORMANCE.md). Run with `cargo bench --bench bemt`.
 
 mod common;
-use common::{HoverFloor, hover_rotor, separations};
+use common::{HoverFloor, hover_rotor, separations, speed_trim_pitch};
 
 use coax_bemt::inflow::solve_linear_lift;
 use coax_bemt::models::PrandtlTipLoss;
@@ -87,6 +87,25 @@ fn coax_trim_ramasamy_50(c: &mut Criterion) {
         b.iter(|| {
             pair.trim(black_box(0.014), 0.25, 0.0, &s)
                 .unwrap()
+                .solution
+                .upper
+                .ct
+        })
+    });
+}
+
+/// The same pair at one fixed pitch (`speed_trim_pitch`) trimmed by the
+/// two rotors' speeds to the same thrust with torque balance: the drone's
+/// trim beside the collective trim above, in one criterion run.
+fn coax_speed_trim_ramasamy_50(c: &mut Criterion) {
+    let pair = cases::ramasamy::<f64>(50).unwrap();
+    let s = SolverSettings::default();
+    let pitch = speed_trim_pitch(&pair);
+    c.bench_function("coax_speed_trim_ramasamy_50", |b| {
+        b.iter(|| {
+            pair.trim_speeds(pitch, black_box(0.014), (0.25, 0.0), false, &s)
+                .unwrap()
+                .1
                 .solution
                 .upper
                 .ct
@@ -227,6 +246,7 @@ criterion_group!(
     single_hover_40,
     single_hover_40_floor,
     coax_trim_ramasamy_50,
+    coax_speed_trim_ramasamy_50,
     coax_trim_ramasamy_50_held_references,
     coax_sweep_ramasamy_50x50,
     coax_sweep_parallel,

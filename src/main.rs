@@ -20,6 +20,8 @@ use stdout::{CLOSED_STDOUT_EXIT, STDOUT_CLOSED};
 #[path = "cli/print.rs"]
 mod print;
 use print::print_trim;
+#[path = "cli/speeds.rs"]
+mod speeds;
 
 #[derive(Parser)]
 #[command(
@@ -235,8 +237,13 @@ fn write(path: &Path, text: &str) -> Result<(), Failure> {
 
 /// `run` on every case of a file: one report folder, or with an RPM list
 /// one per speed (`out/rpm-<rpm>`).
-fn run_each(cases: &[Case], out: &Path, quiet: bool) -> Result<bool, Failure> {
-    if let [case] = cases {
+fn run_each(arg: Option<&str>, out: &Path, quiet: bool) -> Result<bool, Failure> {
+    let cases = load_cases(arg)?;
+    if let Some(case) = speeds::speed_case(&cases) {
+        let (case, dir) = (case?, case_file(arg.unwrap_or("ramasamy"))?.1);
+        return speeds::speed_sweep(case, dir.as_deref(), (false, Some(out), quiet));
+    }
+    if let [case] = cases.as_slice() {
         return run(case, out, quiet);
     }
     let mut all_ok = true;
@@ -264,7 +271,10 @@ fn run(case: &Case, out: &Path, quiet: bool) -> Result<bool, Failure> {
     outln!("coupling model: {}", case.coupling_name());
     for s in &all {
         outln!();
-        out!("{}", report::sweep_table(s, case.dimensions.as_ref()));
+        out!(
+            "{}",
+            report::sweep_table(s, case.dimensions.as_ref(), case.coaxial.speed_ratio())
+        );
     }
     outln!("\n{}", report::SWEEP_TABLE_LEGEND.trim_end());
     sweep_warnings(case, &all);
@@ -339,6 +349,10 @@ fn trim(
 /// entry per speed).
 fn sweep(case_arg: &str, as_json: bool, sections: bool, quiet: bool) -> Result<bool, Failure> {
     let cases = load_cases(Some(case_arg))?;
+    if let Some(case) = speeds::speed_case(&cases) {
+        let (case, dir) = (case?, case_file(case_arg)?.1);
+        return speeds::speed_sweep(case, dir.as_deref(), (as_json, None, quiet));
+    }
     let mut all_ok = true;
     let mut jsons = Vec::new();
     for c in &cases {
@@ -348,7 +362,10 @@ fn sweep(case_arg: &str, as_json: bool, sections: bool, quiet: bool) -> Result<b
         } else {
             outln!("coupling model: {}", c.coupling_name());
             for s in &all {
-                out!("{}", report::sweep_table(s, c.dimensions.as_ref()));
+                out!(
+                    "{}",
+                    report::sweep_table(s, c.dimensions.as_ref(), c.coaxial.speed_ratio())
+                );
             }
         }
         sweep_warnings(c, &all);
@@ -553,7 +570,7 @@ fn execute(cli: Cli) -> Result<bool, Failure> {
         case: None,
         out: PathBuf::from("coax-bemt-report"),
     }) {
-        Command::Run { case, out } => run_each(&load_cases(case.as_deref())?, &out, cli.quiet),
+        Command::Run { case, out } => run_each(case.as_deref(), &out, cli.quiet),
         Command::Trim {
             case,
             z_over_d,

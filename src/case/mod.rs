@@ -37,7 +37,7 @@ pub use physical::{
 };
 pub use pybemt::from_pybemt_ini;
 pub use run::{Case, Dimensions, TrimMode, power_loading_n_w};
-pub use speeds::{SpeedTrim, follows_reynolds};
+pub use speeds::{SpeedSweep, SpeedTrim, follows_reynolds};
 
 use crate::error::InputError;
 use crate::models::TableError;

@@ -204,3 +204,46 @@ impl Case {
         }
     }
 }
+
+/// A case's speed trims over its Z/d list at one thrust, each point with
+/// its own speeds ([`Case::sweep_speeds`]).
+#[derive(Debug, Clone)]
+pub struct SpeedSweep {
+    /// The required C_T by the case's own upper speed.
+    pub ct: f64,
+    /// The points that trimmed, in the case's Z/d order.
+    pub points: Vec<SpeedTrim>,
+    /// The separations that did not trim, with why.
+    pub failures: Vec<(f64, String)>,
+}
+
+impl Case {
+    /// The speed trims of a case trimmed by speed at `ct` over its Z/d
+    /// list ([`Self::trim_speeds`] at each), `on_point(done, total)` after
+    /// each. A point that does not trim goes into the failures and the
+    /// sweep goes on; an error for a case of another trim mode.
+    pub fn sweep_speeds(
+        &self,
+        dir: Option<&std::path::Path>,
+        ct: f64,
+        mut on_point: impl FnMut(usize, usize),
+    ) -> Result<SpeedSweep, SolveError> {
+        if !matches!(self.trim, TrimMode::Speeds { .. }) {
+            return Err(InputError::new("trim.mode", "is not \"speeds\" or \"speed\"").into());
+        }
+        let total = self.z_over_d.len();
+        let mut sweep = SpeedSweep {
+            ct,
+            points: Vec::with_capacity(total),
+            failures: Vec::new(),
+        };
+        for (done, &z) in self.z_over_d.iter().enumerate() {
+            match self.trim_speeds(dir, ct, z) {
+                Ok(point) => sweep.points.push(point),
+                Err(e) => sweep.failures.push((z, e.to_string())),
+            }
+            on_point(done + 1, total);
+        }
+        Ok(sweep)
+    }
+}

@@ -64,7 +64,7 @@ pub fn write_report_folder(
     })?;
     write(
         &out.join("sweep.csv"),
-        &sweep_csv(sweeps, case.dimensions.as_ref()),
+        &sweep_csv(sweeps, case.dimensions.as_ref(), case.coaxial.speed_ratio()),
     )?;
     let all = SweepJson::for_case(case, sweeps, true);
     write(&out.join("sweep.json"), &json(&all))?;
@@ -188,7 +188,7 @@ figure img{{display:block;max-width:100%;height:auto}}figcaption{{font-size:0.85
         h.push_str("</ul>\n");
     }
     h.push_str("<h2 id=\"summary\">Summary</h2>\n");
-    let dims = case.dimensions.as_ref();
+    let (dims, ratio) = (case.dimensions.as_ref(), case.coaxial.speed_ratio());
     for s in sweeps {
         h.push_str(&format!(
             "<h3>C_T,req = {}, climb ratio = {}</h3>\n<table>\n<tr>",
@@ -252,7 +252,7 @@ figure img{{display:block;max-width:100%;height:auto}}figcaption{{font-size:0.85
                     super::sig(t),
                     super::sig(pw),
                     super::sig(d.torque_n_m(q.upper.cp)),
-                    super::sig(d.torque_n_m(q.lower.cp)),
+                    super::sig(d.torque_at_speed_n_m(q.lower.cp, ratio)),
                     opt(crate::case::power_loading_n_w(t, pw)),
                     super::sig(d.disk_loading_n_m2(ct)),
                 ]);

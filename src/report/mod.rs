@@ -8,11 +8,13 @@
 
 mod figures;
 mod folder;
+mod speed_table;
 pub mod svg;
 pub mod warnings;
 
 pub use figures::figures;
 pub use folder::{ReportError, ReportFolder, write_report, write_report_folder};
+pub use speed_table::{SPEED_TABLE_LEGEND, speed_sweep_table};
 
 use crate::SolveError;
 use crate::case::{Case, Dimensions, power_loading_n_w};
@@ -449,11 +451,13 @@ thrust_ratio,ct_upper,ct_lower,cp_upper,cp_lower,cp_induced_upper,cp_induced_low
 cp_profile_lower,fm_upper,fm_lower,fm_coax_eq23,fm_coax_eq24,kappa_sep,kappa_int,kappa_upper,kappa_lower,\
 coupling_sweeps,trim_iterations,trim_residual,solved_by,\
 rpm,tip_speed_m_s,thrust_n,thrust_upper_n,thrust_lower_n,power_w,power_upper_w,power_lower_w,\
-torque_upper_n_m,torque_lower_n_m,disk_loading_n_m2,power_loading_n_w";
+torque_upper_n_m,torque_lower_n_m,disk_loading_n_m2,power_loading_n_w,rpm_lower";
 
 /// One row per trimmed point; empty cells where a value is undefined (and
-/// in the dimensional columns when `dims` is `None`).
-pub fn sweep_csv(sweeps: &[Sweep<f64>], dims: Option<&Dimensions>) -> String {
+/// in the dimensional columns when `dims` is `None`), the lower rotor at
+/// `speed_ratio` times the upper's speed (`rpm` is the upper rotor's,
+/// `rpm_lower` the lower's).
+pub fn sweep_csv(sweeps: &[Sweep<f64>], dims: Option<&Dimensions>, speed_ratio: f64) -> String {
     let mut out = String::from(CSV_HEADER);
     out.push('\n');
     for p in sweeps.iter().flat_map(|s| &s.points) {
@@ -506,9 +510,10 @@ pub fn sweep_csv(sweeps: &[Sweep<f64>], dims: Option<&Dimensions>) -> String {
             d(&|d| Some(d.power_w(s.upper.cp))),
             d(&|d| Some(d.power_w(s.lower.cp))),
             d(&|d| Some(d.torque_n_m(s.upper.cp))),
-            d(&|d| Some(d.torque_n_m(s.lower.cp))),
+            d(&|d| Some(d.torque_at_speed_n_m(s.lower.cp, speed_ratio))),
             d(&|d| Some(d.disk_loading_n_m2(ct))),
             d(&|d| power_loading_n_w(d.thrust_n(ct), d.power_w(cp))),
+            d(&|d| Some(d.rpm() * speed_ratio)),
         ]);
         out.push_str(&cells.join(","));
         out.push('\n');
@@ -531,8 +536,9 @@ pub const SWEEP_TABLE_LEGEND: &str = "\
 /// pair's power, collectives, figures of merit and loss factors for each
 /// separation, and, when the case gives a size and a speed (`dims`), the
 /// total thrust (N), power (W), each rotor's torque (N·m), the power
-/// loading (N/W) and the disk loading (N/m²).
-pub fn sweep_table(sweep: &Sweep<f64>, dims: Option<&Dimensions>) -> String {
+/// loading (N/W) and the disk loading (N/m²), the lower rotor's torque
+/// at `speed_ratio` times the upper rotor's speed.
+pub fn sweep_table(sweep: &Sweep<f64>, dims: Option<&Dimensions>, speed_ratio: f64) -> String {
     let opt = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
     let climb = if sweep.climb_ratio == 0.0 {
         "0 (hover)".to_string()
@@ -547,6 +553,13 @@ pub fn sweep_table(sweep: &Sweep<f64>, dims: Option<&Dimensions>) -> String {
             d.tip_speed_m_s,
             d.rpm(),
             d.density_kg_m3
+        ));
+        if speed_ratio != 1.0 {
+            out.push_str(&format!(", the lower rotor at {:.0} RPM", d.rpm() * speed_ratio));
+        }
+    } else if speed_ratio != 1.0 {
+        out.push_str(&format!(
+            "; the lower rotor at {speed_ratio} times the upper's speed"
         ));
     }
     out.push('\n');
@@ -605,7 +618,7 @@ pub fn sweep_table(sweep: &Sweep<f64>, dims: Option<&Dimensions>) -> String {
                 sig(t),
                 sig(pw),
                 sig(d.torque_n_m(s.upper.cp)),
-                sig(d.torque_n_m(s.lower.cp)),
+                sig(d.torque_at_speed_n_m(s.lower.cp, speed_ratio)),
                 power_loading_n_w(t, pw)
                     .map(|x| format!("{x:.4}"))
                     .unwrap_or_else(|| "-".into()),

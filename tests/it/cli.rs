@@ -1219,3 +1219,29 @@ fn the_readmes_speed_trim_example_runs_as_written_and_prints_what_it_shows() {
         assert!(out.lines().any(|l| l == line), "{line:?} not in\n{out}");
     }
 }
+
+#[test]
+fn the_readmes_speed_sweep_example_runs_as_written_and_prints_what_it_shows() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let section = "#### Sweeping a drone trimmed by speed";
+    let one = std::fs::read_to_string(format!("{root}/examples/drone-speeds.toml")).unwrap();
+    let lists = readme_block(section, "toml");
+    let swept = one
+        .replace("name = \"drone-pair\"", "name = \"drone-pair-sweep\"")
+        .replace("thrust_n = 60\nseparation_m = 0.1\n", &lists);
+    let case = std::fs::read_to_string(format!("{root}/examples/drone-speed-sweep.toml")).unwrap();
+    assert_eq!(case, swept);
+    let command = readme_block(section, "sh");
+    let args: Vec<&str> = command
+        .trim()
+        .strip_prefix("cargo run --release -- ")
+        .expect("the README's command")
+        .split_whitespace()
+        .collect();
+    let o = bin().current_dir(root).args(&args).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for line in readme_block(section, "text").lines() {
+        assert!(out.lines().any(|l| l == line), "{line:?} not in\n{out}");
+    }
+}

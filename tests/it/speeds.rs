@@ -283,20 +283,28 @@ fn the_two_forms_of_the_lower_speed_are_refused_together_and_checked_alone() {
     );
 }
 
-#[test]
-fn a_speed_trim_case_is_run_by_trim_and_other_commands_say_so() {
-    let dir = crate::common::temp::TempDir::new("speed-trim-cli");
+/// The drone example trimmed by speed, its thrust and separation keys
+/// replaced by `operating`, written into `dir`; the file's path.
+fn drone_by_speed(dir: &crate::common::temp::TempDir, name: &str, operating: &str) -> String {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/drone.toml")).unwrap();
-    let path = dir.path().join("speeds.toml");
+    let text = text.replace("thrust_n = 60\nseparation_m = 0.1", operating);
+    let path = dir.path().join(name);
     std::fs::write(&path, format!("{text}\n[trim]\nmode = \"speeds\"\n")).unwrap();
-    let run = |args: &[&str]| {
-        Command::new(env!("CARGO_BIN_EXE_coax-bemt"))
-            .args(args)
-            .output()
-            .unwrap()
-    };
-    let p = path.to_str().unwrap();
-    let o = run(&["trim", p]);
+    path.to_str().unwrap().to_string()
+}
+
+fn cli(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_coax-bemt"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn a_speed_trim_case_is_trimmed_and_swept_by_the_commands() {
+    let dir = crate::common::temp::TempDir::new("speed-trim-cli");
+    let p = drone_by_speed(&dir, "speeds.toml", "thrust_n = 60\nseparation_m = 0.1");
+    let o = cli(&["trim", &p]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let out = String::from_utf8_lossy(&o.stdout);
     let rpm: Vec<f64> = out
@@ -309,7 +317,101 @@ fn a_speed_trim_case_is_run_by_trim_and_other_commands_say_so() {
         .collect();
     assert!(rpm[1] > rpm[0], "{out}");
     assert!(out.contains("speed trim:"), "{out}");
-    let o = run(&["sweep", p]);
-    assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("trim.mode"));
+    // `sweep`'s one row is the same point: its speeds as `trim` found them.
+    let o = cli(&["sweep", &p]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let row: Vec<f64> = out
+        .lines()
+        .find(|l| l.trim_start().starts_with("0.131"))
+        .unwrap_or_else(|| panic!("{out}"))
+        .split_whitespace()
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!((row[1], row[2], row[3]), (0.1, rpm[0], rpm[1]), "{out}");
+    // Per-rotor thrusts (four figures) add up to the 60 N asked for.
+    assert!((row[4] + row[5] - 60.0).abs() < 0.02, "{out}");
+}
+
+#[test]
+fn a_speed_sweep_meets_each_thrust_with_torque_balance_at_every_separation() {
+    let dir = crate::common::temp::TempDir::new("speed-sweep");
+    let p = drone_by_speed(
+        &dir,
+        "sweep.toml",
+        "thrust_n = [40, 60]\nseparation_m = [0.05, 0.1, 0.2]",
+    );
+    let o = cli(&["sweep", &p, "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let points: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let points = points.as_array().unwrap();
+    assert_eq!(points.len(), 6);
+    for (i, pt) in points.iter().enumerate() {
+        let (u, l) = (&pt["upper"], &pt["lower"]);
+        let f = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{k}: {pt}"));
+        let thrust = f(u, "thrust_n") + f(l, "thrust_n");
+        let wanted = [40.0, 60.0][i / 3];
+        assert!((thrust / wanted - 1.0).abs() < 1e-8, "point {i}: {thrust} N");
+        let (qu, ql) = (f(u, "torque_n_m"), f(l, "torque_n_m"));
+        assert!((qu / ql - 1.0).abs() < 1e-8, "point {i}: torques {qu} {ql}");
+        // Each rotor's torque is its power over its own speed.
+        let omega = |v: &serde_json::Value| f(v, "rpm") * std::f64::consts::TAU / 60.0;
+        assert!((f(l, "power_w") / omega(l) / ql - 1.0).abs() < 1e-12);
+        assert!((f(u, "power_w") / omega(u) / qu - 1.0).abs() < 1e-12);
+    }
+    // Wider apart, the lower rotor leaves the upper wake's core: less power.
+    let power = |i: usize| {
+        points[i]["upper"]["power_w"].as_f64().unwrap() + points[i]["lower"]["power_w"].as_f64().unwrap()
+    };
+    assert!(power(3) > power(4) && power(4) > power(5));
+    // `run` prints the tables and writes every point's trim.
+    let out = dir.path().join("report");
+    let o = cli(&["run", &p, "--out", out.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("RPM_l"));
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("speed-trims.json")).unwrap()).unwrap();
+    assert_eq!(written.as_array().unwrap().len(), 6);
+    // An RPM list beside a trim by speed is refused, naming the key.
+    let p = drone_by_speed(&dir, "rpms.toml", "thrust_n = 60\nseparation_m = 0.1");
+    let text = std::fs::read_to_string(&p)
+        .unwrap()
+        .replace("rpm = 3000", "rpm = [2500, 3000]");
+    std::fs::write(&p, text).unwrap();
+    let o = cli(&["sweep", &p]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("operating.rpm"));
+}
+
+#[test]
+fn the_sweep_table_and_csv_give_the_lower_rotor_its_own_speed() {
+    let dir = crate::common::temp::TempDir::new("speed-csv");
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/drone.toml")).unwrap();
+    let text = text.replace("rpm = 3000", "rpm = 3000\nrpm_lower = 3300");
+    let text = format!("{text}\n[trim]\nmode = \"collectives\"\n");
+    let path = dir.path().join("own-speeds.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = dir.path().join("report");
+    let o = cli(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("the lower rotor at 3300 RPM"));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let row: Vec<f64> = csv
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|c| c.parse().unwrap_or(f64::NAN))
+        .collect();
+    let at = |k: &str| row[header.iter().position(|h| *h == k).unwrap()];
+    assert!((at("rpm_lower") - 3300.0).abs() < 1e-9);
+    let omega_l = 3300.0 * std::f64::consts::TAU / 60.0;
+    assert!((at("power_lower_w") / omega_l / at("torque_lower_n_m") - 1.0).abs() < 1e-9);
 }
