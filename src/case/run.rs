@@ -46,7 +46,7 @@ impl TrimMode {
 fn speed_trim_elsewhere() -> crate::SolveError {
     InputError::new(
         "trim.mode",
-        "a trim by speed finds each point's own speeds: run it by `trim` (Case::trim_speeds), one point at a time",
+        "a trim by speed finds each point's own speeds: solve it by Case::trim_speeds (one point) or Case::sweep_speeds (the separations at one thrust)",
     )
     .into()
 }
