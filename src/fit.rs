@@ -172,36 +172,16 @@ where
             vec![None; n]
         };
         last_j = Some(j);
-        let mut accepted = false;
-        for _ in 0..12 {
-            let step = damped(&a, lambda).partial_piv_lu().solve(&g);
-            let q: Vec<f64> = (0..n).map(|k| p[k] - step[(k, 0)]).collect();
-            if q.iter().all(|x| x.is_finite()) && res(&q, &mut trial) && trial.iter().all(|x| x.is_finite()) {
-                let c = trial.iter().map(|x| x * x).sum::<f64>();
-                if c < cost {
-                    let q_step: Vec<f64> = (0..n).map(|k| q[k] - p[k]).collect();
-                    let gain = (cost - c) / cost.max(1e-300);
-                    p = q;
-                    r.copy_from_slice(&trial);
-                    cost = c;
-                    lambda = (lambda / 3.0).max(1e-12);
-                    accepted = true;
-                    let negligible = (0..n).all(|k| {
-                        uncertainty[k].is_some_and(|se| (q_step[k]).abs() <= STEP_BY_UNCERTAINTY * se)
-                    });
-                    if gain < 1e-10 || negligible {
-                        stop = FitStop::Converged;
-                    }
-                    break;
-                }
+        let state = (&mut p, &mut r[..], &mut cost, &mut lambda);
+        match damped_step(&mut res, (&a, &g), &uncertainty, state, &mut trial) {
+            Some(true) => stop = FitStop::Converged,
+            Some(false) => {}
+            None => {
+                // No damped step lowers the cost: a (local) minimum to the
+                // precision of the residuals.
+                stop = FitStop::Converged;
+                break;
             }
-            lambda *= 4.0;
-        }
-        if !accepted {
-            // No damped step lowers the cost: a (local) minimum to the
-            // precision of the residuals.
-            stop = FitStop::Converged;
-            break;
         }
         if stop == FitStop::Converged {
             break;
@@ -211,6 +191,46 @@ where
     let j = jacobian(&mut res, &p, &r, scale).or(last_j);
     let se = standard_errors(j, cost, m, n);
     base(stop, &r, p, it, before, se)
+}
+
+/// One Levenberg-Marquardt step from the parameters `p` with residuals `r`
+/// and cost Σr², normal matrix JᵀJ `a` and gradient Jᵀr `g`: the damping
+/// `lambda` raised fourfold (at most 12 times) until a step lowers the
+/// cost. An accepted step updates `p`, `r`, the cost and the damping and
+/// says whether the fit has converged (a relative gain below 1e-10, or
+/// every step below [`STEP_BY_UNCERTAINTY`] of its parameter's
+/// uncertainty); `None` when no step lowers the cost.
+fn damped_step<F>(
+    res: &mut F,
+    (a, g): (&Mat<f64>, &Mat<f64>),
+    uncertainty: &[Option<f64>],
+    (p, r, cost, lambda): (&mut Vec<f64>, &mut [f64], &mut f64, &mut f64),
+    trial: &mut [f64],
+) -> Option<bool>
+where
+    F: FnMut(&[f64], &mut [f64]) -> bool,
+{
+    let n = p.len();
+    for _ in 0..12 {
+        let step = damped(a, *lambda).partial_piv_lu().solve(g);
+        let q: Vec<f64> = (0..n).map(|k| p[k] - step[(k, 0)]).collect();
+        if q.iter().all(|x| x.is_finite()) && res(&q, trial) && trial.iter().all(|x| x.is_finite()) {
+            let c = trial.iter().map(|x| x * x).sum::<f64>();
+            if c < *cost {
+                let q_step: Vec<f64> = (0..n).map(|k| q[k] - p[k]).collect();
+                let gain = (*cost - c) / cost.max(1e-300);
+                *p = q;
+                r.copy_from_slice(trial);
+                *cost = c;
+                *lambda = (*lambda / 3.0).max(1e-12);
+                let negligible = (0..n)
+                    .all(|k| uncertainty[k].is_some_and(|se| (q_step[k]).abs() <= STEP_BY_UNCERTAINTY * se));
+                return Some(gain < 1e-10 || negligible);
+            }
+        }
+        *lambda *= 4.0;
+    }
+    None
 }
 
 /// JᵀJ with `lambda` times its diagonal (at least 1e-300) added to the

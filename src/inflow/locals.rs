@@ -99,8 +99,28 @@ pub(crate) fn rotor_locals<T, P, L>(
         dct += dq_dt * g.dr;
         dcp += lam * dq_dt * g.dr + dprofile_dt;
     }
-    // The tip loss and its slope in groups of LANES stations, each group
-    // one batch for the model (`TipLoss::factor_and_slope_lanes`).
+    tip_loss_and_slopes(rotor, (radii, inflow), (tip_out, dtip_out));
+    out.ct = sums.ct;
+    out.dct_dtheta = dct;
+    out.cp_induced = sums.cp_induced;
+    out.cp_profile = sums.cp_profile;
+    out.dcp_dtheta = dcp;
+}
+
+/// Each station's tip-loss factor F and ∂F/∂λ into `tip_out` and
+/// `dtip_out`, in groups of LANES stations, each group one batch for the
+/// model (`TipLoss::factor_and_slope_lanes`).
+fn tip_loss_and_slopes<T, P, L>(
+    rotor: &RotorModel<T, P, L>,
+    (radii, inflow): (&[T], &[T]),
+    (tip_out, dtip_out): (&mut [T], &mut [T]),
+) where
+    T: Real,
+    P: Polar<T>,
+    L: TipLoss<T>,
+{
+    let g = rotor.grid();
+    let n = radii.len();
     // The tip loss at the rotor's own inflow ratio λ/s; ∂F/∂λ = F'(λ/s)/s.
     let input = |r: T, inflow: T| TipLossInput {
         r,
@@ -132,11 +152,6 @@ pub(crate) fn rotor_locals<T, P, L>(
             *slope = d / g.speed;
         }
     }
-    out.ct = sums.ct;
-    out.dct_dtheta = dct;
-    out.cp_induced = sums.cp_induced;
-    out.cp_profile = sums.cp_profile;
-    out.dcp_dtheta = dcp;
 }
 
 /// [`rotor_locals`] without the slopes: the values a residual that is not

@@ -141,6 +141,19 @@ pub fn paper_figure(stem: &str, lower_thrust: bool) -> String {
 /// validity warnings and the case file. Self-contained (the SVG files are
 /// beside it), no scripts.
 fn index_html(case: &Case, sweeps: &[Sweep<f64>], figs: &[(f64, String, String)]) -> String {
+    let mut h = html_head(case);
+    h.push_str(&warnings_html(case, sweeps));
+    h.push_str(&summary_html(case, sweeps));
+    h.push_str(&figures_html(sweeps, figs));
+    h.push_str(&format!(
+        "<h2 id=\"case\">The case file</h2>\n<pre>{}</pre>\n</body>\n</html>\n",
+        escape(&case.file.to_toml())
+    ));
+    h
+}
+
+/// The page's head, title, description, coupling model and file links.
+fn html_head(case: &Case) -> String {
     let mut h = String::new();
     let title = escape(&case.name);
     h.push_str(&format!(
@@ -159,6 +172,13 @@ figure img{{display:block;max-width:100%;height:auto}}figcaption{{font-size:0.85
         case.coupling_name()
     ));
     h.push_str("<p>Files: <a href=\"sweep.csv\">sweep.csv</a>, <a href=\"sweep.json\">sweep.json</a> (with radial distributions).</p>\n");
+    h
+}
+
+/// The validity warnings of the case and of every point, and the points
+/// that did not trim.
+fn warnings_html(case: &Case, sweeps: &[Sweep<f64>]) -> String {
+    let mut h = String::new();
     // Warnings first: they qualify everything below.
     let mut warned = warnings::case_inputs(case);
     for s in sweeps {
@@ -187,6 +207,12 @@ figure img{{display:block;max-width:100%;height:auto}}figcaption{{font-size:0.85
         }
         h.push_str("</ul>\n");
     }
+    h
+}
+
+/// The summary table of every sweep.
+fn summary_html(case: &Case, sweeps: &[Sweep<f64>]) -> String {
+    let mut h = String::new();
     h.push_str("<h2 id=\"summary\">Summary</h2>\n");
     let (dims, ratio) = (case.dimensions.as_ref(), case.coaxial.speed_ratio());
     for s in sweeps {
@@ -265,6 +291,12 @@ figure img{{display:block;max-width:100%;height:auto}}figcaption{{font-size:0.85
         }
         h.push_str("</table>\n");
     }
+    h
+}
+
+/// The table legend and every figure with its caption.
+fn figures_html(sweeps: &[Sweep<f64>], figs: &[(f64, String, String)]) -> String {
+    let mut h = String::new();
     h.push_str(&format!("<pre>{}</pre>\n", escape(super::SWEEP_TABLE_LEGEND)));
     h.push_str("<h2 id=\"figures\">Figures</h2>\n");
     let lowest = sweeps.iter().map(|s| s.ct_required).fold(f64::INFINITY, f64::min);
@@ -278,9 +310,5 @@ figure img{{display:block;max-width:100%;height:auto}}figcaption{{font-size:0.85
             escape(&caption)
         ));
     }
-    h.push_str(&format!(
-        "<h2 id=\"case\">The case file</h2>\n<pre>{}</pre>\n</body>\n</html>\n",
-        escape(&case.file.to_toml())
-    ));
     h
 }

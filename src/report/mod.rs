@@ -532,14 +532,9 @@ pub const SWEEP_TABLE_LEGEND: &str = "\
          C_T/2; κ_u, κ_l: each rotor's interference factor (eq. 26); - : undefined
 ";
 
-/// The summary table printed by `run` and `sweep`: per-rotor thrust, the
-/// pair's power, collectives, figures of merit and loss factors for each
-/// separation, and, when the case gives a size and a speed (`dims`), the
-/// total thrust (N), power (W), each rotor's torque (N·m), the power
-/// loading (N/W) and the disk loading (N/m²), the lower rotor's torque
-/// at `speed_ratio` times the upper rotor's speed.
-pub fn sweep_table(sweep: &Sweep<f64>, dims: Option<&Dimensions>, speed_ratio: f64) -> String {
-    let opt = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
+/// The sweep table's first line: its thrust, climb ratio and, for a
+/// dimensional case, size, speeds and density.
+fn sweep_table_heading(sweep: &Sweep<f64>, dims: Option<&Dimensions>, speed_ratio: f64) -> String {
     let climb = if sweep.climb_ratio == 0.0 {
         "0 (hover)".to_string()
     } else {
@@ -562,6 +557,18 @@ pub fn sweep_table(sweep: &Sweep<f64>, dims: Option<&Dimensions>, speed_ratio: f
             "; the lower rotor at {speed_ratio} times the upper's speed"
         ));
     }
+    out
+}
+
+/// The summary table printed by `run` and `sweep`: per-rotor thrust, the
+/// pair's power, collectives, figures of merit and loss factors for each
+/// separation, and, when the case gives a size and a speed (`dims`), the
+/// total thrust (N), power (W), each rotor's torque (N·m), the power
+/// loading (N/W) and the disk loading (N/m²), the lower rotor's torque
+/// at `speed_ratio` times the upper rotor's speed.
+pub fn sweep_table(sweep: &Sweep<f64>, dims: Option<&Dimensions>, speed_ratio: f64) -> String {
+    let opt = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "-".into());
+    let mut out = sweep_table_heading(sweep, dims, speed_ratio);
     out.push('\n');
     let mut head = format!(
         "{:>6} {:>6} {:>8} {:>8} {:>9} {:>7} {:>7} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}",

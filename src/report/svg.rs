@@ -291,7 +291,15 @@ impl LinePlot {
             TOP + ph / 2.0,
             label(&self.y_label)
         ));
-        // Series.
+        o.push_str(&self.series_svg(&px, &py, pw));
+        o.push_str("</svg>\n");
+        o
+    }
+
+    /// Every series' polyline, markers and legend entry, at plot
+    /// coordinates `px`, `py` (plot width `pw`).
+    fn series_svg(&self, px: &dyn Fn(f64) -> f64, py: &dyn Fn(f64) -> f64, pw: f64) -> String {
+        let mut o = String::new();
         for (i, s) in self.series.iter().enumerate() {
             let color = COLORS[s.color.unwrap_or(i) % COLORS.len()];
             let dash = if s.dashed { " stroke-dasharray=\"7 4\"" } else { "" };
@@ -322,7 +330,6 @@ impl LinePlot {
             }
             o.push_str(&legend_entry(i, s, color, dash, pw));
         }
-        o.push_str("</svg>\n");
         o
     }
 }

@@ -32,6 +32,7 @@ pub mod batch;
 mod lanes;
 mod models;
 mod parameters;
+mod pass;
 #[cfg(test)]
 mod tests;
 
@@ -50,6 +51,7 @@ use crate::traits::{Real, Residual, ResidualFailure, TrimSolver};
 use crate::trim::Newton;
 use lanes::{D, Lanes, WIDTH};
 use models::{DualPair, LaneOf, doubled_upper, dual_pair, reference_upper, seed};
+use pass::{References, lanes_pass};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -329,6 +331,55 @@ fn dual_target(t: TrimTarget<f64>) -> TrimTarget<D> {
     }
 }
 
+/// The reference rotors (N_b blades at C_T,req/2, 2N_b at C_T,req) of a
+/// trimmed point as roots of their own systems, polished by Newton.
+/// `doubled` is the upper rotor with twice its blades.
+fn reference_roots<'a>(
+    (pair, doubled): (
+        &'a CaseCoaxial,
+        &'a crate::models::RotorModel<f64, PolarChoice, TipLossChoice>,
+    ),
+    trim: &CoaxialTrim<f64>,
+    newton: &Newton<f64>,
+) -> Result<References<'a>, SolveError> {
+    let (ct, climb) = (trim.ct_required, trim.solution.climb_ratio);
+    let reference_start = |inflow: &[f64], collective_deg: f64| {
+        let mut v = inflow.to_vec();
+        v.push(collective_deg.to_radians());
+        v
+    };
+    let mut half_system = IsolatedSystem::new(&pair.upper, 0.5 * ct, climb);
+    let mut double_system = IsolatedSystem::new(doubled, ct, climb);
+    let r = &trim.reference;
+    let reference = |system: &mut IsolatedSystem<'_, f64, PolarChoice, TipLossChoice>,
+                     rotor,
+                     inflow: &[f64],
+                     collective_deg: f64| {
+        let x = polished(system, &reference_start(inflow, collective_deg), newton)?;
+        let n = x.len() - 1;
+        let slopes = sum_slopes(rotor, &x[..n], x[n]);
+        Ok::<Reference, SolveError>(Reference {
+            x,
+            tangents: Vec::new(),
+            slopes,
+        })
+    };
+    let half = reference(
+        &mut half_system,
+        &pair.upper,
+        &r.inflow_half_thrust,
+        r.collective_half_thrust_deg,
+    )?;
+    let double = reference(
+        &mut double_system,
+        doubled,
+        &r.inflow_double_blades,
+        r.collective_double_blades_deg,
+    )?;
+
+    Ok((half, double, half_system, double_system))
+}
+
 /// The sensitivities of an already trimmed point `trim` of `case` (from
 /// [`Case::point`] or a sweep) with respect to `parameters`.
 pub fn of_trim(
@@ -368,47 +419,13 @@ pub fn of_trim(
         sum_slopes(&pair.lower, &x[nu..m - 2], x[m - 1]),
     ];
 
-    // The reference rotors (N_b blades at C_T,req/2, 2N_b at C_T,req).
     let doubled = pair.upper.with_blades(2 * pair.upper.geometry().blades())?;
-    let reference_start = |inflow: &[f64], collective_deg: f64| {
-        let mut v = inflow.to_vec();
-        v.push(collective_deg.to_radians());
-        v
-    };
-    let mut half_system = IsolatedSystem::new(&pair.upper, 0.5 * ct, climb);
-    let mut double_system = IsolatedSystem::new(&doubled, ct, climb);
-    let r = &trim.reference;
-    let reference = |system: &mut IsolatedSystem<'_, f64, PolarChoice, TipLossChoice>,
-                     rotor,
-                     inflow: &[f64],
-                     collective_deg: f64| {
-        let x = polished(system, &reference_start(inflow, collective_deg), newton)?;
-        let n = x.len() - 1;
-        let slopes = sum_slopes(rotor, &x[..n], x[n]);
-        Ok::<Reference, SolveError>(Reference {
-            x,
-            tangents: Vec::new(),
-            slopes,
-        })
-    };
-    let half = reference(
-        &mut half_system,
-        &pair.upper,
-        &r.inflow_half_thrust,
-        r.collective_half_thrust_deg,
-    )?;
-    let double = reference(
-        &mut double_system,
-        &doubled,
-        &r.inflow_double_blades,
-        r.collective_double_blades_deg,
-    )?;
+    let mut references = reference_roots((pair, &doubled), trim, newton)?;
 
     // The parameters in passes of at most WIDTH, each parameter one lane.
     let target_d = dual_target(target);
     let mut non_differentiable = Vec::new();
     let mut rows = vec![vec![0.0; parameters.len()]; OUTPUTS.len()];
-    let mut references = (half, double, half_system, double_system);
     for (pass, chunk) in parameters.chunks(WIDTH).enumerate() {
         let columns = lanes_pass(
             pair,
@@ -430,246 +447,6 @@ pub fn of_trim(
         rows,
         non_differentiable: kinks,
     })
-}
-
-/// The case's monolithic system in f64.
-type CaseMonolithic<'a> = MonolithicResidual<'a, f64, PolarChoice, TipLossChoice, WakeChoice, CouplingChoice>;
-
-/// The lanes of the reference rotors' own dual passes: the parameters that
-/// can move them ([`Parameter::moves_reference`]: C_T,req, λ_c, the upper
-/// rotor's four geometry parameters and the four polar coefficients), so
-/// that those passes do not carry the lanes of the others, which are zero
-/// there.
-const REFERENCE_WIDTH: usize = 10;
-
-/// The isolated reference rotors: their roots and f64 systems.
-type References<'a> = (
-    Reference,
-    Reference,
-    IsolatedSystem<'a, f64, PolarChoice, TipLossChoice>,
-    IsolatedSystem<'a, f64, PolarChoice, TipLossChoice>,
-);
-
-/// One pass of at most [`WIDTH`] parameters `chunk`, each in its own lane:
-/// ∂R/∂p by one dual evaluation of the residual at x*, dx*/dp by the
-/// factored Jacobian, and dY/dp from the rotors' sums carried along the
-/// tangents (a dual evaluation at x* + Σ ε_k dx*/dp_k only for the kink
-/// check, where a sample lies near a station). Returns, for each output,
-/// the derivative a lane.
-#[allow(clippy::too_many_arguments)]
-fn lanes_pass(
-    pair: &CaseCoaxial,
-    trim: &CoaxialTrim<f64>,
-    (problem, x, slopes): (&mut CaseMonolithic<'_>, &[f64], &[SumSlopes<f64>; 2]),
-    (half, double, half_system, double_system): &mut References<'_>,
-    target_d: TrimTarget<D>,
-    chunk: &[Parameter],
-    non_differentiable: &mut Vec<String>,
-) -> Result<Vec<[f64; WIDTH]>, SolveError> {
-    let sol = &trim.solution;
-    let (ct, z, climb) = (trim.ct_required, sol.z_over_d, sol.climb_ratio);
-    let lane_of = |q: Parameter| chunk.iter().position(|p| *p == q);
-    let lane: LaneOf = &lane_of;
-    let n = chunk.len();
-    let pd = dual_pair(pair, lane)?;
-    let (ct_d, z_d, climb_d) = dual_point(lane, ct, z, climb);
-
-    // ∂R/∂p: one dual residual for every lane.
-    let mut r = MonolithicResidual::trimmed(&pd, target_d, ct_d, z_d, climb_d).values_only();
-    let mut tangents = residual_tangents(&mut r, x, n)?;
-    // The reference rotors, where a parameter of the pass moves them, in
-    // lanes of their own: one a distinct parameter that moves them.
-    let moving: Vec<bool> = chunk.iter().map(|p| p.moves_reference()).collect();
-    let any_moving = moving.iter().any(|m| *m);
-    let mut movers: Vec<Parameter> = Vec::new();
-    for p in chunk.iter().filter(|p| p.moves_reference()) {
-        if !movers.contains(p) {
-            movers.push(*p);
-        }
-    }
-    if movers.len() > REFERENCE_WIDTH {
-        return Err(InputError::new(
-            "sensitivities",
-            format!(
-                "{} parameters move the reference rotors, more than their {REFERENCE_WIDTH} lanes",
-                movers.len()
-            ),
-        )
-        .into());
-    }
-    let mover_of = |q: Parameter| movers.iter().position(|p| *p == q);
-    let mover: LaneOf = &mover_of;
-    // Lane k of the pass from the reference lanes (zero where p_k does not
-    // move them).
-    let widen_tangents = |narrow: Vec<Vec<f64>>, len: usize| {
-        chunk
-            .iter()
-            .zip(&moving)
-            .map(|(p, m)| match mover_of(*p) {
-                Some(j) if *m => narrow[j].clone(),
-                _ => vec![0.0; len],
-            })
-            .collect::<Vec<Vec<f64>>>()
-    };
-    let widen = |v: Lanes<REFERENCE_WIDTH>| {
-        let mut d = D::from_re(v.re);
-        for (e, p) in d.eps.iter_mut().zip(chunk) {
-            if let Some(j) = mover_of(*p) {
-                *e = v.eps[j];
-            }
-        }
-        d
-    };
-    let mut reference_sums = None;
-    if any_moving {
-        let upper_r = reference_upper::<REFERENCE_WIDTH>(pair, mover)?;
-        let doubled_r = doubled_upper(&upper_r)?;
-        let (ct_r, climb_r) = (
-            seed::<REFERENCE_WIDTH>(ct, mover(Parameter::CtRequired)),
-            seed::<REFERENCE_WIDTH>(climb, mover(Parameter::ClimbRatio)),
-        );
-        let mut half_d = IsolatedSystem::new(&upper_r, ct_r * 0.5, climb_r).values_only();
-        let narrow = residual_tangents(&mut half_d, &half.x, movers.len())?;
-        half.tangents = widen_tangents(narrow, half.x.len());
-        let mut double_d = IsolatedSystem::new(&doubled_r, ct_r, climb_r).values_only();
-        let narrow = residual_tangents(&mut double_d, &double.x, movers.len())?;
-        double.tangents = widen_tangents(narrow, double.x.len());
-        reference_sums = Some((half_d.sums().map(widen), double_d.sums().map(widen)));
-    }
-    // dx/dp = −J⁻¹ ∂R/∂p, with J factored once.
-    problem.tangent_solves(x, &mut tangents).map_err(failure)?;
-    let split = problem.has_split_station();
-    if any_moving {
-        let solve = |system: &mut IsolatedSystem<'_, f64, PolarChoice, TipLossChoice>, r: &mut Reference| {
-            let mut moved: Vec<Vec<f64>> = r
-                .tangents
-                .iter()
-                .zip(&moving)
-                .filter(|(_, m)| **m)
-                .map(|(t, _)| t.clone())
-                .collect();
-            system.tangent_solves(&r.x, &mut moved).map_err(failure)?;
-            let mut solved = moved.into_iter();
-            for (t, m) in r.tangents.iter_mut().zip(&moving) {
-                if *m {
-                    *t = solved.next().unwrap_or_default();
-                }
-            }
-            Ok::<(), SolveError>(())
-        };
-        solve(half_system, half)?;
-        solve(double_system, double)?;
-    }
-
-    // dY/dp = ∂Y/∂p + ∂Y/∂x dx/dp: the rotors' sums (dual at x*: ∂/∂p)
-    // carried along the tangents by their f64 slopes, then the outputs in
-    // dual numbers from the sums, K_u and the collectives. No second pass
-    // over the stations.
-    let m = x.len();
-    let nu = m - 2 - pair.lower.grid().len();
-    let (upper, lower) = if split {
-        // The split station's outputs depend on x beyond the sums' f64
-        // slopes: the sums from the dual residual at x* + Σ ε_k dx*/dp_k.
-        let xk = dual_vector(x, &tangents);
-        let mut f = vec![D::from_re(0.0); m];
-        r.evaluate(&xk, &mut f).map_err(failure)?;
-        let [u, l] = r.rotor_sums();
-        (u, l)
-    } else {
-        let [sums_u, sums_l] = r.rotor_sums();
-        (
-            carried(sums_u, &slopes[0], &tangents, 0, m - 2),
-            carried(sums_l, &slopes[1], &tangents, nu, m - 1),
-        )
-    };
-    let moved_entry = |i: usize| {
-        let mut d = D::from_re(x[i]);
-        for (e, t) in d.eps.iter_mut().zip(&tangents) {
-            *e = t[i];
-        }
-        d
-    };
-    let collectives = [moved_entry(m - 2), moved_entry(m - 1)];
-    let contraction = pd
-        .contraction(z_d, upper[0], collectives[0])
-        .map_err(|reason| failure(ResidualFailure { reason }))?;
-    // The kinks of the pair map's interpolation: the samples' weights at
-    // x* are those of the ∂R/∂p pass; only where one lies near a station
-    // are the outputs' lanes needed there, from a dual evaluation at
-    // x* + Σ ε_k dx/dp_k.
-    let tolerance = D::from_re(KINK_TOLERANCE);
-    if !r.samples_near_stations(tolerance).is_empty() {
-        let xk = dual_vector(x, &tangents);
-        let mut f = vec![D::from_re(0.0); x.len()];
-        r.evaluate(&xk, &mut f).map_err(failure)?;
-        let near = r.samples_near_stations(tolerance);
-        for (k, p) in chunk.iter().enumerate() {
-            for (what, t) in &near {
-                if t.eps[k] != 0.0 {
-                    // An interpolation's kink, or an edge on an annulus bound
-                    // (whose words say so).
-                    let kind = if what.contains(" samples ") {
-                        " (the interpolation's kink)"
-                    } else {
-                        ""
-                    };
-                    non_differentiable.push(format!("along {}: {what}{kind}", p.name()));
-                }
-            }
-        }
-    }
-    let state = CoaxialState {
-        upper: sums_inflow(upper),
-        lower: sums_inflow(lower),
-        contraction,
-    };
-    let report = CouplingReport {
-        sweeps: 0,
-        delta_ct: D::from_re(0.0),
-        delta_cp: D::from_re(0.0),
-    };
-    let solution = pd.solution(z_d, climb_d, collectives, &state, report);
-    // The loss factors with the reference rotors held (the parameters that
-    // do not move them) and moved with the parameters (those that do).
-    let held = DualPair::loss_factors(ct_d, &solution, &dual_reference(trim, None)?);
-    let moved = if let Some((half_sums, double_sums)) = reference_sums {
-        let induced = |sums: [D; 3], r: &Reference| {
-            let n = r.x.len() - 1;
-            carried_one(
-                sums[1],
-                &r.slopes.cp_induced,
-                r.slopes.theta[1],
-                &r.tangents,
-                0,
-                n,
-            )
-        };
-        let (cp_half, cp_double) = (induced(half_sums, half), induced(double_sums, double));
-        Some(DualPair::loss_factors(
-            ct_d,
-            &solution,
-            &dual_reference(trim, Some((cp_half, cp_double)))?,
-        ))
-    } else {
-        None
-    };
-    let values = outputs(&solution, &held);
-    let values_moved = moved.as_ref().map(|m| outputs(&solution, m));
-    Ok(values
-        .iter()
-        .enumerate()
-        .map(|(o, v)| {
-            let mut column = [0.0; WIDTH];
-            for (k, c) in column.iter_mut().enumerate().take(n) {
-                let v = match &values_moved {
-                    Some(m) if moving[k] => m[o],
-                    _ => *v,
-                };
-                *c = v.map(|d| d.eps[k]).unwrap_or(f64::NAN);
-            }
-            column
-        })
-        .collect())
 }
 
 /// The reference rotors in dual numbers: their induced powers as given
