@@ -310,30 +310,34 @@ fn trim(
     let c = load_case_at(case_arg, rpm)?;
     let z = z_over_d.unwrap_or(c.z_over_d[0]);
     let ct = ct.unwrap_or(c.ct[0]);
-    // A trim by speed: the case at the speeds found, its thrust by them.
-    let (c, ct, by_speed) = if let case::TrimMode::Speeds { .. } = c.trim {
+    // A trim by speed: the case at the speeds found, its thrust by them,
+    // and the point found there.
+    let (c, ct, found) = if let case::TrimMode::Speeds { .. } = c.trim {
         let dir = case_file(case_arg)?.1;
         let found = c.trim_speeds(dir.as_deref(), ct, z)?;
         let how = format!(
             "speed trim: {} iterations, {} fixed-pitch solves",
             found.report.iterations, found.report.evaluations
         );
-        (found.case, found.ct_required, Some(how))
+        (found.case, found.ct_required, Some((found.point, how)))
     } else {
         (c, ct, None)
     };
+    let (p, by_speed) = match found {
+        Some((p, how)) => (p, Some(how)),
+        None => (c.point(ct, z)?, None),
+    };
     if as_json || sensitivities {
-        let mut j = report::trim_json(&c, Some(ct), Some(z))?;
+        let mut j = report::TrimJson::for_case(&c, &p, true);
         warn("", &j.warnings);
         if sensitivities {
             use coax_bemt::sensitivity::{Parameter, of_trim};
-            let s = of_trim(&c, &c.point(ct, z)?, &Parameter::applicable(&c))?;
+            let s = of_trim(&c, &p, &Parameter::applicable(&c))?;
             j.sensitivities = Some(s.by_name());
             j.non_differentiable = Some(s.non_differentiable);
         }
         outln!("{}", json(&j));
     } else {
-        let p = c.point(ct, z)?;
         outln!("coupling model: {}", c.coupling_name());
         print_trim(&p, &c)?;
         if let Some(how) = by_speed {

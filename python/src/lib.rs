@@ -143,7 +143,8 @@ impl NativeCase {
         self.file_json.clone()
     }
 
-    /// A trimmed point as `trim --json` prints it.
+    /// A trimmed point as `trim --json` prints it (a case trimmed by
+    /// speed at the speeds found).
     #[pyo3(signature = (ct=None, z_over_d=None, climb_ratio=None))]
     fn trim(
         &self,
@@ -153,8 +154,9 @@ impl NativeCase {
         climb_ratio: Option<f64>,
     ) -> PyResult<Py<PyAny>> {
         let case = self.at_climb(climb_ratio)?;
+        let dir = self.base_dir.as_deref().map(std::path::Path::new);
         let j = py
-            .detach(|| coax_bemt::report::trim_json(&case, ct, z_over_d))
+            .detach(|| coax_bemt::report::trim_json_in(&case, dir, ct, z_over_d))
             .map_err(solve_error)?;
         to_py(py, &j)
     }
@@ -163,8 +165,9 @@ impl NativeCase {
     #[pyo3(signature = (sections=false, climb_ratio=None))]
     fn sweep(&self, py: Python<'_>, sections: bool, climb_ratio: Option<f64>) -> PyResult<Py<PyAny>> {
         let case = self.at_climb(climb_ratio)?;
+        let dir = self.base_dir.as_deref().map(std::path::Path::new);
         let j = py
-            .detach(|| coax_bemt::report::sweep_json(&case, sections))
+            .detach(|| coax_bemt::report::sweep_json_in(&case, dir, sections))
             .map_err(solve_error)?;
         to_py(py, &j)
     }

@@ -235,3 +235,17 @@ def test_every_public_function_has_a_full_docstring():
     assert "InputError" in coax_bemt.Case.trim.__doc__ and "climb_ratio" in coax_bemt.Case.trim.__doc__
     for cls in [coax_bemt.TrimResult, coax_bemt.RotorResult, coax_bemt.SweepResult]:
         assert len(cls.__doc__.split()) >= 30, cls.__name__
+
+
+def test_a_drone_trimmed_by_speed_from_python_is_the_clis():
+    case = coax_bemt.Case.from_toml(REPO / "examples" / "drone-speeds.toml")
+    r = case.trim()
+    want = cli("trim", "examples/drone-speeds.toml", "--json")
+    assert_agree(r, want)
+    # 60 N with equal torques, each rotor at its own speed.
+    assert abs(r.upper.thrust_n + r.lower.thrust_n - 60.0) < 1e-6
+    assert abs(r.upper.torque_n_m / r.lower.torque_n_m - 1.0) < 1e-8
+    assert r.lower.rpm > r.upper.rpm
+    s = coax_bemt.Case.from_toml(REPO / "examples" / "drone-speed-sweep.toml").sweep()
+    assert len(s.points) == 9 and not s.failures
+    assert_agree(s.to_dict(), cli("sweep", "examples/drone-speed-sweep.toml", "--json"))

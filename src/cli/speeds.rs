@@ -3,7 +3,7 @@
 
 use crate::{Failure, progress, warn, write};
 use coax_bemt::case::{Case, SpeedSweep, TrimMode};
-use coax_bemt::report::{self, TrimJson};
+use coax_bemt::report::{self, SweepJson};
 use std::path::Path;
 
 /// Whether a case is trimmed by speed, and if so whether its speed ratio
@@ -43,14 +43,6 @@ fn speed_sweeps(case: &Case, dir: Option<&Path>, quiet: bool) -> Result<Vec<Spee
     Ok(out)
 }
 
-/// Every point's JSON (`trim --json`'s, each at its own speeds).
-fn point_jsons(all: &[SpeedSweep]) -> Vec<TrimJson> {
-    let points = all.iter().flat_map(|s| &s.points);
-    points
-        .map(|p| TrimJson::for_case(&p.case, &p.point, false))
-        .collect()
-}
-
 /// Each point's validity warnings, on stderr.
 fn speed_warnings(case: &Case, all: &[SpeedSweep]) {
     warn("", &report::warnings::case_inputs(case));
@@ -62,9 +54,10 @@ fn speed_warnings(case: &Case, all: &[SpeedSweep]) {
     }
 }
 
-/// The speed sweeps of `case` on stdout, as tables or as one JSON array
-/// of points; with `out`, their JSON written there too. Whether every
-/// point trimmed.
+/// The speed sweeps of `case` on stdout, as tables or as `sweep --json`'s
+/// points and failures (each point `trim --json`'s at its own speeds);
+/// with `out`, that JSON written there too (`sweep.json`, with radial
+/// distributions). Whether every point trimmed.
 pub(crate) fn speed_sweep(
     case: &Case,
     dir: Option<&Path>,
@@ -73,7 +66,7 @@ pub(crate) fn speed_sweep(
     let hold_ratio = speed_mode(case).unwrap_or(false);
     let all = speed_sweeps(case, dir, quiet)?;
     if as_json {
-        outln!("{}", crate::json(&point_jsons(&all)));
+        outln!("{}", crate::json(&SweepJson::for_speed_sweeps(&all, false)));
     } else {
         outln!("coupling model: {}", case.coupling_name());
         for s in &all {
@@ -87,9 +80,9 @@ pub(crate) fn speed_sweep(
     speed_warnings(case, &all);
     if let Some(folder) = out {
         std::fs::create_dir_all(folder).map_err(|e| crate::output_error(folder, e))?;
-        let path = folder.join("speed-trims.json");
-        write(&path, &crate::json(&point_jsons(&all)))?;
-        outln!("\neach point's trim written to {}", path.display());
+        let path = folder.join("sweep.json");
+        write(&path, &crate::json(&SweepJson::for_speed_sweeps(&all, true)))?;
+        outln!("\nevery point written to {}", path.display());
     }
     Ok(all.iter().all(|s| s.failures.is_empty()))
 }

@@ -14,7 +14,7 @@ pub mod warnings;
 
 pub use figures::figures;
 pub use folder::{ReportError, ReportFolder, write_report, write_report_folder};
-pub use speed_table::{SPEED_TABLE_LEGEND, speed_sweep_table};
+pub use speed_table::{SPEED_TABLE_LEGEND, speed_sweep_table, sweep_json_in, trim_json_in};
 
 use crate::SolveError;
 use crate::case::{Case, Dimensions, power_loading_n_w};

@@ -3,7 +3,9 @@
 //! found, per-rotor thrust and the pair's power.
 
 use super::sig;
-use crate::case::SpeedSweep;
+use crate::SolveError;
+use crate::case::{Case, SpeedSweep, TrimMode};
+use std::path::Path;
 
 /// What the speed-sweep table's columns mean.
 pub const SPEED_TABLE_LEGEND: &str = "\
@@ -98,4 +100,67 @@ pub fn speed_sweep_table(sweep: &SpeedSweep, dimensional: bool, hold_ratio: bool
         out.push_str(&format!("{z:>6.3}  not trimmed: {why}\n"));
     }
     out
+}
+
+impl super::SweepJson {
+    /// The JSON form of the speed sweeps of a case trimmed by speed: each
+    /// point `trim --json`'s at its own speeds, and the separations that
+    /// did not trim.
+    pub fn for_speed_sweeps(sweeps: &[SpeedSweep], sections: bool) -> Self {
+        let points = sweeps.iter().flat_map(|s| &s.points);
+        Self {
+            points: points
+                .map(|p| super::TrimJson::for_case(&p.case, &p.point, sections))
+                .collect(),
+            failures: sweeps
+                .iter()
+                .flat_map(|s| {
+                    s.failures.iter().map(|(z, why)| super::FailureJson {
+                        ct_required: s.ct,
+                        z_over_d: *z,
+                        error: why.clone(),
+                    })
+                })
+                .collect(),
+        }
+    }
+}
+
+/// [`super::trim_json`] with a case's folder `dir` (for its polar files):
+/// a case trimmed by speed is trimmed by [`Case::trim_speeds`], its point
+/// reported at the speeds found (C_T by the upper speed found).
+pub fn trim_json_in(
+    case: &Case,
+    dir: Option<&Path>,
+    ct: Option<f64>,
+    z_over_d: Option<f64>,
+) -> Result<super::TrimJson, SolveError> {
+    let ct = ct.unwrap_or(case.ct[0]);
+    let z = z_over_d.unwrap_or(case.z_over_d[0]);
+    let (case, p) = match case.trim {
+        TrimMode::Speeds { .. } => {
+            let found = case.trim_speeds(dir, ct, z)?;
+            (found.case, found.point)
+        }
+        _ => (case.clone(), case.point(ct, z)?),
+    };
+    Ok(super::TrimJson::for_case(&case, &p, true))
+}
+
+/// [`super::sweep_json`] with a case's folder `dir`: a case trimmed by
+/// speed is swept by [`Case::sweep_speeds`] at each of its thrusts.
+pub fn sweep_json_in(
+    case: &Case,
+    dir: Option<&Path>,
+    sections: bool,
+) -> Result<super::SweepJson, SolveError> {
+    if !matches!(case.trim, TrimMode::Speeds { .. }) {
+        return super::sweep_json(case, sections);
+    }
+    let all = case
+        .thrusts()
+        .into_iter()
+        .map(|ct| case.sweep_speeds(dir, ct, |_, _| {}))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(super::SweepJson::for_speed_sweeps(&all, sections))
 }

@@ -343,8 +343,9 @@ fn a_speed_sweep_meets_each_thrust_with_torque_balance_at_every_separation() {
     );
     let o = cli(&["sweep", &p, "--json"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let points: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let points = points.as_array().unwrap();
+    let sweep: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(sweep["failures"].as_array().unwrap().is_empty());
+    let points = sweep["points"].as_array().unwrap();
     assert_eq!(points.len(), 6);
     for (i, pt) in points.iter().enumerate() {
         let (u, l) = (&pt["upper"], &pt["lower"]);
@@ -370,8 +371,8 @@ fn a_speed_sweep_meets_each_thrust_with_torque_balance_at_every_separation() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stdout).contains("RPM_l"));
     let written: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("speed-trims.json")).unwrap()).unwrap();
-    assert_eq!(written.as_array().unwrap().len(), 6);
+        serde_json::from_str(&std::fs::read_to_string(out.join("sweep.json")).unwrap()).unwrap();
+    assert_eq!(written["points"].as_array().unwrap().len(), 6);
     // An RPM list beside a trim by speed is refused, naming the key.
     let p = drone_by_speed(&dir, "rpms.toml", "thrust_n = 60\nseparation_m = 0.1");
     let text = std::fs::read_to_string(&p)
