@@ -128,6 +128,17 @@ fn main() {
                 sink += pair.sweep(black_box(0.014), 0.0, &z, s).unwrap().points.len() as f64;
             }
         }
+        "coax_sweep_ramasamy_50x50_vortex" => {
+            let pair = ramasamy_with(VortexCoupling);
+            let z = separations(50, 0.02, 1.0);
+            for _ in 0..count {
+                sink += pair
+                    .sweep(black_box(0.014), 0.0, &z, &default)
+                    .unwrap()
+                    .points
+                    .len() as f64;
+            }
+        }
         "trim_sensitivities_ramasamy_50" | "case_trim_ramasamy_50" => {
             use coax_bemt::sensitivity::{Parameter, of_trim};
             let case = coax_bemt::case::builtin("ramasamy").unwrap().build().unwrap();
