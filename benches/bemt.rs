@@ -131,7 +131,7 @@ fn coax_trim_ramasamy_50_held_references(c: &mut Criterion) {
     });
 }
 
-/// The same trim by the monolithic Newton solve (issue 5's comparison),
+/// The same trim by the monolithic Newton solve,
 /// and the Newton sweep.
 fn coax_newton(c: &mut Criterion) {
     let pair = cases::ramasamy::<f64>(50).unwrap();

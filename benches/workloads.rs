@@ -75,6 +75,44 @@ fn main() {
             };
             sink += cold_trims(&pair, count, s);
         }
+        "coax_trim_ramasamy_50_nested" | "coax_sweep_ramasamy_50x50_nested" => {
+            // The paper's nested solve alone (no Newton).
+            let nested = SolverSettings {
+                method: CoaxialMethod::Nested,
+                ..SolverSettings::default()
+            };
+            let pair = cases::ramasamy::<f64>(50).unwrap();
+            if name.starts_with("coax_sweep") {
+                let z = separations(50, 0.02, 1.0);
+                for _ in 0..count {
+                    sink += pair
+                        .sweep(black_box(0.014), 0.0, &z, &nested)
+                        .unwrap()
+                        .points
+                        .len() as f64;
+                }
+            } else {
+                sink += cold_trims(&pair, count, &nested);
+            }
+        }
+        "coax_trim_ramasamy_50_tight" | "coax_sweep_ramasamy_50x50_tight" => {
+            // Newton to ‖R‖₂ < 1e-13 instead of the default 1e-11.
+            let mut tight = SolverSettings::default();
+            tight.newton.tolerance = 1e-13;
+            let pair = cases::ramasamy::<f64>(50).unwrap();
+            if name.starts_with("coax_sweep") {
+                let z = separations(50, 0.02, 1.0);
+                for _ in 0..count {
+                    sink += pair
+                        .sweep(black_box(0.014), 0.0, &z, &tight)
+                        .unwrap()
+                        .points
+                        .len() as f64;
+                }
+            } else {
+                sink += cold_trims(&pair, count, &tight);
+            }
+        }
         "coax_trim_ramasamy_50_midpoint" => {
             let pair = cases::ramasamy::<f64>(50)
                 .unwrap()

@@ -455,7 +455,7 @@ def write_report(case: CaseLike, out: Union[str, os.PathLike]) -> dict:
     return _case(case).write_report(out)
 
 
-# Sensitivities and batches (issue 17): coax_bemt.derivatives.
+# Sensitivities and batches: coax_bemt.derivatives.
 from .derivatives import BatchResult, design_parameters, trim_batch  # noqa: E402
 
 __all__ += ["BatchResult", "design_parameters", "trim_batch"]

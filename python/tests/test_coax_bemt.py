@@ -1,4 +1,4 @@
-"""The Python package against the CLI (issue 8). The CLI is the binary in
+"""The Python package against the CLI. The CLI is the binary in
 COAX_BEMT_CLI, else `cargo run --release` from the repository."""
 
 import json
@@ -128,7 +128,7 @@ def test_write_report_writes_the_folder_the_cli_writes(tmp_path):
 
 
 def test_the_vortex_coupling_is_selectable_from_python():
-    # Issue 16: the two-way vortex-theory coupling by the case's keys.
+    # the two-way vortex-theory coupling by the case's keys.
     case = coax_bemt.Case.builtin("ramasamy").with_changes(coupling={"model": "vortex"})
     v = case.trim(ct=0.014, z_over_d=0.25)
     p = coax_bemt.trim("ramasamy", ct=0.014, z_over_d=0.25)
@@ -136,7 +136,7 @@ def test_the_vortex_coupling_is_selectable_from_python():
     assert abs(v["lower"]["ct"] / v["upper"]["ct"] - p["lower"]["ct"] / p["upper"]["ct"]) > 0.01
 
 
-# Issue 18, item 7: results as objects, arrays and DataFrames; climb_ratio;
+# results as objects, arrays and DataFrames; climb_ratio;
 # errors naming the user's keys; the case parsed once.
 
 def test_results_are_objects_with_attributes_and_arrays():

@@ -1,5 +1,5 @@
 """Sensitivities, batches, the OpenMDAO component, the optimization example
-and the studies (issue 17)."""
+and the studies."""
 
 import json
 import math

@@ -49,7 +49,7 @@ fn handles_strings_and_errors_from_rust() {
 
 #[test]
 fn the_vortex_coupling_is_selectable_through_the_c_abi() {
-    // A case given as JSON with [coupling] model = "vortex" (issue 16):
+    // A case given as JSON with [coupling] model = "vortex":
     // trimmed, and not the paper's model's answer.
     let json = c"{\"rotor\": {\"blades\": 3, \"root_cutout\": 0.191, \"chord\": 0.088, \"stations\": 30, \"airfoil\": {\"kind\": \"linear\", \"lift_slope\": 5.73, \"cd\": [0.0087, -0.0216, 0.4]}}, \"coupling\": {\"model\": \"vortex\"}, \"operating\": {\"ct\": 0.012, \"z_over_d\": 0.25}}";
     let paper = c"{\"rotor\": {\"blades\": 3, \"root_cutout\": 0.191, \"chord\": 0.088, \"stations\": 30, \"airfoil\": {\"kind\": \"linear\", \"lift_slope\": 5.73, \"cd\": [0.0087, -0.0216, 0.4]}}, \"coupling\": {\"model\": \"paper\"}, \"operating\": {\"ct\": 0.012, \"z_over_d\": 0.25}}";

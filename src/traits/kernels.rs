@@ -38,7 +38,7 @@
 //! 6e-17/f relative (6e-15 at f = 0.01, the tip station of a 400-station
 //! grid at λ = 0.1).
 //!
-//! Measured (docs/PERFORMANCE.md, session 12 notes): against glibc's `acos`
+//! Measured: against glibc's `acos`
 //! lane by lane after the vector decay, `single_hover_40` 38 275 -> 36 943
 //! instructions and `coax_trim_ramasamy_50` 861 278 -> 850 016; 112 decays
 //! and arc cosines in batches of 16, timed interleaved with main's kernel

@@ -438,7 +438,7 @@ pub fn report() -> Result<Report, SolveError> {
     })
 }
 
-/// Section 0 (issue 16): which model to use, and the matrix behind it.
+/// Section 0: which model to use, and the matrix behind it.
 fn matrix_section(md: &mut String, plots: &mut Plots, polars: &[(Harrington, Vec<f64>)]) {
     let rows = validation_matrix(polars);
     let reynolds = reynolds_section(polars);

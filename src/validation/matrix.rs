@@ -1,4 +1,4 @@
-//! The validation matrix (issue 16): every coupling model against every
+//! The validation matrix: every coupling model against every
 //! coaxial data set, with the paper's constants and with its constants
 //! fitted to the other Harrington rotor (leave one rotor out), and the
 //! goal the issue sets: within 5 % RMS in total C_Q on both Harrington sets

@@ -1,4 +1,4 @@
-//! Reynolds-scaled profile drag on Harrington's rotors (issue 16):
+//! Reynolds-scaled profile drag on Harrington's rotors:
 //! c_d(α, Re) = c_d(α) (Re/Re_ref)^(−n), the exponent n fitted to rotor
 //! 2's single-rotor data at its two tip speeds (262 and 392 ft/s), with
 //! its standard error, and then held for every other prediction.

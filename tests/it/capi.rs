@@ -1,4 +1,4 @@
-//! The C ABI (issue 8): the header agrees with `src/capi.rs`, and a C
+//! The C ABI: the header agrees with `src/capi.rs`, and a C
 //! program compiled with the system C compiler trims the built-in case
 //! through the shared library and agrees with the CLI to 1e-12.
 //!

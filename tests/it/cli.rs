@@ -383,7 +383,7 @@ fn trim_sensitivities_name_every_output_and_parameter() {
 
 #[test]
 fn the_vortex_coupling_runs_from_a_case_file() {
-    // Issue 16: [coupling] model = "vortex" through the CLI, trimmed; a
+    // [coupling] model = "vortex" through the CLI, trimmed; a
     // different split from the paper's model at the same point.
     let dir = temp_dir("vortex");
     let path = dir.join("vortex.toml");

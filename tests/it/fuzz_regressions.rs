@@ -1,4 +1,4 @@
-//! Inputs the fuzzers found, kept as regression tests (issue 7). Each was a
+//! Inputs the fuzzers found, kept as regression tests. Each was a
 //! crash before its fix; each must now give an error or finite numbers.
 
 use coax_bemt::inflow::{PaperCoupling, UpperPrefactor};

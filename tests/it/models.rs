@@ -1,4 +1,4 @@
-//! The alternative models behind the traits (issue 5): each against an
+//! The alternative models behind the traits: each against an
 //! independent truth.
 
 use coax_bemt::case::CaseFile;

@@ -1,4 +1,4 @@
-//! The monolithic Newton solve (issue 5): its exact Jacobian against central
+//! The monolithic Newton solve: its exact Jacobian against central
 //! differences, and its solution against the reference nested solve, for
 //! every built-in coupling, wake, tip-loss model and both polar kinds; the
 //! fallback; `[trim] solver = "newton"`.
@@ -341,7 +341,7 @@ fn the_fallback_trims_envelope_corners_the_nested_solve_cannot() {
     assert_eq!(counts[3], 128);
 }
 
-/// The isolated rotor's bordered Newton system (issue 6): its exact
+/// The isolated rotor's bordered Newton system: its exact
 /// Jacobian against central differences, its O(N) step against the dense
 /// inverse, and its trim against the Broyden trim over full station solves
 /// (the method of `CoaxialMethod::Nested`), for every tip-loss model, both
@@ -400,7 +400,7 @@ fn the_isolated_newton_trim_agrees_with_the_broyden_trim() {
 /// default solve is from the root"): each built-in case's first point
 /// solved at the default ‖R‖₂ < 1e-11 against the same point driven to the
 /// residual's noise floor (`solver.newton_tolerance = 1e-15`, raised to
-/// that floor). Measured (session 13): C_T, C_P and collectives within
+/// that floor). Measured: C_T, C_P and collectives within
 /// 1.3e-12 relative, the distributions (λ, dC_T/dr, α) within 3.7e-11 of
 /// their largest entry; the bounds are ten times those.
 #[test]

@@ -1,4 +1,4 @@
-//! Property tests over the design envelope (issue 7). The default case count
+//! Property tests over the design envelope. The default case count
 //! keeps the suite within a few minutes on 2 cores; set
 //! `COAX_BEMT_PROPTEST_CASES=1000` (or any count) for a longer run.
 
@@ -142,7 +142,7 @@ proptest! {
 
     #[test]
     fn the_vortex_coupling_trims_where_the_paper_model_does_or_says_why(d in design()) {
-        // The vortex-theory coupling (issue 16) over the same envelope, with
+        // The vortex-theory coupling over the same envelope, with
         // default settings (Newton, the nested solve as its fallback): where
         // the paper's model trims, it trims too, finite and trimmed, or ends
         // in a typed convergence error. Not every time: of 1000 designs drawn

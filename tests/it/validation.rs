@@ -231,7 +231,7 @@ fn validation_matrix_regression_snapshot() {
 
 #[test]
 fn reynolds_exponent_regression_snapshot() {
-    // REGRESSION SNAPSHOT (issue 16): n fitted to Harrington rotor 2's two
+    // REGRESSION SNAPSHOT: n fitted to Harrington rotor 2's two
     // tip speeds, −0.048 ± 0.081: not determined by the data (so the prior
     // 0.2 is used). Produced by the code under test.
     let f = fit_reynolds_exponent();
