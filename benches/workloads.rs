@@ -81,37 +81,13 @@ fn main() {
                 method: CoaxialMethod::Nested,
                 ..SolverSettings::default()
             };
-            let pair = cases::ramasamy::<f64>(50).unwrap();
-            if name.starts_with("coax_sweep") {
-                let z = separations(50, 0.02, 1.0);
-                for _ in 0..count {
-                    sink += pair
-                        .sweep(black_box(0.014), 0.0, &z, &nested)
-                        .unwrap()
-                        .points
-                        .len() as f64;
-                }
-            } else {
-                sink += cold_trims(&pair, count, &nested);
-            }
+            sink += trims_or_sweeps(name, count, &nested);
         }
         "coax_trim_ramasamy_50_tight" | "coax_sweep_ramasamy_50x50_tight" => {
             // Newton to ‖R‖₂ < 1e-13 instead of the default 1e-11.
             let mut tight = SolverSettings::default();
             tight.newton.tolerance = 1e-13;
-            let pair = cases::ramasamy::<f64>(50).unwrap();
-            if name.starts_with("coax_sweep") {
-                let z = separations(50, 0.02, 1.0);
-                for _ in 0..count {
-                    sink += pair
-                        .sweep(black_box(0.014), 0.0, &z, &tight)
-                        .unwrap()
-                        .points
-                        .len() as f64;
-                }
-            } else {
-                sink += cold_trims(&pair, count, &tight);
-            }
+            sink += trims_or_sweeps(name, count, &tight);
         }
         "coax_trim_ramasamy_50_midpoint" => {
             let pair = cases::ramasamy::<f64>(50)
@@ -225,6 +201,24 @@ fn ramasamy_with<C: CoaxialCoupling<f64>>(
 ) -> CoaxialRotor<f64, LinearPolar<f64>, PrandtlTipLoss, Landgrebe<f64>, C> {
     let paper = cases::ramasamy::<f64>(50).unwrap();
     CoaxialRotor::new(paper.upper, paper.lower, Landgrebe::default(), coupling, 0.78).unwrap()
+}
+
+/// `count` cold trims (a `coax_trim…` `name`) or 50-point sweeps (a
+/// `coax_sweep…` one) of the built-in Ramasamy pair by `settings`.
+fn trims_or_sweeps(name: &str, count: usize, settings: &SolverSettings<f64>) -> f64 {
+    let pair = cases::ramasamy::<f64>(50).unwrap();
+    if !name.starts_with("coax_sweep") {
+        return cold_trims(&pair, count, settings);
+    }
+    let z = separations(50, 0.02, 1.0);
+    (0..count)
+        .map(|_| {
+            pair.sweep(black_box(0.014), 0.0, &z, settings)
+                .unwrap()
+                .points
+                .len() as f64
+        })
+        .sum()
 }
 
 /// `count` cold trims of `pair` at C_T 0.014, Z/d 0.25 (the sum of C_Tu).
