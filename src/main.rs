@@ -310,6 +310,11 @@ fn trim(
     let c = load_case_at(case_arg, rpm)?;
     let z = z_over_d.unwrap_or(c.z_over_d[0]);
     let ct = ct.unwrap_or(c.ct[0]);
+    if sensitivities && speeds::speed_mode(&c).is_some() {
+        let why = "sensitivities are computed for a trim by the collectives (torque balance or a \
+                   thrust ratio), not for a trim by speed";
+        return Err(SolveError::from(coax_bemt::InputError::new("trim.mode", why)).into());
+    }
     // A trim by speed: the case at the speeds found, its thrust by them,
     // and the point found there.
     let (c, ct, found) = if let case::TrimMode::Speeds { .. } = c.trim {

@@ -331,6 +331,11 @@ fn a_speed_trim_case_is_trimmed_and_swept_by_the_commands() {
     assert_eq!((row[1], row[2], row[3]), (0.1, rpm[0], rpm[1]), "{out}");
     // Per-rotor thrusts (four figures) add up to the 60 N asked for.
     assert!((row[4] + row[5] - 60.0).abs() < 0.02, "{out}");
+    // Sensitivities are refused for a trim by speed, naming the key.
+    let o = cli(&["trim", &p, "--sensitivities"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("trim.mode") && e.contains("trim by speed"), "{e}");
 }
 
 #[test]
