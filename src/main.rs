@@ -320,10 +320,18 @@ fn trim(
     let (c, ct, found) = if let case::TrimMode::Speeds { .. } = c.trim {
         let dir = case_file(case_arg)?.1;
         let found = c.trim_speeds(dir.as_deref(), ct, z)?;
-        let how = format!(
-            "speed trim: {} iterations, {} fixed-pitch solves",
-            found.report.iterations, found.report.evaluations
-        );
+        let r = &found.report;
+        let how = if r.monolithic {
+            format!(
+                "speed trim: {} Newton iterations with the speeds in the system, {} evaluations",
+                r.iterations, r.evaluations
+            )
+        } else {
+            format!(
+                "speed trim: {} iterations, {} fixed-pitch solves",
+                r.iterations, r.evaluations
+            )
+        };
         (found.case, found.ct_required, Some((found.point, how)))
     } else {
         (c, ct, None)

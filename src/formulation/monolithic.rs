@@ -76,6 +76,29 @@ pub struct MonolithicResidual<'a, T: Real, P, L, W, C> {
     /// evaluation and its parts' roots (`inflow::edge`), the next one's
     /// start.
     split_roots: Option<(usize, [T; 2])>,
+    /// The split's correction of the lower rotor's [C_T, C_P,i, C_P,0] at
+    /// the last evaluation (zero without a split station).
+    split_correction: [T; 3],
+    /// `Some`: trimmed by the lower rotor's speed at fixed collectives
+    /// ([`Self::speed_trimmed`]).
+    speed: Option<SpeedBorder<T, P, L>>,
+}
+
+/// A trim by speed at fixed collectives in hover: the last two unknowns
+/// are μ = x_u², the square of the upper speed's multiple (the thrust's
+/// scale), and the speed ratio s = Ω_l/Ω_u; the rows are the torque
+/// balance C_Qu − C_Pl/s and μ (C_Tu + C_Tl) − C_T,req, each scaled. The trial's
+/// coefficients depend on the speeds only through s (hover, polars fixed
+/// per station), so μ enters the thrust row alone.
+struct SpeedBorder<T: Real, P, L> {
+    /// The lower rotor at the current trial's s.
+    lower: crate::models::RotorModel<T, P, L>,
+    ct_required: T,
+    /// The two rows' scales, 1/C_T,req^1.5 (a torque's size) and
+    /// 1/C_T,req: each row of order one away from the root, as the
+    /// momentum rows' inflows are, so that Newton's backtracking on ‖R‖₂
+    /// weighs them alike.
+    scales: [T; 2],
 }
 
 /// The work space of a [`MonolithicResidual`] (station locals, the
@@ -163,6 +186,40 @@ where
         )
     }
 
+    /// The system trimmed by the speeds at fixed `collectives` in hover
+    /// (2N + 2 unknowns: the inflows, then μ = x_u² and the speed ratio s;
+    /// see [`SpeedBorder`]) to the total thrust `ct_required` by the upper
+    /// rotor's reference speed, with torque balance. The pair's upper
+    /// rotor is the speed reference (its speed ratio 1).
+    pub fn speed_trimmed(
+        rotor: &'a CoaxialRotor<T, P, L, W, C>,
+        collectives: [T; 2],
+        ct_required: T,
+        z_over_d: T,
+    ) -> Self {
+        let mut r = Self::new(rotor, None, collectives, z_over_d, T::zero());
+        r.speed = Some(SpeedBorder {
+            lower: rotor.lower.clone(),
+            ct_required,
+            scales: [
+                T::one() / (ct_required * ct_required.sqrt()),
+                T::one() / ct_required,
+            ],
+        });
+        r
+    }
+
+    /// The lower rotor as the residual sees it: at the trial's speed ratio
+    /// when trimmed by speed.
+    fn lower_model(&self) -> &crate::models::RotorModel<T, P, L> {
+        self.speed.as_ref().map_or(&self.rotor.lower, |b| &b.lower)
+    }
+
+    /// Whether the last two unknowns are a trim's (collectives, or μ and s).
+    fn bordered(&self) -> bool {
+        self.trim.is_some() || self.speed.is_some()
+    }
+
     /// The system at fixed collectives (2N unknowns).
     pub fn at_collectives(
         rotor: &'a CoaxialRotor<T, P, L, W, C>,
@@ -198,6 +255,8 @@ where
             factored_at_norm: None,
             values_only: false,
             split_roots: None,
+            split_correction: [T::zero(); 3],
+            speed: None,
         }
     }
 
@@ -252,7 +311,7 @@ where
     pub fn unknowns(&self, state: &CoaxialState<T>, collectives: [T; 2]) -> Vec<T> {
         let mut x = state.upper.inflow.clone();
         x.extend_from_slice(&state.lower.inflow);
-        if self.trim.is_some() {
+        if self.bordered() {
             x.extend_from_slice(&collectives);
         }
         x
@@ -305,12 +364,22 @@ where
         collectives_in_range(&[theta_u, theta_l])?;
         self.assembled_at.clear();
         let (lam_u, lam_l) = (&x[..nu], &x[nu..nu + nl]);
+        if let Some(b) = &mut self.speed {
+            let s = x[n - 1];
+            if !(s > T::zero()) {
+                return Err(ResidualFailure {
+                    reason: format!("speed ratio {} is not positive", s.to_f64()),
+                });
+            }
+            b.lower.set_speed_ratio(s);
+        }
+        let lower_model = self.speed.as_ref().map_or(&rotor.lower, |b| &b.lower);
         if self.values_only {
             rotor_values(&rotor.upper, lam_u, theta_u, &mut self.upper);
-            rotor_values(&rotor.lower, lam_l, theta_l, &mut self.lower);
+            rotor_values(lower_model, lam_l, theta_l, &mut self.lower);
         } else {
             rotor_locals(&rotor.upper, lam_u, theta_u, &mut self.upper);
-            rotor_locals(&rotor.lower, lam_l, theta_l, &mut self.lower);
+            rotor_locals(lower_model, lam_l, theta_l, &mut self.lower);
         }
         let k = self.contraction(self.upper.ct, theta_u)?;
         let map = PairMap {
@@ -325,19 +394,31 @@ where
         self.lower_residuals(&map, lam_u, lam_l, &mut f[nu..nu + nl]);
         self.split_lower_sums(lam_l, theta_l);
         self.contraction_at = Some(k);
-        // The trim residual (trim step 1).
-        if let Some((target, ct_required)) = self.trim {
-            let (up, lo) = (&self.upper, &self.lower);
-            let (su, sl) = (rotor.upper.grid().speed, rotor.lower.grid().speed);
-            let [first, thrust] = target.residual(
-                ct_required,
-                up.thrust_power().thrust_torque(su),
-                lo.thrust_power().thrust_torque(sl),
-            );
-            (f[n - 2], f[n - 1]) = (first, thrust);
-        }
+        self.trim_rows(x, f);
         self.assembled_at.extend_from_slice(x);
         Ok(())
+    }
+
+    /// The trim residual (trim step 1) into the last two rows: the
+    /// target's, or with a trim by speed the torque balance and
+    /// μ (C_Tu + C_Tl) − C_T,req.
+    fn trim_rows(&self, x: &[T], f: &mut [T]) {
+        let n = x.len();
+        let (up, lo) = (&self.upper, &self.lower);
+        let su = self.rotor.upper.grid().speed;
+        let sl = self.lower_model().grid().speed;
+        let (upper, lower) = (
+            up.thrust_power().thrust_torque(su),
+            lo.thrust_power().thrust_torque(sl),
+        );
+        if let Some((target, ct_required)) = self.trim {
+            let [first, thrust] = target.residual(ct_required, upper, lower);
+            (f[n - 2], f[n - 1]) = (first, thrust);
+        } else if let Some(b) = &self.speed {
+            let [first, thrust] = TrimTarget::TorqueBalance.residual(T::zero(), upper, lower);
+            let [kq, kt] = b.scales;
+            (f[n - 2], f[n - 1]) = (kq * first, kt * (x[n - 2] * thrust - b.ct_required));
+        }
     }
 
     /// The upper stations' residuals (eq. 18 or the chosen model), each
@@ -540,7 +621,7 @@ where
 {
     fn dim(&self) -> usize {
         let (nu, nl) = self.sizes();
-        nu + nl + if self.trim.is_some() { 2 } else { 0 }
+        nu + nl + if self.bordered() { 2 } else { 0 }
     }
 
     fn evaluate(&mut self, x: &[T], f: &mut [T]) -> Result<(), ResidualFailure> {

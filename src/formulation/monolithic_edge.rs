@@ -17,10 +17,12 @@ use crate::trim::structured::StructuredJacobian;
 
 /// ∂ of the split's correction (C_T and C_P = C_P,i + C_P,0) along each of
 /// its inputs: the station's inflow, θ_l, the area fraction f and the
-/// sample's upper-rotor data and K_u.
+/// sample's upper-rotor data and K_u, and the lower rotor's speed ratio
+/// (zero unless asked for).
 struct SplitSlopes<T> {
     inflow: CtCp<T>,
     theta: CtCp<T>,
+    speed: CtCp<T>,
     wake: CtCp<T>,
     loading: CtCp<T>,
     induced: CtCp<T>,
@@ -52,7 +54,7 @@ where
             c.lower_station(&outside_upper_wake(input)),
         );
         let ([ct, cpi, cp0], roots) = split_annulus_correction(
-            &self.rotor.lower,
+            self.lower_model(),
             (j, lam, theta),
             (wake, starts),
             &inside,
@@ -67,7 +69,13 @@ where
     /// g(λ_out) − g(λ_b) differentiated through g's slopes (`part_slopes`).
     /// The outside coefficients see none of the upper rotor's data (only
     /// K_u).
-    fn split_slopes(&self, j: usize, at: &LowerAt<T>, lam: T, theta: T) -> SplitSlopes<T> {
+    fn split_slopes(
+        &self,
+        j: usize,
+        at: &LowerAt<T>,
+        (lam, theta): (T, T),
+        speed: Option<T>,
+    ) -> SplitSlopes<T> {
         let (f, s) = (at.sample.edges.wake.0, at.sample.input);
         // The parts' roots as the residual at this point found them.
         let [lam_in, lam_out] = match self.split_roots {
@@ -78,7 +86,7 @@ where
         let outside = outside_upper_wake(&s);
         let (c_in, c_out) = (c.lower_station(&s), c.lower_station(&outside));
         let (d_in, d_out) = (c.lower_station_partials(&s), c.lower_station_partials(&outside));
-        let lower = &self.rotor.lower;
+        let lower = self.lower_model();
         let (p_in, p_out, p_b) = (
             part_slopes(lower, (j, lam_in, theta), &c_in),
             part_slopes(lower, (j, lam_out, theta), &c_out),
@@ -96,8 +104,28 @@ where
             scaled(sum(scaled(p.outputs_by_inflow, dl), p.outputs_by_theta), weight)
         };
         let rest = T::one() - f;
+        let by_speed = |s: T| {
+            let part = |p: &PartSlopes<T>, c: &StationCoefficients<T>, lam_p: T, weight: T| {
+                let dl = -part_residual_by_speed(p, c, lam_p, s) / p.residual_by_inflow;
+                scaled(
+                    sum(scaled(p.outputs_by_inflow, dl), outputs_by_speed(p, lam_p, s)),
+                    weight,
+                )
+            };
+            sum(
+                sum(part(&p_in, &c_in, lam_in, f), part(&p_out, &c_out, lam_out, rest)),
+                scaled(outputs_by_speed(&p_b, lam, s), -T::one()),
+            )
+        };
         SplitSlopes {
             inflow: scaled(p_b.outputs_by_inflow, -T::one()),
+            speed: speed.map_or(
+                CtCp {
+                    ct: T::zero(),
+                    cp: T::zero(),
+                },
+                by_speed,
+            ),
             theta: sum(
                 sum(by_theta(&p_in, f), by_theta(&p_out, rest)),
                 scaled(p_b.outputs_by_theta, -T::one()),
@@ -118,6 +146,36 @@ where
     /// upper rotor's two sampled stations and θ_u, and through K_u (the
     /// rank-one term's right vector, C_Tu's and θ_u's).
     pub(super) fn linearize_split(&self, target: TrimTarget<T>, x: &[T], lin: &mut StructuredJacobian<T>) {
+        let zero = CtCp {
+            ct: T::zero(),
+            cp: T::zero(),
+        };
+        let speed = self.rotor.lower.grid().speed;
+        let row = |d: CtCp<T>| target.residual(T::zero(), zero, d.thrust_torque(speed));
+        self.split_rows(x, lin, &row, None);
+    }
+
+    /// [`Self::linearize_split`] for a trim by speed: the rows C_Qu −
+    /// C_Pl/s and μ C_T − C_T,req, the split's slope in s in the s column
+    /// (and none in θ: the collectives are fixed).
+    pub(super) fn linearize_split_speed(&self, x: &[T], lin: &mut StructuredJacobian<T>) {
+        let n = x.len();
+        let (mu, s) = (x[n - 2], x[n - 1]);
+        let [kq, kt] = self.speed.as_ref().map_or([T::one(); 2], |b| b.scales);
+        let row = |d: CtCp<T>| [-kq * d.cp / s, kt * mu * d.ct];
+        self.split_rows(x, lin, &row, Some(s));
+    }
+
+    /// The split stations' slopes through `row` (a change of the lower
+    /// rotor's C_T and C_P into the two trim rows); with `speed` (a trim
+    /// by speed at that s), the s column instead of the collectives'.
+    fn split_rows(
+        &self,
+        x: &[T],
+        lin: &mut StructuredJacobian<T>,
+        row: &dyn Fn(CtCp<T>) -> [T; 2],
+        speed: Option<T>,
+    ) {
         let (up, nu) = (&self.upper, self.upper.q.len());
         let [_, theta_l] = self.collectives(x);
         let lam_u = &x[..nu];
@@ -125,14 +183,12 @@ where
             ct: T::zero(),
             cp: T::zero(),
         };
-        let speed = self.rotor.lower.grid().speed;
-        let row = |d: CtCp<T>| target.residual(T::zero(), zero, d.thrust_torque(speed));
         for (j, at) in self.lower_at.iter().enumerate() {
             let (f, df) = at.sample.edges.wake;
             if !(f > T::zero() && f < T::one()) {
                 continue;
             }
-            let d = self.split_slopes(j, at, x[nu + j], theta_l);
+            let d = self.split_slopes(j, at, (x[nu + j], theta_l), speed);
             let w = &at.sample.weights;
             let ((cover, dcover), (r_u, dru_dk)) = (at.sample.edges.span, at.sample.edges.radius);
             let add = |lin: &mut StructuredJacobian<T>, col: usize, v: CtCp<T>| {
@@ -141,7 +197,7 @@ where
                 lin.border_rows[1][col] += b;
             };
             add(lin, nu + j, d.inflow);
-            let [a, b] = row(d.theta);
+            let [a, b] = row(if speed.is_some() { d.speed } else { d.theta });
             lin.corner[0][1] += a;
             lin.corner[1][1] += b;
             // The upper rotor's sampled stations (and θ_u through its loading).
@@ -180,20 +236,25 @@ where
                 lin.border_rows[0][i] += ka * v;
                 lin.border_rows[1][i] += kb * v;
             }
-            let [ta, tb] = row(by_theta_u);
-            let vb = lin.rank_one_right_border;
-            lin.corner[0][0] += ta + ka * vb;
-            lin.corner[1][0] += tb + kb * vb;
+            // θ_u's column (fixed, and μ's slot, with a trim by speed).
+            if speed.is_none() {
+                let [ta, tb] = row(by_theta_u);
+                let vb = lin.rank_one_right_border;
+                lin.corner[0][0] += ta + ka * vb;
+                lin.corner[1][0] += tb + kb * vb;
+            }
         }
     }
 
     /// The lower rotor's sums with the station that the upper wake's edge
     /// crosses split at the edge (`inflow::edge`), from the kept samples.
     pub(super) fn split_lower_sums(&mut self, lam_l: &[T], theta_l: T) {
+        self.split_correction = [T::zero(); 3];
         if self.rotor.wake_edge() != WakeEdge::Area {
             return;
         }
         let (rotor, lower) = (self.rotor, &mut self.lower);
+        let model = self.speed.as_ref().map_or(&rotor.lower, |b| &b.lower);
         for (k, at) in self.lower_at.iter().enumerate() {
             let f = at.sample.edges.wake.0;
             if !(f > T::zero() && f < T::one()) {
@@ -201,17 +262,15 @@ where
             }
             // The parts' roots of the last evaluation start this one's.
             let starts = self.split_roots.filter(|(j, _)| *j == k).map(|(_, r)| r);
-            let (d, roots) = station_split_correction(
-                &rotor.lower,
-                &rotor.coupling,
-                &at.sample,
-                (k, lam_l[k], theta_l),
-                starts,
-            );
+            let (d, roots) =
+                station_split_correction(model, &rotor.coupling, &at.sample, (k, lam_l[k], theta_l), starts);
             self.split_roots = Some((k, roots));
             lower.ct += d[0];
             lower.cp_induced += d[1];
             lower.cp_profile += d[2];
+            for (c, dk) in self.split_correction.iter_mut().zip(d) {
+                *c += dk;
+            }
         }
     }
 
@@ -317,5 +376,23 @@ fn sum<T: Real>(a: CtCp<T>, b: CtCp<T>) -> CtCp<T> {
     CtCp {
         ct: a.ct + b.ct,
         cp: a.cp + b.cp,
+    }
+}
+
+/// ∂R/∂s of a part's residual R = λ − D − P √(E + L) at its root `lam`,
+/// L = q/(r F) of degree 2 in (λ, s) (the element at s r, F at λ/s): s
+/// ∂L/∂s = 2L − λ ∂L/∂λ, and ∂R/∂λ = 1 + (∂R/∂S) ∂L/∂λ, so s ∂R/∂s =
+/// 2 (∂R/∂S) L − λ (∂R/∂λ − 1).
+fn part_residual_by_speed<T: Real>(p: &PartSlopes<T>, c: &StationCoefficients<T>, lam: T, s: T) -> T {
+    let loading = p.residual.radicand - c.radicand;
+    (T::constant(2.0) * p.residual.dr_ds * loading - lam * (p.residual_by_inflow - T::one())) / s
+}
+
+/// ∂g/∂s of a part's outputs g = (q dr, λ q dr + profile) at inflow `lam`
+/// held: g of degree 2 (C_T) and 3 (C_P) in (λ, s), s ∂g/∂s = k g − λ ∂g/∂λ.
+fn outputs_by_speed<T: Real>(p: &PartSlopes<T>, lam: T, s: T) -> CtCp<T> {
+    CtCp {
+        ct: (T::constant(2.0) * p.outputs.ct - lam * p.outputs_by_inflow.ct) / s,
+        cp: (T::constant(3.0) * p.outputs.cp - lam * p.outputs_by_inflow.cp) / s,
     }
 }

@@ -30,7 +30,7 @@ where
         let (lam_u, lam_l) = (&x[..nu], &x[nu..nu + nl]);
         let mut lin = std::mem::take(&mut self.lin);
         // Every entry is written below (`StructuredJacobian::size_for`).
-        lin.size_for(nu, nl, self.trim.is_some());
+        lin.size_for(nu, nl, self.bordered());
         // ∂K_u/∂x: through C_Tu (every upper λ and θ_u) and the twist;
         // K_u does not depend on the lower rotor.
         let (up, gu) = (&self.upper, self.rotor.upper.grid());
@@ -44,8 +44,85 @@ where
         if let Some((target, _)) = self.trim {
             self.linearize_trim(target, &mut lin);
             self.linearize_split(target, x, &mut lin);
+        } else if self.speed.is_some() {
+            self.linearize_speed(x, &mut lin);
         }
         self.lin = lin;
+    }
+
+    /// A trim by speed's border (after the stations' rows, which have put
+    /// θ_l's column in the s slot and θ_u's in the μ slot): the stations'
+    /// columns replaced by μ's (zero) and s's, K_u's border entry zero
+    /// (θ_u is fixed), and the trim rows ([`Self::linearize_speed_rows`]).
+    /// s enters through the lower rotor's blade elements alone, each
+    /// homogeneous in (λ, s) (the element at s r, its tip loss at λ/s): q
+    /// of degree 2, F of degree 0, so ∂q/∂s = (2q − λ ∂q/∂λ)/s and ∂F/∂s =
+    /// −λ (∂F/∂λ)/s.
+    fn linearize_speed(&self, x: &[T], lin: &mut StructuredJacobian<T>) {
+        let (nu, nl) = self.sizes();
+        let s = x[nu + nl + 1];
+        let lam_l = &x[nu..nu + nl];
+        lin.rank_one_right_border = T::zero();
+        let lo = &self.lower;
+        let dq_ds = |j: usize| (T::constant(2.0) * lo.q[j] - lam_l[j] * lo.dq_dinflow[j]) / s;
+        let dtip_ds = |j: usize| -lam_l[j] * lo.dtip_dinflow[j] / s;
+        for (i, at) in self.upper_at[..nu].iter().enumerate() {
+            let d = self.rotor.coupling.upper_station_partials(&at.sample.input);
+            let res = &at.residual;
+            let (a_load, a_tip) = (res.along(&d.lower_loading), res.along(&d.lower_tip_loss));
+            let ((cover, _), (r_l, _)) = (at.sample.edges.span, at.sample.edges.radius);
+            let a_load_rl = a_load * cover / r_l;
+            let mut by_speed = T::zero();
+            for (j, wj) in at.sample.weights.pairs() {
+                by_speed += a_tip * wj * dtip_ds(j);
+                if at.sample.in_span {
+                    by_speed += a_load_rl * wj * dq_ds(j);
+                }
+            }
+            lin.border_columns[i] = [T::zero(), by_speed];
+        }
+        let own = lo.own_slope_data(nl);
+        let radii = &self.rotor.lower.grid().r[..nl];
+        for (j, at) in self.lower_at[..nl].iter().enumerate() {
+            let ds = own.speed_slope(j, radii[j], &at.residual, (dq_ds(j), dtip_ds(j)));
+            lin.border_columns[nu + j] = [T::zero(), ds];
+        }
+        self.linearize_speed_rows(x, lin);
+        self.linearize_split_speed(x, lin);
+    }
+
+    /// A trim by speed's rows: the torque balance C_Qu − C_Pl/s and the
+    /// thrust μ (C_Tu + C_Tl) − C_T,req along each station's λ, μ and s.
+    /// The lower rotor's sums without the split's correction are
+    /// homogeneous in (λ, s), of degree 2 (C_T) and 3 (C_P): s ∂C/∂s =
+    /// k C − Σ λ_j ∂C/∂λ_j; the split's correction adds its own slope
+    /// ([`Self::linearize_split_speed`]).
+    fn linearize_speed_rows(&self, x: &[T], lin: &mut StructuredJacobian<T>) {
+        let (up, lo) = (&self.upper, &self.lower);
+        let (gu, gl) = (self.rotor.upper.grid(), self.rotor.lower.grid());
+        let (nu, nl) = (up.q.len(), lo.q.len());
+        let (mu, s) = (x[nu + nl], x[nu + nl + 1]);
+        let [kq, kt] = self.speed.as_ref().map_or([T::one(); 2], |b| b.scales);
+        for i in 0..nu {
+            lin.border_rows[0][i] = kq * up.dcp_dinflow[i];
+            lin.border_rows[1][i] = kt * mu * up.dq_dinflow[i] * gu.dr;
+        }
+        let (mut by_ct, mut by_cp) = (T::zero(), T::zero());
+        for j in 0..nl {
+            let (dct, dcp) = (lo.dq_dinflow[j] * gl.dr, lo.dcp_dinflow[j]);
+            lin.border_rows[0][nu + j] = -kq * dcp / s;
+            lin.border_rows[1][nu + j] = kt * mu * dct;
+            let lam = x[nu + j];
+            (by_ct, by_cp) = (by_ct + lam * dct, by_cp + lam * dcp);
+        }
+        let [dct, dcpi, dcp0] = self.split_correction;
+        let (ct_l, cp_l) = (lo.ct, lo.cp_induced + lo.cp_profile);
+        let dct_ds = (T::constant(2.0) * (ct_l - dct) - by_ct) / s;
+        let dcp_ds = (T::constant(3.0) * (cp_l - dcpi - dcp0) - by_cp) / s;
+        lin.corner = [
+            [T::zero(), kq * (-dcp_ds / s + cp_l / (s * s))],
+            [kt * (up.ct + lo.ct), kt * mu * dct_ds],
+        ];
     }
 
     /// The upper rows: own inflow, the lower rotor's two interpolated

@@ -295,6 +295,13 @@ impl<T: Real> OwnSlopeData<'_, T> {
         let ds_dl = (f * self.dq_dinflow[k] - self.q[k] * self.dtip_dinflow[k]) * inv;
         (s.dr_ds * ds_dl, s.dr_ds * self.dq_dtheta[k] * f * inv)
     }
+
+    /// ∂R_k along a change of the rotor's speed ratio, from station `k`'s
+    /// ∂q/∂s and ∂F/∂s (`dq_ds`, `dtip_ds`), as [`Self::at`] forms ∂R_k/∂λ_k.
+    pub(crate) fn speed_slope(&self, k: usize, r: T, s: &StationResidual<T>, (dq_ds, dtip_ds): (T, T)) -> T {
+        let f = self.tip[k];
+        s.dr_ds * (f * dq_ds - self.q[k] * dtip_ds) / (r * f * f)
+    }
 }
 
 /// The slopes of one rotor's integrated coefficients C_T, C_P,i and C_P,0

@@ -196,6 +196,12 @@ impl<T: Real, P, L> RotorModel<T, P, L> {
         Ok(self)
     }
 
+    /// Sets the rotor's speed ratio in place (a trim that solves for it;
+    /// the caller keeps it positive).
+    pub(crate) fn set_speed_ratio(&mut self, speed: T) {
+        self.grid.speed = speed;
+    }
+
     /// The same rotor with another blade count.
     pub fn with_blades(&self, blades: usize) -> Result<Self, InputError>
     where

@@ -500,7 +500,7 @@ where
     }
 
     /// The last guard before an `Ok`: every number finite.
-    fn finite(solution: CoaxialSolution<T>) -> Result<CoaxialSolution<T>, SolveError> {
+    pub(super) fn finite(solution: CoaxialSolution<T>) -> Result<CoaxialSolution<T>, SolveError> {
         if solution.is_finite() {
             Ok(solution)
         } else {
@@ -512,7 +512,7 @@ where
     }
 
     /// The coupling report of a monolithic solve: no sweeps.
-    fn no_sweeps() -> CouplingReport<T> {
+    pub(super) fn no_sweeps() -> CouplingReport<T> {
         CouplingReport {
             sweeps: 0,
             delta_ct: T::zero(),
@@ -521,7 +521,7 @@ where
     }
 
     /// Newton on the monolithic system; an error unless it converged.
-    fn run_newton<S, R: Residual<T>>(
+    pub(super) fn run_newton<S, R: Residual<T>>(
         problem: &mut R,
         x0: &[T],
         settings: &SolverSettings<T, S>,
@@ -531,7 +531,7 @@ where
         converged("coaxial monolithic Newton", out, tolerance)
     }
 
-    fn monolithic_state(
+    pub(super) fn monolithic_state(
         problem: &mut MonolithicResidual<'_, T, P, L, W, C>,
         x: &[T],
     ) -> Result<CoaxialState<T>, SolveError> {

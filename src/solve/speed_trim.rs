@@ -59,8 +59,13 @@ pub struct SpeedTrimReport {
     pub speed_ratio: f64,
     /// Accepted iterations of the root finder.
     pub iterations: usize,
-    /// Residual evaluations, each a whole fixed-pitch solve.
+    /// Residual evaluations: each a whole fixed-pitch solve, or with
+    /// `monolithic` one evaluation of the Newton system.
     pub evaluations: usize,
+    /// Whether the speeds were found inside the monolithic Newton system
+    /// (hover: the speed ratio and the thrust's scale as its border
+    /// unknowns) rather than by fixed-pitch trials.
+    pub monolithic: bool,
 }
 
 /// What a speed trim asks of one trial.
@@ -249,6 +254,7 @@ where
         speed_ratio: target.ratio * speeds[1] / speeds[0],
         iterations: out.as_ref().map_or(0, |o| o.iterations),
         evaluations: out.as_ref().map_or(1, |o| o.evaluations),
+        monolithic: false,
     };
     Ok((report, solved))
 }
@@ -337,6 +343,20 @@ where
             hold_ratio,
             scale_free: climb == 0.0,
         };
+        let newton_first = matches!(
+            settings.method,
+            super::CoaxialMethod::Newton | super::CoaxialMethod::NewtonThenNested
+        );
+        if target.scale_free && !hold_ratio && newton_first {
+            crate::checks::positive("speed trim: thrust", ct_required)?;
+            if let Ok((report, last)) = self.speed_newton(collectives, ct_required, z_over_d, settings) {
+                let pair = self.clone().with_speed_ratio(report.speed_ratio)?;
+                let mut trim = pair.fixed_pitch_point(last, super::SolvedBy::Newton, settings)?;
+                trim.trim.iterations = report.iterations;
+                trim.trim.evaluations = report.evaluations;
+                return Ok((report, trim));
+            }
+        }
         let mut warm = None;
         let (report, last) = trim_by_speeds(target, |x, s| {
             let pair = self.clone().with_speed_ratio(s).map_err(|e| e.to_string())?;
@@ -352,5 +372,78 @@ where
         trim.trim.iterations = report.iterations;
         trim.trim.evaluations = report.evaluations;
         Ok((report, trim))
+    }
+
+    /// The hover speed trim by both speeds as one Newton solve of the
+    /// inflows with μ = x_u² and the speed ratio s as its border unknowns
+    /// ([`crate::formulation::monolithic::MonolithicResidual::speed_trimmed`]),
+    /// from each rotor's isolated inflow at its collective, s at the
+    /// pair's ratio and μ at 1. Returns the report and the solution at the
+    /// speeds found (coefficients by the upper rotor's Ω R found, as the
+    /// scale-free trial's); an error where Newton does not converge (the
+    /// caller then trims by [`trim_by_speeds`]).
+    fn speed_newton<S>(
+        &self,
+        collectives: [f64; 2],
+        ct_required: f64,
+        z_over_d: f64,
+        settings: &super::SolverSettings<f64, S>,
+    ) -> Result<(SpeedTrimReport, CoaxialSolution<f64>), SolveError>
+    where
+        S: TrimSolver<f64>,
+    {
+        use crate::formulation::monolithic::MonolithicResidual;
+        let ratio = self.speed_ratio();
+        let pair = self.clone().with_speed_ratio(ratio)?;
+        let mut problem = MonolithicResidual::speed_trimmed(&pair, collectives, ct_required, z_over_d);
+        let x0 = pair.speed_trim_start(collectives, ct_required, settings)?;
+        let out = Self::run_newton(&mut problem, &x0, settings)?;
+        let n = out.x.len();
+        let (mu, s) = (out.x[n - 2], out.x[n - 1]);
+        if !(mu > 0.0 && s > 0.0) {
+            return Err(InputError::new("speed trim", format!("μ {mu} and s {s} must be positive")).into());
+        }
+        let state = Self::monolithic_state(&mut problem, &out.x)?;
+        let at_speed = self.clone().with_speed_ratio(s)?;
+        let solution =
+            Self::finite(at_speed.solution(z_over_d, 0.0, collectives, &state, Self::no_sweeps()))?;
+        let xu = mu.sqrt();
+        let report = SpeedTrimReport {
+            speeds: [xu, xu * s / ratio],
+            speed_ratio: s,
+            iterations: out.iterations,
+            evaluations: out.evaluations,
+            monolithic: true,
+        };
+        Ok((report, solution))
+    }
+
+    /// The speed trim's start: both rotors at the inflow of the upper
+    /// rotor with twice its blades at its collective, alone (nearer the
+    /// pair's than each rotor alone, whose lower rotor would see none of
+    /// the upper wake), μ = C_T,req over that rotor's C_T (the pair's
+    /// total at equal speeds) and s at the pair's ratio.
+    fn speed_trim_start<S>(
+        &self,
+        collectives: [f64; 2],
+        ct_required: f64,
+        settings: &super::SolverSettings<f64, S>,
+    ) -> Result<Vec<f64>, SolveError>
+    where
+        S: TrimSolver<f64>,
+    {
+        let doubled = self.upper.with_blades(2 * self.upper.geometry().blades())?;
+        let alone = doubled.solve_isolated(collectives[0], 0.0, settings)?;
+        let ct = alone.performance.ct;
+        let mu = if ct > 0.0 { ct_required / ct } else { 1.0 };
+        let mut x = alone.sections.inflow.clone();
+        if x.len() == self.lower.grid().len() {
+            x.extend_from_within(..);
+        } else {
+            let lower = self.lower.solve_isolated(collectives[1], 0.0, settings)?;
+            x.extend_from_slice(&lower.sections.inflow);
+        }
+        x.extend([mu, self.speed_ratio()]);
+        Ok(x)
     }
 }

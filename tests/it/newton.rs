@@ -459,3 +459,25 @@ fn the_default_tolerance_leaves_outputs_near_the_converged_root() {
         }
     }
 }
+
+/// The trim by speed's system: its exact Jacobian (the s column by the
+/// blade elements' homogeneity in (λ, s), the split station's parts by
+/// the implicit function theorem) against central differences, at the
+/// inflows of a torque-balanced point moved off it, μ = 1.1 and s = 1.04.
+#[test]
+fn the_speed_trims_jacobian_matches_central_differences_for_every_model() {
+    for (name, c) in combinations() {
+        let t = nested(&c);
+        let mut x = off_solution(&t);
+        let n = x.len();
+        (x[n - 2], x[n - 1]) = (1.1, 1.04);
+        let collectives = [
+            t.solution.upper.collective_deg.to_radians(),
+            t.solution.lower.collective_deg.to_radians(),
+        ];
+        let mut r = MonolithicResidual::speed_trimmed(&c.coaxial, collectives, 0.012, 0.25);
+        let e = jacobian_error(&mut r, &x);
+        eprintln!("{name:40} worst speed-trim Jacobian error {e:.2e}");
+        assert!(e < 1e-5, "{name}: worst relative Jacobian error {e:e}");
+    }
+}

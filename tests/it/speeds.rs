@@ -421,3 +421,68 @@ fn the_sweep_table_and_csv_give_the_lower_rotor_its_own_speed() {
     let omega_l = 3300.0 * std::f64::consts::TAU / 60.0;
     assert!((at("power_lower_w") / omega_l / at("torque_lower_n_m") - 1.0).abs() < 1e-9);
 }
+
+/// The hover speed trim inside the monolithic Newton system (the speed
+/// ratio and the thrust's scale as its border unknowns) against the same
+/// trim by fixed-pitch trials (`solve::trim_by_speeds`, each trial a
+/// Newton solve of the pair at its speed ratio), for every coupling
+/// model and both wake edges: the same speeds and the same point.
+#[test]
+fn the_speed_trim_in_the_newton_system_is_the_trim_by_fixed_pitch_trials() {
+    use coax_bemt::models::WakeEdge;
+    use coax_bemt::solve::{SpeedTarget, trim_by_speeds};
+    for model in [
+        "vortex",
+        "paper",
+        "leishman",
+        "coplanar",
+        "independent",
+        "biot-savart",
+    ] {
+        for edge in [WakeEdge::Area, WakeEdge::Midpoint] {
+            let case = pair_case(model, "speed_ratio = 1.03").build_in(None).unwrap();
+            let pair = case.coaxial.clone().with_wake_edge(edge);
+            let s = case.settings;
+            let pitch = [10f64.to_radians(), 10.5f64.to_radians()];
+            let (fast, point) = pair.trim_speeds(pitch, 0.0125, (0.13, 0.0), false, &s).unwrap();
+            assert!(fast.monolithic, "{model}: the Newton system was not used");
+            let target = SpeedTarget {
+                ratio: pair.speed_ratio(),
+                ct_required: 0.0125,
+                hold_ratio: false,
+                scale_free: true,
+            };
+            let (trials, last) = trim_by_speeds(target, |_, ratio| {
+                let at = pair.clone().with_speed_ratio(ratio).map_err(|e| e.to_string())?;
+                at.solve_at_collectives(pitch, 0.13, 0.0, &s)
+                    .map_err(|e| e.to_string())
+            })
+            .unwrap();
+            assert!(!trials.monolithic);
+            let at = format!("{model}, {edge:?}");
+            for k in 0..2 {
+                assert!(
+                    close(fast.speeds[k], trials.speeds[k], 1e-9),
+                    "{at}: {fast:?} {trials:?}"
+                );
+            }
+            let (a, b) = (&point.solution, &last);
+            for (x, y) in [(&a.upper, &b.upper), (&a.lower, &b.lower)] {
+                assert!(
+                    close(x.ct, y.ct, 1e-8) && close(x.cp, y.cp, 1e-8),
+                    "{at}: {x:?} {y:?}"
+                );
+            }
+            // Torque balance and the thrust, each to 1e-10 of its size.
+            let s_found = fast.speed_ratio;
+            assert!(close(a.upper.cp, a.lower.cp / s_found, 1e-10), "{at}");
+            let x_u = fast.speeds[0];
+            assert!(
+                close(x_u * x_u * (a.upper.ct + a.lower.ct), 0.0125, 1e-10),
+                "{at}"
+            );
+            // Fewer evaluations than the trials' fixed-pitch solves' Newton steps.
+            assert!(fast.evaluations <= 12, "{at}: {fast:?}");
+        }
+    }
+}
