@@ -366,9 +366,10 @@ where
         let (lam_u, lam_l) = (&x[..nu], &x[nu..nu + nl]);
         if let Some(b) = &mut self.speed {
             let s = x[n - 1];
-            if !(s > T::zero()) {
+            if !(s > T::zero() && b.ct_required > T::zero()) {
+                let (s, ct) = (s.to_f64(), b.ct_required.to_f64());
                 return Err(ResidualFailure {
-                    reason: format!("speed ratio {} is not positive", s.to_f64()),
+                    reason: format!("speed ratio {s} and C_T,req {ct} must be positive"),
                 });
             }
             b.lower.set_speed_ratio(s);

@@ -481,3 +481,25 @@ fn the_speed_trims_jacobian_matches_central_differences_for_every_model() {
         assert!(e < 1e-5, "{name}: worst relative Jacobian error {e:e}");
     }
 }
+
+/// A trim by speed to no thrust, or at a speed ratio that is not
+/// positive, is a residual failure with its reason, not a NaN.
+#[test]
+fn the_speed_trims_residual_refuses_what_it_cannot_evaluate() {
+    let (_, c) = &combinations()[0];
+    let t = nested(c);
+    let mut x = off_solution(&t);
+    let n = x.len();
+    (x[n - 2], x[n - 1]) = (1.0, 1.0);
+    let collectives = [0.15, 0.15];
+    let mut f = vec![0.0; n];
+    let mut r = MonolithicResidual::speed_trimmed(&c.coaxial, collectives, 0.0, 0.25);
+    let e = r.evaluate(&x, &mut f).unwrap_err();
+    assert!(e.reason.contains("C_T,req"), "{}", e.reason);
+    let mut r = MonolithicResidual::speed_trimmed(&c.coaxial, collectives, 0.012, 0.25);
+    x[n - 1] = -1.0;
+    let e = r.evaluate(&x, &mut f).unwrap_err();
+    assert!(e.reason.contains("speed ratio"), "{}", e.reason);
+    x[n - 1] = 1.0;
+    assert!(r.evaluate(&x, &mut f).is_ok() && f.iter().all(|v| v.is_finite()));
+}
