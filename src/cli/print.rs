@@ -47,6 +47,11 @@ pub(crate) fn print_trim(p: &CoaxialTrim<f64>, c: &Case) -> Result<(), Failure> 
         p.ct_required,
         s.climb_ratio
     );
+    if ratio != 1.0 {
+        outln!(
+            "coefficients by the upper rotor's Ω R; the lower rotor at s = {ratio:.6} times its speed, C_Q = C_P/s"
+        );
+    }
     outln!("                      upper       lower");
     outln!(
         "collective (°)   {:>10.4}  {:>10.4}",
