@@ -150,7 +150,7 @@ where
             ct: T::zero(),
             cp: T::zero(),
         };
-        let speed = self.rotor.lower.grid().speed;
+        let speed = self.lower_model().grid().speed;
         let row = |d: CtCp<T>| target.residual(T::zero(), zero, d.thrust_torque(speed));
         self.split_rows(x, lin, &row, None);
     }

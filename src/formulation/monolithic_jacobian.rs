@@ -39,8 +39,18 @@ where
         }
         lin.rank_one_right[nu..].fill(T::zero());
         lin.rank_one_right_border = k.dthrust * up.dct_dtheta + k.dtheta;
-        self.linearize_upper(lam_l, &mut lin);
-        self.linearize_lower(&k, lam_u, &mut lin);
+        // With a trim by speed, the stations' border columns are μ's (zero)
+        // and s's in place of the collectives'.
+        // (Each a copy of its own, so that a trim by the collectives
+        // runs no test of it.)
+        if self.speed.is_some() {
+            let s = x[nu + nl + 1];
+            self.linearize_upper::<true>(lam_l, s, &mut lin);
+            self.linearize_lower::<true>(&k, (lam_u, lam_l), s, &mut lin);
+        } else {
+            self.linearize_upper::<false>(lam_l, T::zero(), &mut lin);
+            self.linearize_lower::<false>(&k, (lam_u, lam_l), T::zero(), &mut lin);
+        }
         if let Some((target, _)) = self.trim {
             self.linearize_trim(target, &mut lin);
             self.linearize_split(target, x, &mut lin);
@@ -50,43 +60,13 @@ where
         self.lin = lin;
     }
 
-    /// A trim by speed's border (after the stations' rows, which have put
-    /// θ_l's column in the s slot and θ_u's in the μ slot): the stations'
-    /// columns replaced by μ's (zero) and s's, K_u's border entry zero
-    /// (θ_u is fixed), and the trim rows ([`Self::linearize_speed_rows`]).
-    /// s enters through the lower rotor's blade elements alone, each
-    /// homogeneous in (λ, s) (the element at s r, its tip loss at λ/s): q
-    /// of degree 2, F of degree 0, so ∂q/∂s = (2q − λ ∂q/∂λ)/s and ∂F/∂s =
-    /// −λ (∂F/∂λ)/s.
+    /// A trim by speed's border beyond the stations' columns (which
+    /// [`Self::linearize_upper`] and [`Self::linearize_lower`] give μ's,
+    /// zero, and s's): K_u's border entry zero (θ_u is fixed), the trim
+    /// rows ([`Self::linearize_speed_rows`]) and the split station's slopes
+    /// in them.
     fn linearize_speed(&self, x: &[T], lin: &mut StructuredJacobian<T>) {
-        let (nu, nl) = self.sizes();
-        let s = x[nu + nl + 1];
-        let lam_l = &x[nu..nu + nl];
         lin.rank_one_right_border = T::zero();
-        let lo = &self.lower;
-        let dq_ds = |j: usize| (T::constant(2.0) * lo.q[j] - lam_l[j] * lo.dq_dinflow[j]) / s;
-        let dtip_ds = |j: usize| -lam_l[j] * lo.dtip_dinflow[j] / s;
-        for (i, at) in self.upper_at[..nu].iter().enumerate() {
-            let d = self.rotor.coupling.upper_station_partials(&at.sample.input);
-            let res = &at.residual;
-            let (a_load, a_tip) = (res.along(&d.lower_loading), res.along(&d.lower_tip_loss));
-            let ((cover, _), (r_l, _)) = (at.sample.edges.span, at.sample.edges.radius);
-            let a_load_rl = a_load * cover / r_l;
-            let mut by_speed = T::zero();
-            for (j, wj) in at.sample.weights.pairs() {
-                by_speed += a_tip * wj * dtip_ds(j);
-                if at.sample.in_span {
-                    by_speed += a_load_rl * wj * dq_ds(j);
-                }
-            }
-            lin.border_columns[i] = [T::zero(), by_speed];
-        }
-        let own = lo.own_slope_data(nl);
-        let radii = &self.rotor.lower.grid().r[..nl];
-        for (j, at) in self.lower_at[..nl].iter().enumerate() {
-            let ds = own.speed_slope(j, radii[j], &at.residual, (dq_ds(j), dtip_ds(j)));
-            lin.border_columns[nu + j] = [T::zero(), ds];
-        }
         self.linearize_speed_rows(x, lin);
         self.linearize_split_speed(x, lin);
     }
@@ -128,7 +108,10 @@ where
     /// The upper rows: own inflow, the lower rotor's two interpolated
     /// stations, θ_l through the lower loading, and K_u (directly, through
     /// r_l = K_u r and through the lower span's coverage of the annulus).
-    fn linearize_upper(&self, lam_l: &[T], lin: &mut StructuredJacobian<T>) {
+    /// With a trim by speed (`SPEED`, at speed ratio `speed`), the border
+    /// columns are μ's (zero) and s's, through the lower loading and tip
+    /// loss.
+    fn linearize_upper<const SPEED: bool>(&self, lam_l: &[T], speed: T, lin: &mut StructuredJacobian<T>) {
         let (up, lo) = (&self.upper, &self.lower);
         let nu = up.q.len();
         // Every per-station slice cut to nu, so that the loop's index
@@ -157,15 +140,23 @@ where
             // The loading enters as (coverage q)/r_l.
             let a_load_rl = a_load * inv_rl * cover;
             let mut entries = [(0, T::zero()); 2];
+            let mut by_speed = T::zero();
             for (entry, (j, wj)) in entries.iter_mut().zip(w.pairs()) {
                 let mut v = a_inflow * wj + a_tip * wj * lo.dtip_dinflow[j];
                 if at.sample.in_span {
                     v += a_load_rl * wj * lo.dq_dinflow[j];
                     column[1] += a_load_rl * wj * lo.dq_dtheta[j];
                 }
+                if SPEED {
+                    let (dq_ds, dtip_ds) = lo.speed_slopes(j, lam_l[j], speed);
+                    by_speed += a_tip * wj * dtip_ds;
+                    if at.sample.in_span {
+                        by_speed += a_load_rl * wj * dq_ds;
+                    }
+                }
                 *entry = (nu + j, v);
             }
-            columns[i] = column;
+            columns[i] = if SPEED { [T::zero(), by_speed] } else { column };
             off_block[i] = entries;
             // K_u: directly, through r_l = K_u r, and through the coverage.
             let dq_at = if at.sample.in_span {
@@ -184,7 +175,16 @@ where
 
     /// The lower rows: own inflow, the upper rotor's two interpolated
     /// stations inside its wake, θ_u through the upper loading, and K_u.
-    fn linearize_lower(&self, k: &Contraction<T>, lam_u: &[T], lin: &mut StructuredJacobian<T>) {
+    /// With a trim by speed (`SPEED`, at speed ratio `speed`), the border
+    /// columns are μ's (zero) and s's, through the station's own loading
+    /// and tip loss.
+    fn linearize_lower<const SPEED: bool>(
+        &self,
+        k: &Contraction<T>,
+        (lam_u, lam_l): (&[T], &[T]),
+        speed: T,
+        lin: &mut StructuredJacobian<T>,
+    ) {
         let (up, lo) = (&self.upper, &self.lower);
         let (nu, nl) = (up.q.len(), lo.q.len());
         // Every per-station slice cut to nl (the lower rows start at nu).
@@ -244,7 +244,14 @@ where
                     g_k += a_load * w.value(&up.q) * dcover * inv_ru;
                 }
             }
-            columns[j] = column;
+            columns[j] = if SPEED {
+                [
+                    T::zero(),
+                    own.speed_slope(j, r, s, lo.speed_slopes(j, lam_l[j], speed)),
+                ]
+            } else {
+                column
+            };
             off_block[j] = entries;
             left[j] = g_k;
         }

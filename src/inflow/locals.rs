@@ -266,6 +266,17 @@ impl<T: Real> RotorLocals<T> {
         }
     }
 
+    /// Station `k`'s ∂q/∂s and ∂F/∂s along its rotor's speed ratio `s` at
+    /// inflow `lam`: the element at s r and F at λ/s make q homogeneous of
+    /// degree 2 in (λ, s) and F of degree 0, so ∂q/∂s = (2q − λ ∂q/∂λ)/s
+    /// and ∂F/∂s = −λ (∂F/∂λ)/s.
+    pub(crate) fn speed_slopes(&self, k: usize, lam: T, s: T) -> (T, T) {
+        (
+            (T::constant(2.0) * self.q[k] - lam * self.dq_dinflow[k]) / s,
+            -lam * self.dtip_dinflow[k] / s,
+        )
+    }
+
     /// ∂C_T/∂λ_k = ∂q_k/∂λ dr.
     pub(crate) fn dct_dinflow(&self, k: usize, grid: &StationGrid<T>) -> T {
         self.dq_dinflow[k] * grid.dr

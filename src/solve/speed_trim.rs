@@ -349,8 +349,8 @@ where
         );
         if target.scale_free && !hold_ratio && newton_first {
             crate::checks::positive("speed trim: thrust", ct_required)?;
-            if let Ok((report, last)) = self.speed_newton(collectives, ct_required, z_over_d, settings) {
-                let pair = self.clone().with_speed_ratio(report.speed_ratio)?;
+            if let Ok((report, pair, last)) = self.speed_newton(collectives, ct_required, z_over_d, settings)
+            {
                 let mut trim = pair.fixed_pitch_point(last, super::SolvedBy::Newton, settings)?;
                 trim.trim.iterations = report.iterations;
                 trim.trim.evaluations = report.evaluations;
@@ -377,34 +377,38 @@ where
     /// The hover speed trim by both speeds as one Newton solve of the
     /// inflows with μ = x_u² and the speed ratio s as its border unknowns
     /// ([`crate::formulation::monolithic::MonolithicResidual::speed_trimmed`]),
-    /// from each rotor's isolated inflow at its collective, s at the
-    /// pair's ratio and μ at 1. Returns the report and the solution at the
-    /// speeds found (coefficients by the upper rotor's Ω R found, as the
-    /// scale-free trial's); an error where Newton does not converge (the
-    /// caller then trims by [`trim_by_speeds`]).
+    /// from [`Self::speed_trim_start`]. Returns the report, the pair at
+    /// the speed ratio found and its solution there (coefficients by the
+    /// upper rotor's Ω R found, as the scale-free trial's); an error where
+    /// Newton does not converge (the caller then trims by
+    /// [`trim_by_speeds`]).
     fn speed_newton<S>(
         &self,
         collectives: [f64; 2],
         ct_required: f64,
         z_over_d: f64,
         settings: &super::SolverSettings<f64, S>,
-    ) -> Result<(SpeedTrimReport, CoaxialSolution<f64>), SolveError>
+    ) -> Result<(SpeedTrimReport, Self, CoaxialSolution<f64>), SolveError>
     where
         S: TrimSolver<f64>,
     {
         use crate::formulation::monolithic::MonolithicResidual;
         let ratio = self.speed_ratio();
+        // The upper rotor the speed reference (its speed ratio 1).
         let pair = self.clone().with_speed_ratio(ratio)?;
-        let mut problem = MonolithicResidual::speed_trimmed(&pair, collectives, ct_required, z_over_d);
-        let x0 = pair.speed_trim_start(collectives, ct_required, settings)?;
-        let out = Self::run_newton(&mut problem, &x0, settings)?;
+        let (out, state) = {
+            let mut problem = MonolithicResidual::speed_trimmed(&pair, collectives, ct_required, z_over_d);
+            let x0 = pair.speed_trim_start(collectives, ct_required, settings)?;
+            let out = Self::run_newton(&mut problem, &x0, settings)?;
+            let state = Self::monolithic_state(&mut problem, &out.x)?;
+            (out, state)
+        };
         let n = out.x.len();
         let (mu, s) = (out.x[n - 2], out.x[n - 1]);
         if !(mu > 0.0 && s > 0.0) {
             return Err(InputError::new("speed trim", format!("μ {mu} and s {s} must be positive")).into());
         }
-        let state = Self::monolithic_state(&mut problem, &out.x)?;
-        let at_speed = self.clone().with_speed_ratio(s)?;
+        let at_speed = pair.with_speed_ratio(s)?;
         let solution =
             Self::finite(at_speed.solution(z_over_d, 0.0, collectives, &state, Self::no_sweeps()))?;
         let xu = mu.sqrt();
@@ -415,7 +419,7 @@ where
             evaluations: out.evaluations,
             monolithic: true,
         };
-        Ok((report, solution))
+        Ok((report, at_speed, solution))
     }
 
     /// The speed trim's start: both rotors at the inflow of the upper

@@ -1160,29 +1160,40 @@ fn readme_block(after: &str, lang: &str) -> String {
     readme[start..end].to_string()
 }
 
+/// Runs the `cargo run --release -- …` command of the README's `section`
+/// (its first `sh` block) as the binary from the repository's root and
+/// asserts that it succeeds and prints every line of the section's first
+/// `text` block; the command's arguments.
+fn run_readme_command(section: &str) -> Vec<String> {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let command = readme_block(section, "sh");
+    let args: Vec<String> = command
+        .trim()
+        .strip_prefix("cargo run --release -- ")
+        .expect("the README's command")
+        .split_whitespace()
+        .map(str::to_string)
+        .collect();
+    let o = bin().current_dir(root).args(&args).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for line in readme_block(section, "text").lines() {
+        assert!(out.lines().any(|l| l == line), "{line:?} not in\n{out}");
+    }
+    args
+}
+
 #[test]
 fn the_readmes_drone_example_runs_as_written_and_prints_what_it_shows() {
     let root = env!("CARGO_MANIFEST_DIR");
     let case = std::fs::read_to_string(format!("{root}/examples/drone.toml")).unwrap();
     assert_eq!(readme_block("### A coaxial drone", "toml"), case);
-    let command = readme_block("### A coaxial drone", "sh");
-    let args: Vec<&str> = command
-        .trim()
-        .strip_prefix("cargo run --release -- ")
-        .expect("the README's command")
-        .split_whitespace()
-        .collect();
-    let o = bin().current_dir(root).args(&args).output().unwrap();
-    assert!(o.status.success(), "{}", stderr(&o));
-    let out = stdout(&o);
-    for line in readme_block("### A coaxial drone", "text").lines() {
-        assert!(out.lines().any(|l| l == line), "{line:?} not in\n{out}");
-    }
+    let args = run_readme_command("### A coaxial drone");
     // 60 N in all, equal torques (hand check of the printed rows).
     let v = json(
         &bin()
             .current_dir(root)
-            .args([args[0], args[1], "--json"])
+            .args([args[0].as_str(), args[1].as_str(), "--json"])
             .output()
             .unwrap(),
     );
@@ -1205,19 +1216,7 @@ fn the_readmes_speed_trim_example_runs_as_written_and_prints_what_it_shows() {
     let drone = std::fs::read_to_string(format!("{root}/examples/drone.toml")).unwrap();
     let case = std::fs::read_to_string(format!("{root}/examples/drone-speeds.toml")).unwrap();
     assert_eq!(case, format!("{drone}\n{}", readme_block(section, "toml")));
-    let command = readme_block(section, "sh");
-    let args: Vec<&str> = command
-        .trim()
-        .strip_prefix("cargo run --release -- ")
-        .expect("the README's command")
-        .split_whitespace()
-        .collect();
-    let o = bin().current_dir(root).args(&args).output().unwrap();
-    assert!(o.status.success(), "{}", stderr(&o));
-    let out = stdout(&o);
-    for line in readme_block(section, "text").lines() {
-        assert!(out.lines().any(|l| l == line), "{line:?} not in\n{out}");
-    }
+    run_readme_command(section);
 }
 
 #[test]
@@ -1231,17 +1230,5 @@ fn the_readmes_speed_sweep_example_runs_as_written_and_prints_what_it_shows() {
         .replace("thrust_n = 60\nseparation_m = 0.1\n", &lists);
     let case = std::fs::read_to_string(format!("{root}/examples/drone-speed-sweep.toml")).unwrap();
     assert_eq!(case, swept);
-    let command = readme_block(section, "sh");
-    let args: Vec<&str> = command
-        .trim()
-        .strip_prefix("cargo run --release -- ")
-        .expect("the README's command")
-        .split_whitespace()
-        .collect();
-    let o = bin().current_dir(root).args(&args).output().unwrap();
-    assert!(o.status.success(), "{}", stderr(&o));
-    let out = stdout(&o);
-    for line in readme_block(section, "text").lines() {
-        assert!(out.lines().any(|l| l == line), "{line:?} not in\n{out}");
-    }
+    run_readme_command(section);
 }
