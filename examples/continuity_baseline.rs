@@ -5,6 +5,7 @@
 //! cargo run --release --example continuity_baseline              # the default edge
 //! cargo run --release --example continuity_baseline -- midpoint  # wake_edge = "midpoint"
 //! cargo run --release --example continuity_baseline -- area      # wake_edge = "area"
+//! cargo run --release --example continuity_baseline -- default vortex  # one model
 //! ```
 //!
 //! Per coupling model: over the Z/d sweep (log-spaced 0.01..1, the tests'
@@ -40,6 +41,12 @@ fn main() {
             std::process::exit(2);
         }
     };
+    // A second argument names the one model to measure (all by default).
+    let only = std::env::args().nth(2);
+    let models: Vec<&str> = MODELS
+        .into_iter()
+        .filter(|m| only.as_deref().is_none_or(|o| o == *m))
+        .collect();
     println!(
         "edge {edge:?} (wake_edge key {}), ramasamy, 50 stations",
         if WAKE_EDGE_KEY { "exists" } else { "not yet" }
@@ -53,7 +60,7 @@ fn main() {
         "{:<12} {:>7} {:>6} {:>9} {:>9} {:>6} {:>9} {:>9} {:>7}",
         "model", "C_T", "C_P n", "C_P %", "step %", "θ_l n", "θ_l °", "step °", "failed"
     );
-    for model in MODELS {
+    for &model in &models {
         let case = Variant::new(model, edge).case();
         for ct in [CT, CT_LIGHT] {
             let o = z_sweep(&case, ct, &zs);
@@ -81,7 +88,7 @@ fn main() {
         "{:<12} {:>6} {:>9} {:>9} {:>7}",
         "model", "C_P n", "C_P %", "step %", "failed"
     );
-    for model in MODELS {
+    for &model in &models {
         let o = tip_sweep(Variant::new(model, edge), CT, 0.1, &tips);
         let cp = o.cp();
         let j = isolated_jumps(&cp, CP_FLOOR);
@@ -98,7 +105,7 @@ fn main() {
 
     println!("\n(c) 50 against 400 stations at C_T {CT}, Z/d {GRID_Z:?}: the largest differences");
     println!("{:<12} {:>10} {:>10}", "model", "C_P %", "θ_l °");
-    for model in MODELS {
+    for &model in &models {
         let coarse = z_sweep(&Variant::new(model, edge).case(), CT, &GRID_Z);
         let fine = z_sweep(&Variant::new(model, edge).stations(400).case(), CT, &GRID_Z);
         if !coarse.failures.is_empty() || !fine.failures.is_empty() {
@@ -125,7 +132,7 @@ fn main() {
         "{:<12} {:>7} {:>6} {:>6} {:<17} {:<16} {:>11} {:>11} {:>8}",
         "model", "C_T", "Z/d", "tip", "parameter", "output", "exact", "secant", "ratio"
     );
-    for model in MODELS {
+    for &model in &models {
         for at in sensitivity_points(SENSITIVITY_SEED, SENSITIVITY_POINTS) {
             let checks = match sensitivity_at(model, edge, at) {
                 Ok(c) => c,

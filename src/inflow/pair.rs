@@ -181,6 +181,17 @@ pub(crate) fn lower_edge_weights<T: Real>(r: T, h: T, k: T, root: T, tip: T) -> 
     )
 }
 
+/// The mean over [a, b] (a < K r_tip < b) of the radius a lower station
+/// outside the wake samples the upper rotor at, held at its tip,
+/// min(ρ/K, r_tip): ((e² − a²)/(2K) + r_tip (b − e))/(b − a) with
+/// e = K r_tip. It is r/K at e = b and r_tip at e = a, with the slopes in
+/// K of either side there, so that the held sample is C¹ as the edge
+/// crosses the annulus.
+pub(crate) fn held_radius_mean<T: Real>(a: T, b: T, k: T, tip: T) -> T {
+    let e = k * tip;
+    ((e * e - a * a) / (T::constant(2.0) * k) + tip * (b - e)) / (b - a)
+}
+
 /// Whether radius `r` lies on the blade span [r_root, r_tip] of `grid`'s
 /// rotor (the midpoint edge's test).
 fn on_span<T: Real>(grid: &StationGrid<T>, r: T) -> bool {
@@ -330,10 +341,16 @@ impl<T: Real> PairMap<T> {
         let (root, tip) = (upper.root_radius, upper.tip_radius);
         let (r_u, inv_k) = (r / k, T::one() / k);
         let at_tip = !(r <= k * tip);
-        let radius = if at_tip {
-            (tip, T::zero())
-        } else {
-            (r_u, -(r * inv_k) * inv_k)
+        let radius = match self.edge {
+            // The annulus that the edge crosses: the mean over its width of
+            // the held radius min(ρ/K_u, r_tip,u), C¹ in K_u.
+            WakeEdge::Area if r - h < k * tip && r + h > k * tip => {
+                let t = |v| Tangent::constant(v);
+                let mean = held_radius_mean(t(r - h), t(r + h), Tangent::variable(k), t(tip));
+                (mean.value, mean.slope)
+            }
+            _ if at_tip => (tip, T::zero()),
+            _ => (r_u, -(r * inv_k) * inv_k),
         };
         let span = match self.edge {
             WakeEdge::Midpoint => (unit(!(r_u < root)), T::zero()),
@@ -474,5 +491,34 @@ pub(crate) fn lower_coefficients<T: Real, C: CoaxialCoupling<T>>(
         prefactor: f * own.prefactor + g * out.prefactor,
         offset: f * own.offset + g * out.offset,
         radicand: f * own.radicand + g * out.radicand,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::held_radius_mean;
+
+    #[test]
+    fn the_held_radius_mean_is_the_mean_of_the_clamp_and_c1_at_both_ends() {
+        let (a, b, tip) = (0.80, 0.82, 1.0);
+        let clamp = |rho: f64, k: f64| (rho / k).min(tip);
+        // The mean over [a, b] by a fine midpoint rule, at edges inside.
+        for k in [0.801, 0.807, 0.8133, 0.819] {
+            let n = 200_000;
+            let h = (b - a) / n as f64;
+            let mean = (0..n).map(|i| clamp(a + (i as f64 + 0.5) * h, k)).sum::<f64>() / n as f64;
+            let closed = held_radius_mean(a, b, k, tip);
+            assert!((closed - mean).abs() < 1e-9, "K {k}: {closed} vs {mean}");
+        }
+        // At e = K r_tip = b it is r/K with its slope −r/K², at e = a it is
+        // r_tip with slope 0: one-sided differences from inside the annulus.
+        let (r, d) = (0.5 * (a + b), 1e-7);
+        let (kb, ka) = (b / tip, a / tip);
+        assert!((held_radius_mean(a, b, kb, tip) - r / kb).abs() < 1e-14);
+        let slope_b = (held_radius_mean(a, b, kb, tip) - held_radius_mean(a, b, kb - d, tip)) / d;
+        assert!((slope_b + r / (kb * kb)).abs() < 1e-5, "{slope_b}");
+        assert!((held_radius_mean(a, b, ka, tip) - tip).abs() < 1e-14);
+        let slope_a = (held_radius_mean(a, b, ka + d, tip) - held_radius_mean(a, b, ka, tip)) / d;
+        assert!(slope_a.abs() < 1e-5, "{slope_a}");
     }
 }

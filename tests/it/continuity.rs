@@ -241,7 +241,7 @@ fn sensitivity_violations(model: &'static str, edge: Edge) -> Vec<String> {
 /// with what was measured (docs/VALIDATION.md, "The wake's edge"). Their
 /// tests hold that they still fail, so that one that starts to pass is
 /// moved out of this list and held from then on.
-const OPEN: [(&str, &str, &str); 4] = [
+const OPEN: [(&str, &str, &str); 6] = [
     (
         "vortex",
         "grid",
@@ -261,6 +261,16 @@ const OPEN: [(&str, &str, &str); 4] = [
         "coplanar",
         "sensitivities",
         "along the lower tip radius (C_P a factor 4-7, θ_l 13-27 %): an upper station that the lower span's edge crosses takes the coverage-weighted loading into one balance (not split into its two parts)",
+    ),
+    (
+        "biot-savart",
+        "grid",
+        "C_P at 50 stations up to 0.32 % from 400 (0.2 % wanted) and θ_l 0.060° (0.05°), at the ends of the Z/d range; the error halves with each doubling of the stations",
+    ),
+    (
+        "biot-savart",
+        "sensitivities",
+        "d θ_l / d Z/d at two of four points where it is near zero (exact −0.030 and 0.120 °/unit, central difference −0.011 and 0.085): a kink of about 0.08 °/unit within the ± 0.004 the difference spans",
     ),
 ];
 
@@ -334,12 +344,23 @@ continuity_tests! {
     independent: "independent",
     coplanar: "coplanar",
     vortex: "vortex",
+    biot_savart: "biot-savart",
 }
 
 #[test]
 fn every_model_is_checked() {
     // The test modules above cover `MODELS` (add a line there with a model).
-    assert_eq!(MODELS, ["paper", "leishman", "independent", "coplanar", "vortex"]);
+    assert_eq!(
+        MODELS,
+        [
+            "paper",
+            "leishman",
+            "independent",
+            "coplanar",
+            "vortex",
+            "biot-savart"
+        ]
+    );
 }
 
 // ---------------------------------------------------------------------------

@@ -199,7 +199,7 @@ fn validation_matrix_regression_snapshot() {
         (CouplingOption::Leishman, [0.084, -0.081], [0.045, 0.014], 0.273),
         (CouplingOption::Coplanar, [0.048, -0.033], [0.071, 0.064], 0.600),
         (CouplingOption::Vortex, [0.067, -0.061], [0.047, 0.028], 0.166),
-        (CouplingOption::BiotSavart, [0.072, -0.067], [0.045, 0.022], 0.246),
+        (CouplingOption::BiotSavart, [0.072, -0.067], [0.045, 0.022], 0.242),
     ];
     let rows = validation_matrix(&fitted_polars());
     assert_eq!(rows.len(), snapshot.len());

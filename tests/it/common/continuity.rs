@@ -14,9 +14,15 @@ use coax_bemt::case::{BUILTIN, Case, CaseFile};
 /// Whether the case file has `[coupling] wake_edge` (it has).
 pub const WAKE_EDGE_KEY: bool = true;
 
-/// Every coupling model of the case file (`[coupling] model`). Add
-/// `"biot-savart"` once it exists.
-pub const MODELS: [&str; 5] = ["paper", "leishman", "independent", "coplanar", "vortex"];
+/// Every coupling model of the case file (`[coupling] model`).
+pub const MODELS: [&str; 6] = [
+    "paper",
+    "leishman",
+    "independent",
+    "coplanar",
+    "vortex",
+    "biot-savart",
+];
 
 /// The edge of the upper wake a case asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
