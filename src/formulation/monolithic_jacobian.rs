@@ -139,7 +139,7 @@ where
             let inv_rl = T::one() / r_l;
             // The loading enters as (coverage q)/r_l.
             let a_load_rl = a_load * inv_rl * cover;
-            let mut entries = [(0, T::zero()); 2];
+            let mut entries = [(0, T::zero()); 4];
             let mut by_speed = T::zero();
             for (entry, (j, wj)) in entries.iter_mut().zip(w.pairs()) {
                 let mut v = a_inflow * wj + a_tip * wj * lo.dtip_dinflow[j];
@@ -202,7 +202,7 @@ where
             // θ_u's column accumulates from zero over the two stations.
             let mut column = [T::zero(), dt];
             // Outside the upper wake the row has no entries in E.
-            let mut entries = [(0, T::zero()); 2];
+            let mut entries = [(0, T::zero()); 4];
             let (wake, _) = at.sample.edges.wake;
             let mut g_k = self.lower_edge_slope(at, &d.contraction);
             // A sample held at the upper tip (outside the wake, for a model

@@ -5,10 +5,11 @@
 //! station at r_l inside the upper wake (r_l ≤ K_u r_tip,u) sees the upper
 //! rotor at r_u = r_l / K_u, and outside it sees nothing of the upper rotor.
 //! The other rotor's inflow, tip loss and loading density q = dC_T/dr are
-//! linear between its station midpoints; between an end station and its
-//! span's edge they are held at the end station's value (midpoint edge) or
-//! continue the end segment's line (area edge, C¹ there); q is zero
-//! outside the blade span. A station stands for its
+//! linear between its station midpoints and held at the end stations'
+//! values beyond them (midpoint edge), or (area edge) a cubic Hermite
+//! curve through the station values with centred slopes, C¹ across every
+//! station, its end segments continued straight to the span's edges; q is
+//! zero outside the blade span. A station stands for its
 //! annulus: with [`WakeEdge::Area`] (the default) it meets each edge (the
 //! wake's, each span's) over the part of its area on either side, so that
 //! the samples are continuous in K_u and the radii; with
@@ -19,7 +20,7 @@
 use crate::inflow::RotorInflow;
 use crate::models::StationGrid;
 use crate::models::WakeEdge;
-use crate::models::grid::{Weights, weights_from, weights_on_span};
+use crate::models::grid::{Weights, weights_from, weights_smooth};
 use crate::traits::{
     CoaxialCoupling, LowerStationInput, Real, StationCoefficients, Tangent, UpperStationInput,
 };
@@ -221,22 +222,24 @@ fn sampled_loading<T: Real>(other: &RotorView<'_, T>, w: &Weights<T>, r: T) -> (
 
 impl<T: Real> PairMap<T> {
     /// The interpolation weights of the other rotor's station values at
-    /// radius `rho`: held at the end stations with the midpoint edge
-    /// (contract §6); with the area edge, the end segments continued out
-    /// to the span's edges ([`weights_on_span`]), so that the
-    /// reconstruction is C¹ there and a sample between an end station and
-    /// its span edge sees the trend, not a constant.
+    /// radius `rho`: linear between stations and held at the end stations
+    /// with the midpoint edge (contract §6); with the area edge, a cubic
+    /// Hermite curve through the station values ([`weights_smooth`]) with
+    /// the end segments continued out to the span's edges, so that the
+    /// reconstruction is C¹ across every station and a sample between an
+    /// end station and its span edge sees the trend, not a constant.
     #[inline(always)]
     fn weights(&self, other: &StationGrid<T>, rho: T, hint: &mut usize) -> Weights<T> {
         match self.edge {
             WakeEdge::Midpoint => weights_from(&other.r, rho, hint),
-            WakeEdge::Area => weights_on_span(&other.r, rho, (other.root_radius, other.tip_radius), hint),
+            WakeEdge::Area => weights_smooth(&other.r, rho, (other.root_radius, other.tip_radius), hint),
         }
     }
 
     /// The other rotor's loading density at the sample: `coverage` times its
     /// reconstructed value ([`PairMap::weights`]; with the span's edge by
     /// the annulus's area).
+    #[inline(always)]
     fn loading_at(&self, other: &RotorView<'_, T>, w: &Weights<T>, rho: T, coverage: T) -> (bool, T) {
         match self.edge {
             WakeEdge::Midpoint => sampled_loading(other, w, rho),

@@ -163,6 +163,33 @@ pub(crate) struct Weights<T> {
     /// Whether the end segments continue straight out to the span's edges
     /// ([`weights_on_span`]): then the end stations are no kinks.
     extends: bool,
+    /// The C¹ reconstruction's correction of the linear one
+    /// ([`weights_smooth`]), where it is not the linear one.
+    smooth: Option<Smooth<T>>,
+}
+
+/// The C¹ reconstruction's share of the second differences at the
+/// sample's two stations j0 = i and j1 = i + 1 ([`weights_smooth`]):
+/// −½ t (1 − t)² of D_i = y_{i+1} − 2 y_i + y_{i−1} and −½ t² (1 − t) of
+/// D_{i+1}, each zero at an end station (`below`: i > 0, `above`:
+/// i + 1 < n − 1), whose difference is then formed at the end station
+/// itself (`outer`: i − 1 and i + 2, each clamped to the grid).
+#[derive(Debug, Clone, Copy)]
+struct Smooth<T> {
+    curvature: [T; 2],
+    outer: [usize; 2],
+    below: bool,
+    above: bool,
+}
+
+impl<T: Real> Smooth<T> {
+    /// The second differences D_i and D_{i+1} of `y` at stations i, i + 1
+    /// (finite at an end, where their shares are zero).
+    #[inline(always)]
+    fn differences(&self, y: &[T], i: usize) -> [T; 2] {
+        let (a, b) = (y[i], y[i + 1]);
+        [y[self.outer[0]] - (a + a) + b, y[self.outer[1]] - (b + b) + a]
+    }
 }
 
 pub(crate) fn weights<T: Real>(xs: &[T], x: T) -> Weights<T> {
@@ -181,6 +208,7 @@ pub(crate) fn weights_from<T: Real>(xs: &[T], x: T, hint: &mut usize) -> Weights
         t: T::zero(),
         width: T::zero(),
         extends: false,
+        smooth: None,
     };
     if x <= xs[0] {
         return held(0);
@@ -205,6 +233,7 @@ pub(crate) fn weights_from<T: Real>(xs: &[T], x: T, hint: &mut usize) -> Weights
         t: (x - xs[j - 1]) / width,
         width,
         extends: false,
+        smooth: None,
     }
 }
 
@@ -233,27 +262,103 @@ pub(crate) fn weights_on_span<T: Real>(xs: &[T], x: T, (lo, hi): (T, T), hint: &
         t: (at - xs[j0]) / width,
         width: if inside { width } else { T::zero() },
         extends: true,
+        smooth: None,
     }
+}
+
+/// The weights of a C¹ reconstruction of station values over the blade
+/// span [lo, hi] on a uniform grid of spacing H: between stations i and
+/// i + 1, at t = (x − x_i)/H, the cubic Hermite curve through y_i and
+/// y_{i+1} with the centred slopes (y_{i+1} − y_{i−1})/(2H) (Catmull-Rom),
+/// written as the linear interpolation less a share of the second
+/// differences D_i = y_{i+1} − 2 y_i + y_{i−1},
+///
+/// ```text
+/// y(x) = (1 − t) y_i + t y_{i+1} − ½ t (1 − t) [(1 − t) D_i + t D_{i+1}],
+/// ```
+///
+/// with D_0 = D_{n−1} = 0 (the stations beyond the ends on the end
+/// segments' lines, y_{−1} = 2 y_0 − y_1), so that the end slopes are the
+/// end segments' and the curve joins [`weights_on_span`]'s end segments,
+/// continued straight to the span's edges, with a continuous slope. It
+/// passes through every station's value (the limits that sample a rotor at
+/// its own stations stay exact), is exact for a line, and is C¹ in x
+/// across every station, so that a sample moving with K_u or the geometry
+/// has no kink there.
+#[inline(always)]
+pub(crate) fn weights_smooth<T: Real>(xs: &[T], x: T, span: (T, T), hint: &mut usize) -> Weights<T> {
+    let mut w = weights_on_span(xs, x, span, hint);
+    let n = xs.len();
+    if n < 3 || !(x > xs[0] && x < xs[n - 1]) {
+        return w;
+    }
+    let t = w.t;
+    let k = T::constant(0.5) * t * (T::one() - t);
+    let (below, above) = (w.j0 > 0, w.j1 + 1 < n);
+    w.smooth = Some(Smooth {
+        curvature: [
+            if below { -k * (T::one() - t) } else { T::zero() },
+            if above { -k * t } else { T::zero() },
+        ],
+        outer: [w.j0.saturating_sub(1), (w.j1 + 1).min(n - 1)],
+        below,
+        above,
+    });
+    w
 }
 
 impl<T: Real> Weights<T> {
     /// The interpolated value of `y`.
+    #[inline(always)]
     pub(crate) fn value(&self, y: &[T]) -> T {
-        y[self.j0] + self.t * (y[self.j1] - y[self.j0])
+        let linear = y[self.j0] + self.t * (y[self.j1] - y[self.j0]);
+        match &self.smooth {
+            Some(s) => {
+                let [d0, d1] = s.differences(y, self.j0);
+                linear + s.curvature[0] * d0 + s.curvature[1] * d1
+            }
+            None => linear,
+        }
     }
     /// Its derivative in x.
+    #[inline(always)]
     pub(crate) fn slope(&self, y: &[T]) -> T {
-        if self.width > T::zero() {
-            (y[self.j1] - y[self.j0]) / self.width
-        } else {
-            T::zero()
+        if self.width <= T::zero() {
+            return T::zero();
         }
+        let linear = (y[self.j1] - y[self.j0]) / self.width;
+        match &self.smooth {
+            Some(s) => {
+                let [d0, d1] = s.differences(y, self.j0);
+                let [c0, c1] = self.curvature_slopes(s);
+                linear + (c0 * d0 + c1 * d1) / self.width
+            }
+            None => linear,
+        }
+    }
+    /// d/dt of the shares of D_i and D_{i+1}: −½ (1 − t)(1 − 3t) and
+    /// −½ t (2 − 3t) (zero at an end).
+    #[inline(always)]
+    fn curvature_slopes(&self, s: &Smooth<T>) -> [T; 2] {
+        let (t, half, three) = (self.t, T::constant(0.5), T::constant(3.0));
+        [
+            if s.below {
+                -half * (T::one() - t) * (T::one() - three * t)
+            } else {
+                T::zero()
+            },
+            if s.above {
+                -half * t * (T::constant(2.0) - three * t)
+            } else {
+                T::zero()
+            },
+        ]
     }
     /// The station at which the reconstruction has a kink within
     /// `tolerance` (in weight) of the sample, if any: an interior station
     /// (and, when held, an end station) that t is near, of `n` stations.
     pub(crate) fn station_near(&self, tolerance: T, n: usize) -> Option<usize> {
-        if self.j0 == self.j1 || self.width <= T::zero() {
+        if self.j0 == self.j1 || self.width <= T::zero() || self.smooth.is_some() {
             return None;
         }
         let first_open = !(self.extends && self.j0 == 0);
@@ -266,9 +371,27 @@ impl<T: Real> Weights<T> {
             None
         }
     }
-    /// The two stations with their weights.
-    pub(crate) fn pairs(&self) -> [(usize, T); 2] {
-        [(self.j0, T::one() - self.t), (self.j1, self.t)]
+    /// The stations with their weights in the value: the linear
+    /// reconstruction's two, and for the C¹ one the second differences'
+    /// shares spread over stations i − 1 to i + 2 (an unused slot has
+    /// weight zero).
+    #[inline(always)]
+    pub(crate) fn pairs(&self) -> [(usize, T); 4] {
+        let (i, j, t) = (self.j0, self.j1, self.t);
+        let mut out = [(i, T::one() - t), (j, t), (i, T::zero()), (j, T::zero())];
+        if let Some(s) = &self.smooth {
+            let [c0, c1] = s.curvature;
+            // c0 (y_{i−1} − 2 y_i + y_{i+1}) + c1 (y_i − 2 y_{i+1} + y_{i+2}).
+            out[0].1 += c1 - (c0 + c0);
+            out[1].1 += c0 - (c1 + c1);
+            if s.below {
+                out[2] = (i - 1, c0);
+            }
+            if s.above {
+                out[3] = (j + 1, c1);
+            }
+        }
+        out
     }
 }
 
@@ -301,6 +424,47 @@ mod tests {
         assert_eq!(near(0.5), Some(1));
         // Held (the midpoint edge's weights), the end stations are kinks.
         assert_eq!(weights(&xs, 0.9 - 1e-12).station_near(1e-9, 4), Some(3));
+    }
+
+    #[test]
+    fn the_smooth_weights_interpolate_are_exact_for_lines_and_c1_at_stations() {
+        // A uniform grid of 6 stations on the span [0.2, 0.8].
+        let xs: Vec<f64> = (0..6).map(|i| 0.25 + 0.1 * i as f64).collect();
+        let span = (0.2, 0.8);
+        let at = |x: f64| weights_smooth(&xs, x, span, &mut 0);
+        let f = |x: f64| (3.0 * x).sin() + x * x;
+        let ys: Vec<f64> = xs.iter().map(|&x| f(x)).collect();
+        let line: Vec<f64> = xs.iter().map(|&x| 1.0 - 2.0 * x).collect();
+        for k in 0..=120 {
+            let x = 0.2 + 0.6 * k as f64 / 120.0;
+            let w = at(x);
+            assert!((w.value(&line) - (1.0 - 2.0 * x)).abs() < 1e-13, "line at {x}");
+            assert!((w.slope(&line) + 2.0).abs() < 1e-12, "line slope at {x}");
+            // The slope is the value's derivative (a centred difference;
+            // C¹, not C², at the stations: 1e-5).
+            let d = 1e-6;
+            let fd = (at(x + d).value(&ys) - at(x - d).value(&ys)) / (2.0 * d);
+            if x > 0.2 + d && x < 0.8 - d {
+                assert!(
+                    (w.slope(&ys) - fd).abs() < 1e-5,
+                    "slope at {x}: {} vs {fd}",
+                    w.slope(&ys)
+                );
+            }
+        }
+        // Through every station's value; value and slope continuous across
+        // each station (from either side).
+        for (j, &x) in xs.iter().enumerate() {
+            assert!((at(x).value(&ys) - ys[j]).abs() < 1e-14, "station {j}");
+            let (l, r) = (at(x - 1e-12), at(x + 1e-12));
+            assert!((l.value(&ys) - r.value(&ys)).abs() < 1e-10, "station {j}");
+            assert!((l.slope(&ys) - r.slope(&ys)).abs() < 1e-9, "slope at station {j}");
+            assert_eq!(at(x).station_near(1e-9, xs.len()), None);
+        }
+        // Third order for a smooth function: a tenth of the linear error.
+        let linear = |x: f64| weights_on_span(&xs, x, span, &mut 0).value(&ys);
+        let mid = 0.25 + 0.1 * 2.5;
+        assert!((at(mid).value(&ys) - f(mid)).abs() < 0.1 * (linear(mid) - f(mid)).abs());
     }
 
     #[test]

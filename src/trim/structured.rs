@@ -1,5 +1,5 @@
 //! A structured linear solve: a square matrix over two blocks of unknowns,
-//! diagonal within each block with up to two entries a row into the other
+//! diagonal within each block with up to four entries a row into the other
 //! block, plus a rank-one term u vᵀ, optionally bordered by two columns,
 //! two dense rows and their 2 × 2 corner. Its step costs O(N b²) for a
 //! band half-width b instead of a dense O(N³) factorisation.
@@ -18,7 +18,7 @@ use crate::traits::Real;
 ///     [ B              Z              ]
 /// ```
 ///
-/// D diagonal, E up to two entries a row in the other block, C the two
+/// D diagonal, E up to four entries a row in the other block, C the two
 /// bordering columns, u and v the rank-one term's left and right vectors
 /// (v_b the right vector's entry in the first bordering column), B the two
 /// bordering rows and Z the corner. Without the border, J = D + E + u vᵀ.
@@ -32,9 +32,9 @@ pub(crate) struct StructuredJacobian<T> {
     pub(crate) bordered: bool,
     /// D, the diagonal over both blocks.
     pub(crate) diag: Vec<T>,
-    /// E: up to two (column, value) entries a row in the other block (an
+    /// E: up to four (column, value) entries a row in the other block (an
     /// unused slot holds the value zero).
-    pub(crate) off_block: Vec<[(usize, T); 2]>,
+    pub(crate) off_block: Vec<[(usize, T); 4]>,
     /// C: each block row's entries in the two bordering columns, not
     /// counting the rank-one term.
     pub(crate) border_columns: Vec<[T; 2]>,
@@ -102,7 +102,7 @@ impl<T: Real> Default for StructuredJacobian<T> {
 impl<T: Real> StructuredJacobian<T> {
     /// Sizes the entries for blocks of `first_size` and `second_size`
     /// unknowns, with or without the border, without zeroing them: the
-    /// caller writes every entry it uses (the diagonal, E's two slots, the
+    /// caller writes every entry it uses (the diagonal, E's four slots, the
     /// bordering columns, u, v over both blocks and, bordered, the rows, v_b
     /// and the corner). Without the border, the rows and the corner are
     /// zeroed (the lane sums read the rows).
@@ -114,7 +114,7 @@ impl<T: Real> StructuredJacobian<T> {
         for vector in [&mut self.diag, &mut self.rank_one_left, &mut self.rank_one_right] {
             vector.resize(m, z);
         }
-        self.off_block.resize(m, [(0, z), (0, z)]);
+        self.off_block.resize(m, [(0, z); 4]);
         self.border_columns.resize(m, [z, z]);
         for row in &mut self.border_rows {
             row.resize(m, z);

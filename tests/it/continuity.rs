@@ -241,21 +241,11 @@ fn sensitivity_violations(model: &'static str, edge: Edge) -> Vec<String> {
 /// with what was measured (docs/VALIDATION.md, "The wake's edge"). Their
 /// tests hold that they still fail, so that one that starts to pass is
 /// moved out of this list and held from then on.
-const OPEN: [(&str, &str, &str); 6] = [
-    (
-        "vortex",
-        "grid",
-        "θ_l at 50 stations up to 0.053° from 400 (0.05° wanted); C_P within 0.1 %: the upper rotor's outer stations sample the lower inflow across the split station at the wake's edge",
-    ),
+const OPEN: [(&str, &str, &str); 3] = [
     (
         "vortex",
         "sensitivities",
-        "along the lower tip radius 5-8 % from ± 0.01 central differences: as the grid check",
-    ),
-    (
-        "leishman",
-        "sensitivities",
-        "d θ_l / d Z/d 6 % from the central difference at one of four points",
+        "d θ_l / d Z/d 6 % from the central difference at Z/d 0.062, d C_P and d θ_l / d lower tip radius 5.3-5.4 % at two points: the lower collective's slope in Z/d swings by ±50 % with one lower station's period as the wake's edge crosses the lower stations (the upper rotor's outer stations sample the lower rotor across the station the edge splits)",
     ),
     (
         "coplanar",
@@ -265,12 +255,7 @@ const OPEN: [(&str, &str, &str); 6] = [
     (
         "biot-savart",
         "grid",
-        "C_P at 50 stations up to 0.32 % from 400 (0.2 % wanted) and θ_l 0.060° (0.05°), at the ends of the Z/d range; the error halves with each doubling of the stations",
-    ),
-    (
-        "biot-savart",
-        "sensitivities",
-        "d θ_l / d Z/d at two of four points where it is near zero (exact −0.030 and 0.120 °/unit, central difference −0.011 and 0.085): a kink of about 0.08 °/unit within the ± 0.004 the difference spans",
+        "C_P at 50 stations up to 0.33 % from 400 (0.2 % wanted) and θ_l 0.060° (0.05°), at the ends of the Z/d range; the error halves with each doubling of the stations",
     ),
 ];
 

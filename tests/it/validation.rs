@@ -188,18 +188,18 @@ fn validation_matrix_regression_snapshot() {
     // lower-to-upper thrust ratio), to ±0.3 percentage points. Produced by
     // the code under test: it guards against change, it is no reference.
     let snapshot = [
-        (CouplingOption::PaperKt2, [0.175, 0.144], [0.229, 0.227], 0.299),
-        (CouplingOption::PaperKl2, [0.372, 0.333], [0.409, 0.403], 4.160),
+        (CouplingOption::PaperKt2, [0.175, 0.144], [0.229, 0.227], 0.300),
+        (CouplingOption::PaperKl2, [0.372, 0.333], [0.409, 0.403], 4.166),
         (
             CouplingOption::Independent,
             [0.203, -0.199],
             [0.121, -0.098],
             0.601,
         ),
-        (CouplingOption::Leishman, [0.084, -0.081], [0.045, 0.014], 0.273),
+        (CouplingOption::Leishman, [0.084, -0.081], [0.045, 0.014], 0.272),
         (CouplingOption::Coplanar, [0.048, -0.033], [0.071, 0.064], 0.600),
-        (CouplingOption::Vortex, [0.067, -0.061], [0.047, 0.028], 0.166),
-        (CouplingOption::BiotSavart, [0.072, -0.067], [0.045, 0.022], 0.242),
+        (CouplingOption::Vortex, [0.067, -0.061], [0.047, 0.028], 0.167),
+        (CouplingOption::BiotSavart, [0.072, -0.068], [0.045, 0.022], 0.243),
     ];
     let rows = validation_matrix(&fitted_polars());
     assert_eq!(rows.len(), snapshot.len());
