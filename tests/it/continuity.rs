@@ -250,7 +250,7 @@ const OPEN: [(&str, &str, &str); 3] = [
     (
         "coplanar",
         "sensitivities",
-        "along the lower tip radius (C_P a factor 4-7, θ_l 13-27 %): an upper station that the lower span's edge crosses takes the coverage-weighted loading into one balance (not split into its two parts)",
+        "along the lower tip radius (C_P a factor 3.6-6.5, once of the other sign, θ_l 10-25 %): an upper station that the lower span's edge crosses takes the coverage-weighted loading into one balance (not split into its two parts)",
     ),
     (
         "biot-savart",
