@@ -171,15 +171,13 @@ pub(crate) struct Weights<T> {
 /// The C¹ reconstruction's share of the second differences at the
 /// sample's two stations j0 = i and j1 = i + 1 ([`weights_smooth`]):
 /// −½ t (1 − t)² of D_i = y_{i+1} − 2 y_i + y_{i−1} and −½ t² (1 − t) of
-/// D_{i+1}, each zero at an end station (`below`: i > 0, `above`:
-/// i + 1 < n − 1), whose difference is then formed at the end station
-/// itself (`outer`: i − 1 and i + 2, each clamped to the grid).
+/// D_{i+1}, and the outer stations i − 1 and i + 2 (`outer`), each clamped
+/// to the grid: where one is clamped (i or i + 1 an end station) its
+/// difference's share is zero.
 #[derive(Debug, Clone, Copy)]
 struct Smooth<T> {
     curvature: [T; 2],
     outer: [usize; 2],
-    below: bool,
-    above: bool,
 }
 
 impl<T: Real> Smooth<T> {
@@ -301,8 +299,6 @@ pub(crate) fn weights_smooth<T: Real>(xs: &[T], x: T, span: (T, T), hint: &mut u
             if above { -k * t } else { T::zero() },
         ],
         outer: [w.j0.saturating_sub(1), (w.j1 + 1).min(n - 1)],
-        below,
-        above,
     });
     w
 }
@@ -337,17 +333,17 @@ impl<T: Real> Weights<T> {
         }
     }
     /// d/dt of the shares of D_i and D_{i+1}: −½ (1 − t)(1 − 3t) and
-    /// −½ t (2 − 3t) (zero at an end).
+    /// −½ t (2 − 3t) (zero where the outer station is clamped to an end).
     #[inline(always)]
     fn curvature_slopes(&self, s: &Smooth<T>) -> [T; 2] {
         let (t, half, three) = (self.t, T::constant(0.5), T::constant(3.0));
         [
-            if s.below {
+            if s.outer[0] < self.j0 {
                 -half * (T::one() - t) * (T::one() - three * t)
             } else {
                 T::zero()
             },
-            if s.above {
+            if s.outer[1] > self.j1 {
                 -half * t * (T::constant(2.0) - three * t)
             } else {
                 T::zero()
@@ -373,8 +369,8 @@ impl<T: Real> Weights<T> {
     }
     /// The stations with their weights in the value: the linear
     /// reconstruction's two, and for the C¹ one the second differences'
-    /// shares spread over stations i − 1 to i + 2 (an unused slot has
-    /// weight zero).
+    /// shares spread over stations i − 1 to i + 2 (an unused slot, or an
+    /// outer station clamped to an end, has weight zero).
     #[inline(always)]
     pub(crate) fn pairs(&self) -> [(usize, T); 4] {
         let (i, j, t) = (self.j0, self.j1, self.t);
@@ -384,12 +380,8 @@ impl<T: Real> Weights<T> {
             // c0 (y_{i−1} − 2 y_i + y_{i+1}) + c1 (y_i − 2 y_{i+1} + y_{i+2}).
             out[0].1 += c1 - (c0 + c0);
             out[1].1 += c0 - (c1 + c1);
-            if s.below {
-                out[2] = (i - 1, c0);
-            }
-            if s.above {
-                out[3] = (j + 1, c1);
-            }
+            out[2] = (s.outer[0], c0);
+            out[3] = (s.outer[1], c1);
         }
         out
     }
