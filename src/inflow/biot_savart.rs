@@ -5,7 +5,7 @@
 
 use super::coupling::{isolated_coefficients, own_induced_inflow};
 use crate::traits::{
-    LowerStationInput, LowerStationPartials, Real, StationCoefficients, UpperStationInput,
+    LowerStationInput, LowerStationPartials, Real, StationCoefficients, Tangent, UpperStationInput,
     UpperStationPartials, lower_partials_by_tangents, upper_partials_by_tangents,
 };
 use crate::wake::tube_axial_velocity;
@@ -71,26 +71,88 @@ pub fn slipstream_profile<T: Real>(radius: T, tube_radius: T, separation: T) -> 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct BiotSavartCoupling;
 
+/// An upper station's coefficients with its tube weight given:
+/// λ_ext = weight · λ_i,l.
+fn upper_weighted<T: Real>(s: &UpperStationInput<T>, weight: T) -> StationCoefficients<T> {
+    let lower_own = own_induced_inflow(s.lower_loading, s.lower_tip_loss, s.lower_inflow);
+    isolated_coefficients(s.climb + weight * lower_own)
+}
+
+/// A lower station's coefficients with its slipstream profile given:
+/// λ_ext = profile · λ_i,u / K_u².
+fn lower_profiled<T: Real>(s: &LowerStationInput<T>, profile: T) -> StationCoefficients<T> {
+    let upper_own = own_induced_inflow(s.upper_loading, s.upper_tip_loss, s.climb + s.upper_induced);
+    let k = s.contraction;
+    isolated_coefficients(s.climb + profile * upper_own / (k * k))
+}
+
 impl<T: Real> crate::traits::CoaxialCoupling<T> for BiotSavartCoupling {
     fn upper_station(&self, s: &UpperStationInput<T>) -> StationCoefficients<T> {
-        let lower_own = own_induced_inflow(s.lower_loading, s.lower_tip_loss, s.lower_inflow);
         let weight = upstream_tube_weight(s.radius, s.other_tip_radius, s.separation_over_radius);
-        isolated_coefficients(s.climb + weight * lower_own)
+        upper_weighted(s, weight)
     }
     fn lower_station(&self, s: &LowerStationInput<T>) -> StationCoefficients<T> {
-        let upper_own = own_induced_inflow(s.upper_loading, s.upper_tip_loss, s.climb + s.upper_induced);
-        let k = s.contraction;
-        let profile = slipstream_profile(s.radius, k * s.other_tip_radius, s.separation_over_radius);
-        isolated_coefficients(s.climb + profile * upper_own / (k * k))
+        let tube_radius = s.contraction * s.other_tip_radius;
+        lower_profiled(
+            s,
+            slipstream_profile(s.radius, tube_radius, s.separation_over_radius),
+        )
     }
     fn samples_beyond_upper_wake(&self) -> bool {
         true
     }
+    /// By [`Tangent`] numbers through the cheap part only: the weight
+    /// depends on no seeded input, so it is evaluated once, as a constant.
     fn upper_station_partials(&self, s: &UpperStationInput<T>) -> UpperStationPartials<T> {
-        upper_partials_by_tangents(self, s)
+        let weight = upstream_tube_weight(s.radius, s.other_tip_radius, s.separation_over_radius);
+        upper_partials_by_tangents(
+            &Prepared {
+                upper_weight: weight,
+                lower_profile: Tangent::constant(weight),
+            },
+            s,
+        )
     }
+    /// By [`Tangent`] numbers, the profile evaluated once with K_u seeded
+    /// (the only seeded input it depends on) and passed on by the chain rule.
     fn lower_station_partials(&self, s: &LowerStationInput<T>) -> LowerStationPartials<T> {
-        lower_partials_by_tangents(self, s)
+        let k = Tangent::variable(s.contraction);
+        let profile = slipstream_profile(
+            Tangent::constant(s.radius),
+            k * Tangent::constant(s.other_tip_radius),
+            Tangent::constant(s.separation_over_radius),
+        );
+        lower_partials_by_tangents(
+            &Prepared {
+                upper_weight: profile.value,
+                lower_profile: profile,
+            },
+            s,
+        )
+    }
+}
+
+/// [`BiotSavartCoupling`] lifted to [`Tangent`] numbers with its Biot-Savart
+/// factors already evaluated at the station: the upper weight (a constant)
+/// and the lower profile with its slope in K_u, which the lifted station
+/// scales by K_u's seeded slope. Each station's partials evaluate only
+/// the one factor they need; the other field is unused.
+struct Prepared<T> {
+    upper_weight: T,
+    lower_profile: Tangent<T>,
+}
+
+impl<T: Real> crate::traits::CoaxialCoupling<Tangent<T>> for Prepared<T> {
+    fn upper_station(&self, s: &UpperStationInput<Tangent<T>>) -> StationCoefficients<Tangent<T>> {
+        upper_weighted(s, Tangent::constant(self.upper_weight))
+    }
+    fn lower_station(&self, s: &LowerStationInput<Tangent<T>>) -> StationCoefficients<Tangent<T>> {
+        let p = self.lower_profile;
+        let profile = Tangent {
+            value: p.value,
+            slope: p.slope * s.contraction.slope,
+        };
+        lower_profiled(s, profile)
     }
 }
 

@@ -5,8 +5,8 @@
 mod vortex_tube;
 
 pub use vortex_tube::{
-    carlson_rc, carlson_rd, carlson_rf, carlson_rj, elliptic_e, elliptic_k, elliptic_pi, ring_axial_velocity,
-    tube_axial_velocity,
+    bulirsch_cel, carlson_rc, carlson_rd, carlson_rf, carlson_rj, elliptic_e, elliptic_k, elliptic_pi,
+    ring_axial_velocity, tube_axial_velocity,
 };
 
 use crate::checks::positive;

@@ -25,6 +25,10 @@ use num_traits::Signed;
 /// arguments by about 4, so 60 reach any f64 spread (1e-300 to 1e300).
 const MAX_DUPLICATIONS: usize = 60;
 
+/// Largest number of Gauss steps of [`bulirsch_cel`]; each squares the
+/// relative spread, so 40 reach any f64 argument.
+const MAX_GAUSS_STEPS: usize = 40;
+
 /// √x, with the exact 0 at x = 0 (no infinite slope in dual numbers for a
 /// constant 0 argument).
 fn root<T: Real>(x: T) -> T {
@@ -192,6 +196,40 @@ pub fn elliptic_pi<T: Real>(n: T, m: T) -> T {
     rf + n / T::constant(3.0) * carlson_rj(T::zero(), y, T::one(), T::one() - n)
 }
 
+/// Bulirsch's general complete elliptic integral
+/// cel(k_c, p, a, b) = ∫₀^{π/2} (a cos²θ + b sin²θ) / ((cos²θ + p sin²θ)
+/// √(cos²θ + k_c² sin²θ)) dθ, k_c ≠ 0, p > 0 (Bulirsch 1969, *Numer. Math.*
+/// 13, 305-315; Numerical Recipes §6.11 `cel`), by its Gauss (AGM-type)
+/// transformation, which converges quadratically: the stop at a relative
+/// change of 1e-8 leaves a relative error near 1e-16. K(m) = cel(√(1 − m),
+/// 1, 1, 1), Π(n, m) = cel(√(1 − m), 1 − n, 1, 1), and any a K + b Π in one
+/// evaluation. Non-finite (not a panic) outside its domain.
+pub fn bulirsch_cel<T: Real>(kc: T, p: T, a: T, b: T) -> T {
+    let ca = T::constant(1e-8);
+    let two = T::constant(2.0);
+    let mut qc = Signed::abs(&kc);
+    let (mut a, mut b) = (a, b);
+    let mut p = p.sqrt();
+    b /= p;
+    let mut e = qc;
+    let mut em = T::one();
+    for _ in 0..MAX_GAUSS_STEPS {
+        let f = a;
+        a += b / p;
+        let g = e / p;
+        b = two * (b + f * g);
+        p += g;
+        let g = em;
+        em += qc;
+        if !(Signed::abs(&(g - qc)) > g * ca) {
+            break;
+        }
+        qc = two * e.sqrt();
+        e = qc * em;
+    }
+    T::PI() * T::constant(0.5) * (b + a * em) / (em * (em + p))
+}
+
 /// Axial velocity per unit circulation of a vortex ring of radius R in
 /// z = 0 at (r, z), with a core of radius ε (the singular ring at
 /// z_e = √(z² + ε²)): u = 1/(2π √((R + r)² + z_e²)) [K(m) + (R² − r² − z_e²)
@@ -236,14 +274,18 @@ pub fn tube_axial_velocity<T: Real>(r: T, z: T, tube_radius: T, core: T) -> T {
     if z == T::zero() {
         return near;
     }
-    let n = T::constant(4.0) * r * big / plus;
-    let m = T::constant(4.0) * r * big / (plus + z * z);
-    let third_kind = if c == T::zero() {
-        T::zero()
+    let far = plus + z * z;
+    // K(m) + (c/P) Π(n, m) in one Bulirsch integral, with 1 − m = (M + z²)/
+    // (P + z²) and 1 − n = M/P (P − 4rR = M), P + c = 2R(R + r) and
+    // M + c = 2R(R − r): (2R/P) cel(√(1 − m), M/P, R + r, R − r). On the
+    // wall of a zero-core sheet (M = 0, where c = 0) it is K(m) alone.
+    let kc = ((minus + z * z) / far).sqrt();
+    let bracket = if minus == T::zero() {
+        bulirsch_cel(kc, T::one(), T::one(), T::one())
     } else {
-        c / plus * elliptic_pi(n, m)
+        T::constant(2.0) * big / plus * bulirsch_cel(kc, minus / plus, big + r, big - r)
     };
-    near + z / (T::constant(2.0) * T::PI() * (plus + z * z).sqrt()) * (elliptic_k(m) + third_kind)
+    near + z / (T::constant(2.0) * T::PI() * far.sqrt()) * bracket
 }
 
 #[cfg(test)]

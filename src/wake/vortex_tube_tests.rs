@@ -61,6 +61,107 @@ fn complete_integrals_match_known_values_and_their_definitions() {
 }
 
 #[test]
+fn bulirschs_integral_is_carlsons_k_e_and_pi_and_its_own_definition() {
+    for m in [1e-9, 1e-6, 0.01, 0.3, 0.5, 0.7, 0.9, 0.999, 1.0 - 1e-9] {
+        let kc = (1.0 - m).sqrt();
+        assert!(
+            near(bulirsch_cel(kc, 1.0, 1.0, 1.0), elliptic_k(m), 2e-15),
+            "K({m})"
+        );
+        assert!(
+            near(bulirsch_cel(kc, 1.0, 1.0, 1.0 - m), elliptic_e(m), 2e-15),
+            "E({m})"
+        );
+        for n in [-3.0, -0.5, 0.0, 0.2, 0.7, 0.95, 0.999_999] {
+            let pi = elliptic_pi(n, m);
+            assert!(
+                (bulirsch_cel(kc, 1.0 - n, 1.0, 1.0) - pi).abs() <= 4e-15 * pi,
+                "Π({n}, {m})"
+            );
+        }
+    }
+    // Its definition by quadrature, a and b apart and p away from 1.
+    for (kc, p, a, b) in [
+        (0.3, 0.05, 2.0, -0.7),
+        (0.9, 4.0, 0.5, 1.5),
+        (0.05, 0.6, 1.0, 0.0),
+    ] {
+        let direct = quarter_period(|t| {
+            let (c2, s2) = (t.cos().powi(2), t.sin().powi(2));
+            (a * c2 + b * s2) / ((c2 + p * s2) * (c2 + kc * kc * s2).sqrt())
+        });
+        let tol = if kc < 0.1 { 1e-10 } else { 1e-13 };
+        assert!(
+            near(bulirsch_cel(kc, p, a, b), direct, tol),
+            "cel({kc}, {p}, {a}, {b})"
+        );
+    }
+    // Outside its domain: not finite, no panic, no endless loop.
+    assert!(!bulirsch_cel(0.5, -1.0, 1.0, 1.0).is_finite());
+    assert!(!bulirsch_cel(f64::NAN, 1.0, 1.0, 1.0).is_finite());
+}
+
+/// The tube's axial velocity by Carlson's K and Π, Branlard & Gaunaa's
+/// form as written: the reference for the one-integral evaluation.
+fn tube_by_carlson(r: f64, z: f64, big: f64, core: f64) -> f64 {
+    let eps2 = core * core;
+    let c = big * big - r * r - eps2;
+    let plus = (big + r).powi(2) + eps2;
+    let minus = (big - r).powi(2) + eps2;
+    let step = if c == 0.0 { 0.0 } else { c / (plus * minus).sqrt() };
+    let near = 0.5 * (0.5 + 0.5 * step);
+    let n = 4.0 * r * big / plus;
+    let m = 4.0 * r * big / (plus + z * z);
+    let third = if c == 0.0 {
+        0.0
+    } else {
+        c / plus * elliptic_pi(n, m)
+    };
+    near + z / (2.0 * std::f64::consts::PI * (plus + z * z).sqrt()) * (elliptic_k(m) + third)
+}
+
+#[test]
+fn the_tube_in_one_bulirsch_integral_is_branlard_and_gaunaas_form() {
+    // Branlard & Gaunaa's form evaluated in 40-digit arithmetic (mpmath's
+    // ellipk and ellippi), near the wall and away from it: (r, z, ε, u/γ).
+    let exact = [
+        (1.03, -2.0, 0.0, 0.040_760_050_995_154_92),
+        (1.03, 0.186, 0.0, -0.170_099_975_412_900_43),
+        (0.97, 0.186, 0.01, 0.754_509_904_339_439_2),
+        (1.03, 3.0, 0.05, 0.210_013_783_450_213_73),
+        (0.97, -2.0, 0.0, 0.041_920_463_635_211_96),
+        (0.9, -0.37, 0.05, 0.197_453_206_103_440_33),
+        (0.2, 0.5, 0.05, 0.725_735_467_780_323_6),
+        (1.0, -0.186, 0.05, 0.193_905_015_989_016_06),
+    ];
+    for (r, z, core, u) in exact {
+        let got = tube_axial_velocity(r, z, 1.0, core);
+        assert!((got - u).abs() < 1e-15, "({r}, {z}, {core}): {got} against {u}");
+    }
+    // Over a grid, the form as written with Carlson's K and Π, whose R_J
+    // loses digits as n → 1 near the wall (to 1e-13 there).
+    for core in [0.0, 0.01, 0.05] {
+        for r in [0.0, 0.2, 0.6, 0.9, 0.97, 1.0, 1.03, 1.3, 2.5] {
+            for z in [-2.0, -0.37, -0.05, 0.01, 0.186, 0.5, 3.0] {
+                if core == 0.0 && r == 1.0 {
+                    continue; // the singular wall: below
+                }
+                let (a, b) = (
+                    tube_axial_velocity(r, z, 1.0, core),
+                    tube_by_carlson(r, z, 1.0, core),
+                );
+                assert!((a - b).abs() < 2e-13, "({r}, {z}, {core}): {a} against {b}");
+            }
+        }
+    }
+    // The zero-core wall away from the disk: K(m) alone.
+    let z = 0.3;
+    let m = 4.0 / (4.0 + z * z);
+    let wall = 0.25 + z / (2.0 * std::f64::consts::PI * (4.0f64 + z * z).sqrt()) * elliptic_k(m);
+    assert!(near(tube_axial_velocity(1.0, z, 1.0, 0.0), wall, 1e-15));
+}
+
+#[test]
 fn the_ring_on_its_axis_is_the_textbook_formula() {
     for z in [-2.0, -0.3, 0.0, 0.1, 1.0, 5.0] {
         for big in [0.5, 1.0, 1.3] {
