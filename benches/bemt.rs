@@ -1,9 +1,9 @@
 //! The criterion benches (docs/PERFORMANCE.md). Run with `cargo bench --bench bemt`.
 
 mod common;
-use common::{HoverFloor, hover_rotor, separations, speed_trim_pitch};
+use common::{HoverFloor, hover_rotor, ramasamy_with, separations, speed_trim_pitch};
 
-use coax_bemt::inflow::solve_linear_lift;
+use coax_bemt::inflow::{BiotSavartCoupling, VortexCoupling, WakeEdge, solve_linear_lift};
 use coax_bemt::models::PrandtlTipLoss;
 use coax_bemt::solve::CoaxialMethod;
 use coax_bemt::traits::TipLoss;
@@ -92,6 +92,50 @@ fn coax_trim_ramasamy_50(c: &mut Criterion) {
                 .ct
         })
     });
+}
+
+/// The same cold trim with the `vortex` and `biot-savart` couplings and
+/// with the station-midpoint wake edge, in one criterion run with the
+/// default's.
+fn coax_trim_ramasamy_50_couplings(c: &mut Criterion) {
+    let s = SolverSettings::default();
+    let mut g = c.benchmark_group("coax_trim_ramasamy_50_by");
+    let vortex = ramasamy_with(VortexCoupling);
+    g.bench_function("vortex", |b| {
+        b.iter(|| {
+            vortex
+                .trim(black_box(0.014), 0.25, 0.0, &s)
+                .unwrap()
+                .solution
+                .upper
+                .ct
+        })
+    });
+    let biot_savart = ramasamy_with(BiotSavartCoupling);
+    g.bench_function("biot_savart", |b| {
+        b.iter(|| {
+            biot_savart
+                .trim(black_box(0.014), 0.25, 0.0, &s)
+                .unwrap()
+                .solution
+                .upper
+                .ct
+        })
+    });
+    let midpoint = cases::ramasamy::<f64>(50)
+        .unwrap()
+        .with_wake_edge(WakeEdge::Midpoint);
+    g.bench_function("midpoint_edge", |b| {
+        b.iter(|| {
+            midpoint
+                .trim(black_box(0.014), 0.25, 0.0, &s)
+                .unwrap()
+                .solution
+                .upper
+                .ct
+        })
+    });
+    g.finish();
 }
 
 /// The same pair at one fixed pitch (`speed_trim_pitch`) trimmed by the
@@ -246,6 +290,7 @@ criterion_group!(
     single_hover_40,
     single_hover_40_floor,
     coax_trim_ramasamy_50,
+    coax_trim_ramasamy_50_couplings,
     coax_speed_trim_ramasamy_50,
     coax_trim_ramasamy_50_held_references,
     coax_sweep_ramasamy_50x50,

@@ -4,16 +4,15 @@
 //! process's start-up and the case set-up.
 
 mod common;
-use common::{HoverFloor, hover_rotor, separations, speed_trim_pitch};
+use common::{HoverFloor, hover_rotor, ramasamy_with, separations, speed_trim_pitch};
 
 use coax_bemt::inflow::{BiotSavartCoupling, VortexCoupling, WakeEdge, solve_linear_lift};
+use coax_bemt::models::CoaxialRotor;
 use coax_bemt::models::PrandtlTipLoss;
-use coax_bemt::models::{CoaxialRotor, LinearPolar};
 use coax_bemt::solve::CoaxialMethod;
 use coax_bemt::traits::TipLoss;
 use coax_bemt::traits::kernels::LANES;
 use coax_bemt::traits::{CoaxialCoupling, Polar, WakeContraction};
-use coax_bemt::wake::Landgrebe;
 use coax_bemt::{SolverSettings, cases};
 use std::hint::black_box;
 
@@ -26,11 +25,22 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let default = SolverSettings::default();
-    let newton = SolverSettings {
-        method: CoaxialMethod::Newton,
-        ..SolverSettings::default()
-    };
+    let sink = hover_workloads(name, count)
+        .or_else(|| trim_workloads(name, count))
+        .or_else(|| sweep_workloads(name, count))
+        .or_else(|| case_workloads(name, count));
+    match sink {
+        Some(sink) => println!("{sink}"),
+        None => {
+            eprintln!("unknown workload {name}");
+            std::process::exit(2);
+        }
+    }
+}
+
+/// The isolated hover and its floor, or `None` for a name it does not know.
+fn hover_workloads(name: &str, count: usize) -> Option<f64> {
+    let default = SolverSettings::<f64>::default();
     let mut sink = 0.0;
     match name {
         "single_hover_40" => {
@@ -65,6 +75,20 @@ fn main() {
                 }
             }
         }
+        _ => return None,
+    }
+    Some(sink)
+}
+
+/// The coaxial trims (and the nested and tight sweeps), or `None` for a name it does not know.
+fn trim_workloads(name: &str, count: usize) -> Option<f64> {
+    let default = SolverSettings::default();
+    let newton = SolverSettings {
+        method: CoaxialMethod::Newton,
+        ..SolverSettings::default()
+    };
+    let mut sink = 0.0;
+    match name {
         "coax_trim_ramasamy_50" | "coax_trim_ramasamy_50_newton" | "coax_trim_ramasamy_400" => {
             let n = if name.ends_with("400") { 400 } else { 50 };
             let pair = cases::ramasamy::<f64>(n).unwrap();
@@ -142,6 +166,16 @@ fn main() {
                 sink += pair.sweep(black_box(0.014), 0.0, &z, s).unwrap().points.len() as f64;
             }
         }
+        _ => return None,
+    }
+    Some(sink)
+}
+
+/// The default and `vortex` sweeps, or `None` for a name it does not know.
+fn sweep_workloads(name: &str, count: usize) -> Option<f64> {
+    let default = SolverSettings::default();
+    let mut sink = 0.0;
+    match name {
         "coax_sweep_ramasamy_50x50_vortex" => {
             let pair = ramasamy_with(VortexCoupling);
             let z = separations(50, 0.02, 1.0);
@@ -153,6 +187,15 @@ fn main() {
                     .len() as f64;
             }
         }
+        _ => return None,
+    }
+    Some(sink)
+}
+
+/// The case-level trims, sensitivities and batches, or `None` for a name it does not know.
+fn case_workloads(name: &str, count: usize) -> Option<f64> {
+    let mut sink = 0.0;
+    match name {
         "trim_sensitivities_ramasamy_50" | "case_trim_ramasamy_50" => {
             use coax_bemt::sensitivity::{Parameter, of_trim};
             let case = coax_bemt::case::builtin("ramasamy").unwrap().build().unwrap();
@@ -187,20 +230,9 @@ fn main() {
                 };
             }
         }
-        _ => {
-            eprintln!("unknown workload {name}");
-            std::process::exit(2);
-        }
+        _ => return None,
     }
-    println!("{sink}");
-}
-
-/// The built-in Ramasamy pair with another coupling model.
-fn ramasamy_with<C: CoaxialCoupling<f64>>(
-    coupling: C,
-) -> CoaxialRotor<f64, LinearPolar<f64>, PrandtlTipLoss, Landgrebe<f64>, C> {
-    let paper = cases::ramasamy::<f64>(50).unwrap();
-    CoaxialRotor::new(paper.upper, paper.lower, Landgrebe::default(), coupling, 0.78).unwrap()
+    Some(sink)
 }
 
 /// `count` cold trims (a `coax_trim…` `name`) or 50-point sweeps (a

@@ -51,6 +51,14 @@ fn main() {
         "edge {edge:?} (wake_edge key {}), ramasamy, 50 stations",
         if WAKE_EDGE_KEY { "exists" } else { "not yet" }
     );
+    z_sweep_table(&models, edge);
+    tip_sweep_table(&models, edge);
+    grid_table(&models, edge);
+    sensitivity_table(&models, edge);
+}
+
+/// (a) The Z/d sweep's isolated jumps and largest steps.
+fn z_sweep_table(models: &[&'static str], edge: Edge) {
     let zs = log_space(0.01, 1.0, Z_POINTS);
     println!(
         "\n(a) Z/d sweep, {Z_POINTS} points log-spaced 0.01..1: isolated jumps (count, largest) \
@@ -60,7 +68,7 @@ fn main() {
         "{:<12} {:>7} {:>6} {:>9} {:>9} {:>6} {:>9} {:>9} {:>7}",
         "model", "C_T", "C_P n", "C_P %", "step %", "θ_l n", "θ_l °", "step °", "failed"
     );
-    for &model in &models {
+    for &model in models {
         let case = Variant::new(model, edge).case();
         for ct in [CT, CT_LIGHT] {
             let o = z_sweep(&case, ct, &zs);
@@ -81,14 +89,17 @@ fn main() {
             );
         }
     }
+}
 
+/// (b) The lower tip radius sweep's isolated jumps and largest steps.
+fn tip_sweep_table(models: &[&'static str], edge: Edge) {
     let tips = lin_space(0.90, 1.02, TIP_POINTS);
     println!("\n(b) lower tip radius sweep, {TIP_POINTS} points 0.90..1.02 at Z/d 0.1, C_T {CT}");
     println!(
         "{:<12} {:>6} {:>9} {:>9} {:>7}",
         "model", "C_P n", "C_P %", "step %", "failed"
     );
-    for &model in &models {
+    for &model in models {
         let o = tip_sweep(Variant::new(model, edge), CT, 0.1, &tips);
         let cp = o.cp();
         let j = isolated_jumps(&cp, CP_FLOOR);
@@ -102,10 +113,13 @@ fn main() {
             failed_at(&o)
         );
     }
+}
 
+/// (c) 50 against 400 stations.
+fn grid_table(models: &[&'static str], edge: Edge) {
     println!("\n(c) 50 against 400 stations at C_T {CT}, Z/d {GRID_Z:?}: the largest differences");
     println!("{:<12} {:>10} {:>10}", "model", "C_P %", "θ_l °");
-    for &model in &models {
+    for &model in models {
         let coarse = z_sweep(&Variant::new(model, edge).case(), CT, &GRID_Z);
         let fine = z_sweep(&Variant::new(model, edge).stations(400).case(), CT, &GRID_Z);
         if !coarse.failures.is_empty() || !fine.failures.is_empty() {
@@ -123,7 +137,10 @@ fn main() {
         }
         println!("{model:<12} {dcp:>10.4} {dth:>10.4}");
     }
+}
 
+/// (d) The exact sensitivities against the wide central differences.
+fn sensitivity_table(models: &[&'static str], edge: Edge) {
     println!(
         "\n(d) exact sensitivity / central difference (Z/d ± {Z_HALF_STEP}, lower tip ± {TIP_HALF_STEP}), \
          {SENSITIVITY_POINTS} points of seed {SENSITIVITY_SEED:#x}"
@@ -132,7 +149,7 @@ fn main() {
         "{:<12} {:>7} {:>6} {:>6} {:<17} {:<16} {:>11} {:>11} {:>8}",
         "model", "C_T", "Z/d", "tip", "parameter", "output", "exact", "secant", "ratio"
     );
-    for &model in &models {
+    for &model in models {
         for at in sensitivity_points(SENSITIVITY_SEED, SENSITIVITY_POINTS) {
             let checks = match sensitivity_at(model, edge, at) {
                 Ok(c) => c,

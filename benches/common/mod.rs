@@ -5,11 +5,22 @@
 use coax_bemt::SolverSettings;
 use coax_bemt::inflow::isolated_coefficients;
 use coax_bemt::models::{
-    Chord, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, StationSetup, Twist,
+    Chord, CoaxialRotor, LinearPolar, PrandtlTipLoss, RotorGeometry, RotorModel, RotorSpec, StationSetup,
+    Twist,
 };
 use coax_bemt::traits::kernels::LANES;
-use coax_bemt::traits::{StationCoefficients, TipLoss, TipLossInput};
+use coax_bemt::traits::{CoaxialCoupling, StationCoefficients, TipLoss, TipLossInput};
+use coax_bemt::wake::Landgrebe;
 use std::cell::RefCell;
+
+/// The built-in Ramasamy pair (50 stations a rotor) with another coupling
+/// model.
+pub fn ramasamy_with<C: CoaxialCoupling<f64>>(
+    coupling: C,
+) -> CoaxialRotor<f64, LinearPolar<f64>, PrandtlTipLoss, Landgrebe<f64>, C> {
+    let paper = coax_bemt::cases::ramasamy::<f64>(50).unwrap();
+    CoaxialRotor::new(paper.upper, paper.lower, Landgrebe::default(), coupling, 0.78).unwrap()
+}
 
 /// The rotor of `single_hover_40`, with tip-loss model `tip`.
 pub fn hover_rotor<L: TipLoss<f64>>(tip: L) -> RotorModel<f64, LinearPolar<f64>, L> {
