@@ -168,24 +168,25 @@ pub(crate) struct Weights<T> {
     smooth: Option<Smooth<T>>,
 }
 
-/// The C¹ reconstruction ([`weights_smooth`]) as weights on stations
-/// i − 1 to i + 2 (`stations`; j0 = i, j1 = i + 1): of the value and of its
-/// derivative in x. Where an outer station is clamped to an end (i or
-/// i + 1 an end station), its second difference has no share and its
-/// slot's weight is zero.
+/// The C¹ reconstruction's share of the second differences at the
+/// sample's two stations j0 = i and j1 = i + 1 ([`weights_smooth`]):
+/// −½ t (1 − t)² of D_i = y_{i+1} − 2 y_i + y_{i−1} and −½ t² (1 − t) of
+/// D_{i+1}, and the outer stations i − 1 and i + 2 (`outer`), each clamped
+/// to the grid: where one is clamped (i or i + 1 an end station) its
+/// difference's share is zero.
 #[derive(Debug, Clone, Copy)]
 struct Smooth<T> {
-    stations: [usize; 4],
-    value: [T; 4],
-    slope: [T; 4],
+    curvature: [T; 2],
+    outer: [usize; 2],
 }
 
 impl<T: Real> Smooth<T> {
-    /// Σ_k weights[k] y[stations[k]].
+    /// The second differences D_i and D_{i+1} of `y` at stations i, i + 1
+    /// (finite at an end, where their shares are zero).
     #[inline(always)]
-    fn dot(&self, weights: &[T; 4], y: &[T]) -> T {
-        let s = &self.stations;
-        weights[0] * y[s[0]] + weights[1] * y[s[1]] + weights[2] * y[s[2]] + weights[3] * y[s[3]]
+    fn differences(&self, y: &[T], i: usize) -> [T; 2] {
+        let (a, b) = (y[i], y[i + 1]);
+        [y[self.outer[0]] - (a + a) + b, y[self.outer[1]] - (b + b) + a]
     }
 }
 
@@ -289,43 +290,15 @@ pub(crate) fn weights_smooth<T: Real>(xs: &[T], x: T, span: (T, T), hint: &mut u
     if n < 3 || !(x > xs[0] && x < xs[n - 1]) {
         return w;
     }
-    let (t, one, half, three) = (w.t, T::one(), T::constant(0.5), T::constant(3.0));
+    let t = w.t;
+    let k = T::constant(0.5) * t * (T::one() - t);
     let (below, above) = (w.j0 > 0, w.j1 + 1 < n);
-    // The shares of D_i and D_{i+1}, −½ t (1 − t)² and −½ t² (1 − t), and
-    // their d/dt, −½ (1 − t)(1 − 3t) and −½ t (2 − 3t).
-    let k = half * t * (one - t);
-    let zero = T::zero();
-    let c = [
-        if below { -k * (one - t) } else { zero },
-        if above { -k * t } else { zero },
-    ];
-    let dc = [
-        if below {
-            -half * (one - t) * (one - three * t)
-        } else {
-            zero
-        },
-        if above {
-            -half * t * (T::constant(2.0) - three * t)
-        } else {
-            zero
-        },
-    ];
-    let inv_width = one / w.width;
-    // c0 (y_{i−1} − 2 y_i + y_{i+1}) + c1 (y_i − 2 y_{i+1} + y_{i+2}) on
-    // the linear interpolation, and likewise its slope.
-    let spread = |linear: [T; 2], c: [T; 2]| {
-        [
-            c[0],
-            linear[0] + c[1] - (c[0] + c[0]),
-            linear[1] + c[0] - (c[1] + c[1]),
-            c[1],
-        ]
-    };
     w.smooth = Some(Smooth {
-        stations: [w.j0.saturating_sub(1), w.j0, w.j1, (w.j1 + 1).min(n - 1)],
-        value: spread([one - t, t], c),
-        slope: spread([-inv_width, inv_width], [dc[0] * inv_width, dc[1] * inv_width]),
+        curvature: [
+            if below { -k * (T::one() - t) } else { T::zero() },
+            if above { -k * t } else { T::zero() },
+        ],
+        outer: [w.j0.saturating_sub(1), (w.j1 + 1).min(n - 1)],
     });
     w
 }
@@ -334,19 +307,48 @@ impl<T: Real> Weights<T> {
     /// The interpolated value of `y`.
     #[inline(always)]
     pub(crate) fn value(&self, y: &[T]) -> T {
+        let linear = y[self.j0] + self.t * (y[self.j1] - y[self.j0]);
         match &self.smooth {
-            Some(s) => s.dot(&s.value, y),
-            None => y[self.j0] + self.t * (y[self.j1] - y[self.j0]),
+            Some(s) => {
+                let [d0, d1] = s.differences(y, self.j0);
+                linear + s.curvature[0] * d0 + s.curvature[1] * d1
+            }
+            None => linear,
         }
     }
     /// Its derivative in x.
     #[inline(always)]
     pub(crate) fn slope(&self, y: &[T]) -> T {
-        match &self.smooth {
-            Some(s) => s.dot(&s.slope, y),
-            None if self.width <= T::zero() => T::zero(),
-            None => (y[self.j1] - y[self.j0]) / self.width,
+        if self.width <= T::zero() {
+            return T::zero();
         }
+        let linear = (y[self.j1] - y[self.j0]) / self.width;
+        match &self.smooth {
+            Some(s) => {
+                let [d0, d1] = s.differences(y, self.j0);
+                let [c0, c1] = self.curvature_slopes(s);
+                linear + (c0 * d0 + c1 * d1) / self.width
+            }
+            None => linear,
+        }
+    }
+    /// d/dt of the shares of D_i and D_{i+1}: −½ (1 − t)(1 − 3t) and
+    /// −½ t (2 − 3t) (zero where the outer station is clamped to an end).
+    #[inline(always)]
+    fn curvature_slopes(&self, s: &Smooth<T>) -> [T; 2] {
+        let (t, half, three) = (self.t, T::constant(0.5), T::constant(3.0));
+        [
+            if s.outer[0] < self.j0 {
+                -half * (T::one() - t) * (T::one() - three * t)
+            } else {
+                T::zero()
+            },
+            if s.outer[1] > self.j1 {
+                -half * t * (T::constant(2.0) - three * t)
+            } else {
+                T::zero()
+            },
+        ]
     }
     /// The station at which the reconstruction has a kink within
     /// `tolerance` (in weight) of the sample, if any: an interior station
@@ -372,10 +374,16 @@ impl<T: Real> Weights<T> {
     #[inline(always)]
     pub(crate) fn pairs(&self) -> [(usize, T); 4] {
         let (i, j, t) = (self.j0, self.j1, self.t);
-        match &self.smooth {
-            Some(s) => std::array::from_fn(|k| (s.stations[k], s.value[k])),
-            None => [(i, T::one() - t), (j, t), (i, T::zero()), (j, T::zero())],
+        let mut out = [(i, T::one() - t), (j, t), (i, T::zero()), (j, T::zero())];
+        if let Some(s) = &self.smooth {
+            let [c0, c1] = s.curvature;
+            // c0 (y_{i−1} − 2 y_i + y_{i+1}) + c1 (y_i − 2 y_{i+1} + y_{i+2}).
+            out[0].1 += c1 - (c0 + c0);
+            out[1].1 += c0 - (c1 + c1);
+            out[2] = (s.outer[0], c0);
+            out[3] = (s.outer[1], c1);
         }
+        out
     }
 }
 
