@@ -1,7 +1,7 @@
 //! The criterion benches (docs/PERFORMANCE.md). Run with `cargo bench --bench bemt`.
 
 mod common;
-use common::{HoverFloor, hover_rotor, ramasamy_with, separations, speed_trim_pitch};
+use common::{HoverFloor, cold_trim, hover_rotor, ramasamy_with, separations, speed_trim_pitch};
 
 use coax_bemt::inflow::{BiotSavartCoupling, VortexCoupling, WakeEdge, solve_linear_lift};
 use coax_bemt::models::PrandtlTipLoss;
@@ -83,15 +83,7 @@ fn single_hover_40_floor(c: &mut Criterion) {
 fn coax_trim_ramasamy_50(c: &mut Criterion) {
     let pair = cases::ramasamy::<f64>(50).unwrap();
     let s = SolverSettings::default();
-    c.bench_function("coax_trim_ramasamy_50", |b| {
-        b.iter(|| {
-            pair.trim(black_box(0.014), 0.25, 0.0, &s)
-                .unwrap()
-                .solution
-                .upper
-                .ct
-        })
-    });
+    c.bench_function("coax_trim_ramasamy_50", |b| b.iter(|| cold_trim(&pair, &s)));
 }
 
 /// The same cold trim with the `vortex` and `biot-savart` couplings and
@@ -101,40 +93,13 @@ fn coax_trim_ramasamy_50_couplings(c: &mut Criterion) {
     let s = SolverSettings::default();
     let mut g = c.benchmark_group("coax_trim_ramasamy_50_by");
     let vortex = ramasamy_with(VortexCoupling);
-    g.bench_function("vortex", |b| {
-        b.iter(|| {
-            vortex
-                .trim(black_box(0.014), 0.25, 0.0, &s)
-                .unwrap()
-                .solution
-                .upper
-                .ct
-        })
-    });
+    g.bench_function("vortex", |b| b.iter(|| cold_trim(&vortex, &s)));
     let biot_savart = ramasamy_with(BiotSavartCoupling);
-    g.bench_function("biot_savart", |b| {
-        b.iter(|| {
-            biot_savart
-                .trim(black_box(0.014), 0.25, 0.0, &s)
-                .unwrap()
-                .solution
-                .upper
-                .ct
-        })
-    });
+    g.bench_function("biot_savart", |b| b.iter(|| cold_trim(&biot_savart, &s)));
     let midpoint = cases::ramasamy::<f64>(50)
         .unwrap()
         .with_wake_edge(WakeEdge::Midpoint);
-    g.bench_function("midpoint_edge", |b| {
-        b.iter(|| {
-            midpoint
-                .trim(black_box(0.014), 0.25, 0.0, &s)
-                .unwrap()
-                .solution
-                .upper
-                .ct
-        })
-    });
+    g.bench_function("midpoint_edge", |b| b.iter(|| cold_trim(&midpoint, &s)));
     g.finish();
 }
 
@@ -184,13 +149,7 @@ fn coax_newton(c: &mut Criterion) {
         ..SolverSettings::default()
     };
     c.bench_function("coax_trim_ramasamy_50_newton", |b| {
-        b.iter(|| {
-            pair.trim(black_box(0.014), 0.25, 0.0, &s)
-                .unwrap()
-                .solution
-                .upper
-                .ct
-        })
+        b.iter(|| cold_trim(&pair, &s))
     });
     let z = separations(50, 0.02, 1.0);
     c.bench_function("coax_sweep_ramasamy_50x50_newton", |b| {
@@ -273,13 +232,7 @@ fn scaling_stations(c: &mut Criterion) {
     for n in [25, 50, 100, 200, 400] {
         let pair = cases::ramasamy::<f64>(n).unwrap();
         g.bench_with_input(BenchmarkId::new("coax_trim_ramasamy", n), &n, |b, _| {
-            b.iter(|| {
-                pair.trim(black_box(0.014), 0.25, 0.0, &s)
-                    .unwrap()
-                    .solution
-                    .upper
-                    .ct
-            })
+            b.iter(|| cold_trim(&pair, &s))
         });
     }
     g.finish();

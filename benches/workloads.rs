@@ -4,7 +4,7 @@
 //! process's start-up and the case set-up.
 
 mod common;
-use common::{HoverFloor, hover_rotor, ramasamy_with, separations, speed_trim_pitch};
+use common::{HoverFloor, cold_trim, hover_rotor, ramasamy_with, separations, speed_trim_pitch};
 
 use coax_bemt::inflow::{BiotSavartCoupling, VortexCoupling, WakeEdge, solve_linear_lift};
 use coax_bemt::models::CoaxialRotor;
@@ -259,15 +259,7 @@ fn cold_trims<P: Polar<f64> + Clone, W: WakeContraction<f64>, C: CoaxialCoupling
     count: usize,
     settings: &SolverSettings<f64>,
 ) -> f64 {
-    (0..count)
-        .map(|_| {
-            pair.trim(black_box(0.014), 0.25, 0.0, settings)
-                .unwrap()
-                .solution
-                .upper
-                .ct
-        })
-        .sum()
+    (0..count).map(|_| cold_trim(pair, settings)).sum()
 }
 
 /// `count` speed trims of `pair` at one fixed pitch (`speed_trim_pitch`)

@@ -9,7 +9,9 @@ use coax_bemt::models::{
     Twist,
 };
 use coax_bemt::traits::kernels::LANES;
-use coax_bemt::traits::{CoaxialCoupling, StationCoefficients, TipLoss, TipLossInput};
+use coax_bemt::traits::{
+    CoaxialCoupling, Polar, StationCoefficients, TipLoss, TipLossInput, WakeContraction,
+};
 use coax_bemt::wake::Landgrebe;
 use std::cell::RefCell;
 
@@ -20,6 +22,19 @@ pub fn ramasamy_with<C: CoaxialCoupling<f64>>(
 ) -> CoaxialRotor<f64, LinearPolar<f64>, PrandtlTipLoss, Landgrebe<f64>, C> {
     let paper = coax_bemt::cases::ramasamy::<f64>(50).unwrap();
     CoaxialRotor::new(paper.upper, paper.lower, Landgrebe::default(), coupling, 0.78).unwrap()
+}
+
+/// One cold trim of `pair` at C_T 0.014, Z/d 0.25 in hover (its upper
+/// rotor's C_T).
+pub fn cold_trim<P: Polar<f64> + Clone, W: WakeContraction<f64>, C: CoaxialCoupling<f64>>(
+    pair: &CoaxialRotor<f64, P, PrandtlTipLoss, W, C>,
+    settings: &SolverSettings<f64>,
+) -> f64 {
+    pair.trim(std::hint::black_box(0.014), 0.25, 0.0, settings)
+        .unwrap()
+        .solution
+        .upper
+        .ct
 }
 
 /// The rotor of `single_hover_40`, with tip-loss model `tip`.

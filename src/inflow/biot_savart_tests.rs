@@ -192,3 +192,39 @@ fn stations_by_hand() {
         &BiotSavartCoupling
     ));
 }
+
+#[test]
+fn prepared_partials_are_the_whole_models_in_tangent_numbers() {
+    // The partials that evaluate each Biot-Savart factor once against the
+    // whole model run in `Tangent` numbers, every input seeded in turn
+    // (the generic path, which evaluates the tubes in every partial).
+    use crate::traits::{lower_partials_by_tangents, upper_partials_by_tangents};
+    let c = BiotSavartCoupling;
+    let same = |a: &StationCoefficients<f64>, b: &StationCoefficients<f64>| {
+        let near = |x: f64, y: f64| (x - y).abs() <= 1e-15 * (1.0 + x.abs());
+        near(a.prefactor, b.prefactor) && near(a.offset, b.offset) && near(a.radicand, b.radicand)
+    };
+    for (r, zeta) in [(0.0, 0.2), (0.3, 0.3), (0.86, 0.05), (0.95, 0.1), (1.2, 0.6)] {
+        let (s, g) = (upper(r, zeta), upper_partials_by_tangents(&c, &upper(r, zeta)));
+        let p = c.upper_station_partials(&s);
+        for (a, b) in [
+            (p.own_induced, g.own_induced),
+            (p.lower_loading, g.lower_loading),
+            (p.lower_inflow, g.lower_inflow),
+            (p.lower_tip_loss, g.lower_tip_loss),
+            (p.contraction, g.contraction),
+        ] {
+            assert!(same(&a, &b), "upper r {r} ζ {zeta}: {a:?} against {b:?}");
+        }
+        let (s, g) = (lower(r, zeta), lower_partials_by_tangents(&c, &lower(r, zeta)));
+        let p = c.lower_station_partials(&s);
+        for (a, b) in [
+            (p.upper_loading, g.upper_loading),
+            (p.upper_induced, g.upper_induced),
+            (p.upper_tip_loss, g.upper_tip_loss),
+            (p.contraction, g.contraction),
+        ] {
+            assert!(same(&a, &b), "lower r {r} ζ {zeta}: {a:?} against {b:?}");
+        }
+    }
+}
