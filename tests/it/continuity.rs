@@ -255,7 +255,7 @@ const OPEN: [(&str, &str, &str); 3] = [
     (
         "biot-savart",
         "grid",
-        "C_P at 50 stations up to 0.33 % from 400 (0.2 % wanted) and θ_l 0.060° (0.05°), at the ends of the Z/d range; the error halves with each doubling of the stations",
+        "C_P at 50 stations up to 0.33 % from 400 (0.2 % wanted) and θ_l 0.060° (0.05°), at the ends of the Z/d range; the error halves with each doubling of the stations: the wall's strength beyond the wake is the upper rotor's T/(4Fλ) extrapolated to its tip (held at 0.95 r_tip it converges to second order, 0.12 %, but moves the model by a sixth in C_Q)",
     ),
 ];
 
