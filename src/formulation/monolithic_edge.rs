@@ -143,7 +143,7 @@ where
 
     /// Adds the split stations' slopes to the trim rows (after
     /// `linearize_trim`): through their own inflow and θ_l, through the
-    /// upper rotor's two sampled stations and θ_u, and through K_u (the
+    /// upper rotor's sampled stations and θ_u, and through K_u (the
     /// rank-one term's right vector, C_Tu's and θ_u's).
     pub(super) fn linearize_split(&self, target: TrimTarget<T>, x: &[T], lin: &mut StructuredJacobian<T>) {
         let zero = CtCp {

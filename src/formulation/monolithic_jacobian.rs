@@ -1,6 +1,7 @@
 //! The monolithic system's Jacobian ∂R/∂x in its structured form
 //! ([`StructuredJacobian`]): each station's own inflow on the diagonal, the
-//! other rotor's two interpolated stations, K_u as a rank-one term, the
+//! other rotor's interpolated stations (two, or four with the area edge's
+//! C¹ reconstruction), K_u as a rank-one term, the
 //! collectives' columns and the trim rows, by the chain rule from the
 //! models' exact partials and the data [`MonolithicResidual::residual`]
 //! kept; and the tangent solves of the implicit function theorem on it.
@@ -105,7 +106,7 @@ where
         ];
     }
 
-    /// The upper rows: own inflow, the lower rotor's two interpolated
+    /// The upper rows: own inflow, the lower rotor's interpolated
     /// stations, θ_l through the lower loading, and K_u (directly, through
     /// r_l = K_u r and through the lower span's coverage of the annulus).
     /// With a trim by speed (`SPEED`, at speed ratio `speed`), the border
@@ -128,7 +129,7 @@ where
             // Own inflow: directly, through T/F, and as the own induced input.
             let (dl, dt) = own.at(i, r, s);
             diag[i] = T::one() + s.along(&d.own_induced) + dl;
-            // θ_l's column accumulates from zero over the two stations.
+            // θ_l's column accumulates from zero over the sampled stations.
             let mut column = [dt, T::zero()];
             // The lower rotor's data at r_l.
             let (a_load, a_inflow, a_tip) = (
@@ -173,7 +174,7 @@ where
         }
     }
 
-    /// The lower rows: own inflow, the upper rotor's two interpolated
+    /// The lower rows: own inflow, the upper rotor's interpolated
     /// stations inside its wake, θ_u through the upper loading, and K_u.
     /// With a trim by speed (`SPEED`, at speed ratio `speed`), the border
     /// columns are μ's (zero) and s's, through the station's own loading
@@ -199,7 +200,7 @@ where
             let d = self.rotor.coupling.lower_station_partials(&at.sample.input);
             let (dl, dt) = own.at(j, r, s);
             diag[j] = T::one() + dl;
-            // θ_u's column accumulates from zero over the two stations.
+            // θ_u's column accumulates from zero over the sampled stations.
             let mut column = [T::zero(), dt];
             // Outside the upper wake the row has no entries in E.
             let mut entries = [(0, T::zero()); 4];

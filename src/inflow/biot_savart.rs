@@ -105,13 +105,7 @@ impl<T: Real> crate::traits::CoaxialCoupling<T> for BiotSavartCoupling {
     /// depends on no seeded input, so it is evaluated once, as a constant.
     fn upper_station_partials(&self, s: &UpperStationInput<T>) -> UpperStationPartials<T> {
         let weight = upstream_tube_weight(s.radius, s.other_tip_radius, s.separation_over_radius);
-        upper_partials_by_tangents(
-            &Prepared {
-                upper_weight: weight,
-                lower_profile: Tangent::constant(weight),
-            },
-            s,
-        )
+        upper_partials_by_tangents(&Prepared(Tangent::constant(weight)), s)
     }
     /// By [`Tangent`] numbers, the profile evaluated once with K_u seeded
     /// (the only seeded input it depends on) and passed on by the chain rule.
@@ -122,37 +116,33 @@ impl<T: Real> crate::traits::CoaxialCoupling<T> for BiotSavartCoupling {
             k * Tangent::constant(s.other_tip_radius),
             Tangent::constant(s.separation_over_radius),
         );
-        lower_partials_by_tangents(
-            &Prepared {
-                upper_weight: profile.value,
-                lower_profile: profile,
-            },
-            s,
-        )
+        lower_partials_by_tangents(&Prepared(profile), s)
     }
 }
 
-/// [`BiotSavartCoupling`] lifted to [`Tangent`] numbers with its Biot-Savart
-/// factors already evaluated at the station: the upper weight (a constant)
-/// and the lower profile with its slope in K_u, which the lifted station
-/// scales by K_u's seeded slope. Each station's partials evaluate only
-/// the one factor they need; the other field is unused.
-struct Prepared<T> {
-    upper_weight: T,
-    lower_profile: Tangent<T>,
+/// [`BiotSavartCoupling`] lifted to [`Tangent`] numbers with its station's
+/// Biot-Savart factor already evaluated, with its slope in K_u (zero for
+/// the upper station's weight, which K_u does not move): the lifted station
+/// scales that slope by K_u's seeded slope (the chain rule), so that each
+/// partial evaluates no tube.
+struct Prepared<T>(Tangent<T>);
+
+impl<T: Real> Prepared<T> {
+    /// The factor as a number of the lifted station whose K_u is `k`.
+    fn at(&self, k: Tangent<T>) -> Tangent<T> {
+        Tangent {
+            value: self.0.value,
+            slope: self.0.slope * k.slope,
+        }
+    }
 }
 
 impl<T: Real> crate::traits::CoaxialCoupling<Tangent<T>> for Prepared<T> {
     fn upper_station(&self, s: &UpperStationInput<Tangent<T>>) -> StationCoefficients<Tangent<T>> {
-        upper_weighted(s, Tangent::constant(self.upper_weight))
+        upper_weighted(s, self.at(s.contraction))
     }
     fn lower_station(&self, s: &LowerStationInput<Tangent<T>>) -> StationCoefficients<Tangent<T>> {
-        let p = self.lower_profile;
-        let profile = Tangent {
-            value: p.value,
-            slope: p.slope * s.contraction.slope,
-        };
-        lower_profiled(s, profile)
+        lower_profiled(s, self.at(s.contraction))
     }
 }
 

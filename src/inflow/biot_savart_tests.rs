@@ -204,27 +204,36 @@ fn prepared_partials_are_the_whole_models_in_tangent_numbers() {
         let near = |x: f64, y: f64| (x - y).abs() <= 1e-15 * (1.0 + x.abs());
         near(a.prefactor, b.prefactor) && near(a.offset, b.offset) && near(a.radicand, b.radicand)
     };
+    // Each side's partials as a list, the upper's five and the lower's four.
+    let upper_list = |p: UpperStationPartials<f64>| {
+        vec![
+            p.own_induced,
+            p.lower_loading,
+            p.lower_inflow,
+            p.lower_tip_loss,
+            p.contraction,
+        ]
+    };
+    let lower_list = |p: LowerStationPartials<f64>| {
+        vec![p.upper_loading, p.upper_induced, p.upper_tip_loss, p.contraction]
+    };
     for (r, zeta) in [(0.0, 0.2), (0.3, 0.3), (0.86, 0.05), (0.95, 0.1), (1.2, 0.6)] {
-        let (s, g) = (upper(r, zeta), upper_partials_by_tangents(&c, &upper(r, zeta)));
-        let p = c.upper_station_partials(&s);
-        for (a, b) in [
-            (p.own_induced, g.own_induced),
-            (p.lower_loading, g.lower_loading),
-            (p.lower_inflow, g.lower_inflow),
-            (p.lower_tip_loss, g.lower_tip_loss),
-            (p.contraction, g.contraction),
+        let (u, l) = (upper(r, zeta), lower(r, zeta));
+        for (side, prepared, whole) in [
+            (
+                "upper",
+                upper_list(c.upper_station_partials(&u)),
+                upper_list(upper_partials_by_tangents(&c, &u)),
+            ),
+            (
+                "lower",
+                lower_list(c.lower_station_partials(&l)),
+                lower_list(lower_partials_by_tangents(&c, &l)),
+            ),
         ] {
-            assert!(same(&a, &b), "upper r {r} ζ {zeta}: {a:?} against {b:?}");
-        }
-        let (s, g) = (lower(r, zeta), lower_partials_by_tangents(&c, &lower(r, zeta)));
-        let p = c.lower_station_partials(&s);
-        for (a, b) in [
-            (p.upper_loading, g.upper_loading),
-            (p.upper_induced, g.upper_induced),
-            (p.upper_tip_loss, g.upper_tip_loss),
-            (p.contraction, g.contraction),
-        ] {
-            assert!(same(&a, &b), "lower r {r} ζ {zeta}: {a:?} against {b:?}");
+            for (a, b) in prepared.iter().zip(&whole) {
+                assert!(same(a, b), "{side} r {r} ζ {zeta}: {a:?} against {b:?}");
+            }
         }
     }
 }
