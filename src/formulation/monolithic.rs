@@ -79,6 +79,9 @@ pub struct MonolithicResidual<'a, T: Real, P, L, W, C> {
     /// The split's correction of the lower rotor's [C_T, C_P,i, C_P,0] at
     /// the last evaluation (zero without a split station).
     split_correction: [T; 3],
+    /// The upper stations split at a lower span's edge at the last
+    /// evaluation and their parts' roots, the next one's starts.
+    upper_split_roots: Vec<(usize, [T; 2])>,
     /// `Some`: trimmed by the lower rotor's speed at fixed collectives
     /// ([`Self::speed_trimmed`]).
     speed: Option<SpeedBorder<T, P, L>>,
@@ -256,6 +259,7 @@ where
             values_only: false,
             split_roots: None,
             split_correction: [T::zero(); 3],
+            upper_split_roots: Vec::new(),
             speed: None,
         }
     }
@@ -288,6 +292,7 @@ where
         self.contraction_at = None;
         self.factored_at_norm = None;
         self.split_roots = None;
+        self.upper_split_roots.clear();
         self
     }
 
@@ -394,6 +399,7 @@ where
         self.upper_residuals(&map, lam_u, lam_l, &mut f[..nu]);
         self.lower_residuals(&map, lam_u, lam_l, &mut f[nu..nu + nl]);
         self.split_lower_sums(lam_l, theta_l);
+        self.split_upper_sums(lam_u, theta_u);
         self.contraction_at = Some(k);
         self.trim_rows(x, f);
         self.assembled_at.extend_from_slice(x);
@@ -688,6 +694,8 @@ where
 mod edge;
 #[path = "monolithic_jacobian.rs"]
 mod jacobian;
+#[path = "monolithic_upper_split.rs"]
+mod upper_split;
 
 #[cfg(test)]
 mod tests {

@@ -296,15 +296,25 @@ where
         f * s.along(own) + (T::one() - f) * s.along(&d_out) + df * s.along(&jump)
     }
 
+    /// K_u at the point last evaluated: the wake model's at the upper
+    /// rotor's blade-element C_T (its stations' sums, without the split's
+    /// correction).
+    #[cfg(feature = "derivatives")]
+    pub(crate) fn contraction_value(&self) -> Option<T> {
+        self.contraction_at.map(|k| k.value)
+    }
+
     /// Whether, at the point last evaluated, a lower station's annulus is
-    /// crossed by the upper wake's edge (split for its outputs,
-    /// `inflow::edge`; its sums' slopes in x are not in the trim rows).
+    /// crossed by the upper wake's edge, or an upper station's mapped
+    /// annulus by a lower span's edge (split for its outputs,
+    /// `inflow::edge`; the blade-element sums' slopes do not carry the
+    /// split's correction).
     #[cfg(feature = "derivatives")]
     pub(crate) fn has_split_station(&self) -> bool {
-        self.lower_at.iter().any(|at| {
-            let f = at.sample.edges.wake.0;
-            f > T::zero() && f < T::one()
-        })
+        let inside = |c: T| c > T::zero() && c < T::one();
+        self.lower_at.iter().any(|at| inside(at.sample.edges.wake.0))
+            || (self.rotor.wake_edge() == WakeEdge::Area
+                && self.upper_at.iter().any(|at| inside(at.sample.edges.span.0)))
     }
 
     /// With the area edge, the places where an edge meets an annulus
@@ -364,7 +374,7 @@ where
 }
 
 /// `d` times `a`, both coefficients.
-fn scaled<T: Real>(d: CtCp<T>, a: T) -> CtCp<T> {
+pub(super) fn scaled<T: Real>(d: CtCp<T>, a: T) -> CtCp<T> {
     CtCp {
         ct: d.ct * a,
         cp: d.cp * a,
@@ -372,7 +382,7 @@ fn scaled<T: Real>(d: CtCp<T>, a: T) -> CtCp<T> {
 }
 
 /// `a + b`, both coefficients.
-fn sum<T: Real>(a: CtCp<T>, b: CtCp<T>) -> CtCp<T> {
+pub(super) fn sum<T: Real>(a: CtCp<T>, b: CtCp<T>) -> CtCp<T> {
     CtCp {
         ct: a.ct + b.ct,
         cp: a.cp + b.cp,
@@ -383,14 +393,19 @@ fn sum<T: Real>(a: CtCp<T>, b: CtCp<T>) -> CtCp<T> {
 /// L = q/(r F) of degree 2 in (λ, s) (the element at s r, F at λ/s): s
 /// ∂L/∂s = 2L − λ ∂L/∂λ, and ∂R/∂λ = 1 + (∂R/∂S) ∂L/∂λ, so s ∂R/∂s =
 /// 2 (∂R/∂S) L − λ (∂R/∂λ − 1).
-fn part_residual_by_speed<T: Real>(p: &PartSlopes<T>, c: &StationCoefficients<T>, lam: T, s: T) -> T {
+pub(super) fn part_residual_by_speed<T: Real>(
+    p: &PartSlopes<T>,
+    c: &StationCoefficients<T>,
+    lam: T,
+    s: T,
+) -> T {
     let loading = p.residual.radicand - c.radicand;
     (T::constant(2.0) * p.residual.dr_ds * loading - lam * (p.residual_by_inflow - T::one())) / s
 }
 
 /// ∂g/∂s of a part's outputs g = (q dr, λ q dr + profile) at inflow `lam`
 /// held: g of degree 2 (C_T) and 3 (C_P) in (λ, s), s ∂g/∂s = k g − λ ∂g/∂λ.
-fn outputs_by_speed<T: Real>(p: &PartSlopes<T>, lam: T, s: T) -> CtCp<T> {
+pub(super) fn outputs_by_speed<T: Real>(p: &PartSlopes<T>, lam: T, s: T) -> CtCp<T> {
     CtCp {
         ct: (T::constant(2.0) * p.outputs.ct - lam * p.outputs_by_inflow.ct) / s,
         cp: (T::constant(3.0) * p.outputs.cp - lam * p.outputs_by_inflow.cp) / s,

@@ -55,6 +55,7 @@ where
         if let Some((target, _)) = self.trim {
             self.linearize_trim(target, &mut lin);
             self.linearize_split(target, x, &mut lin);
+            self.linearize_upper_split(target, x, &mut lin);
         } else if self.speed.is_some() {
             self.linearize_speed(x, &mut lin);
         }
@@ -70,6 +71,7 @@ where
         lin.rank_one_right_border = T::zero();
         self.linearize_speed_rows(x, lin);
         self.linearize_split_speed(x, lin);
+        self.linearize_upper_split_speed(x, lin);
     }
 
     /// A trim by speed's rows: the torque balance C_Qu − C_Pl/s and the

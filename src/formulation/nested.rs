@@ -11,7 +11,7 @@ use crate::checks::collectives_in_range;
 use crate::error::SolveError;
 use crate::inflow::{
     CoaxialState, PairMap, RotorView, StationTolerance, lower_coefficients, lower_split_correction,
-    solve_rotor_stations,
+    solve_rotor_stations, upper_split_correction,
 };
 use crate::models::CoaxialRotor;
 use crate::traits::{CoaxialCoupling, Polar, Real, Residual, ResidualFailure, TipLoss, WakeContraction};
@@ -165,6 +165,25 @@ where
         state.lower.cp_profile += d[2];
     }
 
+    /// The upper stations a lower span's edge crosses, split at the edge
+    /// (`inflow::edge`), with the lower rotor's latest data: their
+    /// correction of the upper rotor's sums. K_u stays the wake model's at
+    /// the upper rotor's blade-element C_T.
+    fn split_upper(&self, theta: T, z_over_d: T, climb: T, state: &mut CoaxialState<T>) {
+        let map = self.pair_map(z_over_d, climb, state);
+        let lower = RotorView::of(self.lower.grid(), &state.lower);
+        let d = upper_split_correction(
+            &map,
+            (&self.upper, &lower),
+            &self.coupling,
+            &state.upper.inflow,
+            theta,
+        );
+        state.upper.ct += d[0];
+        state.upper.cp_induced += d[1];
+        state.upper.cp_profile += d[2];
+    }
+
     /// The coupling iteration (contract §8) at collectives (θ_u, θ_l), from the
     /// state given (cold or warm). Each sweep solves the upper rotor, updates
     /// K_u from its thrust, then solves the lower rotor. Converged when
@@ -203,6 +222,7 @@ where
             }
             state.contraction = contraction(state.upper.ct)?;
             self.solve_lower(theta_l, z_over_d, climb, &station, state);
+            self.split_upper(theta_u, z_over_d, climb, state);
             if !(state.lower.ct.is_finite() && state.lower.cp().is_finite()) {
                 return Err(SolveError::NonFinite {
                     what: "lower rotor C_T or C_P".into(),

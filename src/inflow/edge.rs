@@ -1,5 +1,10 @@
-//! A lower station whose annulus the upper wake's edge crosses, split at
-//! the edge: the sharp model integrated over the annulus.
+//! A station whose annulus an edge of the other rotor crosses, split at
+//! the edge: the sharp model integrated over the annulus. A lower station
+//! is split at the upper wake's edge K_u r_tip,u (below); an upper station
+//! at a lower span's edge, its annulus mapped to the lower rotor, the part
+//! on the lower span seeing the lower loading and the part off it none
+//! ([`upper_station_split_correction`]), the same way with the coverage
+//! in place of f.
 //!
 //! The station's unknown λ_b solves the momentum balance with the inside
 //! and outside coefficients weighted by the annulus's area inside the wake,
@@ -27,7 +32,9 @@ use super::pair::{PairMap, RotorView, Sample, outside_upper_wake};
 use super::rotor::CtCp;
 use super::station::{StationResidual, StationTolerance, angle_of_attack, solve_station, station_residual};
 use crate::models::{RotorModel, StationGrid, WakeEdge};
-use crate::traits::{CoaxialCoupling, LowerStationInput, Polar, Real, StationCoefficients, TipLoss};
+use crate::traits::{
+    CoaxialCoupling, LowerStationInput, Polar, Real, StationCoefficients, TipLoss, UpperStationInput,
+};
 
 /// One station's blade element at inflow λ and collective θ: its loading
 /// density q and profile power ½ σ c_d r³ dr.
@@ -164,6 +171,55 @@ where
     split_annulus_correction(lower, (k, lam, theta), (wake, starts), &inside, &outside)
 }
 
+/// The input of the part of an upper station's annulus off the lower
+/// blade's span: no lower loading (the lower inflow and tip loss as
+/// sampled).
+pub(crate) fn off_lower_span<T: Real>(input: &UpperStationInput<T>) -> UpperStationInput<T> {
+    UpperStationInput {
+        lower_loading: T::zero(),
+        ..*input
+    }
+}
+
+/// [`split_annulus_correction`] of upper station `i`, whose annulus mapped
+/// to the lower rotor, K_u [r − h, r + h], a lower span's edge crosses
+/// (coverage c of [`Sample::edges`]`.span`, 0 < c < 1): the part on the
+/// span sees the lower loading `uncovered` (the reconstruction's value,
+/// not weighted by c), the part off it none ([`off_lower_span`]); the
+/// parts' roots sought from `starts` (`None`: from the station's inflow).
+/// The coefficients of the station's own balance are the coverage's
+/// blend of the two for a coupling linear in the lower loading.
+pub(crate) fn upper_station_split_correction<T, P, L, C>(
+    upper: &RotorModel<T, P, L>,
+    coupling: &C,
+    (sample, uncovered): (&Sample<UpperStationInput<T>, T>, T),
+    (i, lam, theta): (usize, T, T),
+    starts: Option<[T; 2]>,
+) -> ([T; 3], [T; 2])
+where
+    T: Real,
+    P: Polar<T>,
+    L: TipLoss<T>,
+    C: CoaxialCoupling<T>,
+{
+    let cover = sample.edges.span.0;
+    let starts = starts.unwrap_or([lam, lam]);
+    if !(cover > T::zero() && cover < T::one()) {
+        return ([T::zero(); 3], starts);
+    }
+    let on = UpperStationInput {
+        lower_loading: uncovered,
+        ..sample.input
+    };
+    let inside = coupling.upper_station(&on);
+    let outside = coupling.upper_station(&off_lower_span(&sample.input));
+    // A coupling blind to the lower loading (one-way) splits nothing.
+    if inside == outside {
+        return ([T::zero(); 3], starts);
+    }
+    split_annulus_correction(upper, (i, lam, theta), (cover, starts), &inside, &outside)
+}
+
 /// The lower station whose annulus the upper wake's edge e = K_u r_tip,u
 /// crosses (a < e < b), if any: the nested solve's pass, which keeps no
 /// samples, finds it here.
@@ -204,6 +260,60 @@ where
     };
     let sample = map.lower_sample((g.r[k], T::constant(0.5) * g.dr), upper, &mut 0);
     station_split_correction(lower, coupling, &sample, (k, inflow[k], theta), None).0
+}
+
+/// The upper stations whose annuli, mapped to the lower rotor as
+/// K_u [r − h, r + h], a lower span's edge (root or tip) crosses: the
+/// nested solve's pass, which keeps no samples, finds them here.
+pub(crate) fn crossed_upper_stations<T: Real>(
+    map: &PairMap<T>,
+    upper: &StationGrid<T>,
+    lower: &StationGrid<T>,
+) -> [Option<usize>; 2] {
+    let crossed = |edge: T| {
+        if map.edge != WakeEdge::Area {
+            return None;
+        }
+        let x = ((edge / map.contraction - upper.root_radius) / upper.dr).to_f64();
+        let k = x.floor();
+        (k >= 0.0 && (k as usize) < upper.len() && x > k).then_some(k as usize)
+    };
+    [crossed(lower.root_radius), crossed(lower.tip_radius)]
+}
+
+/// The split correction of the upper rotor's sums in the nested solve's
+/// pass: those of the stations a lower span's edge crosses
+/// ([`crossed_upper_stations`]), sampled afresh, or zero.
+pub(crate) fn upper_split_correction<T, P, L, C>(
+    map: &PairMap<T>,
+    (upper, lower): (&RotorModel<T, P, L>, &RotorView<'_, T>),
+    coupling: &C,
+    inflow: &[T],
+    theta: T,
+) -> [T; 3]
+where
+    T: Real,
+    P: Polar<T>,
+    L: TipLoss<T>,
+    C: CoaxialCoupling<T>,
+{
+    let g = upper.grid();
+    let mut total = [T::zero(); 3];
+    for i in crossed_upper_stations(map, g, lower.grid).into_iter().flatten() {
+        let sample = map.upper_sample((g.r[i], T::constant(0.5) * g.dr), inflow[i], lower, &mut 0);
+        let uncovered = sample.weights.value(lower.loading) / sample.edges.radius.0;
+        let (d, _) = upper_station_split_correction(
+            upper,
+            coupling,
+            (&sample, uncovered),
+            (i, inflow[i], theta),
+            None,
+        );
+        for (t, dk) in total.iter_mut().zip(d) {
+            *t += dk;
+        }
+    }
+    total
 }
 
 /// A station's blade element at one inflow with its slopes: the outputs g

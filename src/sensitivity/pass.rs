@@ -163,24 +163,28 @@ fn flag_kinks(
 /// ∂Y/∂p + ∂Y/∂x dx/dp: the sums of the dual residual at x* (∂/∂p)
 /// carried along the tangents by their f64 slopes; with a split station,
 /// whose outputs depend on x beyond those slopes, the sums of the dual
-/// residual at x* + Σ ε_k dx*/dp_k.
+/// residual at x* + Σ ε_k dx*/dp_k, with its K_u (that of the upper
+/// rotor's blade-element C_T, the split's correction left out).
 fn rotor_sums_along(
     r: &mut DualMonolithic<'_>,
     (x, tangents, slopes): (&[f64], &[Vec<f64>], &[SumSlopes<f64>; 2]),
     (nu, split): (usize, bool),
-) -> Result<[[D; 3]; 2], SolveError> {
+) -> Result<([[D; 3]; 2], Option<D>), SolveError> {
     let m = x.len();
     if split {
         let xk = dual_vector(x, tangents);
         let mut f = vec![D::from_re(0.0); m];
         r.evaluate(&xk, &mut f).map_err(failure)?;
-        return Ok(r.rotor_sums());
+        return Ok((r.rotor_sums(), r.contraction_value()));
     }
     let [sums_u, sums_l] = r.rotor_sums();
-    Ok([
-        carried(sums_u, &slopes[0], tangents, 0, m - 2),
-        carried(sums_l, &slopes[1], tangents, nu, m - 1),
-    ])
+    Ok((
+        [
+            carried(sums_u, &slopes[0], tangents, 0, m - 2),
+            carried(sums_l, &slopes[1], tangents, nu, m - 1),
+        ],
+        None,
+    ))
 }
 
 /// The loss factors with the reference rotors moved along the pass's
@@ -212,12 +216,13 @@ fn moved_loss_factors(
 }
 
 /// The point's solution in the pass's lanes from each rotor's sums, the
-/// collectives moved along their tangents and K_u from the upper rotor's.
+/// collectives moved along their tangents and K_u given or from the upper
+/// rotor's C_T.
 fn solution_along(
     pd: &DualPair,
     (x, tangents): (&[f64], &[Vec<f64>]),
     (z_d, climb_d): (D, D),
-    [upper, lower]: [[D; 3]; 2],
+    ([upper, lower], contraction): ([[D; 3]; 2], Option<D>),
 ) -> Result<CoaxialSolution<D>, SolveError> {
     let m = x.len();
     let moved_entry = |i: usize| {
@@ -228,9 +233,12 @@ fn solution_along(
         d
     };
     let collectives = [moved_entry(m - 2), moved_entry(m - 1)];
-    let contraction = pd
-        .contraction(z_d, upper[0], collectives[0])
-        .map_err(|reason| failure(ResidualFailure { reason }))?;
+    let contraction = match contraction {
+        Some(k) => k,
+        None => pd
+            .contraction(z_d, upper[0], collectives[0])
+            .map_err(|reason| failure(ResidualFailure { reason }))?,
+    };
     let state = CoaxialState {
         upper: sums_inflow(upper),
         lower: sums_inflow(lower),

@@ -187,10 +187,25 @@ fn outputs_are_consistent_with_their_definitions() {
     assert!((p.solution.fm_coax_eq24.unwrap() - eq24).abs() < 1e-14);
     // C_P = induced + profile; distributions integrate to C_T.
     assert!((u.cp - u.cp_induced - u.cp_profile).abs() < 1e-15);
-    let sec = &p.solution.upper_sections;
-    let dr = sec.r[1] - sec.r[0];
-    let ct: f64 = sec.dct_dr.iter().sum::<f64>() * dr;
-    assert!((ct - u.ct).abs() < 1e-14);
+    // With the midpoint edge the distributions integrate to C_T exactly;
+    // with the area edge (the default) but for the split stations'
+    // corrections (the upper station that the lower root's edge crosses
+    // here), a fraction of C_T small as one station's loading near the root.
+    let integrated = |s: &coax_bemt::solve::Sections<f64>| s.dct_dr.iter().sum::<f64>() * (s.r[1] - s.r[0]);
+    let midpoint = cases::ramasamy::<f64>(50)
+        .unwrap()
+        .with_wake_edge(coax_bemt::models::WakeEdge::Midpoint);
+    let m = midpoint
+        .trim(0.014, 0.15, 0.0, &SolverSettings::default())
+        .unwrap();
+    for (sec, ct) in [
+        (&m.solution.upper_sections, m.solution.upper.ct),
+        (&m.solution.lower_sections, m.solution.lower.ct),
+    ] {
+        assert!((integrated(sec) - ct).abs() < 1e-14);
+    }
+    let gap = (integrated(&p.solution.upper_sections) - u.ct).abs();
+    assert!(gap > 0.0 && gap < 1e-4 * u.ct, "{gap:e}");
     // K_l = K_t / K_u; thrust ratio; κ_int from the reference rotor.
     assert!((p.solution.kl * p.solution.ku - 0.78).abs() < 1e-14);
     assert!((p.solution.thrust_ratio.unwrap() - l.ct / u.ct).abs() < 1e-14);

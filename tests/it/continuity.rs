@@ -250,7 +250,7 @@ const OPEN: [(&str, &str, &str); 3] = [
     (
         "coplanar",
         "sensitivities",
-        "along the lower tip radius (C_P a factor 3.6-6.5, once of the other sign, θ_l 10-25 %): an upper station that the lower span's edge crosses takes the coverage-weighted loading into one balance (not split into its two parts)",
+        "along the lower tip radius, θ_l 5.7 % and C_P 4.1 % (with the upper station at the lower span's edge split; a factor 3.6-6.5 before): dips of the slope at some upper annulus boundaries, where the lower rotor's q and F, each reconstructed towards its tip, are divided (T_l/F_l)",
     ),
     (
         "biot-savart",
@@ -386,4 +386,24 @@ fn the_default_edge_is_the_area_edge_and_the_midpoint_edge_differs() {
         (area.cp - midpoint.cp).abs() > 1e-9 * area.cp,
         "area and midpoint agree: {area:?}"
     );
+}
+
+/// The upper station whose annulus the lower span's edge crosses is split
+/// into its two parts: `coplanar`'s C_P along the lower tip radius has no
+/// kink as the lower tip passes an upper annulus boundary (three of them
+/// in 0.93-0.97 at 50 stations). Blended into one balance, the slope
+/// jumped there from −5e-4 to +2e-3 (neighbouring secants 1.2e-3 apart);
+/// split, the secants of 0.0005 steps stay within 1.5e-4 of each other.
+#[test]
+fn coplanar_has_no_kink_where_the_lower_tip_passes_an_upper_annulus_bound() {
+    let tips = lin_space(0.93, 0.97, 81);
+    let s = tip_sweep(Variant::new("coplanar", Edge::Default), 0.01192, 0.177, &tips);
+    let cp = s.all_trimmed("coplanar, lower tip radius").cp();
+    let slopes: Vec<f64> = (1..cp.len())
+        .map(|i| (cp[i] - cp[i - 1]) / (tips[i] - tips[i - 1]))
+        .collect();
+    let worst = slopes.windows(2).map(|w| (w[1] - w[0]).abs()).fold(0.0, f64::max);
+    assert!(worst < 1.5e-4, "neighbouring secants of C_P differ by {worst:e}");
+    // The slope itself stays of one sign and size (1e-4 to 2.5e-4 here).
+    assert!(slopes.iter().all(|d| (0.5e-4..3e-4).contains(d)), "{slopes:?}");
 }
