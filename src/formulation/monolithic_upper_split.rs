@@ -197,6 +197,9 @@ where
         row: &dyn Fn(CtCp<T>) -> [T; 2],
         speed: Option<T>,
     ) {
+        if self.rotor.wake_edge() != WakeEdge::Area {
+            return;
+        }
         let (lo, nu) = (&self.lower, self.upper.q.len());
         let [theta_u, _] = self.collectives(x);
         let lam_l = &x[nu..nu + lo.q.len()];
