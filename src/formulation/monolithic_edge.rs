@@ -191,11 +191,7 @@ where
             let d = self.split_slopes(j, at, (x[nu + j], theta_l), speed);
             let w = &at.sample.weights;
             let ((cover, dcover), (r_u, dru_dk)) = (at.sample.edges.span, at.sample.edges.radius);
-            let add = |lin: &mut StructuredJacobian<T>, col: usize, v: CtCp<T>| {
-                let [a, b] = row(v);
-                lin.border_rows[0][col] += a;
-                lin.border_rows[1][col] += b;
-            };
+            let add = |lin: &mut StructuredJacobian<T>, col: usize, v: CtCp<T>| add_to_rows(lin, col, row(v));
             add(lin, nu + j, d.inflow);
             let [a, b] = row(if speed.is_some() { d.speed } else { d.theta });
             lin.corner[0][1] += a;
@@ -230,19 +226,9 @@ where
                     ),
                 ),
             );
-            let [ka, kb] = row(by_k);
-            for i in 0..nu {
-                let v = lin.rank_one_right[i];
-                lin.border_rows[0][i] += ka * v;
-                lin.border_rows[1][i] += kb * v;
-            }
             // θ_u's column (fixed, and μ's slot, with a trim by speed).
-            if speed.is_none() {
-                let [ta, tb] = row(by_theta_u);
-                let vb = lin.rank_one_right_border;
-                lin.corner[0][0] += ta + ka * vb;
-                lin.corner[1][0] += tb + kb * vb;
-            }
+            let theta_u = speed.is_none().then(|| row(by_theta_u));
+            add_through_contraction(lin, nu, row(by_k), theta_u);
         }
     }
 
@@ -370,6 +356,33 @@ where
             }
         }
         found
+    }
+}
+
+/// Adds a split station's slope `[a, b]` in the trim rows to column `col`.
+pub(super) fn add_to_rows<T: Real>(lin: &mut StructuredJacobian<T>, col: usize, [a, b]: [T; 2]) {
+    lin.border_rows[0][col] += a;
+    lin.border_rows[1][col] += b;
+}
+
+/// Adds a split station's slope along K_u in the trim rows, `by_k`, through
+/// K_u's right vector (the `nu` upper columns and θ_u's), and, with a trim
+/// by the collectives, its slope in θ_u directly, `theta_u`.
+pub(super) fn add_through_contraction<T: Real>(
+    lin: &mut StructuredJacobian<T>,
+    nu: usize,
+    [ka, kb]: [T; 2],
+    theta_u: Option<[T; 2]>,
+) {
+    for i in 0..nu {
+        let v = lin.rank_one_right[i];
+        lin.border_rows[0][i] += ka * v;
+        lin.border_rows[1][i] += kb * v;
+    }
+    if let Some([ta, tb]) = theta_u {
+        let vb = lin.rank_one_right_border;
+        lin.corner[0][0] += ta + ka * vb;
+        lin.corner[1][0] += tb + kb * vb;
     }
 }
 

@@ -3,7 +3,7 @@
 //! span edge crosses (`inflow::edge`): its correction of the upper rotor's
 //! sums, and the trim rows' slopes of it.
 
-use super::edge::{scaled, sum};
+use super::edge::{add_through_contraction, add_to_rows, scaled, sum};
 use super::{MonolithicResidual, UpperAt};
 use crate::formulation::TrimTarget;
 use crate::inflow::{CtCp, PartSlopes, off_lower_span, part_slopes, upper_station_split_correction};
@@ -203,11 +203,7 @@ where
         let (lo, nu) = (&self.lower, self.upper.q.len());
         let [theta_u, _] = self.collectives(x);
         let lam_l = &x[nu..nu + lo.q.len()];
-        let add = |lin: &mut StructuredJacobian<T>, col: usize, v: CtCp<T>| {
-            let [a, b] = row(v);
-            lin.border_rows[0][col] += a;
-            lin.border_rows[1][col] += b;
-        };
+        let add = |lin: &mut StructuredJacobian<T>, col: usize, v: CtCp<T>| add_to_rows(lin, col, row(v));
         for (i, at) in self.upper_at.iter().enumerate() {
             let (cover, dcover) = at.sample.edges.span;
             if !splits(cover) {
@@ -263,19 +259,9 @@ where
                     drl_dk,
                 ),
             );
-            let [ka, kb] = row(by_k);
-            for j in 0..nu {
-                let v = lin.rank_one_right[j];
-                lin.border_rows[0][j] += ka * v;
-                lin.border_rows[1][j] += kb * v;
-            }
             // θ_u's column: the station's own, and K_u's through θ_u.
-            if speed.is_none() {
-                let [ta, tb] = row(d.theta);
-                let vb = lin.rank_one_right_border;
-                lin.corner[0][0] += ta + ka * vb;
-                lin.corner[1][0] += tb + kb * vb;
-            }
+            let theta_u = speed.is_none().then(|| row(d.theta));
+            add_through_contraction(lin, nu, row(by_k), theta_u);
         }
     }
 }
