@@ -10,8 +10,8 @@ use super::TrimTarget;
 use crate::checks::collectives_in_range;
 use crate::error::SolveError;
 use crate::inflow::{
-    CoaxialState, PairMap, RotorView, StationTolerance, lower_coefficients, lower_split_correction,
-    solve_rotor_stations, upper_split_correction,
+    CoaxialState, PairMap, RotorView, StationTolerance, lower_coefficients, lower_split_at,
+    lower_split_correction, solve_rotor_stations, upper_split_at, upper_split_correction,
 };
 use crate::models::CoaxialRotor;
 use crate::traits::{CoaxialCoupling, Polar, Real, Residual, ResidualFailure, TipLoss, WakeContraction};
@@ -98,6 +98,28 @@ where
             edge: self.wake_edge(),
             beyond_wake: self.coupling.samples_beyond_upper_wake(),
         }
+    }
+
+    /// The split stations' corrections of C_T at a coupling state
+    /// (`inflow::edge`): each rotor's crossed stations with their ΔC_T,
+    /// upper then lower (none for a state without its stations).
+    pub(crate) fn split_thrust(
+        &self,
+        (z_over_d, climb): (T, T),
+        [theta_u, theta_l]: [T; 2],
+        state: &CoaxialState<T>,
+    ) -> [[Option<(usize, T)>; 2]; 2] {
+        let (gu, gl) = (self.upper.grid(), self.lower.grid());
+        if state.upper.inflow.len() != gu.len() || state.lower.inflow.len() != gl.len() {
+            return [[None; 2]; 2];
+        }
+        let map = self.pair_map(z_over_d, climb, state);
+        let (upper, lower) = (RotorView::of(gu, &state.upper), RotorView::of(gl, &state.lower));
+        let c = &self.coupling;
+        let thrust = |(k, d): (usize, [T; 3])| (k, d[0]);
+        let u = upper_split_at(&map, (&self.upper, &lower), c, &state.upper.inflow, theta_u);
+        let l = lower_split_at(&map, (&self.lower, &upper), c, &state.lower.inflow, theta_l);
+        [u.map(|s| s.map(thrust)), [l.map(thrust), None]]
     }
 
     /// One upper-rotor pass of eq. 18 with the lower rotor's latest data.

@@ -254,12 +254,30 @@ where
     L: TipLoss<T>,
     C: CoaxialCoupling<T>,
 {
+    lower_split_at(map, (lower, upper), coupling, inflow, theta).map_or([T::zero(); 3], |(_, d)| d)
+}
+
+/// [`lower_split_correction`] with the station it corrects.
+pub(crate) fn lower_split_at<T, P, L, C>(
+    map: &PairMap<T>,
+    (lower, upper): (&RotorModel<T, P, L>, &RotorView<'_, T>),
+    coupling: &C,
+    inflow: &[T],
+    theta: T,
+) -> Option<(usize, [T; 3])>
+where
+    T: Real,
+    P: Polar<T>,
+    L: TipLoss<T>,
+    C: CoaxialCoupling<T>,
+{
     let g = lower.grid();
-    let Some(k) = crossed_lower_station(map, g, upper.grid.tip_radius) else {
-        return [T::zero(); 3];
-    };
+    let k = crossed_lower_station(map, g, upper.grid.tip_radius)?;
     let sample = map.lower_sample((g.r[k], T::constant(0.5) * g.dr), upper, &mut 0);
-    station_split_correction(lower, coupling, &sample, (k, inflow[k], theta), None).0
+    Some((
+        k,
+        station_split_correction(lower, coupling, &sample, (k, inflow[k], theta), None).0,
+    ))
 }
 
 /// The upper stations whose annuli, mapped to the lower rotor as
@@ -297,23 +315,44 @@ where
     L: TipLoss<T>,
     C: CoaxialCoupling<T>,
 {
-    let g = upper.grid();
     let mut total = [T::zero(); 3];
-    for i in crossed_upper_stations(map, g, lower.grid).into_iter().flatten() {
-        let sample = map.upper_sample((g.r[i], T::constant(0.5) * g.dr), inflow[i], lower, &mut 0);
-        let uncovered = sample.weights.value(lower.loading) / sample.edges.radius.0;
-        let (d, _) = upper_station_split_correction(
-            upper,
-            coupling,
-            (&sample, uncovered),
-            (i, inflow[i], theta),
-            None,
-        );
+    for (_, d) in upper_split_at(map, (upper, lower), coupling, inflow, theta)
+        .into_iter()
+        .flatten()
+    {
         for (t, dk) in total.iter_mut().zip(d) {
             *t += dk;
         }
     }
     total
+}
+
+/// [`upper_split_correction`] station by station: each crossed station
+/// with its correction.
+pub(crate) fn upper_split_at<T, P, L, C>(
+    map: &PairMap<T>,
+    (upper, lower): (&RotorModel<T, P, L>, &RotorView<'_, T>),
+    coupling: &C,
+    inflow: &[T],
+    theta: T,
+) -> [Option<(usize, [T; 3])>; 2]
+where
+    T: Real,
+    P: Polar<T>,
+    L: TipLoss<T>,
+    C: CoaxialCoupling<T>,
+{
+    let g = upper.grid();
+    crossed_upper_stations(map, g, lower.grid).map(|station| {
+        let i = station?;
+        let sample = map.upper_sample((g.r[i], T::constant(0.5) * g.dr), inflow[i], lower, &mut 0);
+        let uncovered = sample.weights.value(lower.loading) / sample.edges.radius.0;
+        let at = (i, inflow[i], theta);
+        Some((
+            i,
+            upper_station_split_correction(upper, coupling, (&sample, uncovered), at, None).0,
+        ))
+    })
 }
 
 /// A station's blade element at one inflow with its slopes: the outputs g

@@ -440,8 +440,10 @@ where
         state: &CoaxialState<T>,
         coupling: CouplingReport<T>,
     ) -> CoaxialSolution<T> {
-        let upper_sections = Sections::from_inflow(self.upper.grid(), &state.upper);
-        let lower_sections = Sections::from_inflow(self.lower.grid(), &state.lower);
+        let mut upper_sections = Sections::from_inflow(self.upper.grid(), &state.upper);
+        let mut lower_sections = Sections::from_inflow(self.lower.grid(), &state.lower);
+        let split = self.split_thrust((z_over_d, climb), collectives, state);
+        self.fold_split_thrust(split, [&mut upper_sections, &mut lower_sections]);
         let point = (z_over_d, climb, collectives);
         self.solution_with(point, state, coupling, upper_sections, lower_sections)
     }
@@ -493,10 +495,32 @@ where
         let point = (z_over_d, climb, collectives);
         let (upper, lower) = (Sections::empty(), Sections::empty());
         let mut solution = self.solution_with(point, &state, coupling, upper, lower);
+        let split = self.split_thrust((z_over_d, climb), collectives, &state);
         let CoaxialState { upper, lower, .. } = state;
         solution.upper_sections = Sections::from_owned_inflow(self.upper.grid(), upper);
         solution.lower_sections = Sections::from_owned_inflow(self.lower.grid(), lower);
+        let CoaxialSolution {
+            upper_sections,
+            lower_sections,
+            ..
+        } = &mut solution;
+        self.fold_split_thrust(split, [upper_sections, lower_sections]);
         solution
+    }
+
+    /// Adds each split station's correction of C_T (`split`, upper then
+    /// lower, from [`Self::split_thrust`]) to its dC_T/dr, so that the
+    /// distributions integrate to the rotors' C_T: at a split station
+    /// dC_T/dr is its two parts' area-weighted mean.
+    fn fold_split_thrust(&self, split: [[Option<(usize, T)>; 2]; 2], sections: [&mut Sections<T>; 2]) {
+        let dr = [self.upper.grid().dr, self.lower.grid().dr];
+        for ((stations, s), dr) in split.into_iter().zip(sections).zip(dr) {
+            for (k, dct) in stations.into_iter().flatten() {
+                if let Some(v) = s.dct_dr.get_mut(k) {
+                    *v += dct / dr;
+                }
+            }
+        }
     }
 
     /// The last guard before an `Ok`: every number finite.

@@ -187,10 +187,10 @@ fn outputs_are_consistent_with_their_definitions() {
     assert!((p.solution.fm_coax_eq24.unwrap() - eq24).abs() < 1e-14);
     // C_P = induced + profile; distributions integrate to C_T.
     assert!((u.cp - u.cp_induced - u.cp_profile).abs() < 1e-15);
-    // With the midpoint edge the distributions integrate to C_T exactly;
-    // with the area edge (the default) but for the split stations'
-    // corrections (the upper station that the lower root's edge crosses
-    // here), a fraction of C_T small as one station's loading near the root.
+    // Both rotors' distributions integrate to their C_T, with either wake
+    // edge (with the area edge, the default, a split station's dC_T/dr is
+    // its two parts' mean: here the upper station that the lower root's
+    // edge crosses, and the lower station at the upper wake's edge).
     let integrated = |s: &coax_bemt::solve::Sections<f64>| s.dct_dr.iter().sum::<f64>() * (s.r[1] - s.r[0]);
     let midpoint = cases::ramasamy::<f64>(50)
         .unwrap()
@@ -198,14 +198,13 @@ fn outputs_are_consistent_with_their_definitions() {
     let m = midpoint
         .trim(0.014, 0.15, 0.0, &SolverSettings::default())
         .unwrap();
-    for (sec, ct) in [
-        (&m.solution.upper_sections, m.solution.upper.ct),
-        (&m.solution.lower_sections, m.solution.lower.ct),
-    ] {
-        assert!((integrated(sec) - ct).abs() < 1e-14);
+    for q in [&p, &m] {
+        let s = &q.solution;
+        for (sec, ct) in [(&s.upper_sections, s.upper.ct), (&s.lower_sections, s.lower.ct)] {
+            let gap = (integrated(sec) - ct).abs();
+            assert!(gap < 1e-14, "{gap:e}");
+        }
     }
-    let gap = (integrated(&p.solution.upper_sections) - u.ct).abs();
-    assert!(gap > 0.0 && gap < 1e-4 * u.ct, "{gap:e}");
     // K_l = K_t / K_u; thrust ratio; κ_int from the reference rotor.
     assert!((p.solution.kl * p.solution.ku - 0.78).abs() < 1e-14);
     assert!((p.solution.thrust_ratio.unwrap() - l.ct / u.ct).abs() < 1e-14);
