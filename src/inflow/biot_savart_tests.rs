@@ -127,54 +127,60 @@ fn partials_are_exact_against_central_differences() {
             assert!(close(&exact, fd), "{exact:?} vs {fd:?}");
         }
         assert!(d.lower_loading.offset != 0.0);
-        for rl in [0.3, 0.85, 0.87, 0.9, 1.0] {
-            let l = lower(rl, zeta);
-            let d = c.lower_station_partials(&l);
-            let fd = |g: &dyn Fn(f64) -> LowerStationInput<f64>, x| {
-                coefficient_difference(|v| c.lower_station(&g(v)), x)
-            };
-            let checks = [
-                (
-                    d.upper_loading,
-                    fd(
-                        &|v| LowerStationInput {
-                            upper_loading: v,
-                            ..l
-                        },
-                        l.upper_loading,
-                    ),
+        lower_partials_are_exact(&c, zeta);
+    }
+}
+
+/// The lower station's partials against central differences at separation
+/// `zeta`, inside, across and outside the wake's wall.
+fn lower_partials_are_exact(c: &BiotSavartCoupling, zeta: f64) {
+    for rl in [0.3, 0.85, 0.87, 0.9, 1.0] {
+        let l = lower(rl, zeta);
+        let d = c.lower_station_partials(&l);
+        let fd = |g: &dyn Fn(f64) -> LowerStationInput<f64>, x| {
+            coefficient_difference(|v| c.lower_station(&g(v)), x)
+        };
+        let checks = [
+            (
+                d.upper_loading,
+                fd(
+                    &|v| LowerStationInput {
+                        upper_loading: v,
+                        ..l
+                    },
+                    l.upper_loading,
                 ),
-                (
-                    d.upper_induced,
-                    fd(
-                        &|v| LowerStationInput {
-                            upper_induced: v,
-                            ..l
-                        },
-                        l.upper_induced,
-                    ),
+            ),
+            (
+                d.upper_induced,
+                fd(
+                    &|v| LowerStationInput {
+                        upper_induced: v,
+                        ..l
+                    },
+                    l.upper_induced,
                 ),
-                (
-                    d.upper_tip_loss,
-                    fd(
-                        &|v| LowerStationInput {
-                            upper_tip_loss: v,
-                            ..l
-                        },
-                        l.upper_tip_loss,
-                    ),
+            ),
+            (
+                d.upper_tip_loss,
+                fd(
+                    &|v| LowerStationInput {
+                        upper_tip_loss: v,
+                        ..l
+                    },
+                    l.upper_tip_loss,
                 ),
-                (
-                    d.contraction,
-                    fd(&|v| LowerStationInput { contraction: v, ..l }, l.contraction),
-                ),
-            ];
-            for (exact, fd) in checks {
-                assert!(close(&exact, fd), "r_l {rl}: {exact:?} vs {fd:?}");
-            }
-            // Outside the wake too the upper rotor acts (no step).
-            assert!(d.upper_loading.offset != 0.0 && d.contraction.offset != 0.0);
+            ),
+            (
+                d.contraction,
+                fd(&|v| LowerStationInput { contraction: v, ..l }, l.contraction),
+            ),
+        ];
+        for (exact, fd) in checks {
+            assert!(close(&exact, fd), "r_l {rl}: {exact:?} vs {fd:?}");
         }
+        // Outside the wake too the upper rotor acts (no step).
+        assert!(d.upper_loading.offset != 0.0 && d.contraction.offset != 0.0);
     }
 }
 
