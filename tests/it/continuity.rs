@@ -250,7 +250,7 @@ const OPEN: [(&str, &str, &str); 3] = [
     (
         "coplanar",
         "sensitivities",
-        "along the lower tip radius, θ_l 5.7 % and C_P 4.1 % (with the upper station at the lower span's edge split; a factor 3.6-6.5 before): θ_l's slope a sawtooth with a step at each upper annulus boundary the lower tip passes: the lower stations sample the upper rotor, whose inflow jumps at the lower tip in the sharp model, through a cubic over four upper stations, one beyond the tip (a one-sided reconstruction ending at the edge would make lower rows depend on lower columns, which the structured Jacobian cannot hold)",
+        "along the lower tip radius, θ_l 5.7 % and C_P 4.1 % (with the upper station at the lower span's edge split; a factor 3.6-6.5 before): θ_l's slope a sawtooth with a step at each upper annulus boundary the lower tip passes: the lower stations sample the upper rotor, whose inflow jumps at the lower tip in the sharp model, through a cubic over four upper stations, one beyond the tip (the remedy is not settled; see docs/VALIDATION.md)",
     ),
     (
         "biot-savart",
