@@ -407,3 +407,24 @@ fn coplanar_has_no_kink_where_the_lower_tip_passes_an_upper_annulus_bound() {
     // The slope itself stays of one sign and size (1e-4 to 2.5e-4 here).
     assert!(slopes.iter().all(|d| (0.5e-4..3e-4).contains(d)), "{slopes:?}");
 }
+
+/// Both solution methods split the upper station that the lower span's
+/// edge crosses alike: on `coplanar` with the lower tip at 0.9555 R the
+/// split moves C_Tu by 1.4e-5 (0.25 %) and C_P by 0.27 %, and the nested
+/// solve agrees with Newton to its own convergence error (2.2e-8 in C_Tu
+/// and 2e-5° in θ_l measured), far inside that (without the nested pass's
+/// split, 1.4e-5 and 0.016°: the test fails).
+#[test]
+fn both_methods_split_the_upper_station_at_the_lower_tip_alike() {
+    use coax_bemt::solve::CoaxialMethod;
+    let case = Variant::new("coplanar", Edge::Default).lower_tip(0.9555).case();
+    let trim = |method| {
+        let mut s = case.settings;
+        s.method = method;
+        case.coaxial.trim(0.01192, 0.177, 0.0, &s).unwrap().solution
+    };
+    let (newton, nested) = (trim(CoaxialMethod::Newton), trim(CoaxialMethod::Nested));
+    let dct = (newton.upper.ct - nested.upper.ct).abs();
+    let dtheta = (newton.lower.collective_deg - nested.lower.collective_deg).abs();
+    assert!(dct < 2e-7 && dtheta < 2e-4, "ΔC_Tu {dct:e}, Δθ_l {dtheta:e}°");
+}
