@@ -118,6 +118,18 @@ fn finite_everywhere(p: &CoaxialTrim<f64>) -> bool {
 
 /// Errors that an honest solver may return inside the envelope: it could not
 /// converge and says why. Input errors would be a bug in the envelope.
+/// How far each rotor's distribution dC_T/dr, integrated over its equal
+/// annuli, is from its C_T (the larger of the two): with the default
+/// area edge a split station's dC_T/dr is its two parts' mean, so the
+/// distributions integrate to C_T there too.
+fn integration_gap(p: &CoaxialTrim<f64>) -> f64 {
+    let s = &p.solution;
+    [(&s.upper_sections, s.upper.ct), (&s.lower_sections, s.lower.ct)]
+        .iter()
+        .map(|(sec, ct)| (sec.dct_dr.iter().sum::<f64>() * (sec.r[1] - sec.r[0]) - ct).abs())
+        .fold(0.0, f64::max)
+}
+
 fn acceptable(e: &SolveError) -> bool {
     !matches!(e, SolveError::Input(_))
 }
@@ -135,6 +147,7 @@ proptest! {
                 prop_assert!((u.cp - l.cp).abs() < 1e-8, "torque {} vs {}", u.cp, l.cp);
                 prop_assert!((u.ct + l.ct - d.ct).abs() < 1e-8);
                 prop_assert!(t.solution.ku >= 0.78 && t.solution.ku <= 1.0);
+                prop_assert!(integration_gap(&t) < 1e-13, "{:e}", integration_gap(&t));
             }
             Err(e) => prop_assert!(acceptable(&e), "{e}"),
         }
@@ -160,6 +173,7 @@ proptest! {
                     prop_assert!((u.cp - l.cp).abs() < 1e-8, "torque {} vs {}", u.cp, l.cp);
                     prop_assert!((u.ct + l.ct - d.ct).abs() < 1e-8);
                     prop_assert!(t.solution.ku >= 0.78 && t.solution.ku <= 1.0);
+                    prop_assert!(integration_gap(&t) < 1e-13, "{:e}", integration_gap(&t));
                 }
                 Err(e) => prop_assert!(acceptable(&e), "{e}"),
             }
