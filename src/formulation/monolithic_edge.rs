@@ -7,7 +7,8 @@
 use super::{LowerAt, MonolithicResidual};
 use crate::formulation::TrimTarget;
 use crate::inflow::{
-    CtCp, PartSlopes, outside_upper_wake, part_slopes, split_annulus_correction, station_split_correction,
+    CtCp, PartSlopes, outside_upper_wake, part_slopes, split_annulus_correction, splits,
+    station_split_correction,
 };
 use crate::models::{StationGrid, WakeEdge};
 use crate::traits::{
@@ -185,7 +186,7 @@ where
         };
         for (j, at) in self.lower_at.iter().enumerate() {
             let (f, df) = at.sample.edges.wake;
-            if !(f > T::zero() && f < T::one()) {
+            if !splits(f) {
                 continue;
             }
             let d = self.split_slopes(j, at, (x[nu + j], theta_l), speed);
@@ -243,7 +244,7 @@ where
         let model = self.speed.as_ref().map_or(&rotor.lower, |b| &b.lower);
         for (k, at) in self.lower_at.iter().enumerate() {
             let f = at.sample.edges.wake.0;
-            if !(f > T::zero() && f < T::one()) {
+            if !splits(f) {
                 continue;
             }
             // The parts' roots of the last evaluation start this one's.
@@ -297,10 +298,8 @@ where
     /// split's correction).
     #[cfg(feature = "derivatives")]
     pub(crate) fn has_split_station(&self) -> bool {
-        let inside = |c: T| c > T::zero() && c < T::one();
-        self.lower_at.iter().any(|at| inside(at.sample.edges.wake.0))
-            || (self.rotor.wake_edge() == WakeEdge::Area
-                && self.upper_at.iter().any(|at| inside(at.sample.edges.span.0)))
+        self.lower_at.iter().any(|at| splits(at.sample.edges.wake.0))
+            || self.upper_at.iter().any(|at| splits(at.sample.edges.span.0))
     }
 
     /// With the area edge, the places where an edge meets an annulus

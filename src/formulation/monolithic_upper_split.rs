@@ -6,7 +6,7 @@
 use super::edge::{add_through_contraction, add_to_rows, scaled, sum};
 use super::{MonolithicResidual, UpperAt};
 use crate::formulation::TrimTarget;
-use crate::inflow::{CtCp, PartSlopes, off_lower_span, part_slopes, upper_station_split_correction};
+use crate::inflow::{CtCp, PartSlopes, off_lower_span, part_slopes, splits, upper_station_split_correction};
 use crate::models::WakeEdge;
 use crate::traits::{
     CoaxialCoupling, Polar, Real, StationCoefficients, TipLoss, UpperStationInput, WakeContraction,
@@ -26,11 +26,6 @@ struct UpperSplitSlopes<T> {
     lower_inflow: CtCp<T>,
     lower_tip_loss: CtCp<T>,
     contraction: CtCp<T>,
-}
-
-/// Whether a station's coverage `c` splits it (0 < c < 1).
-fn splits<T: Real>(c: T) -> bool {
-    c > T::zero() && c < T::one()
 }
 
 impl<T, P, L, W, C> MonolithicResidual<'_, T, P, L, W, C>
@@ -99,25 +94,18 @@ where
             ..at.sample.input
         };
         let off = off_lower_span(&at.sample.input);
-        let [lam_on, lam_off] = match self.upper_split_roots.iter().find(|(k, _)| *k == i) {
-            Some((_, roots)) => *roots,
-            None => {
-                let up = (&at.sample, on.lower_loading);
-                upper_station_split_correction(
-                    &self.rotor.upper,
-                    &self.rotor.coupling,
-                    up,
-                    (i, lam, theta),
-                    None,
-                )
-                .1
-            }
-        };
         let c = &self.rotor.coupling;
         let (c_on, c_off) = (c.upper_station(&on), c.upper_station(&off));
         if c_on == c_off {
             return None;
         }
+        let [lam_on, lam_off] = match self.upper_split_roots.iter().find(|(k, _)| *k == i) {
+            Some((_, roots)) => *roots,
+            None => {
+                let up = (&at.sample, on.lower_loading);
+                upper_station_split_correction(&self.rotor.upper, c, up, (i, lam, theta), None).1
+            }
+        };
         let (d_on, d_off) = (c.upper_station_partials(&on), c.upper_station_partials(&off));
         let upper = &self.rotor.upper;
         let (p_on, p_off, p_b) = (

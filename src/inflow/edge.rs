@@ -36,6 +36,12 @@ use crate::traits::{
     CoaxialCoupling, LowerStationInput, Polar, Real, StationCoefficients, TipLoss, UpperStationInput,
 };
 
+/// Whether the area fraction `f` of an annulus on one side of an edge
+/// splits it (0 < f < 1; not for NaN).
+pub(crate) fn splits<T: Real>(f: T) -> bool {
+    f > T::zero() && f < T::one()
+}
+
 /// One station's blade element at inflow λ and collective θ: its loading
 /// density q and profile power ½ σ c_d r³ dr.
 struct Element<T> {
@@ -122,7 +128,7 @@ pub(crate) fn split_annulus_correction<T: Real, P: Polar<T>, L: TipLoss<T>>(
     inside: &StationCoefficients<T>,
     outside: &StationCoefficients<T>,
 ) -> ([T; 3], [T; 2]) {
-    if !(wake > T::zero() && wake < T::one()) {
+    if !splits(wake) {
         return ([T::zero(); 3], starts);
     }
     let dr = rotor.grid().dr;
@@ -163,7 +169,7 @@ where
 {
     let wake = sample.edges.wake.0;
     let starts = starts.unwrap_or([lam, lam]);
-    if !(wake > T::zero() && wake < T::one()) {
+    if !splits(wake) {
         return ([T::zero(); 3], starts);
     }
     let inside = coupling.lower_station(&sample.input);
@@ -204,7 +210,7 @@ where
 {
     let cover = sample.edges.span.0;
     let starts = starts.unwrap_or([lam, lam]);
-    if !(cover > T::zero() && cover < T::one()) {
+    if !splits(cover) {
         return ([T::zero(); 3], starts);
     }
     let on = UpperStationInput {

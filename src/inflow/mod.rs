@@ -23,7 +23,7 @@ pub use coupling::{
 pub use coupling::{VortexCoupling, cylinder_upstream_weight, own_induced_inflow, upstream_climb_inflow};
 pub(crate) use edge::{
     PartSlopes, lower_split_at, lower_split_correction, off_lower_span, part_slopes,
-    split_annulus_correction, station_split_correction, upper_split_at, upper_split_correction,
+    split_annulus_correction, splits, station_split_correction, upper_split_at, upper_split_correction,
     upper_station_split_correction,
 };
 pub(crate) use locals::{RotorLocals, rotor_locals, rotor_values};

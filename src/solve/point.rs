@@ -499,12 +499,10 @@ where
         let CoaxialState { upper, lower, .. } = state;
         solution.upper_sections = Sections::from_owned_inflow(self.upper.grid(), upper);
         solution.lower_sections = Sections::from_owned_inflow(self.lower.grid(), lower);
-        let CoaxialSolution {
-            upper_sections,
-            lower_sections,
-            ..
-        } = &mut solution;
-        self.fold_split_thrust(split, [upper_sections, lower_sections]);
+        self.fold_split_thrust(
+            split,
+            [&mut solution.upper_sections, &mut solution.lower_sections],
+        );
         solution
     }
 
