@@ -14,7 +14,8 @@
 //! tip radius sweep 0.90..1.02 at Z/d 0.1, the same in C_P; 50 against 400
 //! stations over a handful of Z/d; and the exact sensitivities against the
 //! wide central differences (the ratios, which the tests want within
-//! 0.95..1.05).
+//! 0.95..1.05); and how far the slopes along the lower tip radius swing
+//! over a station's period, at 50, 100 and 200 stations.
 
 #[path = "../tests/it/common/continuity.rs"]
 mod continuity;
@@ -55,6 +56,7 @@ fn main() {
     tip_sweep_table(&models, edge);
     grid_table(&models, edge);
     sensitivity_table(&models, edge);
+    swing_table(&models, edge);
 }
 
 /// (a) The Z/d sweep's isolated jumps and largest steps.
@@ -189,4 +191,54 @@ fn failed_at(s: &Swept) -> String {
         let at: Vec<String> = s.failures.iter().map(|f| format!("{:.4}", f.0)).collect();
         format!("  (not trimmed at {})", at.join(", "))
     }
+}
+
+/// (e) The slopes of C_P and θ_l along the lower tip radius (secants of
+/// neighbouring points of a fine sweep over several station widths): their
+/// range at each station count, and the swing (max − min)/|mean| in per
+/// cent. A discretisation whose slopes converge has a swing that shrinks
+/// as the stations are refined.
+fn swing_table(models: &[&'static str], edge: Edge) {
+    const SWING_POINTS: usize = 81;
+    let (ct, z_over_d) = (0.01096, 0.1643);
+    let tips = lin_space(0.92, 0.96, SWING_POINTS);
+    println!(
+        "\n(e) slopes along the lower tip radius, {SWING_POINTS} points 0.92..0.96 at C_T {ct}, \
+         Z/d {z_over_d}: range and swing"
+    );
+    println!(
+        "{:<12} {:>8} {:>24} {:>8} {:>20} {:>8}",
+        "model", "stations", "dC_P/dr_tip", "swing %", "dθ_l/dr_tip °", "swing %"
+    );
+    for &model in models {
+        for stations in [50, 100, 200] {
+            let o = tip_sweep(Variant::new(model, edge).stations(stations), ct, z_over_d, &tips);
+            if !o.failures.is_empty() {
+                println!("{model:<12} {stations:>8} {}", failed_at(&o));
+                continue;
+            }
+            let (cp, th) = (secants(&o.x, &o.cp()), secants(&o.x, &o.theta_lower_deg()));
+            let ((cp_lo, cp_hi, cp_swing), (th_lo, th_hi, th_swing)) = (swing(&cp), swing(&th));
+            println!(
+                "{model:<12} {stations:>8} {cp_lo:>11.4e}..{cp_hi:>11.4e} {cp_swing:>8.1} \
+                 {th_lo:>9.3}..{th_hi:>9.3} {th_swing:>8.1}"
+            );
+        }
+    }
+}
+
+/// The secants of `y` over `x` between neighbouring points.
+fn secants(x: &[f64], y: &[f64]) -> Vec<f64> {
+    x.windows(2)
+        .zip(y.windows(2))
+        .map(|(x, y)| (y[1] - y[0]) / (x[1] - x[0]))
+        .collect()
+}
+
+/// The smallest and largest of `v` and their difference over |mean|, in per cent.
+fn swing(v: &[f64]) -> (f64, f64, f64) {
+    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    (lo, hi, 100.0 * (hi - lo) / mean.abs())
 }

@@ -3,7 +3,7 @@
 //! semi-infinite vortex cylinder with a finite core
 //! ([`crate::wake::tube_axial_velocity`]).
 
-use super::coupling::{isolated_coefficients, own_induced_inflow};
+use super::coupling::{isolated_coefficients, mean_induced_inflow};
 use crate::traits::{
     LowerStationInput, LowerStationPartials, Real, StationCoefficients, Tangent, UpperStationInput,
     UpperStationPartials, lower_partials_by_tangents, upper_partials_by_tangents,
@@ -47,19 +47,20 @@ pub fn slipstream_profile<T: Real>(radius: T, tube_radius: T, separation: T) -> 
 /// constant fitted to coaxial data. As [`super::VortexCoupling`], each rotor
 /// solves its own annulus momentum balance with the other rotor's induced
 /// velocity as an external climb inflow λ_ext,
-/// dC_T = 4 F λ_i (λ_c + λ_ext + λ_i) r dr, the other rotor's own part read
-/// off its balance ([`own_induced_inflow`], at the radius the pair map
-/// samples):
+/// dC_T = 4 F λ_i (λ_c + λ_ext + λ_i) r dr, and meets the other rotor's
+/// annulus-mean induced inflow F λ_i = T/(4λ), read off that rotor's balance
+/// ([`mean_induced_inflow`], at the radius the pair map samples):
 ///
-/// - upper station at r_u: λ_ext = λ_i,l(K_u r_u) · [`upstream_tube_weight`]
+/// - upper station at r_u: λ_ext = F_l λ_i,l(K_u r_u) · [`upstream_tube_weight`]
 ///   (r_u, r_tip,l, ζ), the lower rotor's wake seen at the station's own
 ///   radius a distance Z upstream of the lower disk;
-/// - lower station at r_l: λ_ext = λ_i,u(r_u)/K_u² · [`slipstream_profile`]
-///   (r_l, K_u r_tip,u, ζ), continuity's velocity in the contracted tube on
-///   its axis with Biot-Savart's profile across the wall, so that no station
-///   sees a step. Inside the wake r_u = r_l/K_u; outside it the pair map
-///   samples the upper rotor at its tip (the wall's strength;
-///   [`Self::samples_beyond_upper_wake`](crate::traits::CoaxialCoupling::samples_beyond_upper_wake)).
+/// - lower station at r_l inside the upper wake: λ_ext = F_u λ_i,u(r_u)/K_u²
+///   · [`slipstream_profile`](r_l, K_u r_tip,u, ζ), r_u = r_l/K_u: the mean
+///   flow's continuity in the contracted tube with Biot-Savart's profile
+///   across its wall. Outside the wake λ_ext = 0, which is where the mean
+///   slipstream goes as r_u → r_tip,u (F → 0), so that no station sees a
+///   step; the lower station the wake's edge crosses is split there as for
+///   every coupling (`inflow::edge`).
 ///
 /// Limits: ζ → ∞, the weight → 0 and the upper rotor is isolated; on the
 /// axis with a zero core, both rotors' external inflows are
@@ -74,16 +75,16 @@ pub struct BiotSavartCoupling;
 /// An upper station's coefficients with its tube weight given:
 /// λ_ext = weight · λ_i,l.
 fn upper_weighted<T: Real>(s: &UpperStationInput<T>, weight: T) -> StationCoefficients<T> {
-    let lower_own = own_induced_inflow(s.lower_loading, s.lower_tip_loss, s.lower_inflow);
-    isolated_coefficients(s.climb + weight * lower_own)
+    let lower_mean = mean_induced_inflow(s.lower_loading, s.lower_tip_loss, s.lower_inflow);
+    isolated_coefficients(s.climb + weight * lower_mean)
 }
 
 /// A lower station's coefficients with its slipstream profile given:
 /// λ_ext = profile · λ_i,u / K_u².
 fn lower_profiled<T: Real>(s: &LowerStationInput<T>, profile: T) -> StationCoefficients<T> {
-    let upper_own = own_induced_inflow(s.upper_loading, s.upper_tip_loss, s.climb + s.upper_induced);
+    let upper_mean = mean_induced_inflow(s.upper_loading, s.upper_tip_loss, s.climb + s.upper_induced);
     let k = s.contraction;
-    isolated_coefficients(s.climb + profile * upper_own / (k * k))
+    isolated_coefficients(s.climb + profile * upper_mean / (k * k))
 }
 
 impl<T: Real> crate::traits::CoaxialCoupling<T> for BiotSavartCoupling {
@@ -97,9 +98,6 @@ impl<T: Real> crate::traits::CoaxialCoupling<T> for BiotSavartCoupling {
             s,
             slipstream_profile(s.radius, tube_radius, s.separation_over_radius),
         )
-    }
-    fn samples_beyond_upper_wake(&self) -> bool {
-        true
     }
     /// By [`Tangent`] numbers through the cheap part only: the weight
     /// depends on no seeded input, so it is evaluated once, as a constant.

@@ -179,7 +179,7 @@ fn lower_partials_are_exact(c: &BiotSavartCoupling, zeta: f64) {
         for (exact, fd) in checks {
             assert!(close(&exact, fd), "r_l {rl}: {exact:?} vs {fd:?}");
         }
-        // Outside the wake too the upper rotor acts (no step).
+        // Wherever it is given the upper rotor's data, the profile acts.
         assert!(d.upper_loading.offset != 0.0 && d.contraction.offset != 0.0);
     }
 }
@@ -187,14 +187,16 @@ fn lower_partials_are_exact(c: &BiotSavartCoupling, zeta: f64) {
 #[test]
 fn stations_by_hand() {
     let u = upper(0.5, 0.4);
-    let v = 0.01 + upstream_tube_weight(0.5, 1.0, 0.4) * 0.003 / (4.0 * 0.9 * 0.09);
+    let v = 0.01 + upstream_tube_weight(0.5, 1.0, 0.4) * 0.003 / (4.0 * 0.09);
     let got = BiotSavartCoupling.upper_station(&u);
     assert!((got.offset - 0.5 * v).abs() < 1e-15 && (got.radicand - v * v).abs() < 1e-15);
     let l = lower(0.5, 0.4);
-    let v = 0.01 + slipstream_profile(0.5, 0.87, 0.4) * 0.004 / (4.0 * 0.9 * 0.07) / (0.87 * 0.87);
+    let v = 0.01 + slipstream_profile(0.5, 0.87, 0.4) * 0.004 / (4.0 * 0.07) / (0.87 * 0.87);
     let got = BiotSavartCoupling.lower_station(&l);
     assert!((got.offset - 0.5 * v).abs() < 1e-15 && (got.radicand - v * v).abs() < 1e-15);
-    assert!(CoaxialCoupling::<f64>::samples_beyond_upper_wake(
+    // Outside the upper wake it sees nothing of the upper rotor, as the
+    // mean slipstream there is zero.
+    assert!(!CoaxialCoupling::<f64>::samples_beyond_upper_wake(
         &BiotSavartCoupling
     ));
 }

@@ -123,28 +123,34 @@ impl<T: Real> crate::traits::CoaxialCoupling<T> for CoplanarCoupling {
 ///
 /// i.e. the isolated equation (contract §5) with the climb inflow λ_c + λ_ext:
 ///
-/// - upper rotor: λ_ext = w(ζ) λ_i,l, the lower rotor's own induced inflow
-///   scaled by [`cylinder_upstream_weight`], the axial velocity a
-///   semi-infinite vortex cylinder (the lower rotor's actuator-disk wake)
-///   induces on its axis a distance Z = ζ R upstream of its disk, relative
-///   to its value at the disk. λ_i,l is taken where the pair map samples the
-///   lower rotor, r_l = K_u r_u (the same streamtube);
+/// - upper rotor: λ_ext = w(ζ) F_l λ_i,l, the lower rotor's annulus-mean
+///   induced inflow scaled by [`cylinder_upstream_weight`], the axial
+///   velocity a semi-infinite vortex cylinder (the lower rotor's
+///   actuator-disk wake) induces on its axis a distance Z = ζ R upstream of
+///   its disk, relative to its value at the disk. It is taken where the
+///   pair map samples the lower rotor, r_l = K_u r_u (the same streamtube);
 /// - lower rotor inside the upper rotor's contracted wake (r_l ≤ K_u r_tip):
-///   λ_ext = λ_i,u(r_l/K_u)/K_u² (continuity through the contracted tube, as
-///   in [`LeishmanCoupling`]); outside it, λ_ext = 0.
+///   λ_ext = F_u λ_i,u(r_l/K_u)/K_u² (continuity of the annulus's mean flow
+///   through the contracted tube); outside it, λ_ext = 0.
 ///
-/// Each rotor's own part λ_i of the other rotor's inflow is read off that
-/// rotor's momentum balance, λ_i = T/(4 F λ) ([`own_induced_inflow`]): the
-/// balance above is dC_T = 4 F λ_i λ r dr. (The other rotor's total induced
-/// inflow λ − λ_c would count the first rotor's own influence twice.)
+/// What each rotor meets of the other is that rotor's annulus-mean induced
+/// inflow F λ_i = T/(4 λ) ([`mean_induced_inflow`]), read off its momentum
+/// balance dC_T = 4 F λ_i λ r dr: the two rotors turn relative to each
+/// other, so each sees the other's wake averaged over the azimuth, and
+/// Prandtl's F is the ratio of that average to the blade's own λ_i. (The
+/// other rotor's total induced inflow λ − λ_c would count the first rotor's
+/// own influence twice.) The blade's own λ_i = T/(4 F λ) would import the
+/// blade tip's 0/0 (F and T → 0, λ_i rising to the zero-lift inflow) into
+/// the other rotor at the wake's edge, where the discretised model's slopes
+/// in the geometry then swing by about 10 % over every station width, at any
+/// station count; with the mean they converge (docs/MODEL.md).
 ///
-/// Its limits are exact: at ζ = 0 with K_u = 1 the two balances add up to
-/// the coplanar rotor's, 4 F λ (λ − λ_c) = T_u + T_l ([`CoplanarCoupling`]);
-/// as ζ → ∞, w → 0 and the upper rotor is isolated, so that λ_i,u = λ_u − λ_c
-/// at every upper station and the lower rotor sees [`LeishmanCoupling`]'s
-/// slipstream (equal where the sample falls on an upper station; between
-/// stations the two interpolate different quantities, a difference of the
-/// grid's interpolation order).
+/// Its limits: at ζ = 0 with K_u = 1 the two balances add up to the
+/// coplanar rotor's, 4 F λ (λ − λ_c) = T_u + T_l ([`CoplanarCoupling`]),
+/// where F = 1 (inboard of the tip-loss region); as ζ → ∞, w → 0 and the
+/// upper rotor is isolated, and the lower rotor sees the upper rotor's
+/// mean slipstream ([`LeishmanCoupling`]'s, with F λ_i,u in place of
+/// λ_i,u = λ_u − λ_c).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct VortexCoupling;
 
@@ -176,11 +182,25 @@ pub fn cylinder_upstream_weight<T: Real>(separation_over_radius: T) -> T {
 /// change is 5e-3.
 /// Zero for an unloaded station at λ ≤ 0 (an unloaded start in hover).
 pub fn own_induced_inflow<T: Real>(loading: T, tip_loss: T, inflow: T) -> T {
+    mean_induced_inflow(loading, tip_loss, inflow) / tip_loss
+}
+
+/// A rotor station's annulus-mean induced inflow from its momentum balance
+/// dC_T = 4 (F λ_i) λ r dr: F λ_i = T / (4 λ), the azimuthal mean of the
+/// induced inflow over the annulus, of which Prandtl's F is the ratio to
+/// the blade's own λ_i ([`own_induced_inflow`]). It is what the annulus's
+/// mass flow carries, and so what a rotor that turns relative to this
+/// one meets of its wake. Unlike λ_i it has no 0/0 at the blade tip,
+/// where F → 0 and T → 0 together and λ_i rises to the zero-lift inflow:
+/// F λ_i falls smoothly to zero there. λ is held at
+/// [`own_induced_inflow`]'s floor 0.8 √(|T|/(4F)), so that it is F times
+/// that function.
+pub fn mean_induced_inflow<T: Real>(loading: T, tip_loss: T, inflow: T) -> T {
     let quarter = T::constant(0.25);
     let floor = T::constant(0.8) * (Signed::abs(&loading) * quarter / tip_loss).sqrt();
     let inflow = inflow.max(floor);
     if inflow > T::zero() {
-        quarter * loading / (tip_loss * inflow)
+        quarter * loading / inflow
     } else {
         T::zero()
     }
@@ -194,15 +214,15 @@ pub fn upstream_climb_inflow<T: Real>(climb: T, weight: T, lower_induced: T) -> 
 
 impl<T: Real> crate::traits::CoaxialCoupling<T> for VortexCoupling {
     fn upper_station(&self, s: &crate::traits::UpperStationInput<T>) -> StationCoefficients<T> {
-        let lower_induced = own_induced_inflow(s.lower_loading, s.lower_tip_loss, s.lower_inflow);
+        let lower_induced = mean_induced_inflow(s.lower_loading, s.lower_tip_loss, s.lower_inflow);
         let weight = cylinder_upstream_weight(s.separation_over_radius);
         isolated_coefficients(upstream_climb_inflow(s.climb, weight, lower_induced))
     }
     fn lower_station(&self, s: &crate::traits::LowerStationInput<T>) -> StationCoefficients<T> {
         if s.inside_upper_wake {
             let upper_inflow = s.climb + s.upper_induced;
-            let upper_own = own_induced_inflow(s.upper_loading, s.upper_tip_loss, upper_inflow);
-            isolated_coefficients(slipstream_climb_inflow(s.climb, upper_own, s.contraction))
+            let upper_mean = mean_induced_inflow(s.upper_loading, s.upper_tip_loss, upper_inflow);
+            isolated_coefficients(slipstream_climb_inflow(s.climb, upper_mean, s.contraction))
         } else {
             isolated_coefficients(s.climb)
         }
@@ -347,8 +367,8 @@ mod tests {
 
     #[test]
     fn vortex_stations_by_hand() {
-        // Upper: λ_il = T_l/(4 F_l λ_l), climb λ_c + w λ_il; lower inside:
-        // climb λ_c + λ_iu/K_u² with λ_iu = T_u'/(4 F_u λ_u).
+        // Upper: F_l λ_il = T_l/(4 λ_l), climb λ_c + w F_l λ_il; lower
+        // inside: climb λ_c + F_u λ_iu/K_u² with F_u λ_iu = T_u'/(4 λ_u).
         let u = UpperStationInput {
             climb: 0.01,
             contraction: 0.9,
@@ -362,7 +382,7 @@ mod tests {
             lower_tip_loss: 0.9,
         };
         let w = 1.0 - 0.75 / 1.25;
-        let v = 0.01 + w * 0.003 / (4.0 * 0.9 * 0.09);
+        let v = 0.01 + w * 0.003 / (4.0 * 0.09);
         let got = VortexCoupling.upper_station(&u);
         assert!((got.offset - 0.5 * v).abs() < 1e-15 && (got.radicand - v * v).abs() < 1e-15);
         assert_eq!(got.prefactor, 0.5);
@@ -378,7 +398,7 @@ mod tests {
             upper_induced: 0.06,
             upper_tip_loss: 0.95,
         };
-        let v = 0.01 + 0.004 / (4.0 * 0.95 * 0.07) / 0.81;
+        let v = 0.01 + 0.004 / (4.0 * 0.07) / 0.81;
         let got = VortexCoupling.lower_station(&l);
         assert!((got.offset - 0.5 * v).abs() < 1e-15 && (got.radicand - v * v).abs() < 1e-15);
         // The pole is bounded: λ held at 0.8 √(|T|/(4F)).

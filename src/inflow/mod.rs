@@ -20,7 +20,9 @@ pub use biot_savart::{BiotSavartCoupling, CORE_OVER_RADIUS, slipstream_profile, 
 pub use coupling::{
     CoplanarCoupling, IndependentCoupling, LeishmanCoupling, isolated_coefficients, slipstream_climb_inflow,
 };
-pub use coupling::{VortexCoupling, cylinder_upstream_weight, own_induced_inflow, upstream_climb_inflow};
+pub use coupling::{
+    VortexCoupling, cylinder_upstream_weight, mean_induced_inflow, own_induced_inflow, upstream_climb_inflow,
+};
 pub(crate) use edge::{
     PartSlopes, lower_split_at, lower_split_correction, off_lower_span, part_slopes,
     split_annulus_correction, splits, station_split_correction, upper_split_at, upper_split_correction,

@@ -3,7 +3,7 @@
 //! outputs continuous in Z/d.
 
 use coax_bemt::case::CouplingName;
-use coax_bemt::inflow::{BiotSavartCoupling, LeishmanCoupling, VortexCoupling};
+use coax_bemt::inflow::{BiotSavartCoupling, VortexCoupling};
 use coax_bemt::wake::{ConstantContraction, Landgrebe};
 use coax_bemt::{CoaxialRotor, SolverSettings, cases};
 
@@ -40,7 +40,8 @@ fn it_lies_near_the_vortex_coupling_and_differs_off_the_axis() {
     // Same structure, off-axis weights: the upper rotor, whose stations see
     // less of the lower wake off the axis, carries more of the thrust than
     // under the on-axis weight; far apart with K_u = 1 the lower rotor is
-    // Leishman's but for the smoothed wall.
+    // the vortex coupling's (the upper rotor's mean slipstream) but for the
+    // smoothed wall.
     let base = cases::ramasamy::<f64>(30).unwrap();
     let pair = |c| {
         CoaxialRotor::new(
@@ -75,21 +76,21 @@ fn it_lies_near_the_vortex_coupling_and_differs_off_the_axis() {
             0.78,
         )
     };
-    let l = CoaxialRotor::new(
-        base.upper.clone(),
-        base.lower.clone(),
-        ConstantContraction(1.0),
-        LeishmanCoupling,
-        0.78,
-    )
-    .unwrap();
     let a = one(BiotSavartCoupling)
         .unwrap()
         .trim(0.012, 1e8, 0.0, &s)
         .unwrap();
-    let b = l.trim(0.012, 1e8, 0.0, &s).unwrap();
+    let v = CoaxialRotor::new(
+        base.upper.clone(),
+        base.lower.clone(),
+        ConstantContraction(1.0),
+        VortexCoupling,
+        0.78,
+    )
+    .unwrap();
+    let b = v.trim(0.012, 1e8, 0.0, &s).unwrap();
     let rel = (a.solution.lower.ct - b.solution.lower.ct).abs() / b.solution.lower.ct;
-    eprintln!("far apart, lower C_T relative to the one-way model: {rel:.1e}");
+    eprintln!("far apart, lower C_T relative to the vortex coupling's: {rel:.1e}");
     assert!(rel < 0.02, "{rel:e}");
 }
 

@@ -245,7 +245,7 @@ const OPEN: [(&str, &str, &str); 3] = [
     (
         "vortex",
         "sensitivities",
-        "d θ_l / d Z/d 6 % from the central difference at Z/d 0.062, d C_P and d θ_l / d lower tip radius 5.3-5.4 % at two points: the lower collective's slope in Z/d swings by ±50 % with one lower station's period as the wake's edge crosses the lower stations (the upper rotor's outer stations sample the lower rotor across the station the edge splits)",
+        "d C_P / d lower tip radius 5.3 % from the central difference at C_T 0.00837, Z/d 0.42 (the other 15 within 1.2 %): C_P's slope along the lower tip radius swings with one lower station's period by 6 % of itself at 50 stations, 3.8 % at 100 and 2.3 % at 200 (with the other rotor's mean slipstream F λ_i it converges; with the blade's own λ_i it swung by about 10 % at any station count)",
     ),
     (
         "coplanar",
@@ -254,8 +254,8 @@ const OPEN: [(&str, &str, &str); 3] = [
     ),
     (
         "biot-savart",
-        "grid",
-        "C_P at 50 stations up to 0.33 % from 400 (0.2 % wanted) and θ_l 0.060° (0.05°), at the ends of the Z/d range; the error halves with each doubling of the stations: the wall's strength beyond the wake is the upper rotor's T/(4Fλ) extrapolated to its tip (held at 0.95 r_tip it converges to second order, 0.12 %, but moves the model by a sixth in C_Q)",
+        "sensitivities",
+        "d θ_l / d Z/d at C_T 0.01192, Z/d 0.177: exact 7.4e-3 °/unit against the ±0.004 secant's 1.16e-2 (ratio 0.64; the other 15 within 3.3 %): the derivative crosses zero at Z/d 0.1777 and runs from +0.075 to −0.036 over the secant's span, so the wide secant is its mean there, not its value (a ±0.00025 secant gives 7.4e-3)",
     ),
 ];
 

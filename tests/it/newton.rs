@@ -6,6 +6,7 @@
 use coax_bemt::case::{Case, CaseFile};
 use coax_bemt::formulation::TrimTarget;
 use coax_bemt::formulation::monolithic::MonolithicResidual;
+use coax_bemt::inflow::BiotSavartCoupling;
 use coax_bemt::solve::{CoaxialMethod, SolvedBy};
 use coax_bemt::traits::Residual;
 
@@ -502,4 +503,82 @@ fn the_speed_trims_residual_refuses_what_it_cannot_evaluate() {
     assert!(e.reason.contains("speed ratio"), "{}", e.reason);
     x[n - 1] = 1.0;
     assert!(r.evaluate(&x, &mut f).is_ok() && f.iter().all(|v| v.is_finite()));
+}
+
+/// A user coupling that samples the upper rotor beyond its wake, at its
+/// tip (`CoaxialCoupling::samples_beyond_upper_wake`): the Biot-Savart
+/// coupling's stations, whose slipstream profile acts outside the tube.
+/// No built-in model does; this keeps the pair map's held sample, its
+/// area-edge mean and its Jacobian entries exercised.
+#[derive(Debug, Clone, Copy)]
+struct HeldAtTheUpperTip;
+
+impl coax_bemt::traits::CoaxialCoupling<f64> for HeldAtTheUpperTip {
+    fn upper_station(
+        &self,
+        s: &coax_bemt::traits::UpperStationInput<f64>,
+    ) -> coax_bemt::traits::StationCoefficients<f64> {
+        BiotSavartCoupling.upper_station(s)
+    }
+    fn lower_station(
+        &self,
+        s: &coax_bemt::traits::LowerStationInput<f64>,
+    ) -> coax_bemt::traits::StationCoefficients<f64> {
+        BiotSavartCoupling.lower_station(s)
+    }
+    fn samples_beyond_upper_wake(&self) -> bool {
+        true
+    }
+    fn upper_station_partials(
+        &self,
+        s: &coax_bemt::traits::UpperStationInput<f64>,
+    ) -> coax_bemt::traits::UpperStationPartials<f64> {
+        BiotSavartCoupling.upper_station_partials(s)
+    }
+    fn lower_station_partials(
+        &self,
+        s: &coax_bemt::traits::LowerStationInput<f64>,
+    ) -> coax_bemt::traits::LowerStationPartials<f64> {
+        BiotSavartCoupling.lower_station_partials(s)
+    }
+}
+
+#[test]
+fn a_coupling_that_samples_beyond_the_upper_wake_has_an_exact_jacobian_and_both_methods_agree() {
+    let base = coax_bemt::cases::ramasamy::<f64>(24).unwrap();
+    let pair = coax_bemt::CoaxialRotor::new(
+        base.upper.clone(),
+        base.lower.clone(),
+        coax_bemt::wake::Landgrebe::default(),
+        HeldAtTheUpperTip,
+        0.78,
+    )
+    .unwrap();
+    let plain = coax_bemt::CoaxialRotor::new(
+        base.upper,
+        base.lower,
+        coax_bemt::wake::Landgrebe::default(),
+        BiotSavartCoupling,
+        0.78,
+    )
+    .unwrap();
+    let mut s = coax_bemt::SolverSettings {
+        method: CoaxialMethod::Nested,
+        ..coax_bemt::SolverSettings::default()
+    };
+    let reference = pair.trim(0.012, 0.25, 0.0, &s).unwrap();
+    let x = off_solution(&reference);
+    let mut r = MonolithicResidual::trimmed(&pair, TrimTarget::TorqueBalance, 0.012, 0.25, 0.0);
+    let e = jacobian_error(&mut r, &x);
+    assert!(e < 1e-5, "worst relative Jacobian error {e:e}");
+    s.method = CoaxialMethod::Newton;
+    let newton = pair.trim(0.012, 0.25, 0.0, &s).unwrap();
+    let (a, b) = (&reference.solution, &newton.solution);
+    let dtheta = (a.lower.collective_deg - b.lower.collective_deg).abs();
+    let dcp = ((a.upper.cp + a.lower.cp) - (b.upper.cp + b.lower.cp)).abs() / (b.upper.cp + b.lower.cp);
+    assert!(dtheta < 1e-4 && dcp < 2e-6, "Δθ_l {dtheta}, ΔC_P {dcp}");
+    // The held sample acts: outside the wake the lower stations see the
+    // profile times the upper rotor's mean slipstream at its tip.
+    let other = plain.trim(0.012, 0.25, 0.0, &s).unwrap().solution;
+    assert_ne!(b.lower.cp, other.lower.cp);
 }

@@ -198,8 +198,8 @@ fn validation_matrix_regression_snapshot() {
         ),
         (CouplingOption::Leishman, [0.084, -0.081], [0.045, 0.014], 0.272),
         (CouplingOption::Coplanar, [0.048, -0.033], [0.071, 0.064], 0.600),
-        (CouplingOption::Vortex, [0.067, -0.061], [0.047, 0.028], 0.167),
-        (CouplingOption::BiotSavart, [0.072, -0.068], [0.045, 0.022], 0.243),
+        (CouplingOption::Vortex, [0.073, -0.069], [0.045, 0.019], 0.044),
+        (CouplingOption::BiotSavart, [0.075, -0.071], [0.045, 0.018], 0.151),
     ];
     let rows = validation_matrix(&fitted_polars());
     assert_eq!(rows.len(), snapshot.len());

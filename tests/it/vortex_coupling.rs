@@ -1,10 +1,11 @@
-//! The vortex-theory coupling: its exact limits, the coplanar
-//! 2N_b-blade rotor at Z → 0 with K_u = 1 and the one-way (Leishman) model
-//! far apart, in both solution methods; a trim of each built-in data case.
+//! The vortex-theory coupling: its exact limits where F = 1 (no tip loss),
+//! the coplanar 2N_b-blade rotor at Z → 0 with K_u = 1 and the one-way
+//! (Leishman) model far apart, in both solution methods; the upper rotor
+//! isolated far apart with Prandtl's F; a trim of each built-in data case.
 
 use coax_bemt::case::CouplingName;
 use coax_bemt::inflow::{CoplanarCoupling, LeishmanCoupling, VortexCoupling, cylinder_upstream_weight};
-use coax_bemt::models::{LinearPolar, PrandtlTipLoss};
+use coax_bemt::models::{LinearPolar, NoTipLoss, PrandtlTipLoss, RotorModel};
 use coax_bemt::wake::{ConstantContraction, Landgrebe};
 use coax_bemt::{CoaxialRotor, SolverSettings, cases};
 
@@ -22,27 +23,29 @@ fn the_weight_is_the_cylinder_formula_and_its_limits() {
     assert!((cylinder_upstream_weight(z) * 2.0 * z * z - 1.0).abs() < 1e-9);
 }
 
+/// The Ramasamy rotors at 30 stations with no tip loss (F = 1).
+fn rotors_without_tip_loss() -> [RotorModel<f64, LinearPolar<f64>, NoTipLoss>; 2] {
+    let base = cases::ramasamy::<f64>(30).unwrap();
+    [base.upper, base.lower].map(|r| RotorModel::new(r.geometry().clone(), *r.polar_at(0), NoTipLoss))
+}
+
 #[test]
 fn at_zero_separation_with_no_contraction_it_is_the_coplanar_rotor() {
-    // At ζ = 0 with K_u = 1 each rotor's balance 4F λ_i λ = T adds up to
-    // the coplanar rotor's 4F λ (λ − λ_c) = T_u + T_l: the same solution.
-    let base = cases::ramasamy::<f64>(30).unwrap();
+    // At ζ = 0 with K_u = 1 and F = 1, each rotor's balance 4 λ_i λ = T
+    // with λ = λ_c + λ_i,u + λ_i,l adds up to the coplanar rotor's
+    // 4 λ (λ − λ_c) = T_u + T_l: the same solution. (With Prandtl's F each
+    // rotor sees the other's mean F λ_i, and the sum departs from the
+    // coplanar rotor's in the tip-loss region.)
+    let [upper, lower] = rotors_without_tip_loss();
     let vortex = CoaxialRotor::new(
-        base.upper.clone(),
-        base.lower.clone(),
+        upper.clone(),
+        lower.clone(),
         ConstantContraction(1.0),
         VortexCoupling,
         0.78,
     )
     .unwrap();
-    let coplanar = CoaxialRotor::new(
-        base.upper.clone(),
-        base.lower.clone(),
-        ConstantContraction(1.0),
-        CoplanarCoupling,
-        0.78,
-    )
-    .unwrap();
+    let coplanar = CoaxialRotor::new(upper, lower, ConstantContraction(1.0), CoplanarCoupling, 0.78).unwrap();
     for method in METHODS {
         let s = settings(method);
         for (ct, climb) in [(0.008, 0.0), (0.014, 0.0), (0.01, 0.03)] {
@@ -64,31 +67,35 @@ fn at_zero_separation_with_no_contraction_it_is_the_coplanar_rotor() {
     }
 }
 
-/// A Ramasamy pair with wake model `W` and coupling `C`.
-type Pair<W, C> = CoaxialRotor<f64, LinearPolar<f64>, PrandtlTipLoss, W, C>;
+/// A Ramasamy pair with tip loss `L`, wake model `W` and coupling `C`.
+type Pair<L, W, C> = CoaxialRotor<f64, LinearPolar<f64>, L, W, C>;
 
-/// The vortex pair and the one-way pair of the Ramasamy rotors with wake
-/// model `wake`.
-fn vortex_and_leishman<W: coax_bemt::traits::WakeContraction<f64> + Clone>(
+/// The vortex pair and the one-way pair of `rotors` with wake model `wake`.
+fn vortex_and_leishman<L, W>(
+    [upper, lower]: [RotorModel<f64, LinearPolar<f64>, L>; 2],
     wake: W,
-) -> (Pair<W, VortexCoupling>, Pair<W, LeishmanCoupling>) {
-    let base = cases::ramasamy::<f64>(30).unwrap();
-    let v = CoaxialRotor::new(
-        base.upper.clone(),
-        base.lower.clone(),
-        wake.clone(),
-        VortexCoupling,
-        0.78,
-    );
-    let l = CoaxialRotor::new(base.upper, base.lower, wake, LeishmanCoupling, 0.78);
+) -> (Pair<L, W, VortexCoupling>, Pair<L, W, LeishmanCoupling>)
+where
+    L: coax_bemt::traits::TipLoss<f64> + Clone,
+    W: coax_bemt::traits::WakeContraction<f64> + Clone,
+{
+    let v = CoaxialRotor::new(upper.clone(), lower.clone(), wake.clone(), VortexCoupling, 0.78);
+    let l = CoaxialRotor::new(upper, lower, wake, LeishmanCoupling, 0.78);
     (v.unwrap(), l.unwrap())
+}
+
+/// The Ramasamy rotors at 30 stations, with Prandtl's tip loss.
+fn prandtl_rotors() -> [RotorModel<f64, LinearPolar<f64>, PrandtlTipLoss>; 2] {
+    let base = cases::ramasamy::<f64>(30).unwrap();
+    [base.upper, base.lower]
 }
 
 #[test]
 fn far_apart_it_is_the_one_way_model_with_the_upper_rotor_isolated() {
     // ζ = 2e8: w = 1.25e-17, below the rounding of λ. With K_u = 1 every
-    // sample falls on a station and the two models are the same equations.
-    let (vortex, leishman) = vortex_and_leishman(ConstantContraction(1.0));
+    // sample falls on a station, and with F = 1 the lower rotor's slipstream
+    // F λ_i,u is the one-way model's λ_u − λ_c: the same equations.
+    let (vortex, leishman) = vortex_and_leishman(rotors_without_tip_loss(), ConstantContraction(1.0));
     let z = 1e8;
     for method in METHODS {
         let s = settings(method);
@@ -98,11 +105,22 @@ fn far_apart_it_is_the_one_way_model_with_the_upper_rotor_isolated() {
             let d = largest_difference(&a, &b);
             eprintln!("{method:?} C_T {ct} λ_c {climb}: largest difference {d:.1e}");
             assert!(d < 1e-10, "{method:?} C_T {ct} λ_c {climb}: {d:e}");
-            // The upper rotor is the isolated rotor at its collective.
+        }
+    }
+    // With Prandtl's F the upper rotor is the isolated rotor at its
+    // collective, and the lower rotor meets less of its slipstream near its
+    // tip than the one-way model's λ_i,u (F λ_i,u ≤ λ_i,u).
+    let (vortex, leishman) = vortex_and_leishman(prandtl_rotors(), ConstantContraction(1.0));
+    for method in METHODS {
+        let s = settings(method);
+        for (ct, climb) in [(0.008, 0.0), (0.014, 0.0), (0.01, 0.03)] {
+            let a = vortex.trim(ct, z, climb, &s).unwrap();
             let theta = a.solution.upper.collective_deg.to_radians();
             let iso = vortex.upper.solve_isolated(theta, climb, &s).unwrap();
             assert!((a.solution.upper.ct - iso.performance.ct).abs() < 1e-10);
             assert!((a.solution.upper.cp - iso.performance.cp).abs() < 1e-10);
+            let b = leishman.trim(ct, z, climb, &s).unwrap();
+            assert!(a.solution.lower.cp < b.solution.lower.cp, "{method:?} C_T {ct}");
         }
     }
 }
@@ -111,9 +129,10 @@ fn far_apart_it_is_the_one_way_model_with_the_upper_rotor_isolated() {
 fn far_apart_with_a_contracted_wake_the_upper_rotor_is_isolated() {
     // With Landgrebe's K_u the lower rotor samples the upper between its
     // stations, where the one-way model interpolates λ_u − λ_c and this one
-    // T/(4Fλ): equal to the interpolation's order (measured 2e-5 relative in
-    // the lower rotor's C_T at 30 stations), the upper rotor isolated exactly.
-    let (vortex, leishman) = vortex_and_leishman(Landgrebe::default());
+    // T/(4λ) (equal at the stations with F = 1): equal to the
+    // interpolation's order (measured 2e-5 relative in the lower rotor's
+    // C_T at 30 stations), the upper rotor isolated exactly.
+    let (vortex, leishman) = vortex_and_leishman(rotors_without_tip_loss(), Landgrebe::default());
     for method in METHODS {
         let s = settings(method);
         let a = vortex.trim(0.012, 1e8, 0.0, &s).unwrap();
