@@ -194,21 +194,23 @@ fn failed_at(s: &Swept) -> String {
 }
 
 /// (e) The slopes of C_P and θ_l along the lower tip radius (secants of
-/// neighbouring points of a fine sweep over several station widths): their
-/// range at each station count, and the swing (max − min)/|mean| in per
-/// cent. A discretisation whose slopes converge has a swing that shrinks
-/// as the stations are refined.
+/// neighbouring points of a fine sweep over ten station widths at 200
+/// stations): the largest deviation from a cubic least-squares fit of the
+/// slopes over the sweep, in per cent of their mean, at each station count.
+/// The fit takes the trend; what is left is the swing with the stations'
+/// period, which shrinks as the stations are refined where the model's
+/// derivatives converge.
 fn swing_table(models: &[&'static str], edge: Edge) {
     const SWING_POINTS: usize = 81;
     let (ct, z_over_d) = (0.01096, 0.1643);
     let tips = lin_space(0.92, 0.96, SWING_POINTS);
     println!(
         "\n(e) slopes along the lower tip radius, {SWING_POINTS} points 0.92..0.96 at C_T {ct}, \
-         Z/d {z_over_d}: range and swing"
+         Z/d {z_over_d}: largest deviation from a cubic fit, % of the mean slope"
     );
     println!(
-        "{:<12} {:>8} {:>24} {:>8} {:>20} {:>8}",
-        "model", "stations", "dC_P/dr_tip", "swing %", "dθ_l/dr_tip °", "swing %"
+        "{:<12} {:>8} {:>10} {:>10}",
+        "model", "stations", "dC_P/dr", "dθ_l/dr"
     );
     for &model in models {
         for stations in [50, 100, 200] {
@@ -217,12 +219,10 @@ fn swing_table(models: &[&'static str], edge: Edge) {
                 println!("{model:<12} {stations:>8} {}", failed_at(&o));
                 continue;
             }
-            let (cp, th) = (secants(&o.x, &o.cp()), secants(&o.x, &o.theta_lower_deg()));
-            let ((cp_lo, cp_hi, cp_swing), (th_lo, th_hi, th_swing)) = (swing(&cp), swing(&th));
-            println!(
-                "{model:<12} {stations:>8} {cp_lo:>11.4e}..{cp_hi:>11.4e} {cp_swing:>8.1} \
-                 {th_lo:>9.3}..{th_hi:>9.3} {th_swing:>8.1}"
-            );
+            let mid: Vec<f64> = o.x.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
+            let cp = swing(&mid, &secants(&o.x, &o.cp()));
+            let th = swing(&mid, &secants(&o.x, &o.theta_lower_deg()));
+            println!("{model:<12} {stations:>8} {cp:>10.2} {th:>10.2}");
         }
     }
 }
@@ -235,10 +235,44 @@ fn secants(x: &[f64], y: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// The smallest and largest of `v` and their difference over |mean|, in per cent.
-fn swing(v: &[f64]) -> (f64, f64, f64) {
-    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+/// The largest |v − cubic fit of v over x| in per cent of |mean v|.
+fn swing(x: &[f64], v: &[f64]) -> f64 {
+    const TERMS: usize = 4;
+    let (lo, hi) = (x[0], x[x.len() - 1]);
+    let t = |x: f64| (2.0 * x - lo - hi) / (hi - lo);
+    let powers = |x: f64| std::array::from_fn::<f64, TERMS, _>(|k| t(x).powi(k as i32));
+    // The normal equations, solved by Gauss-Jordan elimination.
+    let mut a = [[0.0; TERMS + 1]; TERMS];
+    for (&x, &y) in x.iter().zip(v) {
+        let p = powers(x);
+        for i in 0..TERMS {
+            for j in 0..TERMS {
+                a[i][j] += p[i] * p[j];
+            }
+            a[i][TERMS] += p[i] * y;
+        }
+    }
+    for i in 0..TERMS {
+        let pivot = a[i][i];
+        a[i].iter_mut().for_each(|e| *e /= pivot);
+        for r in (0..TERMS).filter(|&r| r != i) {
+            let f = a[r][i];
+            let row = a[i];
+            a[r].iter_mut().zip(row).for_each(|(e, p)| *e -= f * p);
+        }
+    }
+    let fit = |x: f64| {
+        powers(x)
+            .iter()
+            .zip(&a)
+            .map(|(p, row)| p * row[TERMS])
+            .sum::<f64>()
+    };
     let mean = v.iter().sum::<f64>() / v.len() as f64;
-    (lo, hi, 100.0 * (hi - lo) / mean.abs())
+    let worst = x
+        .iter()
+        .zip(v)
+        .map(|(&x, &y)| (y - fit(x)).abs())
+        .fold(0.0, f64::max);
+    100.0 * worst / mean.abs()
 }
