@@ -73,14 +73,14 @@ pub fn slipstream_profile<T: Real>(radius: T, tube_radius: T, separation: T) -> 
 pub struct BiotSavartCoupling;
 
 /// An upper station's coefficients with its tube weight given:
-/// λ_ext = weight · λ_i,l.
+/// λ_ext = weight · F_l λ_i,l.
 fn upper_weighted<T: Real>(s: &UpperStationInput<T>, weight: T) -> StationCoefficients<T> {
     let lower_mean = mean_induced_inflow(s.lower_loading, s.lower_tip_loss, s.lower_inflow);
     isolated_coefficients(s.climb + weight * lower_mean)
 }
 
 /// A lower station's coefficients with its slipstream profile given:
-/// λ_ext = profile · λ_i,u / K_u².
+/// λ_ext = profile · F_u λ_i,u / K_u².
 fn lower_profiled<T: Real>(s: &LowerStationInput<T>, profile: T) -> StationCoefficients<T> {
     let upper_mean = mean_induced_inflow(s.upper_loading, s.upper_tip_loss, s.climb + s.upper_induced);
     let k = s.contraction;
