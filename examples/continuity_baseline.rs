@@ -219,60 +219,11 @@ fn swing_table(models: &[&'static str], edge: Edge) {
                 println!("{model:<12} {stations:>8} {}", failed_at(&o));
                 continue;
             }
-            let mid: Vec<f64> = o.x.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
-            let cp = swing(&mid, &secants(&o.x, &o.cp()));
-            let th = swing(&mid, &secants(&o.x, &o.theta_lower_deg()));
+            let (cp, th) = (
+                slope_swing(&o.x, &o.cp()),
+                slope_swing(&o.x, &o.theta_lower_deg()),
+            );
             println!("{model:<12} {stations:>8} {cp:>10.2} {th:>10.2}");
         }
     }
-}
-
-/// The secants of `y` over `x` between neighbouring points.
-fn secants(x: &[f64], y: &[f64]) -> Vec<f64> {
-    x.windows(2)
-        .zip(y.windows(2))
-        .map(|(x, y)| (y[1] - y[0]) / (x[1] - x[0]))
-        .collect()
-}
-
-/// The largest |v − cubic fit of v over x| in per cent of |mean v|.
-fn swing(x: &[f64], v: &[f64]) -> f64 {
-    const TERMS: usize = 4;
-    let (lo, hi) = (x[0], x[x.len() - 1]);
-    let t = |x: f64| (2.0 * x - lo - hi) / (hi - lo);
-    let powers = |x: f64| std::array::from_fn::<f64, TERMS, _>(|k| t(x).powi(k as i32));
-    // The normal equations, solved by Gauss-Jordan elimination.
-    let mut a = [[0.0; TERMS + 1]; TERMS];
-    for (&x, &y) in x.iter().zip(v) {
-        let p = powers(x);
-        for i in 0..TERMS {
-            for j in 0..TERMS {
-                a[i][j] += p[i] * p[j];
-            }
-            a[i][TERMS] += p[i] * y;
-        }
-    }
-    for i in 0..TERMS {
-        let pivot = a[i][i];
-        a[i].iter_mut().for_each(|e| *e /= pivot);
-        for r in (0..TERMS).filter(|&r| r != i) {
-            let f = a[r][i];
-            let row = a[i];
-            a[r].iter_mut().zip(row).for_each(|(e, p)| *e -= f * p);
-        }
-    }
-    let fit = |x: f64| {
-        powers(x)
-            .iter()
-            .zip(&a)
-            .map(|(p, row)| p * row[TERMS])
-            .sum::<f64>()
-    };
-    let mean = v.iter().sum::<f64>() / v.len() as f64;
-    let worst = x
-        .iter()
-        .zip(v)
-        .map(|(&x, &y)| (y - fit(x)).abs())
-        .fold(0.0, f64::max);
-    100.0 * worst / mean.abs()
 }

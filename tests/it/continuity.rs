@@ -428,3 +428,26 @@ fn both_methods_split_the_upper_station_at_the_lower_tip_alike() {
     let dtheta = (newton.lower.collective_deg - nested.lower.collective_deg).abs();
     assert!(dct < 2e-7 && dtheta < 2e-4, "ΔC_Tu {dct:e}, Δθ_l {dtheta:e}°");
 }
+
+#[test]
+fn vortex_slopes_along_the_lower_tip_radius_converge_with_the_stations() {
+    // dC_P/dr_tip,l over 81 tip radii 0.92..0.96 at C_T 0.01096, Z/d
+    // 0.1643: its swing about a cubic fit (the swing with one lower
+    // station's period) measured 3.5 %, 2.0 % and 1.0 % at 50, 100 and 200
+    // stations. With the other rotor's blade-local λ_i = T/(4Fλ) in place
+    // of its annulus mean F λ_i it was 8.0 %, 10.3 % and 11.9 %, and this
+    // test failed.
+    let tips = lin_space(0.92, 0.96, 81);
+    let swing = |stations| {
+        let variant = Variant::new("vortex", Edge::from_env()).stations(stations);
+        let o = tip_sweep(variant, 0.01096, 0.1643, &tips);
+        o.all_trimmed("vortex, the lower tip radius sweep");
+        slope_swing(&o.x, &o.cp())
+    };
+    let (coarse, fine) = (swing(50), swing(200));
+    eprintln!("vortex: dC_P/dr_tip,l swings by {coarse:.2} % at 50 stations, {fine:.2} % at 200");
+    assert!(
+        fine < 0.5 * coarse && fine < 2.0,
+        "{coarse} % at 50 stations, {fine} % at 200"
+    );
+}

@@ -467,3 +467,63 @@ fn without_model_line(text: &str) -> String {
         .map(|l| format!("{l}\n"))
         .collect()
 }
+
+/// How far the slopes of `y` over `x` (the secants of neighbouring points)
+/// swing about a cubic least-squares fit of them over the sweep: the
+/// largest deviation, in per cent of their mean. The fit takes the trend;
+/// what is left is the swing with the stations' period, which shrinks as
+/// the stations are refined where the model's derivatives converge.
+pub fn slope_swing(x: &[f64], y: &[f64]) -> f64 {
+    let mid: Vec<f64> = x.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
+    swing_about_a_cubic(&mid, &secants(x, y))
+}
+
+/// The secants of `y` over `x` between neighbouring points.
+fn secants(x: &[f64], y: &[f64]) -> Vec<f64> {
+    x.windows(2)
+        .zip(y.windows(2))
+        .map(|(x, y)| (y[1] - y[0]) / (x[1] - x[0]))
+        .collect()
+}
+
+/// The largest |v − cubic fit of v over x| in per cent of |mean v|.
+fn swing_about_a_cubic(x: &[f64], v: &[f64]) -> f64 {
+    const TERMS: usize = 4;
+    let (lo, hi) = (x[0], x[x.len() - 1]);
+    let t = |x: f64| (2.0 * x - lo - hi) / (hi - lo);
+    let powers = |x: f64| std::array::from_fn::<f64, TERMS, _>(|k| t(x).powi(k as i32));
+    // The normal equations, solved by Gauss-Jordan elimination.
+    let mut a = [[0.0; TERMS + 1]; TERMS];
+    for (&x, &y) in x.iter().zip(v) {
+        let p = powers(x);
+        for i in 0..TERMS {
+            for j in 0..TERMS {
+                a[i][j] += p[i] * p[j];
+            }
+            a[i][TERMS] += p[i] * y;
+        }
+    }
+    for i in 0..TERMS {
+        let pivot = a[i][i];
+        a[i].iter_mut().for_each(|e| *e /= pivot);
+        for r in (0..TERMS).filter(|&r| r != i) {
+            let f = a[r][i];
+            let row = a[i];
+            a[r].iter_mut().zip(row).for_each(|(e, p)| *e -= f * p);
+        }
+    }
+    let fit = |x: f64| {
+        powers(x)
+            .iter()
+            .zip(&a)
+            .map(|(p, row)| p * row[TERMS])
+            .sum::<f64>()
+    };
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    let worst = x
+        .iter()
+        .zip(v)
+        .map(|(&x, &y)| (y - fit(x)).abs())
+        .fold(0.0, f64::max);
+    100.0 * worst / mean.abs()
+}
