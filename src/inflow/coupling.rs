@@ -192,9 +192,8 @@ pub fn own_induced_inflow<T: Real>(loading: T, tip_loss: T, inflow: T) -> T {
 /// mass flow carries, and so what a rotor that turns relative to this
 /// one meets of its wake. Unlike λ_i it has no 0/0 at the blade tip,
 /// where F → 0 and T → 0 together and λ_i rises to the zero-lift inflow:
-/// F λ_i falls smoothly to zero there. λ is held at
-/// [`own_induced_inflow`]'s floor 0.8 √(|T|/(4F)), so that it is F times
-/// that function.
+/// F λ_i falls smoothly to zero there. λ is held at 0.8 √(|T|/(4F)), the
+/// floor that [`own_induced_inflow`] (this over F) documents.
 pub fn mean_induced_inflow<T: Real>(loading: T, tip_loss: T, inflow: T) -> T {
     let quarter = T::constant(0.25);
     let floor = T::constant(0.8) * (Signed::abs(&loading) * quarter / tip_loss).sqrt();
